@@ -1,0 +1,1 @@
+"""FMU sources: one folder per component, the shared maths in ``common``."""

@@ -1,0 +1,30 @@
+"""Fixed-step explicit Runge-Kutta 4, and a communication step split into RK4 steps."""
+
+
+def rk4_step(f, x, h):
+    k1 = f(x)
+    k2 = f([a + 0.5 * h * b for a, b in zip(x, k1)])
+    k3 = f([a + 0.5 * h * b for a, b in zip(x, k2)])
+    k4 = f([a + h * b for a, b in zip(x, k3)])
+    h6 = h / 6.0
+    return [a + h6 * (b1 + 2.0 * b2 + 2.0 * b3 + b4) for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4)]
+
+
+def substeps(H, h):
+    """A communication step H as floor(H/h) steps of h and one shorter step for the rest.
+
+    H/h within 1e-9 of an integer counts as that integer, so that 0.1 / 0.01 is ten
+    steps of 0.01 and not nine steps and a remainder of 0.01 - 1e-17.
+    """
+    n = int(H / h + 1e-9)
+    rest = H - n * h
+    steps = [h] * n
+    if rest > 1e-9 * h:
+        steps.append(rest)
+    return steps
+
+
+def integrate(f, x, H, h):
+    for step in substeps(H, h):
+        x = rk4_step(f, x, step)
+    return x

@@ -1,0 +1,101 @@
+"""Kinetics of a 6-DOF underwater vehicle: paper eqs. (1)-(4), (34)-(35) after Fossen.
+
+M nu_r' + C(nu_r) nu_r + D(nu_r) nu_r + g(eta) = tau,   nu_r = nu - nu_c.
+"""
+import math
+
+from .linalg import Smtrx, block, matmul, transpose
+
+
+def MRB(m, r_g, I_g):
+    """Rigid-body inertia about the body origin CO.
+
+    I_g = (I_x, I_y, I_z) are the principal moments about the CG; the parallel-axis
+    theorem moves them to CO: I_o = I_g - m S(r_g)^2.
+    """
+    S = Smtrx(r_g)
+    SS = matmul(S, S)
+    I_o = [[(I_g[i] if i == j else 0.0) - m * SS[i][j] for j in range(3)] for i in range(3)]
+    mI = [[m if i == j else 0.0 for j in range(3)] for i in range(3)]
+    mS = [[m * S[i][j] for j in range(3)] for i in range(3)]
+    return block(mI, [[-v for v in row] for row in mS], mS, I_o)
+
+
+def MA_diag(added_mass):
+    """Added mass of a vehicle symmetric about three planes: diag(-X_u', ..., -N_r')."""
+    return [[added_mass[i] if i == j else 0.0 for j in range(6)] for i in range(6)]
+
+
+def m2c(M, nu):
+    """Coriolis-centripetal matrix C(nu) of a 6x6 inertia M, Fossen's parametrization
+    independent of linear velocity (eq. 3 applied to M_RB + M_A at once: C is linear in M).
+
+    C = [[0, -S(M11 nu1 + M12 nu2)], [-S(M11 nu1 + M12 nu2), -S(M21 nu1 + M22 nu2)]].
+    """
+    Ms = [[0.5 * (M[i][j] + M[j][i]) for j in range(6)] for i in range(6)]
+    d1 = [sum(Ms[i][j] * nu[j] for j in range(6)) for i in range(3)]
+    d2 = [sum(Ms[i][j] * nu[j] for j in range(6)) for i in range(3, 6)]
+    Z = [[0.0] * 3 for _ in range(3)]
+    S1 = [[-v for v in row] for row in Smtrx(d1)]
+    S2 = [[-v for v in row] for row in Smtrx(d2)]
+    return block(Z, S1, S1, S2)
+
+
+def coriolis_times(Ms, nu):
+    """C(nu) nu for a symmetric M, written out: the hot path of the plant's RK4.
+
+    With d1 = M[0:3] nu, d2 = M[3:6] nu: C nu = [-d1 x nu2 ; -d1 x nu1 - d2 x nu2].
+    """
+    d = [Ms[i][0] * nu[0] + Ms[i][1] * nu[1] + Ms[i][2] * nu[2]
+         + Ms[i][3] * nu[3] + Ms[i][4] * nu[4] + Ms[i][5] * nu[5] for i in range(6)]
+    u, v, w, p, q, r = nu
+    return [-(d[1] * r - d[2] * q),
+            -(d[2] * p - d[0] * r),
+            -(d[0] * q - d[1] * p),
+            -(d[1] * w - d[2] * v) - (d[4] * r - d[5] * q),
+            -(d[2] * u - d[0] * w) - (d[5] * p - d[3] * r),
+            -(d[0] * v - d[1] * u) - (d[3] * q - d[4] * p)]
+
+
+def damping_times(D_lin, D_quad, nu):
+    """D(nu) nu with D = D_L + D_Q |nu|, both diagonal: eq. (4)."""
+    return [dl * x + dq * abs(x) * x for dl, dq, x in zip(D_lin, D_quad, nu)]
+
+
+def gvect(W, B, theta, phi, r_g, r_b):
+    """Restoring forces and moments g(eta) of weight W at r_g and buoyancy B at r_b."""
+    sth, cth = math.sin(theta), math.cos(theta)
+    sphi, cphi = math.sin(phi), math.cos(phi)
+    xg, yg, zg = r_g
+    xb, yb, zb = r_b
+    return [(W - B) * sth,
+            -(W - B) * cth * sphi,
+            -(W - B) * cth * cphi,
+            -(yg * W - yb * B) * cth * cphi + (zg * W - zb * B) * cth * sphi,
+            (zg * W - zb * B) * sth + (xg * W - xb * B) * cth * cphi,
+            -(xg * W - xb * B) * cth * sphi - (yg * W - yb * B) * sth]
+
+
+def symmetric(M):
+    return [[0.5 * (M[i][j] + M[j][i]) for j in range(len(M))] for i in range(len(M))]
+
+
+def is_positive_definite(M):
+    """Cholesky test on the symmetric part."""
+    A = symmetric(M)
+    n = len(A)
+    L = [[0.0] * n for _ in range(n)]
+    for i in range(n):
+        for j in range(i + 1):
+            s = A[i][j] - sum(L[i][k] * L[j][k] for k in range(j))
+            if i == j:
+                if s <= 0.0:
+                    return False
+                L[i][i] = math.sqrt(s)
+            else:
+                L[i][j] = s / L[j][j]
+    return True
+
+
+__all__ = ["MRB", "MA_diag", "m2c", "coriolis_times", "damping_times", "gvect",
+           "symmetric", "is_positive_definite", "transpose"]

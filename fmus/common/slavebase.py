@@ -1,0 +1,157 @@
+"""The shell every FMU of this project shares: a thin layer over pythonfmu.
+
+It gives vectors as FMI structured names (``eta[1]`` .. ``eta[6]``), units and
+descriptions in the modelDescription, fast value access, and error reporting
+through the FMI logger (pythonfmu turns an uncaught exception into "unknown
+error"): a bad parameter is logged and fails ``exitInitializationMode``; a
+failure during a step is logged and ``doStep`` returns fmi2Discard.
+The maths lives in the other modules of this package, free of FMI.
+"""
+import math
+import traceback
+from xml.etree.ElementTree import Element, SubElement
+
+from pythonfmu import Fmi2Causality, Fmi2Initial, Fmi2Slave, Fmi2Variability, Integer, Real
+from pythonfmu.enums import Fmi2Status
+
+# unit name -> SI base-unit exponents, for <UnitDefinitions>
+UNITS = {
+    "m": {"m": 1}, "rad": {"rad": 1}, "s": {"s": 1}, "kg": {"kg": 1},
+    "m/s": {"m": 1, "s": -1}, "rad/s": {"rad": 1, "s": -1},
+    "m/s2": {"m": 1, "s": -2}, "rad/s2": {"rad": 1, "s": -2},
+    "N": {"kg": 1, "m": 1, "s": -2}, "N.m": {"kg": 1, "m": 2, "s": -2},
+    "kg.m2": {"kg": 1, "m": 2},
+    "N.s/m": {"kg": 1, "s": -1}, "N.m.s/rad": {"kg": 1, "m": 2, "s": -1, "rad": -1},
+    "N.s2/m2": {"kg": 1, "m": -1}, "N.m.s2/rad2": {"kg": 1, "m": 2, "rad": -2},
+    "1/s": {"s": -1}, "1/s2": {"s": -2}, "1/s3": {"s": -3},
+}
+
+POSE_UNITS = ["m", "m", "m", "rad", "rad", "rad"]
+POSE_RATE_UNITS = ["m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s"]
+POSE_ACC_UNITS = ["m/s2", "m/s2", "m/s2", "rad/s2", "rad/s2", "rad/s2"]
+WRENCH_UNITS = ["N", "N", "N", "N.m", "N.m", "N.m"]
+INERTIA_UNITS = ["kg", "kg", "kg", "kg.m2", "kg.m2", "kg.m2"]
+POSE_NAMES = ["x (north)", "y (east)", "z (down)", "phi (roll)", "theta (pitch)", "psi (yaw)"]
+BODY_NAMES = ["surge", "sway", "heave", "roll", "pitch", "yaw"]
+
+_CAUSALITY = {"parameter": Fmi2Causality.parameter, "input": Fmi2Causality.input,
+              "output": Fmi2Causality.output}
+
+
+class SlaveError(ValueError):
+    """A problem the FMU reports through its logger; the message names the variable."""
+
+
+def check_finite(name, values):
+    for i, v in enumerate(values, 1):
+        if not math.isfinite(v):
+            raise SlaveError(f"input {name}[{i}] = {v} is not finite")
+
+
+class Slave(Fmi2Slave):
+    """Base of the project's FMUs. Subclasses declare variables in ``__init__`` with
+    ``vector``/``scalar``, and implement ``setup()`` (parameters are set; build the
+    model) and ``step(t, H)``."""
+
+    discrete_outputs = True  # sampled components hold outputs between steps
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self._units = {}
+        self._real_get = {}
+        self._real_set = {}
+
+    # -- declaring variables -------------------------------------------------
+    def vector(self, attr, causality, units, descriptions, start):
+        """``attr`` as a list attribute exposed as ``attr[1]`` .. ``attr[n]``."""
+        setattr(self, attr, [float(v) for v in start])
+        for i in range(len(start)):
+            self._register(f"{attr}[{i + 1}]", causality, units[i], descriptions[i],
+                           lambda a=attr, i=i: getattr(self, a)[i],
+                           lambda v, a=attr, i=i: getattr(self, a).__setitem__(i, v))
+
+    def scalar(self, attr, causality, unit, description, start, integer=False):
+        setattr(self, attr, int(start) if integer else float(start))
+        self._register(attr, causality, unit, description,
+                       lambda a=attr: getattr(self, a),
+                       lambda v, a=attr: setattr(self, a, v), integer=integer)
+
+    def _register(self, name, causality, unit, description, getter, setter, integer=False):
+        kwargs = {"causality": _CAUSALITY[causality], "description": description,
+                  "getter": getter, "setter": setter}
+        if causality == "parameter":
+            kwargs["variability"] = Fmi2Variability.fixed
+        elif causality == "output":
+            kwargs["initial"] = Fmi2Initial.exact
+            kwargs["variability"] = (Fmi2Variability.discrete if (self.discrete_outputs or integer)
+                                     else Fmi2Variability.continuous)
+        else:
+            kwargs["variability"] = Fmi2Variability.discrete if integer else Fmi2Variability.continuous
+        var = (Integer if integer else Real)(name, **kwargs)
+        self.register_variable(var, nested=False)
+        if unit:
+            self._units[name] = unit
+        if not integer:
+            self._real_get[var.value_reference] = getter
+            self._real_set[var.value_reference] = setter
+
+    # -- FMI calls -----------------------------------------------------------
+    def exit_initialization_mode(self):
+        try:
+            self.setup()
+        except Exception as e:  # logged with the reason, then fails the call
+            self.log(self._describe(e, "exitInitializationMode"), Fmi2Status.error)
+            raise
+
+    def do_step(self, current_time, step_size):
+        try:
+            self.step(current_time, step_size)
+            return True
+        except Exception as e:
+            self.log(self._describe(e, f"doStep at t = {current_time:.6g} s"), Fmi2Status.error)
+            return False
+
+    def _describe(self, e, where):
+        if isinstance(e, ValueError):
+            return f"{self.modelName} '{self.instance_name}', {where}: {e}"
+        return (f"{self.modelName} '{self.instance_name}', {where}: internal error "
+                f"{type(e).__name__}: {e}\n{traceback.format_exc()}")
+
+    def setup(self):
+        pass
+
+    def step(self, t, H):
+        raise NotImplementedError
+
+    # Faster than pythonfmu's per-variable type checks: one call per value.
+    def get_real(self, vrs):
+        g = self._real_get
+        return [float(g[vr]()) for vr in vrs]
+
+    def set_real(self, vrs, values):
+        s = self._real_set
+        for vr, v in zip(vrs, values):
+            s[vr](v)
+
+    # -- modelDescription ----------------------------------------------------
+    def to_xml(self, model_options=dict()):
+        """pythonfmu's modelDescription plus units, and outputs declared without
+        direct feedthrough: no output changes when an input is set between steps."""
+        root = super().to_xml(model_options)
+        used = sorted(set(self._units.values()))
+        if used:
+            defs = Element("UnitDefinitions")
+            for u in used:
+                SubElement(SubElement(defs, "Unit", {"name": u}), "BaseUnit",
+                           {k: str(v) for k, v in UNITS[u].items()})
+            position = list(root).index(root.find("CoSimulation")) + 1
+            root.insert(position, defs)
+        for sv in root.find("ModelVariables"):
+            unit = self._units.get(sv.get("name"))
+            if unit and sv.find("Real") is not None:
+                sv.find("Real").set("unit", unit)
+        outputs = root.find("ModelStructure/Outputs")
+        if outputs is not None:
+            for unknown in outputs:
+                unknown.set("dependencies", "")
+        return root

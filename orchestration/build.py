@@ -1,0 +1,126 @@
+"""Build every FMU source into ``build/fmus/<ModelIdentifier>.fmu``.
+
+    python -m orchestration.build [--force] [NAME ...]
+
+An FMU source is ``fmus/<kind>/<ModelIdentifier>.py``. Each FMU carries the shared
+maths of ``fmus/common`` in its resources (as package ``fmus.common``), so it runs
+without this project installed. A source is rebuilt only when its digest (its
+script, ``fmus/common``, this file and the pythonfmu version) changed. Each build
+runs pythonfmu in a fresh process: pythonfmu imports the script, and Python's
+module cache would otherwise mix builds.
+"""
+import argparse
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+SOURCES = ROOT / "fmus"
+COMMON = SOURCES / "common"
+BUILD_DIR = ROOT / "build" / "fmus"
+
+
+class BuildError(RuntimeError):
+    pass
+
+
+def sources():
+    """ModelIdentifier -> script path, for every FMU source."""
+    found = {}
+    for script in sorted(SOURCES.glob("*/*.py")):
+        if script.parent == COMMON or not script.stem[:1].isupper():
+            continue
+        if script.stem in found:
+            raise BuildError(f"two FMU sources named {script.stem}: {found[script.stem]} and {script}")
+        found[script.stem] = script
+    return found
+
+
+def _common_files():
+    return sorted(p for p in COMMON.glob("*.py"))
+
+
+def digest(script):
+    import pythonfmu
+    h = hashlib.sha256(pythonfmu.__version__.encode())
+    for f in [script, Path(__file__), SOURCES / "__init__.py", *_common_files()]:
+        h.update(f.name.encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()
+
+
+def fmu_path(name, build_dir=BUILD_DIR):
+    return Path(build_dir) / f"{name}.fmu"
+
+
+def _stamp(name, build_dir):
+    return Path(build_dir) / f".{name}.sha256"
+
+
+def is_stale(name, build_dir=BUILD_DIR):
+    script = sources()[name]
+    stamp = _stamp(name, build_dir)
+    return not (fmu_path(name, build_dir).exists() and stamp.exists()
+                and stamp.read_text().strip() == digest(script))
+
+
+def build_one(name, build_dir=BUILD_DIR):
+    script = sources()[name]
+    build_dir = Path(build_dir)
+    build_dir.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix=f"build_{name}_") as tmp:
+        stage, out = Path(tmp, "stage"), Path(tmp, "out")
+        (stage / "fmus" / "common").mkdir(parents=True)
+        out.mkdir()
+        shutil.copy2(script, stage / script.name)
+        shutil.copy2(SOURCES / "__init__.py", stage / "fmus" / "__init__.py")
+        for f in _common_files():
+            shutil.copy2(f, stage / "fmus" / "common" / f.name)
+        cmd = [sys.executable, "-m", "pythonfmu", "build", "-f", str(stage / script.name),
+               "-d", str(out), str(stage / "fmus")]
+        env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+        run = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True, env=env)
+        built = out / f"{name}.fmu"
+        if run.returncode != 0 or not built.exists():
+            raise BuildError(f"building {script.relative_to(ROOT)} failed:\n{run.stderr.strip()}")
+        os.replace(built, fmu_path(name, build_dir))  # never a half-written FMU
+    _stamp(name, build_dir).write_text(digest(script) + "\n")
+    return fmu_path(name, build_dir)
+
+
+def build(names=None, force=False, build_dir=BUILD_DIR, log=None):
+    """Build the named FMUs (default: all) that are stale; return name -> path."""
+    names = list(sources()) if not names else list(names)
+    unknown = [n for n in names if n not in sources()]
+    if unknown:
+        raise BuildError(f"unknown FMU source(s) {unknown}; known: {sorted(sources())}")
+    todo = [n for n in names if force or is_stale(n, build_dir)]
+    with ThreadPoolExecutor(max_workers=max(1, min(len(todo), os.cpu_count() or 1))) as pool:
+        for path in pool.map(lambda n: build_one(n, build_dir), todo):
+            if log:
+                log(f"built {path.relative_to(ROOT) if path.is_relative_to(ROOT) else path}")
+    return {n: fmu_path(n, build_dir) for n in names}
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="python -m orchestration.build", description=__doc__.split("\n\n")[0])
+    parser.add_argument("names", nargs="*", help="ModelIdentifiers to build (default: all)")
+    parser.add_argument("--force", action="store_true", help="rebuild even when up to date")
+    args = parser.parse_args(argv)
+    try:
+        paths = build(args.names, force=args.force, log=print)
+    except BuildError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    for name, path in paths.items():
+        print(f"{name}: {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

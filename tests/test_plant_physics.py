@@ -1,0 +1,216 @@
+"""The plant's maths against independent results: analytic solutions, conservation
+laws, and a matrix-form implementation written here and integrated by scipy."""
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.spatial.transform import Rotation
+
+from fmus.common import kinematics as kin
+from fmus.common.spheroid import lamb_k_factors, reference_vehicle
+from fmus.common.vehicle import ModelError, Vehicle, VehicleSimulation
+
+
+def vehicle(**over):
+    p = reference_vehicle()
+    p.update(over)
+    return Vehicle(**p)
+
+
+def run(sim, T, H=0.1):
+    for _ in range(int(round(T / H))):
+        sim.step(H)
+    return sim
+
+
+def test_reference_vehicle_matches_the_table():
+    k1, k2, kp = lamb_k_factors(1.0, 0.25)
+    assert (k1, k2, kp) == pytest.approx((0.081557, 0.859761, 0.607938), abs=1e-6)
+    v = reference_vehicle()
+    assert v["m"] == pytest.approx(268.344, abs=1e-3)
+    assert v["I"] == pytest.approx([6.7086, 57.0232, 57.0232], abs=1e-4)
+    assert v["added_mass"] == pytest.approx([21.885, 230.712, 230.712, 0.0, 34.667, 34.667], abs=1e-3)
+    assert v["D_quad"] == pytest.approx([20.13, 402.5, 402.5, 1.0, 68.33, 68.33], rel=5e-4)  # the table rounds
+    assert v["W"] == v["B"] == pytest.approx(v["m"] * 9.81)
+
+
+def rigid_body_invariants(m, I_g, r_g, x):
+    """Kinetic energy, inertial momentum and angular momentum about the inertial origin."""
+    eta, nu = np.array(x[:6]), np.array(x[6:])
+    R = Rotation.from_euler("ZYX", eta[[5, 4, 3]]).as_matrix()
+    v, w = nu[:3], nu[3:]
+    r_g = np.array(r_g)
+    v_cg = R @ (v + np.cross(w, r_g))
+    p = m * v_cg
+    r_cg = eta[:3] + R @ r_g
+    h = np.cross(r_cg, p) + R @ (np.diag(I_g) @ w)
+    T = 0.5 * m * v_cg @ v_cg + 0.5 * w @ np.diag(I_g) @ w
+    return T, p, h
+
+
+def test_free_rigid_body_conserves_energy_momentum_and_angular_momentum():
+    m, I_g, r_g = 200.0, [10.0, 40.0, 55.0], [0.05, -0.02, 0.1]
+    veh = vehicle(m=m, I=I_g, r_g=r_g, W=0.0, B=0.0, added_mass=[0.0] * 6,
+                  D_lin=[0.0] * 6, D_quad=[0.0] * 6)
+    sim = VehicleSimulation(veh, [1.0, -2.0, 0.5, 0.1, -0.2, 0.3], [0.5, -0.3, 0.2, 0.4, 0.3, -0.5])
+    T0, p0, h0 = rigid_body_invariants(m, I_g, r_g, sim.x)
+    run(sim, 10.0)
+    T1, p1, h1 = rigid_body_invariants(m, I_g, r_g, sim.x)
+    assert abs(T1 - T0) / T0 < 1e-7
+    assert np.linalg.norm(p1 - p0) / np.linalg.norm(p0) < 1e-7
+    assert np.linalg.norm(h1 - h0) / np.linalg.norm(h0) < 1e-7
+
+
+def test_linear_surge_damping_decays_exponentially():
+    d, a = 10.0, 21.885
+    veh = vehicle(D_lin=[d, 0, 0, 0, 0, 0], D_quad=[0.0] * 6)
+    m = veh.M[0][0] - a
+    sim = VehicleSimulation(veh, [0.0] * 6, [1.5, 0, 0, 0, 0, 0])
+    for k in range(1, 101):
+        sim.step(0.1)
+        t = 0.1 * k
+        assert sim.nu[0] == pytest.approx(1.5 * math.exp(-d * t / (m + a)), abs=1e-8)
+
+
+def test_constant_surge_thrust_reaches_the_drag_balance_speed():
+    tau = 150.0
+    ref = reference_vehicle()
+    dl, dq = ref["D_lin"][0], ref["D_quad"][0]
+    u_star = (-dl + math.sqrt(dl * dl + 4.0 * dq * tau)) / (2.0 * dq)
+    sim = VehicleSimulation(vehicle(), [0.0] * 6, [0.0] * 6)
+    sim.set_inputs([tau, 0, 0, 0, 0, 0], [0, 0, 0])
+    run(sim, 200.0, H=1.0)
+    assert dl * sim.nu[0] + dq * sim.nu[0] * abs(sim.nu[0]) == pytest.approx(tau, rel=1e-6)
+    assert sim.nu[0] == pytest.approx(u_star, rel=1e-6)
+
+
+class MatrixModel:
+    """Fossen's model written independently with numpy: R from scipy's rotations,
+    T from its definition, C_RB and C_A from their textbook expressions, and the
+    relative velocity nu_r as the state (so the current's rotation term is implied)."""
+
+    def __init__(self, p):
+        S = lambda a: np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+        self.S = S
+        m, r_g = p["m"], np.array(p["r_g"])
+        I_o = np.diag(p["I"]) - m * S(r_g) @ S(r_g)
+        self.m, self.r_g, self.I_o = m, r_g, I_o
+        self.MRB = np.block([[m * np.eye(3), -m * S(r_g)], [m * S(r_g), I_o]])
+        self.MA = np.diag(p["added_mass"])
+        self.M = self.MRB + self.MA
+        self.p = p
+
+    def R(self, eta):
+        return Rotation.from_euler("ZYX", [eta[5], eta[4], eta[3]]).as_matrix()
+
+    def T(self, eta):
+        Rx = Rotation.from_euler("x", eta[3]).as_matrix()
+        Ry = Rotation.from_euler("y", eta[4]).as_matrix()
+        # omega = e1 phi' + Rx^T e2 theta' + Rx^T Ry^T e3 psi'
+        Tinv = np.column_stack([[1, 0, 0], Rx.T @ [0, 1, 0], Rx.T @ Ry.T @ [0, 0, 1]])
+        return np.linalg.inv(Tinv)
+
+    def C(self, nu):
+        S, m, r_g = self.S, self.m, self.r_g
+        v1, v2 = nu[:3], nu[3:]
+        A = -m * S(v1) - m * S(S(v2) @ r_g)
+        CRB = np.block([[np.zeros((3, 3)), A], [A, m * S(S(v1) @ r_g) - S(self.I_o @ v2)]])
+        a = np.diag(self.MA)
+        B = -S(a[:3] * v1)
+        CA = np.block([[np.zeros((3, 3)), B], [B, -S(a[3:] * v2)]])
+        return CRB + CA
+
+    def g(self, eta):
+        p = self.p
+        R = self.R(eta)
+        f_g = R.T @ [0, 0, p["W"]]      # weight, body axes
+        f_b = R.T @ [0, 0, -p["B"]]     # buoyancy
+        return -np.concatenate([f_g + f_b, np.cross(p["r_g"], f_g) + np.cross(p["r_b"], f_b)])
+
+    def rhs(self, t, x, tau, v_c):
+        eta, nu_r = x[:6], x[6:]
+        R = self.R(eta)
+        nu = nu_r + np.concatenate([R.T @ v_c, np.zeros(3)])
+        D = np.diag(self.p["D_lin"]) + np.diag(self.p["D_quad"]) * np.abs(nu_r)
+        nu_r_dot = np.linalg.solve(self.M, tau - self.C(nu_r) @ nu_r - D @ nu_r - self.g(eta))
+        eta_dot = np.concatenate([R @ nu[:3], self.T(eta) @ nu[3:]])
+        return np.concatenate([eta_dot, nu_r_dot])
+
+
+def test_full_model_matches_an_independent_matrix_model_under_solve_ivp():
+    p = reference_vehicle()
+    p.update(r_g=[0.02, -0.01, 0.05], r_b=[0.0, 0.0, -0.02], W=p["W"] * 1.01)
+    tau = np.array([80.0, -40.0, 30.0, 2.0, -8.0, 10.0])
+    v_c = np.array([0.3, -0.2, 0.1])
+    eta0 = np.array([1.0, 2.0, -1.0, 0.05, -0.1, 0.4])
+    nu0 = np.array([0.2, 0.1, -0.05, 0.02, 0.03, -0.04])
+    ref = MatrixModel(p)
+    x0 = np.concatenate([eta0, nu0 - np.concatenate([ref.R(eta0).T @ v_c, np.zeros(3)])])
+    times = np.arange(1, 21) * 1.0
+    sol = solve_ivp(ref.rhs, (0, 20), x0, args=(tau, v_c), method="DOP853",
+                    rtol=1e-11, atol=1e-12, t_eval=times)
+    sim = VehicleSimulation(Vehicle(**p), list(eta0), list(nu0))
+    sim.set_inputs(list(tau), list(v_c))
+    for k, t in enumerate(times):
+        sim.step(1.0)
+        eta_ref = sol.y[:6, k]
+        nu_ref = sol.y[6:, k] + np.concatenate([ref.R(eta_ref).T @ v_c, np.zeros(3)])
+        assert np.max(np.abs(np.array(sim.eta) - eta_ref)) < 1e-6, t
+        assert np.max(np.abs(np.array(sim.nu) - nu_ref)) < 1e-6, t
+    # the accelerations of the outputs against the matrix model at the final state
+    x = np.concatenate([sim.eta, np.array(sim.nu) - np.concatenate([ref.R(sim.eta).T @ v_c, np.zeros(3)])])
+    d = ref.rhs(0, x, tau, v_c)
+    assert np.allclose(sim.eta_dot, d[:6], atol=1e-12)
+    h = 1e-6  # eta'' by central differences of eta' along the trajectory
+    xp, xm = x + h * ref.rhs(0, x, tau, v_c), x - h * ref.rhs(0, x, tau, v_c)
+    eta_ddot_fd = (ref.rhs(0, xp, tau, v_c)[:6] - ref.rhs(0, xm, tau, v_c)[:6]) / (2 * h)
+    assert np.allclose(sim.eta_ddot, eta_ddot_fd, atol=1e-6)
+
+
+def test_vehicle_in_a_current_ends_up_drifting_with_the_water():
+    v_c = [0.7071, 0.7071, 0.0]
+    sim = VehicleSimulation(vehicle(), [0.0] * 6, [0.0] * 6)
+    sim.set_inputs([0.0] * 6, v_c)
+    run(sim, 300.0, H=1.0)
+    nu_r, _ = sim.vehicle.relative_velocity(sim.eta, sim.nu, v_c)
+    assert max(abs(v) for v in nu_r) < 1e-3
+    assert sim.eta_dot[:3] == pytest.approx(v_c, abs=1e-3)
+
+
+def test_jacobian_helpers_against_numpy():
+    eta = [0.0, 0.0, 0.0, 0.3, -0.4, 2.0]
+    nu = [0.5, -0.2, 0.1, 0.3, -0.1, 0.2]
+    ref = MatrixModel(reference_vehicle())
+    J = np.block([[ref.R(eta), np.zeros((3, 3))], [np.zeros((3, 3)), ref.T(eta)]])
+    assert np.allclose(kin.J_times(eta, nu), J @ nu, atol=1e-14)
+    assert np.allclose(kin.Jinv_times(eta, nu), np.linalg.solve(J, nu), atol=1e-14)
+    # J' by differentiating J(eta(t)) along eta' = J nu
+    h = 1e-6
+    e = np.array(eta)
+    ed = J @ nu
+    Jp = lambda e: np.block([[ref.R(e), np.zeros((3, 3))], [np.zeros((3, 3)), ref.T(e)]])
+    Jdot = (Jp(e + h * ed) - Jp(e - h * ed)) / (2 * h)
+    assert np.allclose(kin.Jdot_times(eta, nu, nu), Jdot @ nu, atol=1e-8)
+
+
+@pytest.mark.parametrize("angle, wrapped", [(0.0, 0.0), (math.pi, math.pi), (-math.pi, math.pi),
+                                            (3 * math.pi / 2, -math.pi / 2), (7.0, 7.0 - 2 * math.pi)])
+def test_ssa_wraps_to_minus_pi_pi(angle, wrapped):
+    assert kin.ssa(angle) == pytest.approx(wrapped, abs=1e-12)
+
+
+@pytest.mark.parametrize("over, word", [
+    ({"m": 0.0}, "m = 0.0"), ({"I": [1.0, -1.0, 1.0]}, "I[2]"),
+    ({"added_mass": [-1.0, 0, 0, 0, 0, 0]}, "added_mass[1]"),
+    ({"D_quad": [0, 0, -2.0, 0, 0, 0]}, "D_quad[3]"), ({"W": float("nan")}, "W[1] = nan")])
+def test_bad_parameters_raise_with_the_name(over, word):
+    with pytest.raises(ModelError, match=word.replace("[", r"\[").replace("]", r"\]")):
+        vehicle(**over)
+
+
+def test_euler_singularity_is_an_error():
+    sim = VehicleSimulation(vehicle(), [0.0] * 6, [0.0] * 6)
+    sim.set_inputs([0, 0, 0, 0, 400.0, 0], [0, 0, 0])
+    with pytest.raises(ModelError, match="singularity"):
+        run(sim, 30.0)
