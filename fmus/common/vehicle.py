@@ -71,6 +71,13 @@ class Vehicle:
                 nu_r_dot[2] + vc_b[0] * q - vc_b[1] * p,
                 nu_r_dot[3], nu_r_dot[4], nu_r_dot[5]]
 
+    def inverse_dynamics(self, eta, nu, nu_dot):
+        """tau = M nu' + C(nu) nu + D(nu) nu + g(eta): eq. (1) solved for tau, no current."""
+        c = coriolis_times(self.M_sym, nu)
+        d = damping_times(self.D_lin, self.D_quad, nu)
+        g = gvect(self.W, self.B, eta[4], eta[3], self.r_g, self.r_b)
+        return [a + b + e + f for a, b, e, f in zip(matvec(self.M, nu_dot), c, d, g)]
+
     def state_derivative(self, x, tau, v_c):
         eta, nu = x[0:6], x[6:12]
         return kin.J_times(eta, nu) + self.nu_dot(eta, nu, tau, v_c)

@@ -1,0 +1,34 @@
+"""FMU shell of the time-delay controller, paper eq. (33) (fmus/common/control.py)."""
+from fmus.common.control import TimeDelayControl
+from fmus.common.controller_slave import ControllerSlave
+from fmus.common.slavebase import INERTIA_UNITS, POSE_NAMES, WRENCH_UNITS, BODY_NAMES, SlaveError, check_finite
+from fmus.common.spheroid import reference_vehicle, rigid_body_diagonal
+
+
+class TDCController(ControllerSlave):
+    author = "tdc-cosim"
+    description = ("Time-delay control (eq. 33): tau_k = tau_{k-1} + M_bar J^-1 (u_k - a_k), "
+                   "needs only the rigid-body inertia")
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.vector("M_bar", "parameter", INERTIA_UNITS,
+                    [f"inertia estimate, diagonal, {n}" for n in BODY_NAMES],
+                    rigid_body_diagonal(reference_vehicle()))
+        self.vector("tau_initial", "parameter", WRENCH_UNITS,
+                    [f"tau_(-1), the command before the first sample, {n}" for n in BODY_NAMES], [0.0] * 6)
+        self.scalar("acceleration_source", "parameter", "",
+                    "0: the measured eta_ddot input; 1: backward difference of eta_dot", 0, integer=True)
+
+    def make_law(self):
+        check_finite("M_bar", self.M_bar)
+        if any(v <= 0.0 for v in self.M_bar):
+            raise SlaveError(f"M_bar = {self.M_bar} must be positive")
+        if self.acceleration_source not in (0, 1):
+            raise SlaveError(f"acceleration_source = {self.acceleration_source} must be 0 or 1")
+        check_finite("tau_initial", self.tau_initial)
+        return TimeDelayControl(self.M_bar, self.Kp, self.Kd, self.sample_period, self.tau_max,
+                                self.tau_initial, self.acceleration_source)
+
+    def initial_output(self):
+        return self.law.tau
