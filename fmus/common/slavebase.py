@@ -60,6 +60,7 @@ class Slave(Fmi2Slave):
         self._units = {}
         self._real_get = {}
         self._real_set = {}
+        self._initialized = self._stepped = False
 
     # -- declaring variables -------------------------------------------------
     def vector(self, attr, causality, units, descriptions, start):
@@ -99,12 +100,14 @@ class Slave(Fmi2Slave):
     def exit_initialization_mode(self):
         try:
             self.setup()
+            self._initialized = True
         except Exception as e:  # logged with the reason, then fails the call
             self.log(self._describe(e, "exitInitializationMode"), Fmi2Status.error)
             raise
 
     def do_step(self, current_time, step_size):
         try:
+            self._stepped = True
             self.step(current_time, step_size)
             return True
         except Exception as e:
@@ -120,6 +123,10 @@ class Slave(Fmi2Slave):
     def setup(self):
         pass
 
+    def inputs_set_before_first_step(self):
+        """Between exitInitializationMode and the first doStep a master propagates initial
+        values; components whose initial outputs depend on inputs refresh them here."""
+
     def step(self, t, H):
         raise NotImplementedError
 
@@ -132,6 +139,11 @@ class Slave(Fmi2Slave):
         s = self._real_set
         for vr, v in zip(vrs, values):
             s[vr](v)
+        if self._initialized and not self._stepped:
+            try:
+                self.inputs_set_before_first_step()
+            except Exception as e:
+                self.log(self._describe(e, "setReal before the first step"), Fmi2Status.error)
 
     # -- modelDescription ----------------------------------------------------
     def to_xml(self, model_options=dict()):

@@ -57,6 +57,11 @@ class UnderwaterVehicle(Slave):
         self.sim.update_outputs()  # the initial outputs see the initial inputs
         self._publish()
 
+    def inputs_set_before_first_step(self):
+        self.sim.set_inputs(self.tau, self.current)
+        self.sim.update_outputs()  # nu_dot, eta_ddot see the initial command
+        self._publish()
+
     def step(self, t, H):
         self.sim.set_inputs(self.tau, self.current)
         self.sim.step(H)

@@ -38,6 +38,9 @@ class NavigationSensors(Slave):
         self.noise = GaussianNoise(sigmas, self.seed)
         self._pass_through()  # before the first sample: the truth, no noise drawn
 
+    def inputs_set_before_first_step(self):
+        self._pass_through()
+
     def step(self, t, H):
         truth = []
         for name in SIGNALS:

@@ -1,0 +1,92 @@
+"""Fixed-step master algorithms: how an execution's components step in a macro step.
+
+``GaussSeidel``: components step one after another, each with the newest outputs of
+those before it. With docs/interfaces.md's convention (sampled components before the
+continuous plant) this is the paper's sampled-data loop with no extra delay.
+``Jacobi``: every component steps with the outputs of the previous communication point,
+like libcosim's fixed-step algorithm and every parallel master: one macro step of delay
+on each connection that Gauss-Seidel would have passed on within the step.
+"""
+
+
+class OrderError(ValueError):
+    pass
+
+
+def derive_order(execution):
+    """Topological order of the connections, each component after its sources; edges out of
+    components whose outputs are all continuous (plants) are delays, cut first. Ties keep
+    the order in which components are listed."""
+    names = list(execution.components)
+    continuous = {n for n in names if _all_outputs_continuous(execution.components[n])}
+    edges = {(s, d) for s, _, d, *_ in execution.connections if s != d and s not in continuous}
+    order, placed = [], set()
+    while len(order) < len(names):
+        ready = [n for n in names if n not in placed and all(s in placed for s, d in edges if d == n)]
+        if not ready:
+            left = [n for n in names if n not in placed]
+            raise OrderError(f"the connections between {left} form a loop with no continuous component "
+                             f"to break it; give the execution order with 'order:'")
+        order.append(ready[0])
+        placed.add(ready[0])
+    return order
+
+
+def _all_outputs_continuous(component):
+    outs = [v for v in component.slave.variables.values() if v.causality == "output"]
+    return bool(outs) and all(v.variability == "continuous" for v in outs)
+
+
+class GaussSeidel:
+    name = "gauss-seidel"
+
+    def __init__(self, order=None):
+        self.given_order = order
+
+    def attach(self, execution):
+        names = self.given_order or derive_order(execution)
+        self.order = [execution.components[n] for n in names]
+        position = {c.name: i for i, c in enumerate(self.order)}
+        for c in self.order:
+            # record a component's outputs as its consumers used them: after its step when all
+            # consumers come later in the order, before it when one comes earlier (a plant)
+            c.record_after_step = all(position[d] > position[c.name] for d in execution.consumers(c.name))
+
+    def step(self, execution, k):
+        t, H = execution.time(k), execution.step
+        for c in self.order:
+            if not c.due(k):
+                c.seen[:] = c.outputs.values
+                continue
+            c.gather()
+            if not c.record_after_step:
+                c.seen[:] = c.outputs.values
+            c.slave.do_step(t, c.step_multiple * H)
+            c.outputs.read()
+            if c.record_after_step:
+                c.seen[:] = c.outputs.values
+
+
+class Jacobi:
+    name = "jacobi"
+
+    def __init__(self, order=None):
+        self.given_order = order
+
+    def attach(self, execution):
+        self.order = [execution.components[n] for n in (self.given_order or list(execution.components))]
+
+    def step(self, execution, k):
+        t, H = execution.time(k), execution.step
+        due = [c for c in self.order if c.due(k)]
+        for c in self.order:
+            c.seen[:] = c.outputs.values
+        for c in due:
+            c.gather()
+        for c in due:
+            c.slave.do_step(t, c.step_multiple * H)
+        for c in due:
+            c.outputs.read()
+
+
+ALGORITHMS = {"gauss-seidel": GaussSeidel, "jacobi": Jacobi}

@@ -1,0 +1,151 @@
+"""``orchestrate.py`` / ``orchestrate``: run a scenario, build the FMUs, and the tooling.
+
+Exit codes: 0 success; 1 the simulation failed (an FMU error; partial results kept);
+2 bad input (the message names the file and the key; nothing is written).
+"""
+import argparse
+import sys
+from pathlib import Path
+
+USAGE = """orchestrate.py SCENARIO.yaml [--set KEY=VALUE ...] [--out DIR] [--mat] [--quiet]
+       orchestrate.py build [--force] [NAME ...]
+       orchestrate.py describe FMU ...
+
+Co-simulate FMI co-simulation FMUs as a scenario describes (docs/scenarios.md), or
+build this project's FMUs into build/fmus/.
+
+commands:
+  SCENARIO.yaml   run a scenario (the default command; also 'run SCENARIO.yaml')
+  build           build the FMUs that are missing or stale (python -m orchestration.build)
+  describe        print the port tables of FMUs as Markdown
+"""
+
+
+class BadInput(Exception):
+    pass
+
+
+def _run_parser():
+    p = argparse.ArgumentParser(prog="orchestrate.py", usage="orchestrate.py SCENARIO.yaml [options]",
+                                description="Run a co-simulation scenario.")
+    p.add_argument("scenario", help="the scenario YAML file")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a value: step=0.1, plant.current[1]=0.5, controller.Kp=[1,1,1,1,1,1]")
+    p.add_argument("--out", help="output folder (default: the scenario's 'output', else results/<name>)")
+    p.add_argument("--mat", action="store_true", help="also write results.mat (MATLAB)")
+    p.add_argument("--no-plots", action="store_true", help="skip the PNG figures")
+    p.add_argument("--quiet", action="store_true", help="no progress bar, no summary table")
+    p.add_argument("--debug", action="store_true", help="show tracebacks")
+    return p
+
+
+def cmd_run(argv):
+    args = _run_parser().parse_args(argv)
+    from .scenario import load, resolve
+    try:
+        data, source = load(args.scenario, args.set)
+        resolved = resolve(data, source)
+    except FileNotFoundError as e:
+        raise BadInput(str(e))
+    out = Path(args.out or data.get("output") or Path("results") / resolved.name)
+    return execute(resolved, out, args)
+
+
+def execute(resolved, out, args):
+    from . import run
+    quiet = args.quiet or not sys.stderr.isatty()
+
+    def on_log(slave, status, category, message):
+        if status == 1:
+            print(f"warning: component '{slave.name}': {message.strip()}", file=sys.stderr)
+
+    bar = None
+    if not quiet:
+        from tqdm import tqdm
+        bar = tqdm(total=resolved.n_steps, unit="step", desc=resolved.name, leave=False, file=sys.stderr)
+
+    def progress(k, last=[0]):
+        if k - last[0] >= 50 or k == resolved.n_steps:
+            bar.update(k - last[0])
+            last[0] = k
+
+    tool = [c for c, md in resolved.model_descriptions.items() if md.coSimulation.needsExecutionTool]
+    if tool and not args.quiet:
+        print(f"note: {', '.join(tool)} declare needsExecutionTool (pythonfmu FMUs need a Python runtime); "
+              f"it is present here", file=sys.stderr)
+    try:
+        result = run.run(resolved, out, mat=args.mat, plots=not args.no_plots,
+                         progress=progress if bar else None, on_log=on_log)
+    finally:
+        if bar:
+            bar.close()
+    if result.error:
+        kept = f"; partial results in {out}/" if result.series.rows else "; nothing was written"
+        print(f"error: {result.error}{kept}", file=sys.stderr)
+        return 1
+    if not args.quiet:
+        print(summary(resolved, result))
+    return 0
+
+
+def summary(resolved, result):
+    m = result.metrics
+    lines = [f"{resolved.name}: {resolved.n_steps} steps of {resolved.step:g} s in {m['wall_time_s']:.2f} s "
+             f"wall time (real-time factor {m['real_time_factor']:.1f}); results in {result.out_dir}/"]
+    if "tracking" in m:
+        tr = m["tracking"]
+        lines.append(f"  {'axis':<6}{'max':>12}{'rms':>12}")
+        for axis, v in tr["per_axis"].items():
+            unit = "m" if axis in "xyz" else "rad"
+            lines.append(f"  {axis:<6}{v['max']:>12.3e}{v['rms']:>12.3e}  {unit}")
+        lines.append(f"  position error max {tr['position_error_max_m']:.3e} m, rms {tr['position_error_rms_m']:.3e} m;"
+                     f" attitude error max {tr['attitude_error_max_rad']:.3e} rad, rms "
+                     f"{tr['attitude_error_rms_rad']:.3e} rad")
+    return "\n".join(lines)
+
+
+def cmd_build(argv):
+    from . import build
+    return build.main(argv)
+
+
+def cmd_describe(argv):
+    from .describe import markdown
+    if not argv or argv[0] in ("-h", "--help"):
+        print("usage: orchestrate.py describe FMU ...")
+        return 0 if argv else 2
+    for p in argv:
+        if not Path(p).exists():
+            raise BadInput(f"{p}: no such FMU file")
+        print(markdown(p))
+    return 0
+
+
+COMMANDS = {"run": cmd_run, "build": cmd_build, "describe": cmd_describe}
+
+
+def main(argv=None):
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if not argv or argv[0] in ("-h", "--help"):
+        print(USAGE)
+        return 0 if argv else 2
+    command = COMMANDS.get(argv[0])
+    rest = argv[1:] if command else argv
+    command = command or cmd_run
+    debug = "--debug" in argv
+    from .scenario import ScenarioError
+    from .build import BuildError
+    try:
+        return command(rest)
+    except (ScenarioError, BadInput, BuildError) as e:
+        if debug:
+            raise
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

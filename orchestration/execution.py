@@ -1,0 +1,129 @@
+"""An execution: slaves, the connections between them, and an integer clock.
+
+Time runs on integer ticks, t_k = t_0 + k H (never by adding floats). A component with
+step multiple n steps every n ticks with step n H. How the components are stepped in a
+macro step is the algorithm's business (``algorithm.py``); what is recorded, the
+observers' (``observer.py``). The execution knows nothing about vehicles.
+"""
+import numpy as np
+
+
+class Component:
+    """A slave in an execution, with its value buffers.
+
+    ``outputs`` holds the outputs the execution needs (connected or observed), read with
+    one FMI call; ``inputs`` the connected inputs, written with one FMI call; ``seen`` the
+    outputs as the loop used them in the current macro step (what observers record)."""
+
+    def __init__(self, name, slave, step_multiple=1):
+        self.name, self.slave, self.step_multiple = name, slave, step_multiple
+        self.output_names, self.input_names = [], []
+        self.links = []  # (source component, source indices, own input indices, factor, offset)
+        self.record_after_step = False
+
+    def need_output(self, var):
+        if var not in self.output_names:
+            self.output_names.append(var)
+        return self.output_names.index(var)
+
+    def need_input(self, var):
+        if var not in self.input_names:
+            self.input_names.append(var)
+        return self.input_names.index(var)
+
+    def open_ports(self):
+        self.outputs = self.slave.real_port(self.output_names)
+        self.inputs = self.slave.real_port(self.input_names)
+        self.seen = np.zeros(len(self.output_names))
+        grouped = {}
+        for src, si, di, f, o in self._pending:
+            grouped.setdefault(src.name, (src, [], [], [], []))
+            g = grouped[src.name]
+            g[1].append(si), g[2].append(di), g[3].append(f), g[4].append(o)
+        self.links = []
+        for src, si, di, f, o in grouped.values():
+            f, o = np.array(f), np.array(o)
+            identity = bool(np.all(f == 1.0) and np.all(o == 0.0))
+            self.links.append((src, np.array(si), np.array(di), None if identity else (f, o)))
+
+    def gather(self):
+        """Inputs from the sources' current outputs, through the linear transformations."""
+        values = self.inputs.values
+        for src, si, di, transform in self.links:
+            if transform is None:
+                values[di] = src.outputs.values[si]
+            else:
+                values[di] = src.outputs.values[si] * transform[0] + transform[1]
+        self.inputs.write()
+
+    def due(self, k):
+        return k % self.step_multiple == 0
+
+
+class Execution:
+    def __init__(self, start_time, step, n_steps):
+        self.start_time, self.step, self.n_steps = start_time, step, n_steps
+        self.components = {}
+        self.connections = []
+        self.observers = []
+
+    def time(self, k):
+        return self.start_time + k * self.step
+
+    def add_component(self, name, slave, step_multiple=1):
+        c = Component(name, slave, step_multiple)
+        c._pending = []
+        self.components[name] = c
+        return c
+
+    def connect(self, src, src_var, dst, dst_var, factor=1.0, offset=0.0):
+        s, d = self.components[src], self.components[dst]
+        d._pending.append((s, s.need_output(src_var), d.need_input(dst_var), factor, offset))
+        self.connections.append((src, src_var, dst, dst_var, factor, offset))
+
+    def consumers(self, name):
+        return {dst for src, _, dst, *_ in self.connections if src == name and dst != name}
+
+    def add_observer(self, observer):
+        observer.attach(self)
+        self.observers.append(observer)
+
+    def initialize(self, values, algorithm):
+        """Parameters and start values before exitInitializationMode; then the initial
+        outputs propagated along the connections in execution order."""
+        stop = self.time(self.n_steps)
+        for c in self.components.values():
+            c.slave.instantiate()
+            c.slave.enter_initialization(self.start_time, stop)
+            if values.get(c.name):
+                c.slave.set_values(values[c.name])
+        for c in self.components.values():
+            c.slave.exit_initialization()
+            c.open_ports()
+        algorithm.attach(self)
+        for c in algorithm.order:
+            c.gather()
+            c.outputs.read()
+
+    def run(self, algorithm, progress=None):
+        """Step from tick 0 to n_steps, observers sampling every macro step and at the end."""
+        for k in range(self.n_steps):
+            algorithm.step(self, k)
+            for o in self.observers:
+                o.sample(k, self.time(k))
+            if progress:
+                progress(k + 1)
+        for c in self.components.values():  # the stop time: what each component holds there
+            c.seen[:] = c.outputs.values
+        for o in self.observers:
+            o.sample(self.n_steps, self.time(self.n_steps))
+
+    def close(self):
+        errors = []
+        for c in self.components.values():
+            try:
+                c.slave.close()
+            except Exception as e:  # free every slave, then report
+                errors.append(e)
+        if errors:
+            raise errors[0]

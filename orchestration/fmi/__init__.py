@@ -1,0 +1,74 @@
+"""Thin slave wrappers over fmpy, one per FMI version, with one interface:
+
+    slave = load(path, name)            # FMI 2.0 or 3.0 co-simulation
+    slave.instantiate(); slave.enter_initialization(start, stop)
+    slave.set_values({"Kp[1]": 2.0, ...}); slave.exit_initialization()
+    port = slave.real_port(["eta[1]", ...])   # preallocated buffer, one FMI call per read/write
+    port.read(); port.values  /  port.values[:] = ...; port.write()
+    slave.do_step(t, H); slave.close()
+
+A failed call raises ``FMIError`` naming the component, its FMU file, the time and
+the lines the FMU logged. The wrappers know nothing about scenarios or vehicles.
+"""
+import collections
+import shutil
+import tempfile
+from pathlib import Path
+
+from fmpy import extract, read_model_description
+
+STATUS = {0: "ok", 1: "warning", 2: "discard", 3: "error", 4: "fatal", 5: "pending"}
+
+
+class FMIError(RuntimeError):
+    def __init__(self, slave, call, status, time=None):
+        self.slave, self.call, self.status, self.time = slave, call, status, time
+        where = f" at t = {time:.6g} s" if time is not None else ""
+        lines = [m for _, m in slave.log if m.strip()]
+        logged = ("; the FMU logged: " + " | ".join(" ".join(l.split()) for l in lines[-5:])) if lines else \
+            "; the FMU logged nothing"
+        super().__init__(f"component '{slave.name}' ({slave.path}): {call} returned "
+                         f"{STATUS.get(status, status)}{where}{logged}")
+
+
+class BaseSlave:
+    """What both FMI versions share: model description, extraction, the log."""
+
+    def __init__(self, path, name, model_description=None, on_log=None):
+        self.path, self.name = Path(path), name
+        self.md = model_description or read_model_description(str(path))
+        self.variables = {v.name: v for v in self.md.modelVariables}
+        self.log = collections.deque(maxlen=200)
+        self.on_log = on_log
+        self._dir = tempfile.mkdtemp(prefix=f"fmu_{name}_")
+        self.unzipdir = extract(str(path), unzipdir=self._dir)
+        self.time = None
+
+    def _logged(self, status, category, message):
+        self.log.append((status, message))
+        if self.on_log:
+            self.on_log(self, status, category, message)
+
+    def check(self, call, status, time=None):
+        if status > 1:
+            raise FMIError(self, call, status, time)
+        return status
+
+    def close(self):
+        try:
+            self.terminate_and_free()
+        finally:
+            shutil.rmtree(self._dir, ignore_errors=True)
+
+
+def load(path, name, on_log=None):
+    md = read_model_description(str(path))
+    if md.coSimulation is None:
+        raise ValueError(f"{path}: not a co-simulation FMU (no <CoSimulation> element)")
+    if md.fmiVersion.startswith("2."):
+        from .fmi2 import Fmi2Slave
+        return Fmi2Slave(path, name, md, on_log)
+    if md.fmiVersion.startswith("3."):
+        from .fmi3 import Fmi3Slave
+        return Fmi3Slave(path, name, md, on_log)
+    raise ValueError(f"{path}: FMI version {md.fmiVersion} is not supported (2.0 and 3.0 are)")

@@ -1,0 +1,431 @@
+"""The scenario format (docs/scenarios.md): YAML, checked against
+``scenario_schema.json``, with ``extends:`` and command-line ``--set`` overrides, then
+resolved against the FMUs' model descriptions.
+
+Every problem is a ``ScenarioError``: one line naming the file, the line where it is
+known, the key, and what was expected.
+"""
+import copy
+import difflib
+import json
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+
+SCHEMA = json.loads((Path(__file__).with_name("scenario_schema.json")).read_text())
+TOP_KEYS = list(SCHEMA["properties"])
+COMPONENT_KEYS = list(SCHEMA["properties"]["components"]["additionalProperties"]["properties"])
+_INDEXED = re.compile(r"^(.*)\[(\d+)\]$")
+
+
+class ScenarioError(ValueError):
+    pass
+
+
+def close(word, options):
+    m = difflib.get_close_matches(word, list(options), n=3, cutoff=0.5)
+    return f" (did you mean {' or '.join(repr(x) for x in m)}?)" if m else ""
+
+
+# -- YAML with line numbers ------------------------------------------------------
+
+def _load_yaml(path):
+    """(data, lines): plain Python data and {key path tuple: line number}."""
+    try:
+        text = Path(path).read_text()
+    except OSError as e:
+        raise ScenarioError(f"{path}: cannot read the scenario: {e.strerror}")
+    try:
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        where = f":{mark.line + 1}" if mark else ""
+        raise ScenarioError(f"{path}{where}: YAML syntax error: {getattr(e, 'problem', e)}")
+    lines = {}
+
+    def walk(n, p):
+        lines[p] = n.start_mark.line + 1
+        if isinstance(n, yaml.MappingNode):
+            for k, v in n.value:
+                lines[p + (k.value,)] = k.start_mark.line + 1
+                walk(v, p + (k.value,))
+        elif isinstance(n, yaml.SequenceNode):
+            for i, v in enumerate(n.value):
+                walk(v, p + (i,))
+    if node is not None:
+        walk(node, ())
+    data = yaml.safe_load(text)
+    if not isinstance(data, dict):
+        raise ScenarioError(f"{path}: a scenario is a YAML mapping of keys, not {type(data).__name__}")
+    return data, lines
+
+
+def _merge(base, over):
+    out = copy.deepcopy(base)
+    for k, v in over.items():
+        out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else copy.deepcopy(v)
+    return out
+
+
+class Source:
+    """Where each key came from, for messages: {path tuple: (file, line)}."""
+
+    def __init__(self):
+        self.origin = {}
+
+    def add(self, file, lines):
+        for p, line in lines.items():
+            self.origin[p] = (file, line)
+
+    def where(self, path, fallback):
+        path = tuple(path)
+        while path and path not in self.origin:
+            path = path[:-1]
+        file, line = self.origin.get(path, (fallback, None))
+        return f"{file}:{line}" if line else f"{file}"
+
+
+def _check_schema(data, file, source):
+    import jsonschema
+    validator = jsonschema.Draft202012Validator(SCHEMA)
+    errors = sorted(validator.iter_errors(data), key=lambda e: list(e.absolute_path))
+    if not errors:
+        return
+    e = errors[0]
+    path = list(e.absolute_path)
+    key = ".".join(str(p) for p in path) or "(top level)"
+    if e.validator == "additionalProperties":
+        known = list(e.schema.get("properties", {}))
+        extra = [k for k in e.instance if k not in known]
+        raise ScenarioError(f"{source.where(path + extra[:1], file)}: unknown key '{'.'.join(map(str, path + extra[:1]))}'"
+                            f"{close(extra[0], known)}; expected one of {known}")
+    if e.validator == "required":
+        raise ScenarioError(f"{source.where(path, file)}: {key}: {e.message}")
+    if e.validator == "oneOf" and path and path[0] == "connections":
+        raise ScenarioError(f"{source.where(path, file)}: {key}: a connection is 'comp.output -> comp.input' "
+                            f"or {{from: comp.output, to: comp.input, factor: .., offset: ..}}, not {e.instance!r}")
+    raise ScenarioError(f"{source.where(path, file)}: {key}: {e.message}")
+
+
+def load(path, overrides=(), _seen=None):
+    """The merged scenario (after ``extends`` and ``--set``) as a dict, and its Source."""
+    path = Path(path).resolve()
+    seen = _seen or []
+    if path in seen:
+        raise ScenarioError(f"{path}: 'extends' loops back to this file")
+    data, lines = _load_yaml(path)
+    source = Source()
+    if "extends" in data:
+        parent = path.parent / str(data["extends"])
+        if not parent.exists():
+            raise ScenarioError(f"{path}:{lines.get(('extends',), '?')}: extends: no file {parent}")
+        base, source = load(parent, (), seen + [path])
+        base.pop("name", None)
+        base.pop("_file", None)
+        data = _merge(base, {k: v for k, v in data.items() if k != "extends"})
+    else:
+        data = dict(data)
+    source.add(path, lines)
+    for cname, comp in (data.get("components") or {}).items():
+        if isinstance(comp, dict) and "fmu" in comp and not Path(str(comp["fmu"])).is_absolute() \
+                and ("components", cname, "fmu") in lines:  # a path defined in this file
+            comp["fmu"] = str((path.parent / str(comp["fmu"])).resolve())
+    data.setdefault("name", path.stem)
+    for item in overrides:
+        apply_set(data, item, path)
+    _check_schema(data, path, source)
+    data["_file"] = str(path)
+    return data, source
+
+
+def apply_set(data, item, file):
+    """``--set key=value``: a top-level key (``step=0.1``, ``metrics.actual=plant.eta``)
+    or a component's parameter (``plant.current[1]=0.5``, ``controller.Kp=[1,2,3,4,5,6]``)."""
+    if "=" not in item:
+        raise ScenarioError(f"--set {item}: expected KEY=VALUE")
+    key, text = item.split("=", 1)
+    try:
+        value = yaml.safe_load(text)
+    except yaml.YAMLError:
+        raise ScenarioError(f"--set {item}: the value {text!r} is not valid YAML")
+    head, _, rest = key.partition(".")
+    comps = data.get("components") or {}
+    if head in comps and rest:
+        if rest in COMPONENT_KEYS and rest != "parameters":
+            comps[head][rest] = value
+        else:
+            comps[head].setdefault("parameters", {})[rest] = value
+    elif head in TOP_KEYS:
+        target = data
+        parts = key.split(".")
+        for p in parts[:-1]:
+            target = target.setdefault(p, {})
+        target[parts[-1]] = value
+    else:
+        raise ScenarioError(f"--set {key}: neither a scenario key nor a component{close(head, TOP_KEYS + list(comps))}")
+
+
+# -- resolution against the FMUs ---------------------------------------------------
+
+@dataclass
+class Connection:
+    src: str
+    src_var: str
+    dst: str
+    dst_var: str
+    factor: float = 1.0
+    offset: float = 0.0
+
+
+@dataclass
+class Resolved:
+    """A scenario checked against the FMUs: everything the runner needs, scalar by scalar."""
+    name: str
+    file: str
+    data: dict
+    start_time: float
+    step: float
+    n_steps: int
+    algorithm: str
+    order: list
+    fmus: dict          # component -> Path
+    step_multiples: dict
+    values: dict        # component -> {variable: value}
+    connections: list   # [Connection]
+    record: list        # [(component, variable)]
+    metrics: dict       # {"actual": [(c, v)] * 6, ...}
+    seed: int = None
+    model_descriptions: dict = field(default_factory=dict)
+
+
+class _Names:
+    """Variables of one component's FMU, with vector shorthand."""
+
+    def __init__(self, cname, md):
+        self.cname = cname
+        self.vars = {v.name: v for v in md.modelVariables}
+        self.vectors = {}
+        for v in md.modelVariables:
+            m = _INDEXED.match(v.name)
+            if m:
+                self.vectors.setdefault(m.group(1), []).append(int(m.group(2)))
+
+    def expand(self, var):
+        """['x'] for a scalar, ['eta[1]', .., 'eta[6]'] for a vector, or None."""
+        if var in self.vars:
+            return [var]
+        if var in self.vectors:
+            return [f"{var}[{i}]" for i in sorted(self.vectors[var])]
+        return None
+
+    def suggest(self, var):
+        return close(var, list(self.vars) + list(self.vectors))
+
+
+def _signal(spec, names, where, what):
+    if not isinstance(spec, str) or "." not in spec:
+        raise ScenarioError(f"{where}: {what} {spec!r}: expected 'component.variable'")
+    cname, var = spec.strip().split(".", 1)
+    if cname not in names:
+        raise ScenarioError(f"{where}: {what} {spec!r}: no component '{cname}'{close(cname, names)}")
+    expanded = names[cname].expand(var)
+    if expanded is None:
+        raise ScenarioError(f"{where}: {what} {spec!r}: component '{cname}' has no variable '{var}'"
+                            f"{names[cname].suggest(var)}")
+    return cname, expanded
+
+
+def resolve(data, source, build_missing=True):
+    from fmpy import read_model_description
+    file = data["_file"]
+    where = lambda *p: source.where(p, file)
+    step = float(data["step"])
+    if not step > 0:
+        raise ScenarioError(f"{where('step')}: step = {step}: the macro step must be positive")
+    start = float(data.get("start_time", 0.0))
+    stop = float(data["stop_time"])
+    n = round((stop - start) / step)
+    if n < 1 or abs(n * step - (stop - start)) > 1e-9 * step:
+        raise ScenarioError(f"{where('stop_time')}: stop_time = {stop}: expected start_time + a whole "
+                            f"number (>= 1) of steps of {step} s")
+    comps = data["components"]
+    fmus, mds, names, multiples = {}, {}, {}, {}
+    for cname, comp in comps.items():
+        path = Path(str(comp["fmu"]))
+        if build_missing:
+            _build_if_ours(path)
+        if not path.exists():
+            raise ScenarioError(f"{where('components', cname, 'fmu')}: components.{cname}.fmu: no FMU file {path}")
+        try:
+            md = read_model_description(str(path))
+        except Exception as e:
+            raise ScenarioError(f"{where('components', cname, 'fmu')}: components.{cname}.fmu: {path} is not a "
+                                f"readable FMU: {e}")
+        if md.coSimulation is None:
+            raise ScenarioError(f"{where('components', cname, 'fmu')}: components.{cname}.fmu: {path} has no "
+                                f"co-simulation interface")
+        fmus[cname], mds[cname], names[cname] = path, md, _Names(cname, md)
+        sm = comp.get("step_multiple", 1)
+        if isinstance(sm, bool) or not isinstance(sm, int) or sm < 1:
+            raise ScenarioError(f"{where('components', cname, 'step_multiple')}: components.{cname}.step_multiple "
+                                f"= {sm!r}: expected a whole number >= 1")
+        if n % sm:
+            raise ScenarioError(f"{where('components', cname, 'step_multiple')}: components.{cname}.step_multiple "
+                                f"= {sm}: the run's {n} steps are not a whole number of steps of this component")
+        multiples[cname] = sm
+    _check_once_per_process(fmus, mds, where)
+
+    values = {}
+    for cname, comp in comps.items():
+        vals = {}
+        for var, value in (comp.get("parameters") or {}).items():
+            key = f"components.{cname}.parameters.{var}"
+            w = where("components", cname, "parameters", var)
+            expanded = names[cname].expand(var)
+            if expanded is None:
+                raise ScenarioError(f"{w}: {key}: '{cname}' has no variable '{var}'{names[cname].suggest(var)}")
+            if isinstance(value, list):
+                if len(expanded) == 1 and expanded[0] == var:
+                    raise ScenarioError(f"{w}: {key}: '{var}' is a scalar; give one value, not a list")
+                if len(value) != len(expanded):
+                    raise ScenarioError(f"{w}: {key}: {len(value)} values for {var}[1..{len(expanded)}]: "
+                                        f"vector shorthand needs one value per element")
+            elif len(expanded) > 1:
+                raise ScenarioError(f"{w}: {key}: '{var}' is a vector {var}[1..{len(expanded)}]; give a list")
+            for v_name, v_value in zip(expanded, value if isinstance(value, list) else [value]):
+                mv = names[cname].vars[v_name]
+                if mv.causality not in ("parameter", "input"):
+                    raise ScenarioError(f"{w}: {key}: '{v_name}' is {mv.causality} ({mv.variability}); only "
+                                        f"parameters and inputs take values")
+                vals[v_name] = _typed(v_value, mv, w, key)
+        values[cname] = vals
+    seed = data.get("seed")
+    if seed is not None:
+        for cname in comps:
+            if "seed" in names[cname].vars and "seed" not in values[cname]:
+                values[cname]["seed"] = seed
+
+    connections, driven = [], {}
+    for i, spec in enumerate(data.get("connections") or []):
+        w = where("connections", i)
+        if isinstance(spec, str):
+            a, b = [s.strip() for s in spec.split("->")]
+            factor, offset = 1.0, 0.0
+        else:
+            a, b, factor, offset = spec["from"], spec["to"], spec.get("factor", 1.0), spec.get("offset", 0.0)
+        sc, s_vars = _signal(a, names, w, "connection from")
+        dc, d_vars = _signal(b, names, w, "connection to")
+        if len(s_vars) != len(d_vars):
+            raise ScenarioError(f"{w}: connection {a} -> {b}: {len(s_vars)} outputs to {len(d_vars)} inputs; "
+                                f"vector shorthand needs equal lengths")
+        factors = _per_element(factor, len(s_vars), w, "factor")
+        offsets = _per_element(offset, len(s_vars), w, "offset")
+        for sv, dv, f, o in zip(s_vars, d_vars, factors, offsets):
+            smv, dmv = names[sc].vars[sv], names[dc].vars[dv]
+            if smv.causality != "output":
+                raise ScenarioError(f"{w}: connection {a} -> {b}: {sc}.{sv} is {smv.causality}, not an output"
+                                    + (" (an input connected to an input)" if smv.causality == "input" else ""))
+            if dmv.causality != "input":
+                raise ScenarioError(f"{w}: connection {a} -> {b}: {dc}.{dv} is {dmv.causality}, not an input")
+            if not (_is_real(smv) and _is_real(dmv)):
+                raise ScenarioError(f"{w}: connection {a} -> {b}: {sc}.{sv} ({smv.type}) -> {dc}.{dv} ({dmv.type}): "
+                                    f"only Real/Float64 signals are connected")
+            if (dc, dv) in driven:
+                raise ScenarioError(f"{w}: connection {a} -> {b}: input {dc}.{dv} is already driven by "
+                                    f"{driven[(dc, dv)]}")
+            driven[(dc, dv)] = f"{sc}.{sv}"
+            connections.append(Connection(sc, sv, dc, dv, f, o))
+
+    algorithm = data.get("algorithm", "gauss-seidel")
+    order = data.get("order")
+    if order is not None:
+        unknown = [c for c in order if c not in comps]
+        if unknown:
+            raise ScenarioError(f"{where('order')}: order: no component '{unknown[0]}'{close(unknown[0], comps)}")
+        if sorted(order) != sorted(comps):
+            missing = [c for c in comps if c not in order]
+            raise ScenarioError(f"{where('order')}: order must list every component once; missing {missing}")
+
+    metrics = {}
+    for key, spec in (data.get("metrics") or {}).items():
+        c, vs = _signal(spec, names, where("metrics", key), f"metrics.{key}")
+        if len(vs) != 6:
+            raise ScenarioError(f"{where('metrics', key)}: metrics.{key} = {spec}: expected a 6-vector")
+        metrics[key] = [(c, v) for v in vs]
+
+    if "record" in data:
+        record = []
+        for i, spec in enumerate(data["record"]):
+            c, vs = _signal(spec, names, where("record", i), "record")
+            record += [(c, v) for v in vs]
+    else:
+        record = [(c, v.name) for c in comps for v in mds[c].modelVariables
+                  if v.causality == "output" and _is_real(v)]
+    for sig in [s for sigs in metrics.values() for s in sigs]:
+        if sig not in record:
+            record.append(sig)
+    for c, v in record:
+        mv = names[c].vars[v]
+        if not _is_real(mv) or mv.causality not in ("output", "input") or \
+                (mv.causality == "input" and (c, v) not in driven):
+            raise ScenarioError(f"{file}: record {c}.{v}: only Real outputs and connected inputs are recorded")
+
+    return Resolved(name=str(data["name"]), file=file, data=data, start_time=start, step=step, n_steps=n,
+                    algorithm=algorithm, order=order, fmus=fmus, step_multiples=multiples, values=values,
+                    connections=connections, record=record, metrics=metrics, seed=seed,
+                    model_descriptions=mds)
+
+
+def _is_real(v):
+    return v.type in ("Real", "Float64", "Float32")
+
+
+def _typed(value, mv, where, key):
+    if isinstance(value, (dict, list)):
+        raise ScenarioError(f"{where}: {key}: expected a single value for {mv.name}, got {value!r}")
+    if _is_real(mv):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ScenarioError(f"{where}: {key}: {mv.name} is Real; {value!r} is not a number")
+        return float(value)
+    if mv.type in ("Integer", "Enumeration") or mv.type.startswith(("Int", "UInt")):
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ScenarioError(f"{where}: {key}: {mv.name} is {mv.type}; {value!r} is not a whole number")
+        return value
+    if mv.type == "Boolean":
+        if not isinstance(value, bool):
+            raise ScenarioError(f"{where}: {key}: {mv.name} is Boolean; expected true or false")
+        return value
+    return str(value)
+
+
+def _per_element(x, n, where, what):
+    if isinstance(x, list):
+        if len(x) != n:
+            raise ScenarioError(f"{where}: {what}: {len(x)} values for {n} connected signals")
+        return [float(v) for v in x]
+    return [float(x)] * n
+
+
+def _check_once_per_process(fmus, mds, where):
+    seen = {}
+    for cname, path in fmus.items():
+        if mds[cname].coSimulation.canBeInstantiatedOnlyOncePerProcess:
+            key = path.resolve()
+            if key in seen:
+                raise ScenarioError(f"{where('components', cname, 'fmu')}: components.{cname}: {path.name} declares "
+                                    f"canBeInstantiatedOnlyOncePerProcess, and '{seen[key]}' already uses it")
+            seen[key] = cname
+
+
+def _build_if_ours(path):
+    """A path into this project's build/fmus/ is built on the fly when missing or stale."""
+    from . import build
+    try:
+        rel = path.resolve().relative_to(build.BUILD_DIR.resolve())
+    except ValueError:
+        return
+    name = rel.stem
+    if rel.suffix == ".fmu" and len(rel.parts) == 1 and name in build.sources() and build.is_stale(name):
+        build.build([name])
