@@ -1,6 +1,7 @@
 """Port tables of an FMU, vectors grouped (``eta[1..6]``), as Markdown.
 
     python -m orchestration.describe build/fmus/TDCController.fmu
+    python -m orchestration.describe --update-docs   # regenerate docs/interfaces.md's tables
 """
 import re
 import sys
@@ -68,6 +69,21 @@ def markdown(path):
     return "\n".join(lines) + "\n"
 
 
+MARKER = "<!-- port tables below are generated: python -m orchestration.describe --update-docs -->"
+
+
+def update_docs(page, fmu_paths):
+    from pathlib import Path
+    page = Path(page)
+    head = page.read_text().split(MARKER)[0]
+    page.write_text(head + MARKER + "\n\n" + "\n".join(markdown(p) for p in fmu_paths))
+
+
 if __name__ == "__main__":
-    for p in sys.argv[1:]:
-        print(markdown(p))
+    if sys.argv[1:2] == ["--update-docs"]:
+        from . import build
+        paths = build.build()
+        update_docs(build.ROOT / "docs" / "interfaces.md", [paths[n] for n in sorted(paths)])
+    else:
+        for p in sys.argv[1:]:
+            print(markdown(p))

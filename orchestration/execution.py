@@ -100,6 +100,7 @@ class Execution:
         for c in self.components.values():
             c.slave.exit_initialization()
             c.open_ports()
+            c.outputs.read()
         algorithm.attach(self)
         for c in algorithm.order:
             c.gather()

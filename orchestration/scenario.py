@@ -24,8 +24,8 @@ class ScenarioError(ValueError):
     pass
 
 
-def close(word, options):
-    m = difflib.get_close_matches(word, list(options), n=3, cutoff=0.5)
+def close(word, options, n=1):
+    m = difflib.get_close_matches(word, list(options), n=n, cutoff=0.5)
     return f" (did you mean {' or '.join(repr(x) for x in m)}?)" if m else ""
 
 
@@ -63,8 +63,13 @@ def _load_yaml(path):
 
 
 def _merge(base, over):
+    """``over`` on top of ``base``: mappings merge key by key, anything else replaces;
+    ``null`` removes an inherited key."""
     out = copy.deepcopy(base)
     for k, v in over.items():
+        if v is None:
+            out.pop(k, None)
+            continue
         out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else copy.deepcopy(v)
     return out
 
@@ -116,6 +121,10 @@ def load(path, overrides=(), _seen=None):
     if path in seen:
         raise ScenarioError(f"{path}: 'extends' loops back to this file")
     data, lines = _load_yaml(path)
+    comps = data.get("components")
+    for cname, comp in (comps.items() if isinstance(comps, dict) else []):
+        if isinstance(comp, dict) and "fmu" in comp:  # FMU paths are relative to the file that gives them
+            comp["fmu"] = str((path.parent / str(comp["fmu"])).resolve())
     source = Source()
     if "extends" in data:
         parent = path.parent / str(data["extends"])
@@ -124,14 +133,14 @@ def load(path, overrides=(), _seen=None):
         base, source = load(parent, (), seen + [path])
         base.pop("name", None)
         base.pop("_file", None)
+        for cname, comp in (comps.items() if isinstance(comps, dict) else []):
+            inherited = base.get("components", {}).get(cname)
+            if isinstance(comp, dict) and inherited and comp.get("fmu", inherited["fmu"]) != inherited["fmu"]:
+                del base["components"][cname]  # another FMU: the component is replaced whole
         data = _merge(base, {k: v for k, v in data.items() if k != "extends"})
     else:
         data = dict(data)
     source.add(path, lines)
-    for cname, comp in (data.get("components") or {}).items():
-        if isinstance(comp, dict) and "fmu" in comp and not Path(str(comp["fmu"])).is_absolute() \
-                and ("components", cname, "fmu") in lines:  # a path defined in this file
-            comp["fmu"] = str((path.parent / str(comp["fmu"])).resolve())
     data.setdefault("name", path.stem)
     for item in overrides:
         apply_set(data, item, path)
@@ -221,7 +230,7 @@ class _Names:
         return None
 
     def suggest(self, var):
-        return close(var, list(self.vars) + list(self.vectors))
+        return close(var, list(self.vars) + list(self.vectors), n=3)
 
 
 def _signal(spec, names, where, what):

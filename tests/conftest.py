@@ -27,3 +27,18 @@ def unzipped(tmp_path_factory):
     yield _extract
     for d in made:
         shutil.rmtree(d, ignore_errors=True)
+
+
+@pytest.fixture(scope="session")
+def third_party(tmp_path_factory):
+    """The FMUs of tests/third_party/, built with pythonfmu as their 'vendor' would."""
+    import subprocess
+    import sys
+    out = tmp_path_factory.mktemp("third_party")
+    built = {}
+    for src in sorted((Path(__file__).parent / "third_party").glob("*.py")):
+        r = subprocess.run([sys.executable, "-m", "pythonfmu", "build", "-f", str(src), "-d", str(out)],
+                           capture_output=True, text=True, cwd=out)
+        assert r.returncode == 0, r.stderr
+        built[src.stem] = out / f"{src.stem}.fmu"
+    return built

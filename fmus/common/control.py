@@ -3,6 +3,8 @@
 All work in the inertial frame on eta and return the body-frame command tau. They are
 sampled laws: ``update`` is called once per sample k with the measurements of t_k.
 """
+from collections import deque
+
 from .kinematics import Jdot_times, Jinv_times, ssa
 
 
@@ -30,13 +32,20 @@ class TimeDelayControl:
     (the paper's section 5, option 3), the mean acceleration under tau_{k-1}.
     J^-1 is taken at eta_k for both terms: the acceleration sample belongs to t_k too.
     tau_{k-1} is the command applied, after saturation.
+
+    ``delay_samples`` = d > 1 is eq. (33) with lambda = d samples ("an integral multiple
+    of the sample time"): tau_k = tau_{k-d} + M_bar J^-1 (u_k - a_k), for loops where the
+    acceleration a_k was produced by the command of d samples ago (a Jacobi master adds
+    such delays: docs/interfaces.md).
     """
 
-    def __init__(self, M_bar, Kp, Kd, sample_period, tau_max, tau_initial, acceleration_source=0):
+    def __init__(self, M_bar, Kp, Kd, sample_period, tau_max, tau_initial, acceleration_source=0,
+                 delay_samples=1):
         self.M_bar, self.Kp, self.Kd = list(M_bar), list(Kp), list(Kd)
         self.lam = sample_period
         self.tau_max = list(tau_max)
         self.tau = saturate(list(tau_initial), self.tau_max)
+        self.history = deque([self.tau] * delay_samples, maxlen=delay_samples)  # tau_{k-d} .. tau_{k-1}
         self.source = acceleration_source
         self._eta_dot_prev = None
 
@@ -49,8 +58,9 @@ class TimeDelayControl:
         u, _ = tracking_acceleration(eta, eta_dot, eta_ref, eta_ref_dot, eta_ref_ddot, self.Kp, self.Kd)
         a = self.acceleration_sample(eta_dot, eta_ddot)
         v = Jinv_times(eta, [ui - ai for ui, ai in zip(u, a)])
-        tau = [tp + mb * vi for tp, mb, vi in zip(self.tau, self.M_bar, v)]
+        tau = [tp + mb * vi for tp, mb, vi in zip(self.history[0], self.M_bar, v)]
         self.tau = saturate(tau, self.tau_max)
+        self.history.append(self.tau)
         self._eta_dot_prev = list(eta_dot)
         return self.tau
 

@@ -19,6 +19,9 @@ class TDCController(ControllerSlave):
                     [f"tau_(-1), the command before the first sample, {n}" for n in BODY_NAMES], [0.0] * 6)
         self.scalar("acceleration_source", "parameter", "",
                     "0: the measured eta_ddot input; 1: backward difference of eta_dot", 0, integer=True)
+        self.scalar("delay_samples", "parameter", "",
+                    "d: lambda in samples, tau_k = tau_{k-d} + ...; 1 under Gauss-Seidel, more where the "
+                    "loop delays the acceleration", 1, integer=True)
 
     def make_law(self):
         check_finite("M_bar", self.M_bar)
@@ -26,9 +29,11 @@ class TDCController(ControllerSlave):
             raise SlaveError(f"M_bar = {self.M_bar} must be positive")
         if self.acceleration_source not in (0, 1):
             raise SlaveError(f"acceleration_source = {self.acceleration_source} must be 0 or 1")
+        if self.delay_samples < 1:
+            raise SlaveError(f"delay_samples = {self.delay_samples} must be at least 1")
         check_finite("tau_initial", self.tau_initial)
         return TimeDelayControl(self.M_bar, self.Kp, self.Kd, self.sample_period, self.tau_max,
-                                self.tau_initial, self.acceleration_source)
+                                self.tau_initial, self.acceleration_source, self.delay_samples)
 
     def initial_output(self):
         return self.law.tau
