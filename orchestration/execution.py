@@ -8,6 +8,13 @@ observers' (``observer.py``). The execution knows nothing about vehicles.
 import numpy as np
 
 
+def _as_slice(indices):
+    """A run of consecutive indices as a slice (cheaper than fancy indexing in the step loop)."""
+    if indices == list(range(indices[0], indices[0] + len(indices))):
+        return slice(indices[0], indices[0] + len(indices))
+    return np.array(indices)
+
+
 class Component:
     """A slave in an execution, with its value buffers.
 
@@ -44,7 +51,7 @@ class Component:
         for src, si, di, f, o in grouped.values():
             f, o = np.array(f), np.array(o)
             identity = bool(np.all(f == 1.0) and np.all(o == 0.0))
-            self.links.append((src, np.array(si), np.array(di), None if identity else (f, o)))
+            self.links.append((src, _as_slice(si), _as_slice(di), None if identity else (f, o)))
 
     def gather(self):
         """Inputs from the sources' current outputs, through the linear transformations."""

@@ -180,3 +180,14 @@ def test_nan_input_is_an_error(fmus, unzipped, name):
     with pytest.raises(FMICallException):
         f.step(0.01)
     assert "eta_dot[4] = nan is not finite" in f.messages()
+
+
+def test_tdc_with_lambda_of_d_samples_pairs_the_command_of_d_samples_ago():
+    """delay_samples = d: tau_k = tau_{k-d} + M_bar J^-1 (u_k - a_k), eq. (33) with lambda = d samples."""
+    law = TimeDelayControl(M_RB, [1.0] * 6, [0.0] * 6, 0.01, [0.0] * 6, [0.0] * 6, delay_samples=2)
+    taus = []
+    for k in range(5):
+        ref = [float(k + 1), 0, 0, 0, 0, 0]
+        taus.append(law.update([0] * 6, [0] * 6, [0] * 6, ref, [0] * 6, [0] * 6)[0])
+    prev = lambda k: taus[k - 2] if k >= 2 else 0.0
+    assert taus == pytest.approx([prev(k) + M_RB[0] * (k + 1) for k in range(5)])

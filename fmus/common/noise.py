@@ -12,7 +12,10 @@ class GaussianNoise:
     def __init__(self, sigmas, seed):
         self.sigmas = list(sigmas)
         self.rng = random.Random(seed)
+        self.silent = not any(self.sigmas)
 
     def sample(self, truth):
+        if self.silent:  # no noise at all: nothing to draw, no stream to keep aligned
+            return list(truth)
         g = self.rng.gauss
         return [x + s * g(0.0, 1.0) for x, s in zip(truth, self.sigmas)]

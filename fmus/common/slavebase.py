@@ -43,6 +43,8 @@ class SlaveError(ValueError):
 
 
 def check_finite(name, values):
+    if math.isfinite(sum(values)):  # NaN and inf propagate through the sum: one test per vector
+        return
     for i, v in enumerate(values, 1):
         if not math.isfinite(v):
             raise SlaveError(f"input {name}[{i}] = {v} is not finite")
@@ -58,8 +60,8 @@ class Slave(Fmi2Slave):
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self._units = {}
-        self._real_get = {}
-        self._real_set = {}
+        self._where = {}   # value reference -> (attribute, index or None)
+        self._plans = {}   # tuple of value references -> [(attribute, start, stop)]
         self._initialized = self._stepped = False
 
     # -- declaring variables -------------------------------------------------
@@ -67,15 +69,18 @@ class Slave(Fmi2Slave):
         """``attr`` as a list attribute exposed as ``attr[1]`` .. ``attr[n]``."""
         setattr(self, attr, [float(v) for v in start])
         for i in range(len(start)):
-            self._register(f"{attr}[{i + 1}]", causality, units[i], descriptions[i],
-                           lambda a=attr, i=i: getattr(self, a)[i],
-                           lambda v, a=attr, i=i: getattr(self, a).__setitem__(i, v))
+            vr = self._register(f"{attr}[{i + 1}]", causality, units[i], descriptions[i],
+                                lambda a=attr, i=i: getattr(self, a)[i],
+                                lambda v, a=attr, i=i: getattr(self, a).__setitem__(i, v))
+            self._where[vr] = (attr, i)
 
     def scalar(self, attr, causality, unit, description, start, integer=False):
         setattr(self, attr, int(start) if integer else float(start))
-        self._register(attr, causality, unit, description,
-                       lambda a=attr: getattr(self, a),
-                       lambda v, a=attr: setattr(self, a, v), integer=integer)
+        vr = self._register(attr, causality, unit, description,
+                            lambda a=attr: getattr(self, a),
+                            lambda v, a=attr: setattr(self, a, v), integer=integer)
+        if not integer:
+            self._where[vr] = (attr, None)
 
     def _register(self, name, causality, unit, description, getter, setter, integer=False):
         kwargs = {"causality": _CAUSALITY[causality], "description": description,
@@ -92,9 +97,7 @@ class Slave(Fmi2Slave):
         self.register_variable(var, nested=False)
         if unit:
             self._units[name] = unit
-        if not integer:
-            self._real_get[var.value_reference] = getter
-            self._real_set[var.value_reference] = setter
+        return var.value_reference
 
     # -- FMI calls -----------------------------------------------------------
     def exit_initialization_mode(self):
@@ -130,15 +133,44 @@ class Slave(Fmi2Slave):
     def step(self, t, H):
         raise NotImplementedError
 
-    # Faster than pythonfmu's per-variable type checks: one call per value.
+    # A master asks for the same value references every step: each distinct request is
+    # turned once into runs of consecutive vector elements, then served by slices.
+    def _plan(self, vrs):
+        key = tuple(vrs)
+        plan = self._plans.get(key)
+        if plan is None:
+            plan = []
+            for vr in key:
+                if vr not in self._where:
+                    raise TypeError(f"value reference {vr} is not a Real variable of {self.modelName}")
+                attr, i = self._where[vr]
+                last = plan[-1] if plan else None
+                if i is not None and last and last[0] == attr and last[2] == i:
+                    plan[-1] = (attr, last[1], i + 1)
+                else:
+                    plan.append((attr, i, None if i is None else i + 1))
+            self._plans[key] = plan
+        return plan
+
     def get_real(self, vrs):
-        g = self._real_get
-        return [float(g[vr]()) for vr in vrs]
+        out = []
+        for attr, start, stop in self._plan(vrs):
+            if start is None:
+                out.append(float(getattr(self, attr)))
+            else:
+                out.extend(getattr(self, attr)[start:stop])
+        return out
 
     def set_real(self, vrs, values):
-        s = self._real_set
-        for vr, v in zip(vrs, values):
-            s[vr](v)
+        j = 0
+        for attr, start, stop in self._plan(vrs):
+            if start is None:
+                setattr(self, attr, float(values[j]))
+                j += 1
+            else:
+                n = stop - start
+                getattr(self, attr)[start:stop] = values[j:j + n]
+                j += n
         if self._initialized and not self._stepped:
             try:
                 self.inputs_set_before_first_step()
