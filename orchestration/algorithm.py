@@ -46,11 +46,11 @@ class GaussSeidel:
     def attach(self, execution):
         names = self.given_order or derive_order(execution)
         self.order = [execution.components[n] for n in names]
-        position = {c.name: i for i, c in enumerate(self.order)}
         for c in self.order:
-            # record a component's outputs as its consumers used them: after its step when all
-            # consumers come later in the order, before it when one comes earlier (a plant)
-            c.record_after_step = all(position[d] > position[c.name] for d in execution.consumers(c.name))
+            # a row holds the values of its time t_k: a continuous component's outputs after
+            # doStep(t_k, H) are those of t_k + H, so it is recorded before its step; a sampled
+            # one's are its sample of t_k (docs/interfaces.md), recorded after
+            c.record_after_step = not _all_outputs_continuous(c)
 
     def step(self, execution, k):
         t, H = execution.time(k), execution.step

@@ -88,9 +88,6 @@ class Execution:
         d._pending.append((s, s.need_output(src_var), d.need_input(dst_var), factor, offset))
         self.connections.append((src, src_var, dst, dst_var, factor, offset))
 
-    def consumers(self, name):
-        return {dst for src, _, dst, *_ in self.connections if src == name and dst != name}
-
     def add_observer(self, observer):
         observer.attach(self)
         self.observers.append(observer)

@@ -37,7 +37,8 @@ def third_party(tmp_path_factory):
     out = tmp_path_factory.mktemp("third_party")
     built = {}
     for src in sorted((Path(__file__).parent / "third_party").glob("*.py")):
-        r = subprocess.run([sys.executable, "-m", "pythonfmu", "build", "-f", str(src), "-d", str(out)],
+        tool = "pythonfmu3" if "pythonfmu3" in src.read_text() else "pythonfmu"  # FMI 3.0 or 2.0
+        r = subprocess.run([sys.executable, "-m", tool, "build", "-f", str(src), "-d", str(out)],
                            capture_output=True, text=True, cwd=out)
         assert r.returncode == 0, r.stderr
         built[src.stem] = out / f"{src.stem}.fmu"

@@ -235,3 +235,28 @@ def test_debug_shows_the_traceback(fmus, tmp_path):
     from orchestration.scenario import ScenarioError
     with pytest.raises(ScenarioError):
         cli.main([str(p), "--debug"])
+
+
+def test_fmi3_component_runs_beside_fmi2(fmus, third_party, tmp_path):
+    """Gain3 (FMI 3.0, continuous output y = k u) fed by the plant's x: in every row y = 3 x,
+    both recorded at the row's own time (continuous outputs before their step)."""
+    p = scenario(tmp_path, f"""step: 0.1
+stop_time: 1.0
+components:
+  plant:
+    fmu: BUILD/UnderwaterVehicle.fmu
+    parameters: {{nu0: [1, 0, 0, 0, 0, 0]}}
+  gain:
+    fmu: {third_party['Gain3']}
+    parameters: {{k: 3.0}}
+connections:
+  - plant.eta[1] -> gain.u
+record:
+  - plant.eta[1]
+  - gain.y
+""")
+    r, series = run_resolved(p)
+    assert r.model_descriptions["gain"].fmiVersion.startswith("3.")
+    x, y = series.column("plant.eta[1]"), series.column("gain.y")
+    assert x[0] == 0.0 and x[-1] > 0.5
+    assert list(y) == [3.0 * v for v in x]
