@@ -10,6 +10,7 @@ from pathlib import Path
 USAGE = """orchestrate.py SCENARIO.yaml [--set KEY=VALUE ...] [--out DIR] [--mat] [--quiet]
        orchestrate.py build [--force] [NAME ...]
        orchestrate.py describe FMU ...
+       orchestrate.py report FOLDER --out DIR [--jobs N]
 
 Co-simulate FMI co-simulation FMUs as a scenario describes (docs/scenarios.md), or
 build this project's FMUs into build/fmus/.
@@ -18,6 +19,8 @@ commands:
   SCENARIO.yaml   run a scenario (the default command; also 'run SCENARIO.yaml')
   build           build the FMUs that are missing or stale (python -m orchestration.build)
   describe        print the port tables of FMUs as Markdown
+  report          run every scenario of a folder in parallel processes and write a report
+                  (figures, tables, the paper's claims measured)
 """
 
 
@@ -121,7 +124,27 @@ def cmd_describe(argv):
     return 0
 
 
-COMMANDS = {"run": cmd_run, "build": cmd_build, "describe": cmd_describe}
+def cmd_report(argv):
+    p = argparse.ArgumentParser(prog="orchestrate.py report", description="Run a folder of scenarios and report.")
+    p.add_argument("folder", help="a folder of scenarios (files named _*.yaml are partials, not run)")
+    p.add_argument("--out", required=True, help="where README.md and the figures go")
+    p.add_argument("--runs", help="where the runs' results go (default results/report-<folder>)")
+    p.add_argument("--jobs", type=int, help="parallel processes (default: the machine's cores)")
+    p.add_argument("--quiet", action="store_true")
+    p.add_argument("--debug", action="store_true")
+    args = p.parse_args(argv)
+    if not Path(args.folder).is_dir():
+        raise BadInput(f"{args.folder}: not a folder of scenarios")
+    from .report import generate
+    try:
+        readme, failed = generate(args.folder, args.out, args.runs, args.jobs, args.quiet)
+    except ValueError as e:
+        raise BadInput(str(e))
+    print(f"wrote {readme}" + (f"; {len(failed)} run(s) failed: " + ", ".join(c.name for c in failed) if failed else ""))
+    return 1 if failed else 0
+
+
+COMMANDS = {"run": cmd_run, "build": cmd_build, "describe": cmd_describe, "report": cmd_report}
 
 
 def main(argv=None):

@@ -114,10 +114,9 @@ def _check_schema(data, file, source):
     raise ScenarioError(f"{source.where(path, file)}: {key}: {e.message}")
 
 
-def load(path, overrides=(), _seen=None):
-    """The merged scenario (after ``extends`` and ``--set``) as a dict, and its Source."""
-    path = Path(path).resolve()
-    seen = _seen or []
+def _load_merged(path, seen):
+    """A file merged over its ``extends`` parents, FMU paths made absolute; no checks yet
+    (a parent may be a partial scenario)."""
     if path in seen:
         raise ScenarioError(f"{path}: 'extends' loops back to this file")
     data, lines = _load_yaml(path)
@@ -125,22 +124,41 @@ def load(path, overrides=(), _seen=None):
     for cname, comp in (comps.items() if isinstance(comps, dict) else []):
         if isinstance(comp, dict) and "fmu" in comp:  # FMU paths are relative to the file that gives them
             comp["fmu"] = str((path.parent / str(comp["fmu"])).resolve())
-    source = Source()
-    if "extends" in data:
-        parent = path.parent / str(data["extends"])
-        if not parent.exists():
-            raise ScenarioError(f"{path}:{lines.get(('extends',), '?')}: extends: no file {parent}")
-        base, source = load(parent, (), seen + [path])
-        base.pop("name", None)
-        base.pop("_file", None)
-        for cname, comp in (comps.items() if isinstance(comps, dict) else []):
-            inherited = base.get("components", {}).get(cname)
-            if isinstance(comp, dict) and inherited and comp.get("fmu", inherited["fmu"]) != inherited["fmu"]:
-                del base["components"][cname]  # another FMU: the component is replaced whole
-        data = _merge(base, {k: v for k, v in data.items() if k != "extends"})
-    else:
-        data = dict(data)
+    parents = data.pop("extends", [])
+    parents = [parents] if isinstance(parents, str) else parents
+    if not isinstance(parents, list):
+        raise ScenarioError(f"{path}:{lines.get(('extends',), '?')}: extends: expected a file or a list of files")
+    merged, source = {}, Source()
+    for i, parent in enumerate(parents):
+        ppath = (path.parent / str(parent)).resolve()
+        if not ppath.exists():
+            line = lines.get(("extends", i), lines.get(("extends",), "?"))
+            raise ScenarioError(f"{path}:{line}: extends: no file {ppath}")
+        base, psource = _load_merged(ppath, seen + [path])
+        merged = _merge_scenarios(merged, base)
+        source.origin.update(psource.origin)
+    merged.pop("name", None)  # a name belongs to its own file
+    data = _merge_scenarios(merged, data)
     source.add(path, lines)
+    return data, source
+
+
+def _merge_scenarios(base, over):
+    """``_merge``, except that a component given another FMU is replaced whole: the
+    parent's parameters for a different FMU are not inherited."""
+    base = copy.deepcopy(base)
+    for cname, comp in (over.get("components") or {}).items():
+        inherited = (base.get("components") or {}).get(cname)
+        if isinstance(comp, dict) and isinstance(inherited, dict) and "fmu" in comp \
+                and comp["fmu"] != inherited.get("fmu"):
+            del base["components"][cname]
+    return _merge(base, over)
+
+
+def load(path, overrides=()):
+    """The merged scenario (after ``extends`` and ``--set``) as a dict, and its Source."""
+    path = Path(path).resolve()
+    data, source = _load_merged(path, [])
     data.setdefault("name", path.stem)
     for item in overrides:
         apply_set(data, item, path)

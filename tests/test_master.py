@@ -16,7 +16,7 @@ from orchestration.scenario import load, resolve
 from fmus.common.trajectory import helix
 
 ROOT = Path(__file__).resolve().parent.parent
-BASE = ROOT / "scenarios" / "paper" / "base.yaml"
+BASE = ROOT / "scenarios" / "paper" / "_base.yaml"
 BUILD = ROOT / "build" / "fmus"
 
 

@@ -1,0 +1,9 @@
+# Baseline controller: computed torque, the nominal model: the reference vehicle's parameters (its defaults), no current.
+labels: {controller: computed torque}
+components:
+  controller:
+    fmu: ../../build/fmus/ComputedTorqueController.fmu
+    parameters:
+      sample_period: 0.01
+      Kp: [2.25, 2.25, 2.25, 2.25, 2.25, 2.25]
+      Kd: [3.0, 3.0, 3.0, 3.0, 3.0, 3.0]

@@ -1,0 +1,9 @@
+# Baseline controller: PD, M_bar = diag of M_RB, no estimate of the dynamics.
+labels: {controller: PD}
+components:
+  controller:
+    fmu: ../../build/fmus/PDController.fmu
+    parameters:
+      sample_period: 0.01
+      Kp: [2.25, 2.25, 2.25, 2.25, 2.25, 2.25]
+      Kd: [3.0, 3.0, 3.0, 3.0, 3.0, 3.0]

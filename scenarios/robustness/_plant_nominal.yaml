@@ -1,0 +1,2 @@
+# The plant with the nominal hydrodynamics of docs/plant.md.
+labels: {plant: nominal}

@@ -1,0 +1,3 @@
+# Robustness: the PD baseline on the plant with added mass and damping x1.5, lambda = 0.01 s.
+extends: [../paper/_base.yaml, _controller_pd.yaml, _plant_hydro1.5.yaml, _lambda0.01.yaml]
+description: Robustness of the claim that only M_RB is needed; the PD baseline on the plant with added mass and damping x1.5, lambda = 0.01 s, the helix of the paper, stand-in vehicle of docs/plant.md.
