@@ -11,6 +11,7 @@ USAGE = """orchestrate.py SCENARIO.yaml [--set KEY=VALUE ...] [--out DIR] [--mat
        orchestrate.py build [--force] [NAME ...]
        orchestrate.py describe FMU ...
        orchestrate.py report FOLDER --out DIR [--jobs N]
+       orchestrate.py validate CONTROLLER.fmu [--map MAP.yaml] [--suite SUITE.yaml] [--out DIR]
 
 Co-simulate FMI co-simulation FMUs as a scenario describes (docs/scenarios.md), or
 build this project's FMUs into build/fmus/.
@@ -21,6 +22,8 @@ commands:
   describe        print the port tables of FMUs as Markdown
   report          run every scenario of a folder in parallel processes and write a report
                   (figures, tables, the paper's claims measured)
+  validate        check a controller FMU and run it against the reference plants
+                  (docs/validation.md); exit 0 pass, 1 fail, 2 bad input
 """
 
 
@@ -144,7 +147,35 @@ def cmd_report(argv):
     return 1 if failed else 0
 
 
-COMMANDS = {"run": cmd_run, "build": cmd_build, "describe": cmd_describe, "report": cmd_report}
+def cmd_validate(argv):
+    p = argparse.ArgumentParser(prog="orchestrate.py validate",
+                                description="Validate a controller FMU against the reference plants (docs/validation.md).")
+    p.add_argument("fmu", help="the controller FMU (FMI 2.0 or 3.0 co-simulation)")
+    p.add_argument("--map", help="map of the standard ports onto the FMU's variables (docs/validation.md)")
+    p.add_argument("--suite", help="the suite file (default scenarios/validation/suite.yaml)")
+    p.add_argument("--sample-period", type=float, help="s (default: the FMU's default experiment step, else 0.01)")
+    p.add_argument("--out", help="report folder (default results/validation-<fmu name>)")
+    p.add_argument("--jobs", type=int, help="cases run in parallel (default 2)")
+    p.add_argument("--quiet", action="store_true")
+    p.add_argument("--debug", action="store_true")
+    args = p.parse_args(argv)
+    from .validation.harness import validate
+    from .validation.ports import BadInput as ValidationInput
+    try:
+        report, code = validate(args.fmu, args.map, args.suite, args.sample_period, args.out, args.jobs,
+                                log=(lambda *a: None) if args.quiet else print)
+    except ValidationInput as e:
+        raise BadInput(str(e).replace("\n", "; "))
+    out = Path(args.out) if args.out else None
+    n_pass = sum(c["passed"] for c in report["cases"])
+    print(f"{'PASS' if code == 0 else 'FAIL'}: {n_pass} of {len(report['cases'])} cases passed"
+          + ("" if report["static_checks_passed"] else "; a static check failed")
+          + f"; report in {out or 'results/validation-' + Path(args.fmu).stem}/report.md")
+    return code
+
+
+COMMANDS = {"run": cmd_run, "build": cmd_build, "describe": cmd_describe, "report": cmd_report,
+            "validate": cmd_validate}
 
 
 def main(argv=None):

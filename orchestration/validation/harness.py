@@ -1,0 +1,152 @@
+"""The whole validation: static checks, every case twice in sandboxes, the criteria, the
+paper's condition (26), the reports, the exit code."""
+import hashlib
+import math
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+
+from .ports import BadInput, controller_spec, default_sample_period, inertia_estimate, static_checks
+from .sandbox import run_in_sandbox
+from .suite import evaluate, load_suite, measure
+
+ROOT = Path(__file__).resolve().parents[2]
+DEFAULT_SUITE = ROOT / "scenarios" / "validation" / "suite.yaml"
+
+
+def validate(fmu, map_path=None, suite_path=None, sample_period=None, out=None, jobs=None, log=print):
+    """Returns (report dict, exit code). Bad input raises BadInput (exit code 2)."""
+    from .. import build
+    fmu = Path(fmu)
+    if not fmu.exists():
+        raise BadInput(f"{fmu}: no such FMU file")
+    spec = controller_spec(fmu, map_path)
+    suite = load_suite(suite_path or DEFAULT_SUITE)
+    sp = float(sample_period) if sample_period is not None else default_sample_period(fmu)
+    findings = static_checks(spec, sp, suite.plant_step)
+    fatal = [f for f in findings if f.fatal]
+    if fatal:
+        raise BadInput("\n".join(f.message for f in fatal))
+    out = Path(out or ROOT / "results" / f"validation-{fmu.stem}")
+    out.mkdir(parents=True, exist_ok=True)
+    build.build()  # the reference plant and the suite's other FMUs, before the sandboxes start
+    jobs = max(1, jobs or 2)
+    runs = [(case, k) for case in suite.cases for k in (1, 2)]  # twice: determinism
+
+    def one(item):
+        case, k = item
+        spec_json = {"scenario": str(case.scenario), "set": case.set + [f"step={sp}"], "fmu": str(fmu.resolve()),
+                     "ports": {p: asdict(v) for p, v in spec.ports.items()}, "parameters": spec.parameters,
+                     "sample_period": sp}
+        return run_in_sandbox(spec_json, out / "cases" / case.name / f"run{k}", case.timeout_s)
+
+    with ThreadPoolExecutor(jobs) as pool:
+        done = list(pool.map(one, runs))
+    results = []
+    for i, case in enumerate(suite.cases):
+        (s1, r1), (s2, r2) = done[2 * i], done[2 * i + 1]
+        results.append(_judge(case, out / "cases" / case.name, s1, r1, s2, r2, sp))
+        log(f"{'PASS' if results[-1]['passed'] else 'FAIL'}  {case.name}"
+            + ("" if results[-1]["passed"] else f": {results[-1]['reason']}"))
+    static_ok = all(f.ok for f in findings)
+    report = {
+        "fmu": str(fmu), "sha256": hashlib.sha256(fmu.read_bytes()).hexdigest(), "map": spec.map_file,
+        "suite": str(suite.file), "sample_period_s": sp,
+        "static_checks": [asdict(f) for f in findings], "static_checks_passed": static_ok,
+        "cases": results, "condition_26": condition_26(spec),
+        "passed": static_ok and all(r["passed"] for r in results),
+    }
+    from .reports import write_reports
+    write_reports(report, out)
+    return report, 0 if report["passed"] else 1
+
+
+def _read(run_dir):
+    from fmpy.util import read_csv
+    rows = read_csv(str(run_dir / "results.csv"))
+    cols = lambda s: np.column_stack([rows[f"{s}[{i}]"] for i in range(1, 7)])
+    return rows["time"], cols("plant.eta"), cols("reference.eta_ref"), cols("plant.tau")
+
+
+def _judge(case, case_dir, s1, r1, s2, r2, sp):
+    res = {"name": case.name, "description": case.description, "criteria": [], "reason": None, "plot": None}
+    reasons = []
+    finished = r1 is None and s1.get("rows", 0) > 0
+    if r1:
+        reasons.append(r1)
+    res["criteria"].append(("finished", None, None, finished))
+    data = None
+    if (case_dir / "run1" / "results.csv").exists() and s1.get("rows", 0) > 0:
+        data = _read(case_dir / "run1")
+    finite = data is not None and all(np.all(np.isfinite(x)) for x in data[1:])
+    res["criteria"].append(("finite", None, None, finite and finished))
+    if finished and not finite:
+        reasons.append("NaN or inf in the recorded state, reference or command")
+    same = r1 is None and r2 is None and (case_dir / "run2" / "results.csv").exists() and \
+        (case_dir / "run1" / "results.csv").read_bytes() == (case_dir / "run2" / "results.csv").read_bytes()
+    res["criteria"].append(("deterministic", None, None, same))
+    if finished and not same:
+        reasons.append("the second run gave other results than the first" if r2 is None else f"second run: {r2}")
+    if finished and finite:
+        t_step = None
+        for item in case.set:
+            if item.startswith("reference.t_step="):
+                t_step = float(item.split("=", 1)[1])
+        if t_step is None and "step" in case.name:
+            t_step = 1.0
+        measured = measure(*data, s1.get("wall_time_s", math.nan), t_step)
+        for k, v, limit, ok in evaluate(case, measured):
+            res["criteria"].append((k, v, limit, ok))
+            if not ok:
+                reasons.append(f"{k} = {v:.4g} exceeds {limit:.4g}")
+        res["plot"] = _plot(case, data, case_dir / "errors.png")
+    else:
+        res["criteria"] += [(k, None, limit, False) for k, limit in case.criteria.items()]
+    res["passed"] = all(c[3] for c in res["criteria"])
+    res["reason"] = "; ".join(reasons) if reasons else None
+    res["criteria"] = [{"name": k, "value": v, "threshold": lim, "passed": ok} for k, v, lim, ok in res["criteria"]]
+    return res
+
+
+def _plot(case, data, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from ..metrics import tracking_errors
+    t, actual, ref, _ = data
+    e = tracking_errors(actual, ref)
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(6.4, 4.6), sharex=True)
+    for i, n in enumerate("xyz"):
+        a1.plot(t, e[:, i], lw=1, label=n)
+    for i, n in enumerate(("phi", "theta", "psi")):
+        a2.plot(t, e[:, 3 + i], lw=1, label=n)
+    a1.set_ylabel("position error (m)"), a2.set_ylabel("attitude error (rad)"), a2.set_xlabel("time (s)")
+    for a in (a1, a2):
+        a.grid(True, alpha=0.3), a.legend(fontsize=7, loc="upper right")
+    a1.set_title(case.name, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90, metadata={"Software": None})
+    plt.close(fig)
+    return str(path.relative_to(path.parents[2]))
+
+
+def condition_26(spec):
+    """Eigenvalues of I - M^-1 M_bar for each reference plant (eq. 26), when the FMU's
+    inertia estimate is a parameter."""
+    M_bar = inertia_estimate(spec)
+    if M_bar is None:
+        return None
+    from fmus.common.kinetics import MA_diag, MRB
+    from fmus.common.spheroid import reference_vehicle
+    v = reference_vehicle()
+    Mrb = np.array(MRB(v["m"], v["r_g"], v["I"]))
+    out = []
+    for k, label in ((1.0, "nominal"), (0.5, "added mass x0.5"), (1.5, "added mass x1.5")):
+        M = Mrb + np.array(MA_diag([k * a for a in v["added_mass"]]))
+        eig = np.linalg.eigvals(np.eye(6) - np.linalg.solve(M, np.diag(M_bar)))
+        out.append({"plant": label, "eigenvalues": [complex(z).real if abs(complex(z).imag) < 1e-12 else str(z)
+                                                    for z in sorted(eig, key=lambda z: complex(z).real)],
+                    "in_unit_disc": bool(np.all(np.abs(eig) < 1.0))})
+    return {"M_bar": M_bar, "plants": out}

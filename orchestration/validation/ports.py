@@ -1,0 +1,205 @@
+"""The standard controller ports (docs/interfaces.md), the map onto a vendor's names and
+units, and the static checks made before anything runs."""
+import difflib
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+
+INPUTS = {"eta": ("m", "rad"), "eta_dot": ("m/s", "rad/s"), "eta_ddot": ("m/s2", "rad/s2"),
+          "eta_ref": ("m", "rad"), "eta_ref_dot": ("m/s", "rad/s"), "eta_ref_ddot": ("m/s2", "rad/s2")}
+OUTPUTS = {"tau": ("N", "N.m")}
+STANDARD = {**INPUTS, **OUTPUTS}
+# spellings of the same unit that tools write
+ALIASES = {"N.m": {"N.m", "N*m", "Nm", "N m"}, "m/s2": {"m/s2", "m/s^2", "m/(s*s)", "m/s**2"},
+           "rad/s2": {"rad/s2", "rad/s^2", "rad/s**2"}}
+
+
+class BadInput(ValueError):
+    pass
+
+
+def port_names():
+    return [f"{base}[{i}]" for base in STANDARD for i in range(1, 7)]
+
+
+def expected_unit(port):
+    base, i = port.split("[")
+    return STANDARD[base][0 if int(i[:-1]) <= 3 else 1]
+
+
+def same_unit(a, b):
+    return a == b or any(a in s and b in s for s in ALIASES.values())
+
+
+@dataclass
+class Port:
+    standard: str          # eta[1]
+    variable: str = None   # the FMU's variable, None when not used
+    factor: float = 1.0    # inputs: fmu = factor * standard + offset; outputs: standard = factor * fmu + offset
+    offset: float = 0.0
+
+
+@dataclass
+class ControllerSpec:
+    fmu: Path
+    ports: dict                       # standard name -> Port
+    parameters: dict = field(default_factory=dict)
+    inertia_parameter: str = None     # the FMU's diagonal inertia estimate (for condition 26)
+    map_file: str = None
+
+
+def load_map(path):
+    """The map file (docs/validation.md) -> (ports {standard: Port}, parameters, inertia_parameter)."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text()) or {}
+    except OSError as e:
+        raise BadInput(f"{path}: cannot read the map: {e.strerror}")
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        raise BadInput(f"{path}{':' + str(mark.line + 1) if mark else ''}: YAML syntax error: {getattr(e, 'problem', e)}")
+    if not isinstance(data, dict):
+        raise BadInput(f"{path}: a map is a YAML mapping with 'ports' and 'parameters'")
+    unknown = set(data) - {"ports", "parameters", "inertia_parameter", "description"}
+    if unknown:
+        k = sorted(unknown)[0]
+        near = difflib.get_close_matches(k, ["ports", "parameters", "inertia_parameter", "description"], 1)
+        raise BadInput(f"{path}: unknown key '{k}'" + (f" (did you mean '{near[0]}'?)" if near else ""))
+    ports = {}
+    for key, spec in (data.get("ports") or {}).items():
+        base = key.split("[")[0]
+        if base not in STANDARD:
+            near = difflib.get_close_matches(base, list(STANDARD), 1)
+            raise BadInput(f"{path}: ports.{key}: not a standard port" + (f" (did you mean '{near[0]}'?)" if near else "")
+                           + f"; standard ports: {', '.join(STANDARD)}")
+        targets = [key] if "[" in key else [f"{key}[{i}]" for i in range(1, 7)]
+        for n, std in enumerate(targets, 1):
+            if spec is None:
+                ports[std] = Port(std, None)
+                continue
+            s = {"variable": spec} if isinstance(spec, str) else dict(spec)
+            var = s.get("variable")
+            if var is None:
+                raise BadInput(f"{path}: ports.{key}: give 'variable' (the FMU's name), or null for a port the FMU does not use")
+            if len(targets) > 1:  # vector shorthand: eta -> y means eta[i] -> y[i]
+                var = f"{var}[{n}]"
+            pick = lambda v: v[n - 1] if isinstance(v, list) else v
+            ports[std] = Port(std, var, float(pick(s.get("factor", 1.0))), float(pick(s.get("offset", 0.0))))
+    params = data.get("parameters") or {}
+    if not isinstance(params, dict):
+        raise BadInput(f"{path}: parameters: expected a mapping of the FMU's parameter names to values")
+    return ports, params, data.get("inertia_parameter")
+
+
+def controller_spec(fmu, map_path=None):
+    ports, params, inertia = ({}, {}, None) if map_path is None else load_map(map_path)
+    for std in port_names():
+        ports.setdefault(std, Port(std, std))  # without a map: the standard names
+    return ControllerSpec(Path(fmu), ports, params, inertia, str(map_path) if map_path else None)
+
+
+@dataclass
+class Finding:
+    check: str
+    ok: bool
+    message: str
+    fatal: bool = False   # bad input: nothing can run
+
+
+def static_checks(spec, sample_period, plant_step=0.01):
+    """Findings about the FMU itself; fatal ones are bad input."""
+    from fmpy import read_model_description
+    from fmpy.validation import validate_fmu
+    out = []
+    where = spec.map_file or "the FMU (no --map: standard names expected)"
+    if not spec.fmu.exists():
+        return [Finding("file", False, f"{spec.fmu}: no such FMU file", True)]
+    try:
+        md = read_model_description(str(spec.fmu))
+    except Exception as e:
+        return [Finding("modelDescription", False, f"{spec.fmu}: not a readable FMU: {e}", True)]
+    problems = validate_fmu(str(spec.fmu))
+    out.append(Finding("fmpy validate", not problems, "no problems" if not problems else "; ".join(problems)))
+    if md.coSimulation is None:
+        return out + [Finding("co-simulation", False, f"{spec.fmu.name} has no co-simulation interface", True)]
+    if not md.fmiVersion.startswith(("2.", "3.")):
+        return out + [Finding("FMI version", False, f"FMI {md.fmiVersion}; 2.0 or 3.0 expected", True)]
+    out.append(Finding("FMI version", True, f"FMI {md.fmiVersion} co-simulation"))
+    variables = {v.name: v for v in md.modelVariables}
+    for std, port in spec.ports.items():
+        causality = "output" if std.startswith("tau") else "input"
+        if port.variable is None:
+            if causality == "output":
+                out.append(Finding(f"port {std}", False, f"{where}: {std} is the command; it cannot be unused", True))
+            continue
+        v = variables.get(port.variable)
+        if v is None:
+            near = difflib.get_close_matches(port.variable, list(variables), 3)
+            out.append(Finding(f"port {std}", False,
+                               f"{where}: {std} -> '{port.variable}': the FMU has no such variable"
+                               + (f" (close: {', '.join(near)})" if near else ""), True))
+            continue
+        if v.causality != causality:
+            out.append(Finding(f"port {std}", False, f"{where}: {std} -> '{port.variable}' is {v.causality}; "
+                                                     f"expected an {causality}", True))
+            continue
+        if v.type not in ("Real", "Float64"):
+            out.append(Finding(f"port {std}", False, f"{where}: {std} -> '{port.variable}' is {v.type}; expected Real", True))
+            continue
+        unit = getattr(v, "unit", None) or (v.declaredType.unit if getattr(v, "declaredType", None) else None)
+        want = expected_unit(std)
+        if unit and not same_unit(unit, want):
+            scaled = port.factor != 1.0 or port.offset != 0.0
+            out.append(Finding(f"unit {std}", scaled,
+                               f"'{port.variable}' is in {unit}, {std} in {want}: "
+                               + ("converted by the map's factor %g and offset %g" % (port.factor, port.offset) if scaled
+                                  else "give a factor (and offset) in the map to convert")))
+    for name, value in spec.parameters.items():
+        base = name if name in variables else None
+        if base is None and not any(k.startswith(name + "[") for k in variables):
+            near = difflib.get_close_matches(name, list(variables), 3)
+            out.append(Finding(f"parameter {name}", False, f"{where}: parameters.{name}: the FMU has no such variable"
+                               + (f" (close: {', '.join(near)})" if near else ""), True))
+    ratio = sample_period / plant_step
+    if not sample_period > 0 or abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
+        out.append(Finding("sample period", False, f"--sample-period {sample_period} s is not a whole number (>= 1) "
+                                                   f"of the plant's {plant_step} s RK4 steps", True))
+    else:
+        out.append(Finding("sample period", True, f"{sample_period} s = {round(ratio)} plant steps of {plant_step} s"))
+    cs = md.coSimulation
+    if cs.canBeInstantiatedOnlyOncePerProcess:
+        out.append(Finding("capabilities", True, "canBeInstantiatedOnlyOncePerProcess: every case runs in its own process"))
+    if cs.needsExecutionTool:
+        out.append(Finding("capabilities", True, "needsExecutionTool: the tool must be installed where the FMU runs"))
+    if not cs.canHandleVariableCommunicationStepSize:
+        out.append(Finding("capabilities", True, "fixed communication step: the harness never varies it"))
+    return out
+
+
+def default_sample_period(fmu):
+    from fmpy import read_model_description
+    md = read_model_description(str(fmu))
+    de = md.defaultExperiment
+    if de is not None and de.stepSize:
+        return float(de.stepSize)
+    return 0.01
+
+
+def inertia_estimate(spec):
+    """The FMU's diagonal inertia estimate, if it has one (M_bar[1..6], or the map's
+    inertia_parameter), from the map's parameters or the FMU's start values."""
+    from fmpy import read_model_description
+    md = read_model_description(str(spec.fmu))
+    variables = {v.name: v for v in md.modelVariables}
+    name = spec.inertia_parameter or "M_bar"
+    values = []
+    for i in range(1, 7):
+        key = f"{name}[{i}]"
+        if key not in variables:
+            return None
+        given = spec.parameters.get(name)
+        values.append(float(given[i - 1]) if isinstance(given, list) else
+                      float(spec.parameters.get(key, variables[key].start)))
+    return values if all(math.isfinite(v) for v in values) else None

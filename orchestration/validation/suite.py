@@ -1,0 +1,174 @@
+"""The suite file: cases (scenarios run with the controller under test in place of the
+'controller' component) and their acceptance criteria; and the criteria's evaluation."""
+import difflib
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from ..metrics import summarize, tracking_errors
+from .ports import BadInput
+
+CRITERIA = {  # name: (unit, what)
+    "position_error_max_m": ("m", "largest position error norm"),
+    "position_error_rms_m": ("m", "RMS position error norm"),
+    "attitude_error_max_rad": ("rad", "largest attitude error norm"),
+    "attitude_error_rms_rad": ("rad", "RMS attitude error norm"),
+    "final_position_error_m": ("m", "position error norm at the stop time"),
+    "final_attitude_error_rad": ("rad", "attitude error norm at the stop time"),
+    "tau_force_max_N": ("N", "largest |tau| of the forces X, Y, Z"),
+    "tau_moment_max_Nm": ("N.m", "largest |tau| of the moments K, M, N"),
+    "settling_time_max_s": ("s", "time from the step until the stepped axis stays within 2 % of the step"),
+    "overshoot_max": ("", "overshoot of the stepped axis, as a fraction of the step"),
+    "wall_time_max_s": ("s", "wall time of the run (FMU loading included)"),
+}
+ALWAYS = ("finished", "finite", "deterministic")
+
+
+@dataclass
+class Case:
+    name: str
+    scenario: Path
+    set: list = field(default_factory=list)
+    criteria: dict = field(default_factory=dict)
+    description: str = ""
+    timeout_s: float = 120.0
+
+
+@dataclass
+class Suite:
+    file: Path
+    description: str
+    plant_step: float
+    cases: list
+
+
+def load_suite(path):
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as e:
+        raise BadInput(f"{path}: cannot read the suite: {e.strerror}")
+    except yaml.YAMLError as e:
+        raise BadInput(f"{path}: YAML syntax error: {e}")
+    if not isinstance(data, dict) or not isinstance(data.get("cases"), dict) or not data["cases"]:
+        raise BadInput(f"{path}: a suite has 'cases', a mapping of case names to {{scenario, criteria}}")
+    defaults = data.get("defaults") or {}
+    cases = []
+    for name, c in data["cases"].items():
+        if not isinstance(c, dict) or "scenario" not in c:
+            raise BadInput(f"{path}: cases.{name}: give 'scenario', a scenario file relative to the suite")
+        criteria = {**(defaults.get("criteria") or {}), **(c.get("criteria") or {})}
+        for k, v in criteria.items():
+            if k not in CRITERIA:
+                near = difflib.get_close_matches(k, list(CRITERIA), 1)
+                raise BadInput(f"{path}: cases.{name}.criteria.{k}: unknown criterion"
+                               + (f" (did you mean '{near[0]}'?)" if near else f"; known: {', '.join(CRITERIA)}"))
+            if not isinstance(v, (int, float)) or isinstance(v, bool):
+                raise BadInput(f"{path}: cases.{name}.criteria.{k} = {v!r}: expected a number")
+        scenario = (path.parent / c["scenario"]).resolve()
+        if not scenario.exists():
+            raise BadInput(f"{path}: cases.{name}.scenario: no file {scenario}")
+        cases.append(Case(name, scenario, list(c.get("set") or []), criteria, c.get("description", ""),
+                          float(c.get("timeout_s", defaults.get("timeout_s", 120.0)))))
+    return Suite(path, data.get("description", ""), float(data.get("plant_step", 0.01)), cases)
+
+
+# -- rewiring the controller ---------------------------------------------------------
+
+def _parse(conn):
+    if isinstance(conn, str):
+        a, b = [s.strip() for s in conn.split("->")]
+        return a, b, 1.0, 0.0
+    return conn["from"], conn["to"], conn.get("factor", 1.0), conn.get("offset", 0.0)
+
+
+def _elements(var):
+    """'eta' -> [(eta[1], 1), ...]; 'eta[3]' -> [(eta[3], None)]."""
+    if "[" in var:
+        return [(var, None)]
+    return [(f"{var}[{i}]", i) for i in range(1, 7)]
+
+
+def substitute_controller(data, spec, sample_period, name="controller"):
+    """The scenario with the FMU under test as component ``name``: its connections rewired
+    through the map (names, factors, offsets), its parameters the map's."""
+    from fmpy import read_model_description
+    md = read_model_description(str(spec.fmu))
+    names = {v.name for v in md.modelVariables}
+    params = dict(spec.parameters)
+    if "sample_period" in names and "sample_period" not in params:
+        params["sample_period"] = sample_period
+    data["components"][name] = {"fmu": str(spec.fmu.resolve()), "parameters": params}
+    conns = []
+    for conn in data.get("connections") or []:
+        a, b, f, o = _parse(conn)
+        (sc, sv), (dc, dv) = a.split(".", 1), b.split(".", 1)
+        if dc == name:      # into the controller: fmu_in = fp * (f src + o) + op
+            for std, i in _elements(dv):
+                port = spec.ports[std]
+                if port.variable is None:
+                    continue
+                src = f"{sc}.{sv}[{i}]" if i else f"{sc}.{sv}"
+                conns.append({"from": src, "to": f"{name}.{port.variable}", "factor": port.factor * _at(f, i),
+                              "offset": port.factor * _at(o, i) + port.offset})
+        elif sc == name:    # out of it: dst = f (fp fmu_out + op) + o
+            for std, i in _elements(sv):
+                port = spec.ports[std]
+                dst = f"{dc}.{dv}[{i}]" if i else f"{dc}.{dv}"
+                conns.append({"from": f"{name}.{port.variable}", "to": dst, "factor": _at(f, i) * port.factor,
+                              "offset": _at(f, i) * port.offset + _at(o, i)})
+        else:
+            conns.append(conn)
+    data["connections"] = conns
+    data["metrics"]["command"] = "plant.tau"  # the command in standard units, whatever the FMU's
+    data["record"] = ["plant.eta", "reference.eta_ref", "plant.tau"]
+    return data
+
+
+def _at(x, i):
+    return x[i - 1] if isinstance(x, list) else x
+
+
+# -- criteria --------------------------------------------------------------------------
+
+def step_response(t, actual, reference, t_step):
+    """(settling time, overshoot) of the axis whose reference steps."""
+    jump = reference[-1] - reference[0]
+    axis = int(np.argmax(np.abs(jump)))
+    A = jump[axis]
+    if A == 0:
+        return None, None
+    y = (actual[:, axis] - actual[0, axis]) / A
+    after = t >= t_step - 1e-9
+    outside = np.nonzero(after & (np.abs(y - 1.0) > 0.02))[0]
+    settling = (t[outside[-1] + 1] - t_step) if len(outside) and outside[-1] + 1 < len(t) else \
+        (math.inf if len(outside) else 0.0)
+    return float(settling), float(max(0.0, np.max(y[after]) - 1.0))
+
+
+def measure(t, actual, reference, tau, wall_time, t_step=None):
+    e = tracking_errors(actual, reference)
+    s = summarize(e)
+    m = {k: s[k] for k in ("position_error_max_m", "position_error_rms_m", "attitude_error_max_rad",
+                           "attitude_error_rms_rad")}
+    m["final_position_error_m"] = float(np.linalg.norm(e[-1, :3]))
+    m["final_attitude_error_rad"] = float(np.linalg.norm(e[-1, 3:]))
+    m["tau_force_max_N"] = float(np.max(np.abs(tau[:, :3])))
+    m["tau_moment_max_Nm"] = float(np.max(np.abs(tau[:, 3:])))
+    m["wall_time_max_s"] = wall_time
+    if t_step is not None:
+        m["settling_time_max_s"], m["overshoot_max"] = step_response(t, actual, reference, t_step)
+    return m
+
+
+def evaluate(case, measured):
+    """[(criterion, value, threshold, passed)] for the case's thresholds."""
+    out = []
+    for k, limit in case.criteria.items():
+        v = measured.get(k)
+        ok = v is not None and math.isfinite(v) and v <= limit
+        out.append((k, v, limit, ok))
+    return out

@@ -1,0 +1,2 @@
+extends: _helix.yaml
+description: The reference plant with nominal hydrodynamics on the helix.
