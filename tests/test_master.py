@@ -87,28 +87,32 @@ def test_vector_shorthand_parameters_and_set_overrides(fmus, tmp_path):
     assert r.values["sensors"]["seed"] == 1  # the scenario seed reaches 'seed' parameters
 
 
-def test_third_party_controller_with_other_names_and_a_unit_transformation(fmus, third_party, tmp_path):
-    """A vendor's PD in kN with its own names, wired with factor 1000, equals our PD in N."""
+def test_third_party_controller_with_other_names_and_unit_transformations(fmus, third_party, tmp_path):
+    """A vendor's PD with its own names, positions in mm and force in kN, wired with linear
+    transformations (factor 1000 into y and r for x, y, z; factor 1000 out of F), equals our PD."""
     from fmus.common.spheroid import reference_vehicle, rigid_body_diagonal
     M_RB = rigid_body_diagonal(reference_vehicle())
     ours = scenario(tmp_path, "extends: BASE\nstop_time: 3.0\ncomponents:\n  controller:\n"
                               "    fmu: BUILD/PDController.fmu\n", "ours.yaml")
-    conn = "\n".join(f"  - sensors.{a} -> controller.{b}" for a, b in
-                     (("eta", "y"), ("eta_dot", "yd"), ("eta_ddot", "ydd"))) + "\n" + \
-        "\n".join(f"  - reference.{a} -> controller.{b}" for a, b in
-                  (("eta_ref", "r"), ("eta_ref_dot", "rd"), ("eta_ref_ddot", "rdd")))
+    mm = "[1000.0, 1000.0, 1000.0, 1.0, 1.0, 1.0]"
     theirs = scenario(tmp_path, f"""extends: BASE
 stop_time: 3.0
 components:
   controller:
-    fmu: {third_party['KiloNewtonPD']}
+    fmu: {third_party['VendorController']}
     parameters:          # another FMU replaces the component whole: only its own names
       mass: {M_RB}
+      use_estimate: 0
 connections:
   - plant.eta -> sensors.eta_true
   - plant.eta_dot -> sensors.eta_dot_true
   - plant.eta_ddot -> sensors.eta_ddot_true
-{conn}
+  - {{from: sensors.eta, to: controller.y, factor: {mm}}}
+  - sensors.eta_dot -> controller.yd
+  - sensors.eta_ddot -> controller.ydd
+  - {{from: reference.eta_ref, to: controller.r, factor: {mm}}}
+  - reference.eta_ref_dot -> controller.rd
+  - reference.eta_ref_ddot -> controller.rdd
   - {{from: controller.F, to: plant.tau, factor: 1000.0}}
 metrics:
   actual: plant.eta
@@ -150,13 +154,18 @@ def test_same_scenario_same_results_bit_for_bit(fmus, tmp_path):
     assert (outs[0] / "results.csv").read_bytes() == (outs[1] / "results.csv").read_bytes()
 
 
-def test_fmu_error_mid_run_leaves_partial_results_and_a_message(fmus, third_party, tmp_path, capsys):
+@pytest.mark.parametrize("raising, status, words", [(0, "discard", "pump pressure lost at t = 0.50 s"),
+                                                     (1, "fatal", "pump controller crashed")])
+def test_fmu_error_mid_run_leaves_partial_results_and_a_message(fmus, third_party, tmp_path, capsys,
+                                                               raising, status, words):
+    """Discard, or fatal (after which FMI allows no further call, not even freeing: the master
+    must not crash on the way out)."""
     p = scenario(tmp_path, f"""step: 0.1
 stop_time: 2.0
 components:
   pump:
     fmu: {third_party['FailingAt']}
-    parameters: {{fail_time: 0.5}}
+    parameters: {{fail_time: 0.5, raise_exception: {raising}}}
   plant:
     fmu: BUILD/UnderwaterVehicle.fmu
 connections:
@@ -166,7 +175,7 @@ connections:
     assert cli.main([str(p), "--out", str(out), "--quiet"]) == 1
     err = capsys.readouterr().err
     assert "component 'pump'" in err and "FailingAt.fmu" in err and "t = 0.5" in err
-    assert "pump pressure lost at t = 0.50 s" in err and "discard" in err
+    assert words in err and status in err
     rows = read_csv(str(out / "results.csv"))
     assert list(rows["time"]) == pytest.approx([0.0, 0.1, 0.2, 0.3, 0.4])
     assert "error" in json.loads((out / "metrics.json").read_text())

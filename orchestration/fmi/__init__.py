@@ -43,6 +43,7 @@ class BaseSlave:
         self._dir = tempfile.mkdtemp(prefix=f"fmu_{name}_")
         self.unzipdir = extract(str(path), unzipdir=self._dir)
         self.time = None
+        self.worst = 0  # worst status seen: after error only freeing is allowed, after fatal nothing
 
     def _logged(self, status, category, message):
         self.log.append((status, message))
@@ -51,6 +52,7 @@ class BaseSlave:
 
     def check(self, call, status, time=None):
         if status > 1:
+            self.worst = max(self.worst, status)
             raise FMIError(self, call, status, time)
         return status
 

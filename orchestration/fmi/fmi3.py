@@ -87,9 +87,12 @@ class Fmi3Slave(BaseSlave):
         self._call("fmi3DoStep", self.fmu.doStep, t, H)
 
     def terminate_and_free(self):
-        if self._instantiated:
+        """FMI: after a fatal status no call is allowed (the library stays loaded); after an
+        error, only freeing the instance."""
+        if self._instantiated and self.worst < 4:
             self._instantiated = False
             try:
-                self.fmu.terminate()
+                if self.worst < 3:
+                    self.fmu.terminate()
             finally:
                 self.fmu.freeInstance()

@@ -90,13 +90,8 @@ def _judge(case, case_dir, s1, r1, s2, r2, sp):
     if finished and not same:
         reasons.append("the second run gave other results than the first" if r2 is None else f"second run: {r2}")
     if finished and finite:
-        t_step = None
-        for item in case.set:
-            if item.startswith("reference.t_step="):
-                t_step = float(item.split("=", 1)[1])
-        if t_step is None and "step" in case.name:
-            t_step = 1.0
-        measured = measure(*data, s1.get("wall_time_s", math.nan), t_step)
+        step = any(k in case.criteria for k in ("settling_time_max_s", "overshoot_max"))
+        measured = measure(*data, s1.get("wall_time_s", math.nan), step_response=step)
         for k, v, limit, ok in evaluate(case, measured):
             res["criteria"].append((k, v, limit, ok))
             if not ok:

@@ -134,13 +134,15 @@ def _at(x, i):
 
 # -- criteria --------------------------------------------------------------------------
 
-def step_response(t, actual, reference, t_step):
-    """(settling time, overshoot) of the axis whose reference steps."""
+def _step_response(t, actual, reference):
+    """(settling time, overshoot) of the axis whose reference steps, the step found in the
+    recorded reference: settling is measured from it to the last time outside 2 %."""
     jump = reference[-1] - reference[0]
     axis = int(np.argmax(np.abs(jump)))
     A = jump[axis]
     if A == 0:
         return None, None
+    t_step = t[np.nonzero(reference[:, axis] != reference[0, axis])[0][0]]
     y = (actual[:, axis] - actual[0, axis]) / A
     after = t >= t_step - 1e-9
     outside = np.nonzero(after & (np.abs(y - 1.0) > 0.02))[0]
@@ -149,7 +151,7 @@ def step_response(t, actual, reference, t_step):
     return float(settling), float(max(0.0, np.max(y[after]) - 1.0))
 
 
-def measure(t, actual, reference, tau, wall_time, t_step=None):
+def measure(t, actual, reference, tau, wall_time, step_response=False):
     e = tracking_errors(actual, reference)
     s = summarize(e)
     m = {k: s[k] for k in ("position_error_max_m", "position_error_rms_m", "attitude_error_max_rad",
@@ -159,8 +161,8 @@ def measure(t, actual, reference, tau, wall_time, t_step=None):
     m["tau_force_max_N"] = float(np.max(np.abs(tau[:, :3])))
     m["tau_moment_max_Nm"] = float(np.max(np.abs(tau[:, 3:])))
     m["wall_time_max_s"] = wall_time
-    if t_step is not None:
-        m["settling_time_max_s"], m["overshoot_max"] = step_response(t, actual, reference, t_step)
+    if step_response:
+        m["settling_time_max_s"], m["overshoot_max"] = _step_response(t, actual, reference)
     return m
 
 

@@ -1,0 +1,135 @@
+"""The validation harness: our TDC passes, the PD fails what its errors break, a vendor's
+controller with its own names and units passes through a map, misbehaving controllers are
+contained, and bad input is refused with clear messages."""
+import json
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+
+from orchestration import cli
+from orchestration.validation.harness import validate
+
+ROOT = Path(__file__).resolve().parent.parent
+VALIDATION = ROOT / "scenarios" / "validation"
+HELIX = [f"helix_{c}" for c in ("nominal", "hydro0.5", "hydro1.5", "current", "noise", "initial_error")]
+STEPS = [f"step_{a}" for a in ("x", "y", "z", "phi", "theta", "psi")]
+
+
+@pytest.fixture(scope="session")
+def tdc(fmus, tmp_path_factory):
+    out = tmp_path_factory.mktemp("tdc")
+    return validate(fmus["TDCController"], out=out, jobs=2, log=lambda *a: None) + (out,)
+
+
+def test_our_tdc_passes_the_shipped_suite(tdc):
+    report, code, out = tdc
+    assert code == 0 and report["passed"]
+    assert [c["name"] for c in report["cases"]] == HELIX + STEPS
+    for f in ("report.md", "report.html", "report.json", "junit.xml"):
+        assert (out / f).exists()
+    suite = ET.parse(out / "junit.xml").getroot()
+    assert suite.get("tests") == "13" and suite.get("failures") == "0"
+    assert json.loads((out / "report.json").read_text())["passed"] is True
+    assert all(p["in_unit_disc"] for p in report["condition_26"]["plants"])
+    assert all((out / c["plot"]).exists() for c in report["cases"])
+
+
+def test_step_response_is_the_critically_damped_one(tdc):
+    """Kp = 2.25, Kd = 3: (s + 1.5)^2, 2 % settling in 5.834 / 1.5 s, no overshoot."""
+    report, _, _ = tdc
+    for c in report["cases"]:
+        if c["name"].startswith("step_"):
+            m = {k["name"]: k["value"] for k in c["criteria"]}
+            assert m["settling_time_max_s"] == pytest.approx(5.8339 / 1.5, abs=0.02)
+            assert m["overshoot_max"] < 1e-6
+
+
+def test_pd_fails_the_cases_its_errors_break(fmus, tmp_path):
+    report, code = validate(fmus["PDController"], out=tmp_path, jobs=2, log=lambda *a: None)
+    assert code == 1
+    verdict = {c["name"]: c["passed"] for c in report["cases"]}
+    assert not any(verdict[n] for n in HELIX) and all(verdict[n] for n in STEPS)
+    nominal = next(c for c in report["cases"] if c["name"] == "helix_nominal")
+    assert "position_error_max_m" in nominal["reason"]
+    suite = ET.parse(tmp_path / "junit.xml").getroot()
+    failures = [tc.get("name") for tc in suite if tc.find("failure") is not None]
+    assert failures == HELIX
+
+
+VENDOR_MAP = """description: the vendor's time-delay controller, positions in mm, command in kN
+ports:
+  eta: {variable: y, factor: [1000, 1000, 1000, 1, 1, 1]}
+  eta_dot: yd
+  eta_ddot: ydd
+  eta_ref: {variable: r, factor: [1000, 1000, 1000, 1, 1, 1]}
+  eta_ref_dot: rd
+  eta_ref_ddot: rdd
+  tau: {variable: F, factor: 1000}
+parameters:
+  use_estimate: 1
+  dt: 0.01
+inertia_parameter: mass
+"""
+
+
+def test_vendor_controller_with_its_own_names_and_units_passes_with_a_map(fmus, third_party, tmp_path):
+    m = tmp_path / "map.yaml"
+    m.write_text(VENDOR_MAP)
+    code = cli.main(["validate", str(third_party["VendorController"]), "--map", str(m), "--out",
+                     str(tmp_path / "out"), "--quiet"])
+    assert code == 0
+    report = json.loads((tmp_path / "out" / "report.json").read_text())
+    assert report["passed"] and report["condition_26"]["M_bar"][0] == pytest.approx(268.344, abs=1e-3)
+
+
+MISBEHAVING_SUITE = """description: two short cases, the first of which makes the controller misbehave
+plant_step: 0.01
+defaults: {timeout_s: 8}
+cases:
+  helix_short: {scenario: VALIDATION/helix_nominal.yaml, set: ["stop_time=4.0"]}
+  step_x_short: {scenario: VALIDATION/step.yaml, set: ["reference.amplitude[1]=1.0", "stop_time=3.0"],
+                 criteria: {final_position_error_m: 10.0}}
+"""
+
+
+@pytest.mark.parametrize("mode, reason", [
+    (1, "fatal"),                         # raises in doStep: pythonfmu reports fmi2Fatal
+    (2, "killed by signal SIGABRT"),      # os.abort() in the FMU
+    (3, "timed out after 8 s"),           # sleeps forever
+    (4, "NaN"),                           # outputs NaN
+])
+def test_a_misbehaving_controller_fails_with_the_reason_and_the_suite_completes(fmus, third_party, tmp_path, mode, reason):
+    suite = tmp_path / "suite.yaml"
+    suite.write_text(MISBEHAVING_SUITE.replace("VALIDATION", str(VALIDATION)))
+    m = tmp_path / "map.yaml"
+    m.write_text(f"parameters: {{mode: {mode}}}\n")
+    report, code = validate(third_party["Misbehaving"], m, suite, out=tmp_path / "out", jobs=2, log=lambda *a: None)
+    assert code == 1
+    helix, step = report["cases"]
+    assert not helix["passed"] and reason in helix["reason"], helix["reason"]
+    assert step["passed"], step["reason"]  # the other case ran to its end regardless
+
+
+@pytest.mark.parametrize("map_text, words", [
+    (None, "eta[1] -> 'eta[1]': the FMU has no such variable"),                    # a missing port
+    ("ports:\n  eta: y\n  eta_dot: yd\n  eta_ddot: ydd\n  eta_ref: F\n", "-> 'F[1]' is output; expected an input"),
+    ("ports:\n  eta: yy\n", "eta[1] -> 'yy[1]': the FMU has no such variable (close: y[1]"),
+    ("ports:\n  etta: y\n", "ports.etta: not a standard port (did you mean 'eta'?)"),
+    ("parameters: {masss: 1}\n", "parameters.masss: the FMU has no such variable"),
+])
+def test_bad_input_is_refused_with_a_clear_message(fmus, third_party, tmp_path, capsys, map_text, words):
+    args = ["validate", str(third_party["VendorController"]), "--out", str(tmp_path / "out"), "--quiet"]
+    if map_text is not None:
+        (tmp_path / "map.yaml").write_text(map_text)
+        args += ["--map", str(tmp_path / "map.yaml")]
+    assert cli.main(args) == 2
+    err = capsys.readouterr().err
+    assert words in err and "Traceback" not in err, err
+    assert not (tmp_path / "out" / "report.json").exists()
+
+
+def test_sample_period_must_be_whole_plant_steps(fmus, tmp_path, capsys):
+    assert cli.main(["validate", str(fmus["TDCController"]), "--sample-period", "0.015", "--out",
+                     str(tmp_path), "--quiet"]) == 2
+    assert "not a whole number" in capsys.readouterr().err
