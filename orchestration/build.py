@@ -3,15 +3,18 @@
     python -m orchestration.build [--force] [NAME ...]
 
 An FMU source is ``fmus/<kind>/<ModelIdentifier>.py``. Each FMU carries the shared
-maths of ``fmus/common`` in its resources (as package ``fmus.common``), so it runs
-without this project installed. A source is rebuilt only when its digest (its
-script, ``fmus/common``, this file and the pythonfmu version) changed. Each build
-runs pythonfmu in a fresh process: pythonfmu imports the script, and Python's
-module cache would otherwise mix builds.
+maths of ``fmus/common`` in its resources, under a package name of its own
+(``_<ModelIdentifier>_<digest>``, the script's ``fmus.common`` imports rewritten to it):
+FMUs loaded into one process then never share modules, so none depends on another's
+extraction folder or build, and the FMU runs without this project installed. A source is
+rebuilt only when its digest (its script, ``fmus/common``, this file and the pythonfmu
+version) changed. Each build runs pythonfmu in a fresh process: pythonfmu imports the
+script, and Python's module cache would otherwise mix builds.
 """
 import argparse
 import hashlib
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -73,24 +76,30 @@ def build_one(name, build_dir=BUILD_DIR):
     script = sources()[name]
     build_dir = Path(build_dir)
     build_dir.mkdir(parents=True, exist_ok=True)
+    stamp = digest(script)
+    package = common_package(name, stamp)
     with tempfile.TemporaryDirectory(prefix=f"build_{name}_") as tmp:
         stage, out = Path(tmp, "stage"), Path(tmp, "out")
-        (stage / "fmus" / "common").mkdir(parents=True)
+        (stage / package).mkdir(parents=True)
         out.mkdir()
-        shutil.copy2(script, stage / script.name)
-        shutil.copy2(SOURCES / "__init__.py", stage / "fmus" / "__init__.py")
-        for f in _common_files():
-            shutil.copy2(f, stage / "fmus" / "common" / f.name)
+        (stage / script.name).write_text(re.sub(r"\bfmus\.common\b", package, script.read_text()))
+        for f in _common_files():  # relative imports inside: they work under any package name
+            shutil.copy2(f, stage / package / f.name)
         cmd = [sys.executable, "-m", "pythonfmu", "build", "-f", str(stage / script.name),
-               "-d", str(out), str(stage / "fmus")]
+               "-d", str(out), str(stage / package)]
         env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
         run = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True, env=env)
         built = out / f"{name}.fmu"
         if run.returncode != 0 or not built.exists():
             raise BuildError(f"building {script.relative_to(ROOT)} failed:\n{run.stderr.strip()}")
         os.replace(built, fmu_path(name, build_dir))  # never a half-written FMU
-    _stamp(name, build_dir).write_text(digest(script) + "\n")
+    _stamp(name, build_dir).write_text(stamp + "\n")
     return fmu_path(name, build_dir)
+
+
+def common_package(name, stamp):
+    """The name under which FMU ``name`` carries fmus/common."""
+    return f"_{name}_{stamp[:12]}"
 
 
 def build(names=None, force=False, build_dir=BUILD_DIR, log=None):

@@ -12,18 +12,23 @@ USAGE = """orchestrate.py SCENARIO.yaml [--set KEY=VALUE ...] [--out DIR] [--mat
        orchestrate.py describe FMU ...
        orchestrate.py report FOLDER --out DIR [--jobs N]
        orchestrate.py validate CONTROLLER.fmu [--map MAP.yaml] [--suite SUITE.yaml] [--out DIR]
+       orchestrate.py export-ssp SCENARIO.yaml -o SYSTEM.ssp
+       orchestrate.py SYSTEM.ssp [--set KEY=VALUE ...]
 
 Co-simulate FMI co-simulation FMUs as a scenario describes (docs/scenarios.md), or
 build this project's FMUs into build/fmus/.
 
 commands:
-  SCENARIO.yaml   run a scenario (the default command; also 'run SCENARIO.yaml')
+  SCENARIO.yaml   run a scenario (the default command; also 'run SCENARIO.yaml');
+                  an SSP archive (.ssp) runs the same way, its parameter bindings applied
   build           build the FMUs that are missing or stale (python -m orchestration.build)
   describe        print the port tables of FMUs as Markdown
   report          run every scenario of a folder in parallel processes and write a report
                   (figures, tables, the paper's claims measured)
   validate        check a controller FMU and run it against the reference plants
                   (docs/validation.md); exit 0 pass, 1 fail, 2 bad input
+  export-ssp      write a scenario as an SSP 1.0 archive (SystemStructure.ssd and the FMUs),
+                  which libcosim and other SSP tools run (docs/interop.md)
 """
 
 
@@ -34,7 +39,7 @@ class BadInput(Exception):
 def _run_parser():
     p = argparse.ArgumentParser(prog="orchestrate.py", usage="orchestrate.py SCENARIO.yaml [options]",
                                 description="Run a co-simulation scenario.")
-    p.add_argument("scenario", help="the scenario YAML file")
+    p.add_argument("scenario", help="the scenario: a YAML file, or an SSP archive (.ssp)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override a value: step=0.1, plant.current[1]=0.5, controller.Kp=[1,1,1,1,1,1]")
     p.add_argument("--out", help="output folder (default: the scenario's 'output', else results/<name>)")
@@ -45,16 +50,30 @@ def _run_parser():
     return p
 
 
+def load_scenario(path, overrides=()):
+    """A YAML scenario, or an SSP archive (.ssp, or an unpacked SystemStructure.ssd)."""
+    from . import ssp
+    from .scenario import load
+    try:
+        if Path(path).suffix in (".ssp", ".ssd"):
+            return ssp.load(path, overrides)
+        return load(path, overrides)
+    except ssp.SSPError as e:
+        raise BadInput(str(e))
+
+
 def cmd_run(argv):
     args = _run_parser().parse_args(argv)
-    from .scenario import load, resolve
+    import shutil
+    from .scenario import resolve
+    data, source = load_scenario(args.scenario, args.set)
     try:
-        data, source = load(args.scenario, args.set)
         resolved = resolve(data, source)
-    except FileNotFoundError as e:
-        raise BadInput(str(e))
-    out = Path(args.out or data.get("output") or Path("results") / resolved.name)
-    return execute(resolved, out, args)
+        out = Path(args.out or data.get("output") or Path("results") / resolved.name)
+        return execute(resolved, out, args)
+    finally:
+        if data.get("_cleanup"):
+            shutil.rmtree(data["_cleanup"], ignore_errors=True)
 
 
 def execute(resolved, out, args):
@@ -174,7 +193,22 @@ def cmd_validate(argv):
     return code
 
 
-COMMANDS = {"run": cmd_run, "build": cmd_build, "describe": cmd_describe, "report": cmd_report,
+def cmd_export_ssp(argv):
+    p = argparse.ArgumentParser(prog="orchestrate.py export-ssp", description="Export a scenario as SSP 1.0.")
+    p.add_argument("scenario")
+    p.add_argument("-o", "--output", required=True, help="the .ssp archive to write")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    p.add_argument("--debug", action="store_true")
+    args = p.parse_args(argv)
+    from . import ssp
+    from .scenario import resolve
+    data, source = load_scenario(args.scenario, args.set)
+    path = ssp.export(resolve(data, source), args.output)
+    print(f"wrote {path}")
+    return 0
+
+
+COMMANDS = {"export-ssp": cmd_export_ssp, "run": cmd_run, "build": cmd_build, "describe": cmd_describe, "report": cmd_report,
             "validate": cmd_validate}
 
 

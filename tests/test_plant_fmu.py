@@ -100,9 +100,10 @@ def test_fmu_runs_self_contained_in_an_isolated_interpreter(fmus, tmp_path):
         from fmpy import simulate_fmu, extract
         d = extract({str(fmus["UnderwaterVehicle"])!r}, unzipdir={str(tmp_path / "x")!r})
         r = simulate_fmu(d, stop_time=1.0, start_values={{"tau[1]": 100.0}}, output=["eta[1]"])
-        mod = sys.modules["fmus.common.vehicle"].__file__
+        ours = [m for m in sys.modules if m.startswith("_UnderwaterVehicle_")]
+        assert ours and "fmus" not in sys.modules  # its own copy of the maths, not this project's
+        mod = sys.modules[[m for m in ours if m.endswith(".vehicle")][0]].__file__
         assert mod.startswith({str(tmp_path / "x")!r}), mod
-        assert "numpy" not in [m.split(".")[0] for m in sys.modules if "fmus" in m]
         print(r[-1][1])
     """)
     out = subprocess.run([sys.executable, "-I", "-c", script], cwd=tmp_path, capture_output=True, text=True)
@@ -112,7 +113,7 @@ def test_fmu_runs_self_contained_in_an_isolated_interpreter(fmus, tmp_path):
 
 def test_fmu_code_imports_only_the_standard_library(fmus):
     """The maths an FMU carries must not need numpy or any package a host lacks."""
-    allowed = set(sys.stdlib_module_names) | {"pythonfmu", "fmus"}
+    allowed = set(sys.stdlib_module_names) | {"pythonfmu"}
     with zipfile.ZipFile(fmus["UnderwaterVehicle"]) as z:
         for name in z.namelist():
             if name.endswith(".py") and "/pythonfmu/" not in name:
@@ -125,5 +126,6 @@ def test_fmu_code_imports_only_the_standard_library(fmus):
                         mods = [node.module]
                     else:
                         continue
-                    for mod in mods:
-                        assert mod.split(".")[0] in allowed, f"{name} imports {mod}"
+                    for mod in mods:  # _UnderwaterVehicle_<digest>: its own copy of fmus/common
+                        assert mod.split(".")[0] in allowed or mod.startswith("_UnderwaterVehicle_"), \
+                            f"{name} imports {mod}"

@@ -56,13 +56,16 @@ class Slave(Fmi2Slave):
     model) and ``step(t, H)``."""
 
     discrete_outputs = True  # sampled components hold outputs between steps
+    # output vector -> the variables (vector or scalar names) its initial value depends on,
+    # declared in <InitialUnknowns>; None: every parameter
+    initial_dependencies = None
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self._units = {}
         self._where = {}   # value reference -> (attribute, index or None)
         self._plans = {}   # tuple of value references -> [(attribute, start, stop)]
-        self._initialized = self._stepped = False
+        self._initialized = self._stepped = self._in_init = False
 
     # -- declaring variables -------------------------------------------------
     def vector(self, attr, causality, units, descriptions, start):
@@ -88,7 +91,7 @@ class Slave(Fmi2Slave):
         if causality == "parameter":
             kwargs["variability"] = Fmi2Variability.fixed
         elif causality == "output":
-            kwargs["initial"] = Fmi2Initial.exact
+            kwargs["initial"] = Fmi2Initial.calculated  # computed from parameters (and inputs)
             kwargs["variability"] = (Fmi2Variability.discrete if (self.discrete_outputs or integer)
                                      else Fmi2Variability.continuous)
         else:
@@ -100,7 +103,11 @@ class Slave(Fmi2Slave):
         return var.value_reference
 
     # -- FMI calls -----------------------------------------------------------
+    def enter_initialization_mode(self):
+        self._in_init = True
+
     def exit_initialization_mode(self):
+        self._in_init = False
         try:
             self.setup()
             self._initialized = True
@@ -153,6 +160,14 @@ class Slave(Fmi2Slave):
         return plan
 
     def get_real(self, vrs):
+        if self._in_init:
+            # InitialUnknowns may be read in initialization mode (a master propagating start
+            # values, as libcosim does): compute them from the values set so far. A bad value
+            # is reported by exitInitializationMode, with its message.
+            try:
+                self.setup()
+            except Exception:
+                pass
         out = []
         for attr, start, stop in self._plan(vrs):
             if start is None:
@@ -194,8 +209,27 @@ class Slave(Fmi2Slave):
             unit = self._units.get(sv.get("name"))
             if unit and sv.find("Real") is not None:
                 sv.find("Real").set("unit", unit)
-        outputs = root.find("ModelStructure/Outputs")
+        structure = root.find("ModelStructure")
+        outputs = structure.find("Outputs")
         if outputs is not None:
             for unknown in outputs:
                 unknown.set("dependencies", "")
+            self._initial_unknowns(root, structure)
         return root
+
+    def _initial_unknowns(self, root, structure):
+        """<InitialUnknowns>: every output, with the parameters and inputs its initial value
+        is computed from (ModelVariables indices, 1-based, ascending)."""
+        index = {sv.get("name"): i for i, sv in enumerate(root.find("ModelVariables"), 1)}
+        base = lambda name: name.split("[")[0]
+        params = [n for n, sv in zip(index, root.find("ModelVariables")) if sv.get("causality") == "parameter"]
+        node = SubElement(structure, "InitialUnknowns")
+        for unknown in structure.find("Outputs"):
+            name = next(n for n, i in index.items() if i == int(unknown.get("index")))
+            if self.initial_dependencies is None:
+                deps = params
+            else:
+                wanted = set(self.initial_dependencies.get(base(name), []))
+                deps = [n for n in index if base(n) in wanted]
+            SubElement(node, "Unknown", {"index": unknown.get("index"),
+                                         "dependencies": " ".join(str(index[d]) for d in sorted(deps, key=index.get))})

@@ -10,6 +10,7 @@ MODEL = ("m", "I", "r_g", "r_b", "W", "B", "added_mass", "D_lin", "D_quad")
 
 class ComputedTorqueController(ControllerSlave):
     author = "tdc-cosim"
+    initial_dependencies = {"tau": []}  # zero until the first sample
     description = ("Baseline: tau = M J^-1 (u - J' nu) + C(nu) nu + D(nu) nu + g(eta) with a "
                    "nominal model (the plant's parameters by default), no current")
 

@@ -7,6 +7,7 @@ from fmus.common.spheroid import reference_vehicle, rigid_body_diagonal
 
 class PDController(ControllerSlave):
     author = "tdc-cosim"
+    initial_dependencies = {"tau": []}  # zero until the first sample
     description = "Baseline: tau_k = M_bar J^-1 (u_k + Ki sum(e) lambda), no estimate of the dynamics"
 
     def __init__(self, **kwargs):

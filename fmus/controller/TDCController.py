@@ -9,6 +9,7 @@ class TDCController(ControllerSlave):
     author = "tdc-cosim"
     description = ("Time-delay control (eq. 33): tau_k = tau_{k-1} + M_bar J^-1 (u_k - a_k), "
                    "needs only the rigid-body inertia")
+    initial_dependencies = {"tau": ["tau_initial", "tau_max"]}
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)

@@ -16,6 +16,9 @@ class UnderwaterVehicle(Slave):
                    "linear and quadratic damping, restoring forces and ocean current; RK4")
     default_experiment = DefaultExperiment(start_time=0.0, stop_time=32.0, step_size=0.01)
     discrete_outputs = False
+    initial_dependencies = {"eta": ["eta0"], "nu": ["nu0"], "eta_dot": ["eta0", "nu0"],
+                            "nu_dot": list(PARAMETERS) + ["eta0", "nu0", "tau", "current"],
+                            "eta_ddot": list(PARAMETERS) + ["eta0", "nu0", "tau", "current"]}
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)

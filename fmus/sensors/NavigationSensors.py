@@ -12,6 +12,7 @@ class NavigationSensors(Slave):
     description = ("Measured eta, eta_dot, eta_ddot = truth + zero-mean Gaussian noise, one draw "
                    "per sample; sigma 0 is a pass-through")
     default_experiment = DefaultExperiment(start_time=0.0, stop_time=32.0, step_size=0.01)
+    initial_dependencies = {"eta": ["eta_true"], "eta_dot": ["eta_dot_true"], "eta_ddot": ["eta_ddot_true"]}
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)

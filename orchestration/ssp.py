@@ -1,0 +1,224 @@
+"""SSP 1.0 (System Structure and Parameterization): export a scenario as an archive that
+other tools run, and run an SSP archive as a scenario.
+
+    export(resolved, "system.ssp")      # SystemStructure.ssd + resources/*.fmu
+    data, source = load("system.ssp")   # the scenario form of scenario.py, then resolve()
+
+The export writes one connection per scalar, a LinearTransformation where the scenario
+has a factor or offset, the scenario's values as inline parameter bindings, the start and
+stop time in DefaultExperiment, and the Open Simulation Platform annotations libcosim reads
+(FixedStepAlgorithm baseStepSize, StepSizeHint for step multiples). What SSP has no place
+for (algorithm, order, recorded signals, metrics) travels in an annotation of our own, so
+that scenario -> SSP -> run equals the scenario run. The import takes inline bindings and
+bindings to a separate .ssv file.
+"""
+import json
+import shutil
+import tempfile
+import zipfile
+from pathlib import Path
+from xml.etree import ElementTree as ET
+
+NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+      "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
+      "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
+      "osp": "https://opensimulationplatform.com/xsd/OspSystemStructure"}
+for _p, _u in NS.items():
+    ET.register_namespace(_p, _u)
+OSP = "com.opensimulationplatform"
+OURS = "org.tdc-cosim.scenario"
+SSV_TYPES = {"Real": "Real", "Float64": "Real", "Integer": "Integer", "Enumeration": "Integer",
+             "Boolean": "Boolean", "String": "String"}
+
+
+def q(tag):
+    p, t = tag.split(":")
+    return f"{{{NS[p]}}}{t}"
+
+
+def _num(x):
+    return repr(float(x))
+
+
+def export(resolved, path):
+    path = Path(path)
+    root = ET.Element(q("ssd:SystemStructureDescription"), {"name": resolved.name, "version": "1.0"})
+    system = ET.SubElement(root, q("ssd:System"), {"name": resolved.name,
+                                                    "description": str(resolved.data.get("description", ""))})
+    elements = ET.SubElement(system, q("ssd:Elements"))
+    sources, used = {}, set()
+    for cname, fmu in resolved.fmus.items():
+        name = fmu.name
+        while name in used and sources.get(fmu) is None:  # two different FMU files with one name
+            name = f"{cname}_{name}"
+        sources.setdefault(fmu, f"resources/{name}")
+        used.add(name)
+        comp = ET.SubElement(elements, q("ssd:Component"), {"name": cname, "source": sources[fmu],
+                                                             "type": "application/x-fmu-sharedlibrary"})
+        connectors = ET.SubElement(comp, q("ssd:Connectors"))
+        md = resolved.model_descriptions[cname]
+        for v in md.modelVariables:
+            if v.causality in ("input", "output", "parameter") and v.type in SSV_TYPES:
+                c = ET.SubElement(connectors, q("ssd:Connector"), {"name": v.name, "kind": v.causality})
+                ET.SubElement(c, q(f"ssc:{SSV_TYPES[v.type]}"))
+        values = resolved.values.get(cname) or {}
+        if values:
+            pset = ET.SubElement(ET.SubElement(ET.SubElement(comp, q("ssd:ParameterBindings")),
+                                               q("ssd:ParameterBinding")), q("ssd:ParameterValues"))
+            params = ET.SubElement(ET.SubElement(pset, q("ssv:ParameterSet"), {"version": "1.0", "name": cname}),
+                                   q("ssv:Parameters"))
+            variables = {v.name: v for v in md.modelVariables}
+            for vname, value in values.items():
+                typ = SSV_TYPES[variables[vname].type]
+                text = _num(value) if typ == "Real" else (str(value).lower() if typ == "Boolean" else str(value))
+                ET.SubElement(ET.SubElement(params, q("ssv:Parameter"), {"name": vname}), q(f"ssv:{typ}"),
+                              {"value": text})
+        if resolved.step_multiples[cname] != 1:
+            ann = ET.SubElement(ET.SubElement(comp, q("ssd:Annotations")), q("ssc:Annotation"), {"type": OSP})
+            ET.SubElement(ann, q("osp:StepSizeHint"), {"value": _num(resolved.step * resolved.step_multiples[cname])})
+    conns = ET.SubElement(system, q("ssd:Connections"))
+    for c in resolved.connections:
+        e = ET.SubElement(conns, q("ssd:Connection"), {"startElement": c.src, "startConnector": c.src_var,
+                                                        "endElement": c.dst, "endConnector": c.dst_var})
+        if c.factor != 1.0 or c.offset != 0.0:
+            ET.SubElement(e, q("ssc:LinearTransformation"), {"factor": _num(c.factor), "offset": _num(c.offset)})
+    stop = resolved.start_time + resolved.n_steps * resolved.step
+    de = ET.SubElement(root, q("ssd:DefaultExperiment"), {"startTime": _num(resolved.start_time), "stopTime": _num(stop)})
+    anns = ET.SubElement(de, q("ssd:Annotations"))
+    osp = ET.SubElement(anns, q("ssc:Annotation"), {"type": OSP})
+    ET.SubElement(ET.SubElement(osp, q("osp:Algorithm")), q("osp:FixedStepAlgorithm"),
+                  {"baseStepSize": _num(resolved.step)})
+    ours = {"step": resolved.step, "algorithm": resolved.algorithm, "order": resolved.order,
+            "record": [f"{c}.{v}" for c, v in resolved.record],
+            "metrics": {k: sigs[0][0] + "." + sigs[0][1].split("[")[0] for k, sigs in resolved.metrics.items()},
+            "seed": resolved.seed, "labels": resolved.data.get("labels")}
+    ET.SubElement(anns, q("ssc:Annotation"), {"type": OURS}).text = json.dumps(ours)
+    ET.indent(root)
+    tmp = path.with_suffix(".ssp.partial")
+    with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
+        z.writestr("SystemStructure.ssd", ET.tostring(root, encoding="UTF-8", xml_declaration=True))
+        for fmu, arc in sources.items():
+            z.write(fmu, arc)
+    tmp.replace(path)
+    return path
+
+
+# -- import -------------------------------------------------------------------------
+
+class SSPError(ValueError):
+    pass
+
+
+def _ssv_value(param, where):
+    for typ in ("Real", "Integer", "Boolean", "String"):
+        e = param.find(q(f"ssv:{typ}"))
+        if e is not None:
+            v = e.get("value")
+            if typ == "Real":
+                return float(v)
+            if typ == "Integer":
+                return int(v)
+            if typ == "Boolean":
+                return v.strip().lower() in ("true", "1")
+            return v
+    raise SSPError(f"{where}: parameter '{param.get('name')}' has no ssv:Real/Integer/Boolean/String value")
+
+
+def _parameter_set(pset, where):
+    params = pset.find(q("ssv:Parameters"))
+    return {} if params is None else {p.get("name"): _ssv_value(p, where) for p in params.findall(q("ssv:Parameter"))}
+
+
+def load(path, overrides=()):
+    """An SSP archive (or an unpacked SystemStructure.ssd) as scenario data; the FMUs are
+    unpacked into a temporary folder named in data['_cleanup']."""
+    from .scenario import Source, _check_schema, apply_set
+    path = Path(path).resolve()
+    cleanup = None
+    if path.suffix == ".ssp":
+        if not zipfile.is_zipfile(path):
+            raise SSPError(f"{path}: not an SSP archive (a zip file)")
+        cleanup = tempfile.mkdtemp(prefix="ssp_")
+        with zipfile.ZipFile(path) as z:
+            z.extractall(cleanup)
+        ssd = Path(cleanup) / "SystemStructure.ssd"
+    else:
+        ssd = path
+    if not ssd.exists():
+        raise SSPError(f"{path}: no SystemStructure.ssd at the archive's root")
+    try:
+        root = ET.parse(ssd).getroot()
+    except ET.ParseError as e:
+        raise SSPError(f"{path}: SystemStructure.ssd is not valid XML: {e}")
+    system = root.find(q("ssd:System"))
+    if system is None:
+        raise SSPError(f"{path}: SystemStructure.ssd has no ssd:System")
+    data = {"name": root.get("name") or path.stem, "components": {}, "connections": []}
+    if system.get("description"):
+        data["description"] = system.get("description")
+    base_step = None
+    hints = {}
+    for comp in system.find(q("ssd:Elements")) or []:
+        name, source = comp.get("name"), comp.get("source")
+        where = f"{path}: component '{name}'"
+        if comp.tag != q("ssd:Component") or not source:
+            raise SSPError(f"{where}: only ssd:Component elements with a source FMU are supported")
+        values = {}
+        for binding in comp.findall(f"{q('ssd:ParameterBindings')}/{q('ssd:ParameterBinding')}"):
+            if binding.find(q("ssd:ParameterMapping")) is not None:
+                raise SSPError(f"{where}: ssd:ParameterMapping is not supported; bind the FMU's own names")
+            prefix = binding.get("prefix", "")
+            if binding.get("source"):
+                ssv = ssd.parent / binding.get("source")
+                if not ssv.exists():
+                    raise SSPError(f"{where}: parameter binding source {binding.get('source')} not found")
+                pset = ET.parse(ssv).getroot()
+            else:
+                pset = binding.find(f"{q('ssd:ParameterValues')}/{q('ssv:ParameterSet')}")
+            if pset is not None:
+                values.update({prefix + k: v for k, v in _parameter_set(pset, where).items()})
+        for ann in comp.findall(f"{q('ssd:Annotations')}/{q('ssc:Annotation')}"):
+            hint = ann.find(q("osp:StepSizeHint")) if ann.get("type") == OSP else None
+            if hint is not None:
+                hints[name] = float(hint.get("value"))
+        data["components"][name] = {"fmu": str((ssd.parent / source).resolve()), "parameters": values}
+    for c in system.find(q("ssd:Connections")) or []:
+        lt = c.find(q("ssc:LinearTransformation"))
+        conn = {"from": f"{c.get('startElement')}.{c.get('startConnector')}",
+                "to": f"{c.get('endElement')}.{c.get('endConnector')}"}
+        if lt is not None:
+            conn.update(factor=float(lt.get("factor", 1.0)), offset=float(lt.get("offset", 0.0)))
+        data["connections"].append(conn)
+    de = root.find(q("ssd:DefaultExperiment"))
+    ours = {}
+    if de is not None:
+        data["start_time"] = float(de.get("startTime", 0.0))
+        if de.get("stopTime") is not None:
+            data["stop_time"] = float(de.get("stopTime"))
+        for ann in de.findall(f"{q('ssd:Annotations')}/{q('ssc:Annotation')}"):
+            if ann.get("type") == OSP:
+                fs = ann.find(f"{q('osp:Algorithm')}/{q('osp:FixedStepAlgorithm')}")
+                if fs is not None:
+                    base_step = float(fs.get("baseStepSize"))
+            elif ann.get("type") == OURS and ann.text:
+                ours = json.loads(ann.text)
+    step = ours.get("step", base_step)
+    if step is not None:
+        data["step"] = step
+        for name, h in hints.items():
+            data["components"][name]["step_multiple"] = max(1, round(h / step))
+    for key in ("algorithm", "order", "record", "metrics", "seed", "labels"):
+        if ours.get(key) is not None:
+            data[key] = ours[key]
+    for item in overrides:
+        apply_set(data, item, path)
+    for key, what in (("step", "no step size (no osp:FixedStepAlgorithm annotation): give --set step=H"),
+                      ("stop_time", "no stop time (DefaultExperiment stopTime): give --set stop_time=T")):
+        if key not in data:
+            if cleanup:
+                shutil.rmtree(cleanup, ignore_errors=True)
+            raise SSPError(f"{path}: {what}")
+    _check_schema(data, path, Source())
+    data["_file"] = str(path)
+    data["_cleanup"] = cleanup
+    return data, Source()
