@@ -15,6 +15,7 @@ import shutil
 import tempfile
 from pathlib import Path
 
+import numpy as np
 from fmpy import extract, read_model_description
 
 STATUS = {0: "ok", 1: "warning", 2: "discard", 3: "error", 4: "fatal", 5: "pending"}
@@ -31,8 +32,37 @@ class FMIError(RuntimeError):
                          f"{STATUS.get(status, status)}{where}{logged}")
 
 
+class RealPort:
+    """A fixed set of Real variables read or written with one FMI call into a preallocated
+    buffer; ``values`` is a numpy view onto that buffer. ``get``/``set`` are the version's
+    raw ctypes functions (FMI 3.0 takes the number of values once more: ``sized``)."""
+
+    def __init__(self, slave, names, vr_type, real_type, get, set, sized=False):
+        self.slave, self.names = slave, list(names)
+        self.n = n = len(self.names)
+        self._vr = (vr_type * n)(*[slave.variables[v].valueReference for v in self.names])
+        self._buf = (real_type * n)()
+        self.values = np.ctypeslib.as_array(self._buf) if n else np.zeros(0)
+        self._get, self._set = get, set
+        self._extra = (n,) if sized else ()
+        self._c = slave.fmu.component
+
+    def read(self):
+        if self.n:
+            status = self._get(self._c, self._vr, self.n, self._buf, *self._extra)
+            if status:
+                self.slave.check(self._get.__name__, status, self.slave.time)
+
+    def write(self):
+        if self.n:
+            status = self._set(self._c, self._vr, self.n, self._buf, *self._extra)
+            if status:
+                self.slave.check(self._set.__name__, status, self.slave.time)
+
+
 class BaseSlave:
-    """What both FMI versions share: model description, extraction, the log."""
+    """What both FMI versions share: model description, extraction, the log, status
+    checks and the rules for shutting an instance down."""
 
     def __init__(self, path, name, model_description=None, on_log=None):
         self.path, self.name = Path(path), name
@@ -43,18 +73,40 @@ class BaseSlave:
         self._dir = tempfile.mkdtemp(prefix=f"fmu_{name}_")
         self.unzipdir = extract(str(path), unzipdir=self._dir)
         self.time = None
+        self._instantiated = False
         self.worst = 0  # worst status seen: after error only freeing is allowed, after fatal nothing
 
     def _logged(self, status, category, message):
+        category = (category or b"").decode(errors="replace")
+        message = (message or b"").decode(errors="replace")
         self.log.append((status, message))
         if self.on_log:
             self.on_log(self, status, category, message)
+
+    def _call(self, what, fn, *args):
+        """One of fmpy's wrapped calls; fmpy raises on a failed status, we say which."""
+        try:
+            return fn(*args)
+        except Exception as e:
+            status = getattr(e, "status", 3)
+            self.check(what, status if status > 1 else 3, self.time)
 
     def check(self, call, status, time=None):
         if status > 1:
             self.worst = max(self.worst, status)
             raise FMIError(self, call, status, time)
         return status
+
+    def terminate_and_free(self):
+        """FMI: after a fatal status no call is allowed (the library stays loaded); after an
+        error, only freeing the instance."""
+        if self._instantiated and self.worst < 4:
+            self._instantiated = False
+            try:
+                if self.worst < 3:
+                    self.fmu.terminate()
+            finally:
+                self.fmu.freeInstance()
 
     def close(self):
         try:
