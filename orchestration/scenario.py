@@ -282,7 +282,7 @@ def resolve(data, source, build_missing=True):
     for cname, comp in comps.items():
         path = Path(str(comp["fmu"]))
         if build_missing:
-            _build_if_ours(path)
+            build_if_ours(path)
         if not path.exists():
             raise ScenarioError(f"{where('components', cname, 'fmu')}: components.{cname}.fmu: no FMU file {path}")
         try:
@@ -446,7 +446,7 @@ def _check_once_per_process(fmus, mds, where):
             seen[key] = cname
 
 
-def _build_if_ours(path):
+def build_if_ours(path):
     """A path into this project's build/fmus/ is built on the fly when missing or stale."""
     from . import build
     try:

@@ -217,6 +217,20 @@ BAD = {
 }
 
 
+def test_type_mismatch_is_bad_input(fmus, third_party, tmp_path, capsys):
+    p = scenario(tmp_path, f"""step: 0.1
+stop_time: 1.0
+components:
+  pump: {{fmu: {third_party['FailingAt']}}}
+  plant: {{fmu: BUILD/UnderwaterVehicle.fmu}}
+connections:
+  - pump.steps -> plant.tau[1]
+""")
+    assert cli.main([str(p), "--quiet"]) == 2
+    assert "pump.steps (Integer) -> plant.tau[1] (Real): only Real/Float64 signals are connected" in \
+        capsys.readouterr().err
+
+
 @pytest.mark.parametrize("case", sorted(BAD))
 def test_bad_input_is_one_clear_line_and_writes_nothing(fmus, tmp_path, capsys, case):
     text, words, line = BAD[case]

@@ -91,6 +91,18 @@ def sensor_run(fmus, unzipped, seed, n, sigmas=TABLE1, truth=None):
     return np.array(out)
 
 
+def test_sensors_fmu_alone_through_simulate_fmu(fmus):
+    """Constant truth, no noise: every sample equals it; with Table 1's position noise on x the
+    samples scatter around it by about 1 mm."""
+    truth = {"eta_true[1]": 2.0, "eta_dot_true[2]": -0.5, "eta_ddot_true[6]": 0.25}
+    res = simulate_fmu(str(fmus["NavigationSensors"]), stop_time=1.0, output_interval=0.01, start_values=truth,
+                       output=["eta[1]", "eta_dot[2]", "eta_ddot[6]"])
+    assert set(res["eta[1]"]) == {2.0} and set(res["eta_dot[2]"]) == {-0.5} and set(res["eta_ddot[6]"]) == {0.25}
+    noisy = simulate_fmu(str(fmus["NavigationSensors"]), stop_time=10.0, output_interval=0.01,
+                         start_values={**truth, "sigma_eta[1]": 1e-3}, output=["eta[1]"])["eta[1]"][1:]
+    assert abs(np.mean(noisy) - 2.0) < 4e-3 / math.sqrt(len(noisy)) and 0.9e-3 < np.std(noisy) < 1.1e-3
+
+
 def test_sensors_pass_through_without_noise(fmus, unzipped):
     truth = {"eta_true[2]": 3.5, "eta_dot_true[6]": -0.25, "eta_ddot_true[1]": 1e-3}
     out = sensor_run(fmus, unzipped, 0, 3, sigmas={}, truth=truth)

@@ -19,7 +19,9 @@ DEFAULT_SUITE = ROOT / "scenarios" / "validation" / "suite.yaml"
 def validate(fmu, map_path=None, suite_path=None, sample_period=None, out=None, jobs=None, log=print):
     """Returns (report dict, exit code). Bad input raises BadInput (exit code 2)."""
     from .. import build
+    from ..scenario import build_if_ours
     fmu = Path(fmu)
+    build_if_ours(fmu)  # build/fmus/TDCController.fmu from a clean checkout
     if not fmu.exists():
         raise BadInput(f"{fmu}: no such FMU file")
     spec = controller_spec(fmu, map_path)
