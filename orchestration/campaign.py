@@ -1,9 +1,15 @@
-"""Many scenarios at once, each in its own process (local processes by default).
+"""Many scenarios at once: local processes by default, a Dask cluster when one machine is
+not enough.
 
-    results = run_many(paths, out_root, jobs=None)   # -> [CaseResult], in the order given
+    results = run_many(paths, out_root, jobs=None)                       # local processes
+    results = run_many(paths, out_root, scheduler="tcp://10.0.0.5:8786")  # a Dask cluster
 
-A scenario that is bad input or fails is reported in its CaseResult and the others run
-on. Runs are independent and deterministic, so the results do not depend on ``jobs``.
+Either way each run is ``run_case`` in a fresh or reused worker process, and returns a
+CaseResult; a scenario that is bad input or fails is reported there and the others run on.
+Runs are independent and deterministic, so the results do not depend on where they ran.
+Dask workers need this project installed and the scenario, FMU and output folders at the
+same paths as here (a shared filesystem); restart them after rebuilding the FMUs
+(pythonfmu's module cache keeps a loaded FMU's code for the life of a process).
 """
 import multiprocessing
 import os
@@ -42,8 +48,9 @@ def run_case(path, out_root, overrides=()):
                       result.error)
 
 
-def run_many(paths, out_root, jobs=None, overrides=(), quiet=False):
-    paths = [Path(p) for p in paths]
+def run_many(paths, out_root, jobs=None, overrides=(), quiet=False, scheduler=None):
+    paths = [Path(p).resolve() for p in paths]
+    out_root = Path(out_root).resolve()
     jobs = max(1, min(jobs or os.cpu_count() or 1, len(paths)))
     from . import build
     build.build()  # once, before the workers: they must not race to build the same FMU
@@ -52,7 +59,9 @@ def run_many(paths, out_root, jobs=None, overrides=(), quiet=False):
         from tqdm import tqdm
         bar = tqdm(total=len(paths), unit="run", leave=False, file=sys.stderr)
     results = {}
-    if jobs == 1:
+    if scheduler:
+        results = _on_dask(paths, out_root, overrides, scheduler, bar)
+    elif jobs == 1:
         for p in paths:
             results[p] = run_case(p, out_root, overrides)
             bar and bar.update(1)
@@ -70,3 +79,40 @@ def run_many(paths, out_root, jobs=None, overrides=(), quiet=False):
     if bar:
         bar.close()
     return [results[p] for p in paths]
+
+
+def _on_dask(paths, out_root, overrides, scheduler, bar):
+    try:
+        from distributed import Client, as_completed as dask_completed
+    except ImportError:
+        raise RuntimeError("--scheduler needs Dask: pip install 'tdc-cosim[dask]'")
+    results = {}
+    with Client(scheduler, timeout="30s") as client:
+        futures = {client.submit(run_case, p, out_root, tuple(overrides), pure=False, key=f"run-{p.stem}-{i}"): p
+                   for i, p in enumerate(paths)}
+        for f in dask_completed(futures):
+            p = futures[f]
+            try:
+                results[p] = f.result()
+            except Exception as e:  # a worker that died: report it, keep the rest
+                results[p] = CaseResult(p.stem, str(p), "", error=f"worker failed: {e!r}")
+            bar and bar.update(1)
+    return results
+
+
+def summary_table(results, out):
+    """campaign.csv (one row per run: name, error, the tracking metrics) and campaign.json."""
+    import csv
+    import json
+    from dataclasses import asdict
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    keys = ["position_error_max_m", "position_error_rms_m", "attitude_error_max_rad", "attitude_error_rms_rad"]
+    with open(out / "campaign.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["name", "file", "error"] + keys)
+        for r in results:
+            tr = r.metrics.get("tracking", {})
+            w.writerow([r.name, r.file, r.error or ""] + [repr(tr[k]) if k in tr else "" for k in keys])
+    (out / "campaign.json").write_text(json.dumps([asdict(r) for r in results], indent=1) + "\n")
+    return out / "campaign.csv"

@@ -10,7 +10,8 @@ from pathlib import Path
 USAGE = """orchestrate.py SCENARIO.yaml [--set KEY=VALUE ...] [--out DIR] [--mat] [--quiet]
        orchestrate.py build [--force] [NAME ...]
        orchestrate.py describe FMU ...
-       orchestrate.py report FOLDER --out DIR [--jobs N]
+       orchestrate.py report FOLDER --out DIR [--jobs N | --scheduler tcp://HOST:PORT]
+       orchestrate.py campaign SCENARIO_OR_FOLDER ... --out DIR [--jobs N | --scheduler tcp://HOST:PORT]
        orchestrate.py validate CONTROLLER.fmu [--map MAP.yaml] [--suite SUITE.yaml] [--out DIR]
        orchestrate.py export-ssp SCENARIO.yaml -o SYSTEM.ssp
        orchestrate.py SYSTEM.ssp [--set KEY=VALUE ...]
@@ -25,6 +26,8 @@ commands:
   describe        print the port tables of FMUs as Markdown
   report          run every scenario of a folder in parallel processes and write a report
                   (figures, tables, the paper's claims measured)
+  campaign        run many scenarios (files, or folders of them) in local processes or on a
+                  Dask cluster; each run's results and a campaign.csv summary in --out
   validate        check a controller FMU and run it against the reference plants
                   (docs/validation.md); exit 0 pass, 1 fail, 2 bad input
   export-ssp      write a scenario as an SSP 1.0 archive (SystemStructure.ssd and the FMUs),
@@ -146,20 +149,51 @@ def cmd_describe(argv):
     return 0
 
 
+def _parallel_options(p):
+    p.add_argument("--jobs", type=int, help="parallel local processes (default: the machine's cores)")
+    p.add_argument("--scheduler", help="run on a Dask cluster instead: the scheduler's address, tcp://HOST:PORT")
+    p.add_argument("--quiet", action="store_true")
+    p.add_argument("--debug", action="store_true")
+
+
+def cmd_campaign(argv):
+    p = argparse.ArgumentParser(prog="orchestrate.py campaign", description="Run many scenarios.")
+    p.add_argument("scenarios", nargs="+", help="scenario files, or folders of them (_*.yaml are partials)")
+    p.add_argument("--out", required=True, help="each run's results in OUT/<name>/, the summary in OUT/campaign.csv")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override in every run")
+    _parallel_options(p)
+    args = p.parse_args(argv)
+    from .campaign import run_many, scenario_files, summary_table
+    paths = []
+    for item in args.scenarios:
+        if Path(item).is_dir():
+            paths += scenario_files(item)
+        elif Path(item).exists():
+            paths.append(Path(item))
+        else:
+            raise BadInput(f"{item}: no such scenario file or folder")
+    if not paths:
+        raise BadInput(f"{' '.join(args.scenarios)}: no scenarios to run")
+    results = run_many(paths, args.out, args.jobs, args.set, args.quiet, args.scheduler)
+    table = summary_table(results, args.out)
+    failed = [r for r in results if r.error]
+    print(f"{len(results) - len(failed)} of {len(results)} runs finished; summary in {table}"
+          + "".join(f"\n  {r.name}: {r.error}" for r in failed))
+    return 1 if failed else 0
+
+
 def cmd_report(argv):
     p = argparse.ArgumentParser(prog="orchestrate.py report", description="Run a folder of scenarios and report.")
     p.add_argument("folder", help="a folder of scenarios (files named _*.yaml are partials, not run)")
     p.add_argument("--out", required=True, help="where README.md and the figures go")
     p.add_argument("--runs", help="where the runs' results go (default results/report-<folder>)")
-    p.add_argument("--jobs", type=int, help="parallel processes (default: the machine's cores)")
-    p.add_argument("--quiet", action="store_true")
-    p.add_argument("--debug", action="store_true")
+    _parallel_options(p)
     args = p.parse_args(argv)
     if not Path(args.folder).is_dir():
         raise BadInput(f"{args.folder}: not a folder of scenarios")
     from .report import generate
     try:
-        readme, failed = generate(args.folder, args.out, args.runs, args.jobs, args.quiet)
+        readme, failed = generate(args.folder, args.out, args.runs, args.jobs, args.quiet, args.scheduler)
     except ValueError as e:
         raise BadInput(str(e))
     print(f"wrote {readme}" + (f"; {len(failed)} run(s) failed: " + ", ".join(c.name for c in failed) if failed else ""))
@@ -208,7 +242,7 @@ def cmd_export_ssp(argv):
     return 0
 
 
-COMMANDS = {"export-ssp": cmd_export_ssp, "run": cmd_run, "build": cmd_build, "describe": cmd_describe, "report": cmd_report,
+COMMANDS = {"campaign": cmd_campaign, "export-ssp": cmd_export_ssp, "run": cmd_run, "build": cmd_build, "describe": cmd_describe, "report": cmd_report,
             "validate": cmd_validate}
 
 

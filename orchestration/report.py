@@ -41,13 +41,13 @@ class Run:
         return np.linalg.norm(e[:, :3], axis=1), np.linalg.norm(e[:, 3:], axis=1)
 
 
-def generate(folder, out, runs_dir=None, jobs=None, quiet=False):
+def generate(folder, out, runs_dir=None, jobs=None, quiet=False, scheduler=None):
     folder, out = Path(folder), Path(out)
     paths = scenario_files(folder)
     if not paths:
         raise ValueError(f"{folder}: no scenarios (*.yaml not starting with '_')")
     runs_dir = Path(runs_dir or ROOT / "results" / f"report-{folder.resolve().name}")
-    cases = run_many(paths, runs_dir, jobs, quiet=quiet)
+    cases = run_many(paths, runs_dir, jobs, quiet=quiet, scheduler=scheduler)
     failed = [c for c in cases if c.error]
     runs = {c.name: Run(c) for c in cases if not c.error}
     out.mkdir(parents=True, exist_ok=True)

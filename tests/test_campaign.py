@@ -1,0 +1,78 @@
+"""Campaigns: many runs in local processes, or on a Dask cluster that the test starts on
+the loopback address; the results do not depend on where a run ran."""
+import csv
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from orchestration import cli
+
+ROOT = Path(__file__).resolve().parent.parent
+PAPER = ROOT / "scenarios" / "paper"
+SHORT = ["--set", "stop_time=2.0"]
+CASES = [PAPER / "helix_lambda0.01.yaml", PAPER / "helix_lambda0.1.yaml", PAPER / "helix_lambda0.1_current_noise.yaml"]
+
+
+@pytest.fixture(scope="module")
+def local(fmus, tmp_path_factory):
+    out = tmp_path_factory.mktemp("local")
+    assert cli.main(["campaign", *map(str, CASES), "--out", str(out), "--jobs", "2", "--quiet"] + SHORT) == 0
+    return out
+
+
+def test_campaign_writes_every_run_and_a_summary(local):
+    rows = list(csv.DictReader(open(local / "campaign.csv")))
+    assert [r["name"] for r in rows] == [c.stem for c in CASES]
+    assert all(not r["error"] and float(r["position_error_max_m"]) > 0 for r in rows)
+    assert all((local / c.stem / "results.csv").exists() for c in CASES)
+    assert len(json.loads((local / "campaign.json").read_text())) == 3
+
+
+@pytest.fixture(scope="module")
+def dask_scheduler(tmp_path_factory):
+    """A real Dask scheduler and two worker processes on 127.0.0.1, stopped afterwards."""
+    d = tmp_path_factory.mktemp("dask")
+    sched_file = d / "scheduler.json"
+    procs = [subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
+                               "--port", "0", "--no-dashboard", "--scheduler-file", str(sched_file)],
+                              cwd=d, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    for _ in range(300):
+        if sched_file.exists() and sched_file.stat().st_size:
+            break
+        time.sleep(0.1)
+    address = json.loads(sched_file.read_text())["address"]
+    assert address.startswith("tcp://127.0.0.1:")
+    procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address, "--nworkers", "2",
+                                   "--nthreads", "1", "--host", "127.0.0.1", "--no-dashboard"],
+                                  cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+    from distributed import Client
+    with Client(address, timeout="60s") as c:
+        c.wait_for_workers(2, timeout=120)
+    yield address
+    for p in reversed(procs):
+        p.terminate()
+    for p in procs:
+        try:
+            p.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            p.kill()
+
+
+def test_the_same_campaign_on_a_dask_cluster_gives_the_same_results(local, dask_scheduler, tmp_path):
+    assert cli.main(["campaign", *map(str, CASES), "--out", str(tmp_path), "--scheduler", dask_scheduler,
+                     "--quiet"] + SHORT) == 0
+    for c in CASES:
+        assert (tmp_path / c.stem / "results.csv").read_bytes() == (local / c.stem / "results.csv").read_bytes()
+
+
+def test_a_bad_scenario_in_a_campaign_is_reported_and_the_others_run(fmus, tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(f"extends: {PAPER / '_base.yaml'}\nstep: -1\n")
+    assert cli.main(["campaign", str(bad), str(CASES[0]), "--out", str(tmp_path / "out"), "--jobs", "1",
+                     "--quiet"] + SHORT) == 1
+    assert "bad: bad input" in capsys.readouterr().out
+    assert (tmp_path / "out" / CASES[0].stem / "results.csv").exists()
