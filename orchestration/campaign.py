@@ -58,46 +58,52 @@ def run_many(paths, out_root, jobs=None, overrides=(), quiet=False, scheduler=No
     if not quiet and sys.stderr.isatty():
         from tqdm import tqdm
         bar = tqdm(total=len(paths), unit="run", leave=False, file=sys.stderr)
-    results = {}
     if scheduler:
         results = _on_dask(paths, out_root, overrides, scheduler, bar)
     elif jobs == 1:
+        results = {}
         for p in paths:
             results[p] = run_case(p, out_root, overrides)
             bar and bar.update(1)
     else:
         # spawn: a fresh interpreter per worker, no FMU state inherited from this process
         with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
-            futures = {pool.submit(run_case, p, out_root, overrides): p for p in paths}
-            for f in as_completed(futures):
-                p = futures[f]
-                try:
-                    results[p] = f.result()
-                except Exception as e:  # a worker that died: report it, keep the rest
-                    results[p] = CaseResult(p.stem, str(p), "", error=f"worker failed: {e!r}")
-                bar and bar.update(1)
+            results = _collect({pool.submit(run_case, p, out_root, overrides): p for p in paths}, as_completed, bar)
     if bar:
         bar.close()
     return [results[p] for p in paths]
+
+
+class CampaignError(RuntimeError):
+    pass
+
+
+def _collect(futures, completed, bar):
+    """{path: CaseResult} as the futures (concurrent.futures or Dask) finish."""
+    results = {}
+    for f in completed(futures):
+        p = futures[f]
+        try:
+            results[p] = f.result()
+        except Exception as e:  # a worker that died: report it, keep the rest
+            results[p] = CaseResult(p.stem, str(p), "", error=f"worker failed: {e!r}")
+        bar and bar.update(1)
+    return results
 
 
 def _on_dask(paths, out_root, overrides, scheduler, bar):
     try:
         from distributed import Client, as_completed as dask_completed
     except ImportError:
-        raise RuntimeError("--scheduler needs Dask: pip install 'tdc-cosim[dask]'")
-    results = {}
-    with Client(scheduler, timeout="30s") as client:
+        raise CampaignError("--scheduler needs Dask: pip install -e '.[dask]'")
+    try:
+        client = Client(scheduler, timeout="10s")  # distributed retries a refused connection until then
+    except (OSError, TimeoutError) as e:
+        raise CampaignError(f"cannot reach the Dask scheduler at {scheduler}: {e}")
+    with client:
         futures = {client.submit(run_case, p, out_root, tuple(overrides), pure=False, key=f"run-{p.stem}-{i}"): p
                    for i, p in enumerate(paths)}
-        for f in dask_completed(futures):
-            p = futures[f]
-            try:
-                results[p] = f.result()
-            except Exception as e:  # a worker that died: report it, keep the rest
-                results[p] = CaseResult(p.stem, str(p), "", error=f"worker failed: {e!r}")
-            bar and bar.update(1)
-    return results
+        return _collect(futures, dask_completed, bar)
 
 
 def summary_table(results, out):

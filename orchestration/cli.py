@@ -255,11 +255,12 @@ def main(argv=None):
     rest = argv[1:] if command else argv
     command = command or cmd_run
     debug = "--debug" in argv
-    from .scenario import ScenarioError
     from .build import BuildError
+    from .campaign import CampaignError
+    from .scenario import ScenarioError
     try:
         return command(rest)
-    except (ScenarioError, BadInput, BuildError) as e:
+    except (ScenarioError, BadInput, BuildError, CampaignError) as e:
         if debug:
             raise
         print(f"error: {e}", file=sys.stderr)

@@ -25,7 +25,8 @@ class Component:
     def __init__(self, name, slave, step_multiple=1):
         self.name, self.slave, self.step_multiple = name, slave, step_multiple
         self.output_names, self.input_names = [], []
-        self.links = []  # (source component, source indices, own input indices, factor, offset)
+        self._pending = []  # connections as added: (source, source index, input index, factor, offset)
+        self.links = []     # the same grouped per source, ready for gather()
         self.record_after_step = False
 
     def need_output(self, var):
@@ -79,7 +80,6 @@ class Execution:
 
     def add_component(self, name, slave, step_multiple=1):
         c = Component(name, slave, step_multiple)
-        c._pending = []
         self.components[name] = c
         return c
 

@@ -76,3 +76,13 @@ def test_a_bad_scenario_in_a_campaign_is_reported_and_the_others_run(fmus, tmp_p
                      "--quiet"] + SHORT) == 1
     assert "bad: bad input" in capsys.readouterr().out
     assert (tmp_path / "out" / CASES[0].stem / "results.csv").exists()
+
+
+def test_an_unreachable_scheduler_is_one_clear_line(fmus, tmp_path, capsys):
+    import socket
+    with socket.socket() as s:  # a loopback port nothing listens on
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    assert cli.main(["campaign", str(CASES[0]), "--out", str(tmp_path), "--scheduler", f"tcp://127.0.0.1:{port}",
+                     "--quiet"]) == 2
+    assert f"cannot reach the Dask scheduler at tcp://127.0.0.1:{port}" in capsys.readouterr().err

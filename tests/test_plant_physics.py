@@ -168,6 +168,20 @@ def test_full_model_matches_an_independent_matrix_model_under_solve_ivp():
     assert np.allclose(sim.eta_ddot, eta_ddot_fd, atol=1e-6)
 
 
+def test_coriolis_forms_agree_and_do_no_work():
+    """Fossen's m2c(M, nu) equals the textbook C_RB + C_A of the matrix model; the expanded
+    coriolis_times used in the RK4 equals m2c(M, nu) nu; and nu^T C(nu) nu = 0."""
+    from fmus.common.kinetics import coriolis_times, m2c
+    p = reference_vehicle()
+    p.update(r_g=[0.02, -0.01, 0.05])
+    veh, ref = Vehicle(**p), MatrixModel(p)
+    nu = np.array([0.7, -0.2, 0.3, 0.1, -0.4, 0.25])
+    C = np.array(m2c(veh.M, list(nu)))
+    assert np.allclose(C, ref.C(nu), atol=1e-12)
+    assert np.allclose(coriolis_times(veh.M_sym, list(nu)), C @ nu, atol=1e-12)
+    assert abs(nu @ C @ nu) < 1e-12
+
+
 def test_vehicle_in_a_current_ends_up_drifting_with_the_water():
     v_c = [0.7071, 0.7071, 0.0]
     sim = VehicleSimulation(vehicle(), [0.0] * 6, [0.0] * 6)

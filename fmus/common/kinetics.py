@@ -4,7 +4,7 @@ M nu_r' + C(nu_r) nu_r + D(nu_r) nu_r + g(eta) = tau,   nu_r = nu - nu_c.
 """
 import math
 
-from .linalg import Smtrx, block, matmul, transpose
+from .linalg import Smtrx, block, matmul
 
 
 def MRB(m, r_g, I_g):
@@ -96,6 +96,3 @@ def is_positive_definite(M):
                 L[i][j] = s / L[j][j]
     return True
 
-
-__all__ = ["MRB", "MA_diag", "m2c", "coriolis_times", "damping_times", "gvect",
-           "symmetric", "is_positive_definite", "transpose"]

@@ -9,11 +9,6 @@ def Smtrx(a):
             [-a[1], a[0], 0.0]]
 
 
-def cross(a, b):
-    return [a[1] * b[2] - a[2] * b[1],
-            a[2] * b[0] - a[0] * b[2],
-            a[0] * b[1] - a[1] * b[0]]
-
 
 def matvec(A, x):
     return [sum(a * b for a, b in zip(row, x)) for row in A]
@@ -24,17 +19,11 @@ def matmul(A, B):
     return [[sum(a * b for a, b in zip(row, col)) for col in Bt] for row in A]
 
 
-def transpose(A):
-    return [list(col) for col in zip(*A)]
-
 
 def block(A11, A12, A21, A22):
     """[[A11, A12], [A21, A22]] from four 3x3 blocks."""
     return [r1 + r2 for r1, r2 in zip(A11, A12)] + [r1 + r2 for r1, r2 in zip(A21, A22)]
 
-
-def sub_block(A, rows, cols):
-    return [[A[i][j] for j in cols] for i in rows]
 
 
 def inverse(A):
