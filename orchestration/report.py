@@ -12,7 +12,7 @@ import numpy as np
 import yaml
 
 from .campaign import run_many, scenario_files
-from .metrics import AXES, rms, summarize, tracking_errors
+from .metrics import AXES, condition_26, rms, summarize, tracking_errors
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -370,14 +370,12 @@ Position and attitude: the Euclidean norms of the (x, y, z) and (phi, theta, psi
 
 # -- the robustness report ---------------------------------------------------------------
 
-def condition_26(plant_added_mass_scale):
-    """Eigenvalues of I - M^-1 M_bar with M_bar = M_RB, for added mass scaled by k."""
-    from fmus.common.kinetics import MA_diag, MRB
+def rigid_body_condition_26(k):
+    """Condition (26) with M_bar = M_RB (eqs. 27-30) on the plant with added mass x k: real parts."""
+    from fmus.common.kinetics import MRB
     from fmus.common.spheroid import reference_vehicle
     v = reference_vehicle()
-    Mrb = np.array(MRB(v["m"], v["r_g"], v["I"]))
-    Ma = np.array(MA_diag([plant_added_mass_scale * a for a in v["added_mass"]]))
-    return np.sort(np.linalg.eigvals(np.eye(6) - np.linalg.solve(Mrb + Ma, Mrb)).real)
+    return np.array([z.real for z in condition_26(MRB(v["m"], v["r_g"], v["I"]), k)])
 
 
 def robustness_report(runs, out):
@@ -422,8 +420,8 @@ def robustness_report(runs, out):
             claims.append(f"- lambda = {l} s: computed-torque / TDC error ratios (position, attitude): " +
                           "; ".join(f"{p}: {g(a)}, {g(b)}" for p, a, b in ratios) +
                           f" (**{'all at least 10' if ok else 'not all at least 10'}**).")
-    eig = "\n".join(f"| added mass x{k} | " + ", ".join(g(v, 4) for v in condition_26(k)) +
-                    f" | {'yes' if np.all(np.abs(condition_26(k)) < 1) else 'no'} |" for k in (0.5, 1.0, 1.5))
+    eig = "\n".join(f"| added mass x{k} | " + ", ".join(g(v, 4) for v in rigid_body_condition_26(k)) +
+                    f" | {'yes' if np.all(np.abs(rigid_body_condition_26(k)) < 1) else 'no'} |" for k in (0.5, 1.0, 1.5))
     # figures: largest position errors per case, and the errors on the x1.5 plant
     fig, axes = plt.subplots(1, len(lams), figsize=(4.2 * len(lams), 3.8), sharey=True, squeeze=False)
     for ax, l in zip(axes[0], lams):

@@ -161,13 +161,13 @@ def load(path, overrides=()):
     data, source = _load_merged(path, [])
     data.setdefault("name", path.stem)
     for item in overrides:
-        apply_set(data, item, path)
+        apply_set(data, item)
     _check_schema(data, path, source)
     data["_file"] = str(path)
     return data, source
 
 
-def apply_set(data, item, file):
+def apply_set(data, item):
     """``--set key=value``: a top-level key (``step=0.1``, ``metrics.actual=plant.eta``)
     or a component's parameter (``plant.current[1]=0.5``, ``controller.Kp=[1,2,3,4,5,6]``)."""
     if "=" not in item:

@@ -211,7 +211,7 @@ def load(path, overrides=()):
         if ours.get(key) is not None:
             data[key] = ours[key]
     for item in overrides:
-        apply_set(data, item, path)
+        apply_set(data, item)
     for key, what in (("step", "no step size (no osp:FixedStepAlgorithm annotation): give --set step=H"),
                       ("stop_time", "no stop time (DefaultExperiment stopTime): give --set stop_time=T")):
         if key not in data:

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
-from scipy.spatial.transform import Rotation
 
+from reference_model import MatrixModel
 from fmi_helpers import FMICallException, SingleFMU, closed_loop, tracking_errors, vec
 from fmus.common.control import TimeDelayControl
 from fmus.common.spheroid import reference_vehicle, rigid_body_diagonal
@@ -19,10 +19,7 @@ CONTROLLERS = ["TDCController", "PDController", "ComputedTorqueController"]
 
 
 def J_numpy(eta):
-    R = Rotation.from_euler("ZYX", [eta[5], eta[4], eta[3]]).as_matrix()
-    Rx, Ry = (Rotation.from_euler(a, v).as_matrix() for a, v in (("x", eta[3]), ("y", eta[4])))
-    Tinv = np.column_stack([[1, 0, 0], Rx.T @ [0, 1, 0], Rx.T @ Ry.T @ [0, 0, 1]])
-    return np.block([[R, np.zeros((3, 3))], [np.zeros((3, 3)), np.linalg.inv(Tinv)]])
+    return MatrixModel(reference_vehicle()).J(eta)
 
 
 @pytest.mark.parametrize("name", CONTROLLERS)

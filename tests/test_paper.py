@@ -152,7 +152,7 @@ def test_condition_26_holds_for_every_added_mass():
     """Eqs. (27)-(30): the eigenvalues of I - M^-1 M_RB are real, in [0, 1), equal to k a / (m + k a)
     per axis for a diagonal M_A and the CG at the origin."""
     from fmus.common.spheroid import reference_vehicle, rigid_body_diagonal
-    from orchestration.report import condition_26
+    from orchestration.report import rigid_body_condition_26 as condition_26
     v = reference_vehicle()
     m = rigid_body_diagonal(v)
     for k in (0.5, 1.0, 1.5, 10.0):

@@ -10,6 +10,7 @@ from scipy.spatial.transform import Rotation
 from fmus.common import kinematics as kin
 from fmus.common.spheroid import lamb_k_factors, reference_vehicle
 from fmus.common.vehicle import ModelError, Vehicle, VehicleSimulation
+from reference_model import MatrixModel
 
 
 def vehicle(**over):
@@ -85,59 +86,6 @@ def test_constant_surge_thrust_reaches_the_drag_balance_speed():
     assert sim.nu[0] == pytest.approx(u_star, rel=1e-6)
 
 
-class MatrixModel:
-    """Fossen's model written independently with numpy: R from scipy's rotations,
-    T from its definition, C_RB and C_A from their textbook expressions, and the
-    relative velocity nu_r as the state (so the current's rotation term is implied)."""
-
-    def __init__(self, p):
-        S = lambda a: np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
-        self.S = S
-        m, r_g = p["m"], np.array(p["r_g"])
-        I_o = np.diag(p["I"]) - m * S(r_g) @ S(r_g)
-        self.m, self.r_g, self.I_o = m, r_g, I_o
-        self.MRB = np.block([[m * np.eye(3), -m * S(r_g)], [m * S(r_g), I_o]])
-        self.MA = np.diag(p["added_mass"])
-        self.M = self.MRB + self.MA
-        self.p = p
-
-    def R(self, eta):
-        return Rotation.from_euler("ZYX", [eta[5], eta[4], eta[3]]).as_matrix()
-
-    def T(self, eta):
-        Rx = Rotation.from_euler("x", eta[3]).as_matrix()
-        Ry = Rotation.from_euler("y", eta[4]).as_matrix()
-        # omega = e1 phi' + Rx^T e2 theta' + Rx^T Ry^T e3 psi'
-        Tinv = np.column_stack([[1, 0, 0], Rx.T @ [0, 1, 0], Rx.T @ Ry.T @ [0, 0, 1]])
-        return np.linalg.inv(Tinv)
-
-    def C(self, nu):
-        S, m, r_g = self.S, self.m, self.r_g
-        v1, v2 = nu[:3], nu[3:]
-        A = -m * S(v1) - m * S(S(v2) @ r_g)
-        CRB = np.block([[np.zeros((3, 3)), A], [A, m * S(S(v1) @ r_g) - S(self.I_o @ v2)]])
-        a = np.diag(self.MA)
-        B = -S(a[:3] * v1)
-        CA = np.block([[np.zeros((3, 3)), B], [B, -S(a[3:] * v2)]])
-        return CRB + CA
-
-    def g(self, eta):
-        p = self.p
-        R = self.R(eta)
-        f_g = R.T @ [0, 0, p["W"]]      # weight, body axes
-        f_b = R.T @ [0, 0, -p["B"]]     # buoyancy
-        return -np.concatenate([f_g + f_b, np.cross(p["r_g"], f_g) + np.cross(p["r_b"], f_b)])
-
-    def rhs(self, t, x, tau, v_c):
-        eta, nu_r = x[:6], x[6:]
-        R = self.R(eta)
-        nu = nu_r + np.concatenate([R.T @ v_c, np.zeros(3)])
-        D = np.diag(self.p["D_lin"]) + np.diag(self.p["D_quad"]) * np.abs(nu_r)
-        nu_r_dot = np.linalg.solve(self.M, tau - self.C(nu_r) @ nu_r - D @ nu_r - self.g(eta))
-        eta_dot = np.concatenate([R @ nu[:3], self.T(eta) @ nu[3:]])
-        return np.concatenate([eta_dot, nu_r_dot])
-
-
 def test_full_model_matches_an_independent_matrix_model_under_solve_ivp():
     p = reference_vehicle()
     p.update(r_g=[0.02, -0.01, 0.05], r_b=[0.0, 0.0, -0.02], W=p["W"] * 1.01)
@@ -196,15 +144,14 @@ def test_jacobian_helpers_against_numpy():
     eta = [0.0, 0.0, 0.0, 0.3, -0.4, 2.0]
     nu = [0.5, -0.2, 0.1, 0.3, -0.1, 0.2]
     ref = MatrixModel(reference_vehicle())
-    J = np.block([[ref.R(eta), np.zeros((3, 3))], [np.zeros((3, 3)), ref.T(eta)]])
+    J = ref.J(eta)
     assert np.allclose(kin.J_times(eta, nu), J @ nu, atol=1e-14)
     assert np.allclose(kin.Jinv_times(eta, nu), np.linalg.solve(J, nu), atol=1e-14)
     # J' by differentiating J(eta(t)) along eta' = J nu
     h = 1e-6
     e = np.array(eta)
     ed = J @ nu
-    Jp = lambda e: np.block([[ref.R(e), np.zeros((3, 3))], [np.zeros((3, 3)), ref.T(e)]])
-    Jdot = (Jp(e + h * ed) - Jp(e - h * ed)) / (2 * h)
+    Jdot = (ref.J(e + h * ed) - ref.J(e - h * ed)) / (2 * h)
     assert np.allclose(kin.Jdot_times(eta, nu, nu), Jdot @ nu, atol=1e-8)
 
 

@@ -2,8 +2,9 @@
 docs/interfaces.md, the sample-period check and the zero-order hold of tau."""
 from pythonfmu.default_experiment import DefaultExperiment
 
-from .slavebase import (POSE_ACC_UNITS, POSE_NAMES, POSE_RATE_UNITS, POSE_UNITS, WRENCH_UNITS,
-                        BODY_NAMES, Slave, SlaveError, check_finite)
+from .slavebase import (BODY_NAMES, INERTIA_UNITS, POSE_ACC_UNITS, POSE_NAMES, POSE_RATE_UNITS, POSE_UNITS,
+                        WRENCH_UNITS, Slave, SlaveError, check_finite)
+from .spheroid import reference_vehicle, rigid_body_diagonal
 
 MEASURED = ("eta", "eta_dot", "eta_ddot")
 REFERENCE = ("eta_ref", "eta_ref_dot", "eta_ref_ddot")
@@ -31,6 +32,17 @@ class ControllerSlave(Slave):
         self.vector("tau_max", "parameter", WRENCH_UNITS,
                     [f"saturation |tau|, body {n} (0: none)" for n in BODY_NAMES], [0.0] * 6)
         self.law = None
+
+    def declare_inertia_estimate(self):
+        """M_bar[1..6], the diagonal inertia estimate; defaults to the reference vehicle's M_RB."""
+        self.vector("M_bar", "parameter", INERTIA_UNITS, [f"inertia estimate, diagonal, {n}" for n in BODY_NAMES],
+                    rigid_body_diagonal(reference_vehicle()))
+
+    def checked_inertia_estimate(self):
+        check_finite("M_bar", self.M_bar)
+        if any(v <= 0.0 for v in self.M_bar):
+            raise SlaveError(f"M_bar = {self.M_bar} must be positive")
+        return self.M_bar
 
     def setup(self):
         lam = self.sample_period

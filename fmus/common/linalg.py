@@ -47,3 +47,12 @@ def inverse(A):
 
 def all_finite(values):
     return all(math.isfinite(v) for v in values)
+
+
+def check_finite(name, values, error=ValueError, what=""):
+    """Raise ``error`` naming the first element of ``name`` that is NaN or infinite."""
+    if math.isfinite(sum(values)):  # NaN and inf propagate through the sum: one test per vector
+        return
+    for i, v in enumerate(values, 1):
+        if not math.isfinite(v):
+            raise error(f"{what}{name}[{i}] = {v} is not finite")

@@ -7,12 +7,14 @@ error"): a bad parameter is logged and fails ``exitInitializationMode``; a
 failure during a step is logged and ``doStep`` returns fmi2Discard.
 The maths lives in the other modules of this package, free of FMI.
 """
-import math
+import functools
 import traceback
 from xml.etree.ElementTree import Element, SubElement
 
 from pythonfmu import Fmi2Causality, Fmi2Initial, Fmi2Slave, Fmi2Variability, Integer, Real
 from pythonfmu.enums import Fmi2Status
+
+from .linalg import check_finite as _check_finite
 
 # unit name -> SI base-unit exponents, for <UnitDefinitions>
 UNITS = {
@@ -42,12 +44,7 @@ class SlaveError(ValueError):
     """A problem the FMU reports through its logger; the message names the variable."""
 
 
-def check_finite(name, values):
-    if math.isfinite(sum(values)):  # NaN and inf propagate through the sum: one test per vector
-        return
-    for i, v in enumerate(values, 1):
-        if not math.isfinite(v):
-            raise SlaveError(f"input {name}[{i}] = {v} is not finite")
+check_finite = functools.partial(_check_finite, error=SlaveError, what="input ")  # check_finite(name, values)
 
 
 class Slave(Fmi2Slave):

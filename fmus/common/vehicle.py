@@ -10,7 +10,7 @@ import math
 from . import kinematics as kin
 from .integrators import integrate
 from .kinetics import MA_diag, MRB, coriolis_times, damping_times, gvect, is_positive_definite, symmetric
-from .linalg import all_finite, inverse, matvec
+from .linalg import all_finite, check_finite, inverse, matvec
 
 STATE_LIMIT = 1e6  # |state| beyond this is a blow-up, not a vehicle
 
@@ -20,9 +20,7 @@ class ModelError(ValueError):
 
 
 def _check_finite(name, values):
-    for i, v in enumerate(values, 1):
-        if not math.isfinite(v):
-            raise ModelError(f"{name}[{i}] = {v} is not finite")
+    check_finite(name, values, ModelError)
 
 
 class Vehicle:

@@ -1,8 +1,7 @@
 """FMU shell of the time-delay controller, paper eq. (33) (fmus/common/control.py)."""
 from fmus.common.control import TimeDelayControl
 from fmus.common.controller_slave import ControllerSlave
-from fmus.common.slavebase import INERTIA_UNITS, POSE_NAMES, WRENCH_UNITS, BODY_NAMES, SlaveError, check_finite
-from fmus.common.spheroid import reference_vehicle, rigid_body_diagonal
+from fmus.common.slavebase import BODY_NAMES, WRENCH_UNITS, SlaveError, check_finite
 
 
 class TDCController(ControllerSlave):
@@ -13,9 +12,7 @@ class TDCController(ControllerSlave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        self.vector("M_bar", "parameter", INERTIA_UNITS,
-                    [f"inertia estimate, diagonal, {n}" for n in BODY_NAMES],
-                    rigid_body_diagonal(reference_vehicle()))
+        self.declare_inertia_estimate()
         self.vector("tau_initial", "parameter", WRENCH_UNITS,
                     [f"tau_(-1), the command before the first sample, {n}" for n in BODY_NAMES], [0.0] * 6)
         self.scalar("acceleration_source", "parameter", "",
@@ -25,15 +22,13 @@ class TDCController(ControllerSlave):
                     "loop delays the acceleration", 1, integer=True)
 
     def make_law(self):
-        check_finite("M_bar", self.M_bar)
-        if any(v <= 0.0 for v in self.M_bar):
-            raise SlaveError(f"M_bar = {self.M_bar} must be positive")
+        M_bar = self.checked_inertia_estimate()
         if self.acceleration_source not in (0, 1):
             raise SlaveError(f"acceleration_source = {self.acceleration_source} must be 0 or 1")
         if self.delay_samples < 1:
             raise SlaveError(f"delay_samples = {self.delay_samples} must be at least 1")
         check_finite("tau_initial", self.tau_initial)
-        return TimeDelayControl(self.M_bar, self.Kp, self.Kd, self.sample_period, self.tau_max,
+        return TimeDelayControl(M_bar, self.Kp, self.Kd, self.sample_period, self.tau_max,
                                 self.tau_initial, self.acceleration_source, self.delay_samples)
 
     def initial_output(self):

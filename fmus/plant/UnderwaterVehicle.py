@@ -2,12 +2,11 @@
 fmus/common/vehicle.py; this file only maps FMI variables onto it."""
 from pythonfmu.default_experiment import DefaultExperiment
 
-from fmus.common.slavebase import (BODY_NAMES, INERTIA_UNITS, POSE_ACC_UNITS, POSE_NAMES,
-                                   POSE_RATE_UNITS, POSE_UNITS, WRENCH_UNITS, Slave)
-from fmus.common.spheroid import reference_vehicle
-from fmus.common.vehicle import Vehicle, VehicleSimulation
-
-PARAMETERS = ("m", "I", "r_g", "r_b", "W", "B", "added_mass", "D_lin", "D_quad")
+from fmus.common import vehicle_parameters
+from fmus.common.slavebase import (BODY_NAMES, POSE_ACC_UNITS, POSE_NAMES, POSE_RATE_UNITS, POSE_UNITS,
+                                   WRENCH_UNITS, Slave)
+from fmus.common.vehicle import VehicleSimulation
+from fmus.common.vehicle_parameters import PARAMETERS
 
 
 class UnderwaterVehicle(Slave):
@@ -22,7 +21,6 @@ class UnderwaterVehicle(Slave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        ref = reference_vehicle()
         body = [f"body {n}" for n in BODY_NAMES]
         ned = POSE_NAMES
         self.vector("tau", "input", WRENCH_UNITS, [f"thrust, {n}" for n in body], [0.0] * 6)
@@ -34,28 +32,14 @@ class UnderwaterVehicle(Slave):
         self.vector("nu_dot", "output", POSE_ACC_UNITS, [f"acceleration, {n}" for n in body], [0.0] * 6)
         self.vector("eta_ddot", "output", POSE_ACC_UNITS,
                     [f"d2/dt2 {n} = J' nu + J nu'" for n in ned], [0.0] * 6)
-        self.scalar("m", "parameter", "kg", "mass", ref["m"])
-        self.vector("I", "parameter", ["kg.m2"] * 3,
-                    [f"principal moment of inertia about the CG, {a}" for a in "xyz"], ref["I"])
-        self.vector("r_g", "parameter", ["m"] * 3, [f"centre of gravity, body {a}" for a in "xyz"], ref["r_g"])
-        self.vector("r_b", "parameter", ["m"] * 3, [f"centre of buoyancy, body {a}" for a in "xyz"], ref["r_b"])
-        self.scalar("W", "parameter", "N", "weight", ref["W"])
-        self.scalar("B", "parameter", "N", "buoyancy", ref["B"])
-        self.vector("added_mass", "parameter", INERTIA_UNITS,
-                    [f"added mass -{c}' (positive)" for c in ("X_u", "Y_v", "Z_w", "K_p", "M_q", "N_r")],
-                    ref["added_mass"])
-        self.vector("D_lin", "parameter", ["N.s/m"] * 3 + ["N.m.s/rad"] * 3,
-                    [f"linear damping, {n}" for n in BODY_NAMES], ref["D_lin"])
-        self.vector("D_quad", "parameter", ["N.s2/m2"] * 3 + ["N.m.s2/rad2"] * 3,
-                    [f"quadratic damping, {n}" for n in BODY_NAMES], ref["D_quad"])
+        vehicle_parameters.declare(self)
         self.vector("eta0", "parameter", POSE_UNITS, [f"initial {n}" for n in ned], [0.0] * 6)
         self.vector("nu0", "parameter", POSE_RATE_UNITS, [f"initial velocity, {n}" for n in body], [0.0] * 6)
         self.scalar("h", "parameter", "s", "RK4 step", 0.01)
         self.sim = None
 
     def setup(self):
-        vehicle = Vehicle(**{p: getattr(self, p) for p in PARAMETERS})
-        self.sim = VehicleSimulation(vehicle, self.eta0, self.nu0, self.h)
+        self.sim = VehicleSimulation(vehicle_parameters.vehicle(self), self.eta0, self.nu0, self.h)
         self.sim.set_inputs(self.tau, self.current)
         self.sim.update_outputs()  # the initial outputs see the initial inputs
         self._publish()

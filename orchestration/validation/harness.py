@@ -135,15 +135,10 @@ def condition_26(spec):
     M_bar = inertia_estimate(spec)
     if M_bar is None:
         return None
-    from fmus.common.kinetics import MA_diag, MRB
-    from fmus.common.spheroid import reference_vehicle
-    v = reference_vehicle()
-    Mrb = np.array(MRB(v["m"], v["r_g"], v["I"]))
+    from ..metrics import condition_26 as eigenvalues
     out = []
     for k, label in ((1.0, "nominal"), (0.5, "added mass x0.5"), (1.5, "added mass x1.5")):
-        M = Mrb + np.array(MA_diag([k * a for a in v["added_mass"]]))
-        eig = np.linalg.eigvals(np.eye(6) - np.linalg.solve(M, np.diag(M_bar)))
-        out.append({"plant": label, "eigenvalues": [complex(z).real if abs(complex(z).imag) < 1e-12 else str(z)
-                                                    for z in sorted(eig, key=lambda z: complex(z).real)],
+        eig = eigenvalues(M_bar, k)
+        out.append({"plant": label, "eigenvalues": [z.real if abs(z.imag) < 1e-12 else str(z) for z in eig],
                     "in_unit_disc": bool(np.all(np.abs(eig) < 1.0))})
     return {"M_bar": M_bar, "plants": out}

@@ -1,0 +1,62 @@
+"""Fossen's model written again, independently of fmus/common, for the tests to check
+the project's maths against: numpy matrices, scipy's rotations, textbook expressions."""
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+
+class MatrixModel:
+    """Fossen's model written independently with numpy: R from scipy's rotations,
+    T from its definition, C_RB and C_A from their textbook expressions, and the
+    relative velocity nu_r as the state (so the current's rotation term is implied)."""
+
+    def __init__(self, p):
+        S = lambda a: np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+        self.S = S
+        m, r_g = p["m"], np.array(p["r_g"])
+        I_o = np.diag(p["I"]) - m * S(r_g) @ S(r_g)
+        self.m, self.r_g, self.I_o = m, r_g, I_o
+        self.MRB = np.block([[m * np.eye(3), -m * S(r_g)], [m * S(r_g), I_o]])
+        self.MA = np.diag(p["added_mass"])
+        self.M = self.MRB + self.MA
+        self.p = p
+
+    def R(self, eta):
+        return Rotation.from_euler("ZYX", [eta[5], eta[4], eta[3]]).as_matrix()
+
+    def T(self, eta):
+        Rx = Rotation.from_euler("x", eta[3]).as_matrix()
+        Ry = Rotation.from_euler("y", eta[4]).as_matrix()
+        # omega = e1 phi' + Rx^T e2 theta' + Rx^T Ry^T e3 psi'
+        Tinv = np.column_stack([[1, 0, 0], Rx.T @ [0, 1, 0], Rx.T @ Ry.T @ [0, 0, 1]])
+        return np.linalg.inv(Tinv)
+
+    def C(self, nu):
+        S, m, r_g = self.S, self.m, self.r_g
+        v1, v2 = nu[:3], nu[3:]
+        A = -m * S(v1) - m * S(S(v2) @ r_g)
+        CRB = np.block([[np.zeros((3, 3)), A], [A, m * S(S(v1) @ r_g) - S(self.I_o @ v2)]])
+        a = np.diag(self.MA)
+        B = -S(a[:3] * v1)
+        CA = np.block([[np.zeros((3, 3)), B], [B, -S(a[3:] * v2)]])
+        return CRB + CA
+
+    def g(self, eta):
+        p = self.p
+        R = self.R(eta)
+        f_g = R.T @ [0, 0, p["W"]]      # weight, body axes
+        f_b = R.T @ [0, 0, -p["B"]]     # buoyancy
+        return -np.concatenate([f_g + f_b, np.cross(p["r_g"], f_g) + np.cross(p["r_b"], f_b)])
+
+    def rhs(self, t, x, tau, v_c):
+        eta, nu_r = x[:6], x[6:]
+        R = self.R(eta)
+        nu = nu_r + np.concatenate([R.T @ v_c, np.zeros(3)])
+        D = np.diag(self.p["D_lin"]) + np.diag(self.p["D_quad"]) * np.abs(nu_r)
+        nu_r_dot = np.linalg.solve(self.M, tau - self.C(nu_r) @ nu_r - D @ nu_r - self.g(eta))
+        eta_dot = np.concatenate([R @ nu[:3], self.T(eta) @ nu[3:]])
+        return np.concatenate([eta_dot, nu_r_dot])
+
+
+    def J(self, eta):
+        Z = np.zeros((3, 3))
+        return np.block([[self.R(eta), Z], [Z, self.T(eta)]])
