@@ -14,7 +14,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from fmus.common.trajectory import helix  # noqa: E402
-from orchestration import build, fmi  # noqa: E402
+from fmus import build  # noqa: E402
+from orchestration import fmi  # noqa: E402
 
 
 def per_call(f, n):

@@ -28,8 +28,8 @@ AXES = ["x (m)", "y (m)", "z (m)", "phi (rad)", "theta (rad)", "psi (rad)"]
 
 
 def ours(sets):
-    data, source = load(SCENARIO, sets + ["record=[plant.eta]"])
-    r = resolve(data, source)
+    loaded = load(SCENARIO, sets + ["record=[plant.eta]"])
+    r = resolve(loaded)
     t0 = time.perf_counter()
     series, error = simulate(r)
     assert error is None, error

@@ -16,7 +16,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from orchestration.inprocess import paper_loop  # noqa: E402
+from study.inprocess import paper_loop  # noqa: E402
 from orchestration.run import simulate  # noqa: E402
 from orchestration.scenario import load, resolve  # noqa: E402
 
@@ -36,8 +36,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--repeat", type=int, default=5)
     args = parser.parse_args()
-    data, source = load(SCENARIO, ["record=[plant.eta, reference.eta_ref, controller.tau]"])
-    resolved = resolve(data, source)
+    loaded = load(SCENARIO, ["record=[plant.eta, reference.eta_ref, controller.tau]"])
+    resolved = resolve(loaded)
 
     def master():
         _, error = simulate(resolved)

@@ -6,10 +6,15 @@ continuous plant) this is the paper's sampled-data loop with no extra delay.
 ``Jacobi``: every component steps with the outputs of the previous communication point,
 like libcosim's fixed-step algorithm and every parallel master: one macro step of delay
 on each connection that Gauss-Seidel would have passed on within the step.
+
+An algorithm is bound to one execution (``attach``), then ``step(k)`` steps macro step k.
+It also says, once per component, which of its outputs belong to a communication point
+(``Component.record_after_step``); recording them is the observers' business.
 """
+from .errors import BadInput
 
 
-class OrderError(ValueError):
+class OrderError(BadInput):
     pass
 
 
@@ -44,6 +49,7 @@ class GaussSeidel:
         self.given_order = order
 
     def attach(self, execution):
+        self.execution = execution
         names = self.given_order or derive_order(execution)
         self.order = [execution.components[n] for n in names]
         for c in self.order:
@@ -52,19 +58,13 @@ class GaussSeidel:
             # one's are its sample of t_k (docs/interfaces.md), recorded after
             c.record_after_step = not _all_outputs_continuous(c)
 
-    def step(self, execution, k):
-        t, H = execution.time(k), execution.step
+    def step(self, k):
+        ex = self.execution
+        t, H = ex.time(k), ex.step
         for c in self.order:
-            if not c.due(k):
-                c.seen[:] = c.outputs.values
-                continue
-            c.gather()
-            if not c.record_after_step:
-                c.seen[:] = c.outputs.values
-            c.slave.do_step(t, c.step_multiple * H)
-            c.outputs.read()
-            if c.record_after_step:
-                c.seen[:] = c.outputs.values
+            if c.due(k):
+                c.gather()
+                c.advance(t, H)
 
 
 class Jacobi:
@@ -74,19 +74,19 @@ class Jacobi:
         self.given_order = order
 
     def attach(self, execution):
+        self.execution = execution
         self.order = [execution.components[n] for n in (self.given_order or list(execution.components))]
+        for c in self.order:  # every output used at t_k is the one held before the step
+            c.record_after_step = False
 
-    def step(self, execution, k):
-        t, H = execution.time(k), execution.step
+    def step(self, k):
+        ex = self.execution
+        t, H = ex.time(k), ex.step
         due = [c for c in self.order if c.due(k)]
-        for c in self.order:
-            c.seen[:] = c.outputs.values
         for c in due:
             c.gather()
         for c in due:
-            c.slave.do_step(t, c.step_multiple * H)
-        for c in due:
-            c.outputs.read()
+            c.advance(t, H)
 
 
 ALGORITHMS = {"gauss-seidel": GaussSeidel, "jacobi": Jacobi}

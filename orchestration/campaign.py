@@ -6,6 +6,7 @@ not enough.
 
 Either way each run is ``run_case`` in a fresh or reused worker process, and returns a
 CaseResult; a scenario that is bad input or fails is reported there and the others run on.
+The FMUs must exist before the runs start (the CLI's prepare hook builds ours).
 Runs are independent and deterministic, so the results do not depend on where they ran.
 Dask workers need this project installed and the scenario, FMU and output folders at the
 same paths as here (a shared filesystem); restart them after rebuilding the FMUs
@@ -17,6 +18,8 @@ import sys
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from .errors import BadInput
 
 
 @dataclass
@@ -36,15 +39,14 @@ def scenario_files(folder):
 
 def run_case(path, out_root, overrides=()):
     from .run import run
-    from .scenario import ScenarioError, load, resolve
+    from .scenario import load, resolve
     try:
-        data, source = load(path, overrides)
-        resolved = resolve(data, source)
-    except ScenarioError as e:
+        resolved = resolve(load(path, overrides))
+    except BadInput as e:
         return CaseResult(Path(path).stem, str(path), "", error=f"bad input: {e}")
     out = Path(out_root) / resolved.name
-    result = run(resolved, out, plots=False)
-    return CaseResult(resolved.name, str(path), str(out), dict(data.get("labels") or {}), result.metrics,
+    result = run(resolved, out, plots="none")
+    return CaseResult(resolved.name, str(path), str(out), dict(resolved.data.get("labels") or {}), result.metrics,
                       result.error)
 
 
@@ -52,8 +54,6 @@ def run_many(paths, out_root, jobs=None, overrides=(), quiet=False, scheduler=No
     paths = [Path(p).resolve() for p in paths]
     out_root = Path(out_root).resolve()
     jobs = max(1, min(jobs or os.cpu_count() or 1, len(paths)))
-    from . import build
-    build.build()  # once, before the workers: they must not race to build the same FMU
     bar = None
     if not quiet and sys.stderr.isatty():
         from tqdm import tqdm
@@ -74,7 +74,7 @@ def run_many(paths, out_root, jobs=None, overrides=(), quiet=False, scheduler=No
     return [results[p] for p in paths]
 
 
-class CampaignError(RuntimeError):
+class CampaignError(BadInput):
     pass
 
 

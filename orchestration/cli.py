@@ -1,42 +1,97 @@
-"""``orchestrate.py`` / ``orchestrate``: run a scenario, build the FMUs, and the tooling.
+"""``orchestrate.py``: run a scenario, and the generic tooling around it.
 
-Exit codes: 0 success; 1 the simulation failed (an FMU error; partial results kept);
-2 bad input (the message names the file and the key; nothing is written).
+Exit codes: 0 success; 1 the run failed (``RunFailure``: an FMU error; partial results
+kept); 2 bad input (``BadInput``: the message names the file and the key; nothing is
+written); 130 interrupted. A project adds its own commands (study/cli.py does: build,
+report, validate) and a ``prepare`` hook that is called with each loaded scenario before
+it is resolved (ours builds its FMUs there).
 """
 import argparse
 import sys
 from pathlib import Path
 
-USAGE = """orchestrate.py SCENARIO.yaml [--set KEY=VALUE ...] [--out DIR] [--mat] [--quiet]
-       orchestrate.py build [--force] [NAME ...]
-       orchestrate.py describe FMU ...
-       orchestrate.py report FOLDER --out DIR [--jobs N | --scheduler tcp://HOST:PORT]
-       orchestrate.py campaign SCENARIO_OR_FOLDER ... --out DIR [--jobs N | --scheduler tcp://HOST:PORT]
-       orchestrate.py validate CONTROLLER.fmu [--map MAP.yaml] [--suite SUITE.yaml] [--out DIR]
-       orchestrate.py export-ssp SCENARIO.yaml -o SYSTEM.ssp
-       orchestrate.py SYSTEM.ssp [--set KEY=VALUE ...]
+from .errors import BadInput, RunFailure
+from .runfolder import PLOTS, default_folder
 
-Co-simulate FMI co-simulation FMUs as a scenario describes (docs/scenarios.md), or
-build this project's FMUs into build/fmus/.
+USAGE = """orchestrate.py SCENARIO.yaml [--set KEY=VALUE ...] [--out DIR] [--mat] [--plots none|summary|all] [--quiet]
+       orchestrate.py SYSTEM.ssp [--set KEY=VALUE ...]
+       orchestrate.py describe FMU ...
+       orchestrate.py campaign SCENARIO_OR_FOLDER ... --out DIR [--jobs N | --scheduler tcp://HOST:PORT]
+       orchestrate.py export-ssp SCENARIO.yaml -o SYSTEM.ssp
+{extra_usage}
+Co-simulate FMI co-simulation FMUs as a scenario describes (docs/scenarios.md).
+A run's results go to --out, by default results/<name>/ under the current directory.
 
 commands:
   SCENARIO.yaml   run a scenario (the default command; also 'run SCENARIO.yaml');
                   an SSP archive (.ssp) runs the same way, its parameter bindings applied
-  build           build the FMUs that are missing or stale (python -m orchestration.build)
   describe        print the port tables of FMUs as Markdown
-  report          run every scenario of a folder in parallel processes and write a report
-                  (figures, tables, the paper's claims measured)
   campaign        run many scenarios (files, or folders of them) in local processes or on a
                   Dask cluster; each run's results and a campaign.csv summary in --out
-  validate        check a controller FMU and run it against the reference plants
-                  (docs/validation.md); exit 0 pass, 1 fail, 2 bad input
   export-ssp      write a scenario as an SSP 1.0 archive (SystemStructure.ssd and the FMUs),
                   which libcosim and other SSP tools run (docs/interop.md)
-"""
+{extra_help}"""
 
 
-class BadInput(Exception):
-    pass
+class Progress:
+    """A tqdm bar on the terminal, updated every 50 steps."""
+
+    def __init__(self, total, name):
+        from tqdm import tqdm
+        self.bar = tqdm(total=total, unit="step", desc=name, leave=False, file=sys.stderr)
+        self.total, self.shown = total, 0
+
+    def __call__(self, k):
+        if k - self.shown >= 50 or k == self.total:
+            self.bar.update(k - self.shown)
+            self.shown = k
+
+    def close(self):
+        self.bar.close()
+
+
+class Cli:
+    """The generic commands, plus ``commands`` ({name: (function(cli, argv), usage, help)})."""
+
+    def __init__(self, commands=None, prepare=None):
+        self.extra = dict(commands or {})
+        self.prepare = prepare or (lambda scenario: None)
+        self.commands = {"run": cmd_run, "describe": cmd_describe, "campaign": cmd_campaign,
+                         "export-ssp": cmd_export_ssp, **{k: v[0] for k, v in self.extra.items()}}
+
+    def usage(self):
+        return USAGE.format(extra_usage="".join(f"       {u}\n" for _, u, _ in self.extra.values()),
+                            extra_help="".join(f"  {name:<14}  {h}\n" for name, (_, _, h) in self.extra.items()))
+
+    def load(self, path, overrides=()):
+        """A scenario (YAML, or an SSP archive), prepared, resolved: (Scenario, Resolved)."""
+        from . import ssp
+        from .scenario import load, resolve
+        scenario = ssp.load(path, overrides) if Path(path).suffix in (".ssp", ".ssd") else load(path, overrides)
+        try:
+            self.prepare(scenario)
+            return scenario, resolve(scenario)
+        except BaseException:
+            scenario.close()
+            raise
+
+    def main(self, argv=None):
+        argv = list(sys.argv[1:] if argv is None else argv)
+        if not argv or argv[0] in ("-h", "--help"):
+            print(self.usage())
+            return 0 if argv else 2
+        command = self.commands.get(argv[0])
+        rest = argv[1:] if command else argv
+        try:
+            return (command or cmd_run)(self, rest)
+        except (BadInput, RunFailure) as e:
+            if "--debug" in argv:
+                raise
+            print(f"error: {e}", file=sys.stderr)
+            return e.exit_code
+        except KeyboardInterrupt:
+            print("interrupted", file=sys.stderr)
+            return 130
 
 
 def _run_parser():
@@ -45,68 +100,41 @@ def _run_parser():
     p.add_argument("scenario", help="the scenario: a YAML file, or an SSP archive (.ssp)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override a value: step=0.1, plant.current[1]=0.5, controller.Kp=[1,1,1,1,1,1]")
-    p.add_argument("--out", help="output folder (default: the scenario's 'output', else results/<name>)")
+    p.add_argument("--out", help="output folder (default: results/<name> under the current directory)")
     p.add_argument("--mat", action="store_true", help="also write results.mat (MATLAB)")
-    p.add_argument("--no-plots", action="store_true", help="skip the PNG figures")
+    p.add_argument("--plots", choices=PLOTS, default="summary",
+                   help="figures in OUT/plots/: none; summary (the tracking errors, the default); all "
+                        "(also the command and the path)")
+    p.add_argument("--no-plots", dest="plots", action="store_const", const="none", help="the same as --plots none")
     p.add_argument("--quiet", action="store_true", help="no progress bar, no summary table")
     p.add_argument("--debug", action="store_true", help="show tracebacks")
     return p
 
 
-def load_scenario(path, overrides=()):
-    """A YAML scenario, or an SSP archive (.ssp, or an unpacked SystemStructure.ssd)."""
-    from . import ssp
-    from .scenario import load
-    try:
-        if Path(path).suffix in (".ssp", ".ssd"):
-            return ssp.load(path, overrides)
-        return load(path, overrides)
-    except ssp.SSPError as e:
-        raise BadInput(str(e))
-
-
-def cmd_run(argv):
+def cmd_run(cli, argv):
     args = _run_parser().parse_args(argv)
-    import shutil
-    from .scenario import resolve
-    data, source = load_scenario(args.scenario, args.set)
-    try:
-        resolved = resolve(data, source)
-        out = Path(args.out or data.get("output") or Path("results") / resolved.name)
-        return execute(resolved, out, args)
-    finally:
-        if data.get("_cleanup"):
-            shutil.rmtree(data["_cleanup"], ignore_errors=True)
+    scenario, resolved = cli.load(args.scenario, args.set)
+    with scenario:
+        return execute(resolved, Path(args.out or default_folder(resolved.name)), args)
 
 
 def execute(resolved, out, args):
     from . import run
-    quiet = args.quiet or not sys.stderr.isatty()
 
     def on_log(slave, status, category, message):
         if status == 1:
             print(f"warning: component '{slave.name}': {message.strip()}", file=sys.stderr)
 
-    bar = None
-    if not quiet:
-        from tqdm import tqdm
-        bar = tqdm(total=resolved.n_steps, unit="step", desc=resolved.name, leave=False, file=sys.stderr)
-
-    def progress(k, last=[0]):
-        if k - last[0] >= 50 or k == resolved.n_steps:
-            bar.update(k - last[0])
-            last[0] = k
-
+    progress = None if args.quiet or not sys.stderr.isatty() else Progress(resolved.n_steps, resolved.name)
     tool = [c for c, md in resolved.model_descriptions.items() if md.coSimulation.needsExecutionTool]
     if tool and not args.quiet:
         print(f"note: {', '.join(tool)} declare needsExecutionTool (pythonfmu FMUs need a Python runtime); "
               f"it is present here", file=sys.stderr)
     try:
-        result = run.run(resolved, out, mat=args.mat, plots=not args.no_plots,
-                         progress=progress if bar else None, on_log=on_log)
+        result = run.run(resolved, out, mat=args.mat, plots=args.plots, progress=progress, on_log=on_log)
     finally:
-        if bar:
-            bar.close()
+        if progress:
+            progress.close()
     if result.error:
         kept = f"; partial results in {out}/" if result.series.rows else "; nothing was written"
         print(f"error: {result.error}{kept}", file=sys.stderr)
@@ -132,12 +160,7 @@ def summary(resolved, result):
     return "\n".join(lines)
 
 
-def cmd_build(argv):
-    from . import build
-    return build.main(argv)
-
-
-def cmd_describe(argv):
+def cmd_describe(cli, argv):
     from .describe import markdown
     if not argv or argv[0] in ("-h", "--help"):
         print("usage: orchestrate.py describe FMU ...")
@@ -149,23 +172,18 @@ def cmd_describe(argv):
     return 0
 
 
-def _parallel_options(p):
+def parallel_options(p):
     p.add_argument("--jobs", type=int, help="parallel local processes (default: the machine's cores)")
     p.add_argument("--scheduler", help="run on a Dask cluster instead: the scheduler's address, tcp://HOST:PORT")
     p.add_argument("--quiet", action="store_true")
     p.add_argument("--debug", action="store_true")
 
 
-def cmd_campaign(argv):
-    p = argparse.ArgumentParser(prog="orchestrate.py campaign", description="Run many scenarios.")
-    p.add_argument("scenarios", nargs="+", help="scenario files, or folders of them (_*.yaml are partials)")
-    p.add_argument("--out", required=True, help="each run's results in OUT/<name>/, the summary in OUT/campaign.csv")
-    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override in every run")
-    _parallel_options(p)
-    args = p.parse_args(argv)
-    from .campaign import run_many, scenario_files, summary_table
+def scenario_paths(items):
+    """Scenario files, and the runnable scenarios of folders (campaign.scenario_files)."""
+    from .campaign import scenario_files
     paths = []
-    for item in args.scenarios:
+    for item in items:
         if Path(item).is_dir():
             paths += scenario_files(item)
         elif Path(item).exists():
@@ -173,7 +191,30 @@ def cmd_campaign(argv):
         else:
             raise BadInput(f"{item}: no such scenario file or folder")
     if not paths:
-        raise BadInput(f"{' '.join(args.scenarios)}: no scenarios to run")
+        raise BadInput(f"{' '.join(items)}: no scenarios to run")
+    return paths
+
+
+def prepare_all(cli, paths, overrides=()):
+    """The prepare hook for scenarios that run elsewhere (workers); a bad one is left to its run."""
+    from .scenario import load
+    for p in paths:
+        try:
+            cli.prepare(load(p, overrides))
+        except BadInput:
+            pass
+
+
+def cmd_campaign(cli, argv):
+    p = argparse.ArgumentParser(prog="orchestrate.py campaign", description="Run many scenarios.")
+    p.add_argument("scenarios", nargs="+", help="scenario files, or folders of them (_*.yaml are partials)")
+    p.add_argument("--out", required=True, help="each run's results in OUT/<name>/, the summary in OUT/campaign.csv")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override in every run")
+    parallel_options(p)
+    args = p.parse_args(argv)
+    from .campaign import run_many, summary_table
+    paths = scenario_paths(args.scenarios)
+    prepare_all(cli, paths, args.set)
     results = run_many(paths, args.out, args.jobs, args.set, args.quiet, args.scheduler)
     table = summary_table(results, args.out)
     failed = [r for r in results if r.error]
@@ -182,52 +223,7 @@ def cmd_campaign(argv):
     return 1 if failed else 0
 
 
-def cmd_report(argv):
-    p = argparse.ArgumentParser(prog="orchestrate.py report", description="Run a folder of scenarios and report.")
-    p.add_argument("folder", help="a folder of scenarios (files named _*.yaml are partials, not run)")
-    p.add_argument("--out", required=True, help="where README.md and the figures go")
-    p.add_argument("--runs", help="where the runs' results go (default results/report-<folder>)")
-    _parallel_options(p)
-    args = p.parse_args(argv)
-    if not Path(args.folder).is_dir():
-        raise BadInput(f"{args.folder}: not a folder of scenarios")
-    from .report import generate
-    try:
-        readme, failed = generate(args.folder, args.out, args.runs, args.jobs, args.quiet, args.scheduler)
-    except ValueError as e:
-        raise BadInput(str(e))
-    print(f"wrote {readme}" + (f"; {len(failed)} run(s) failed: " + ", ".join(c.name for c in failed) if failed else ""))
-    return 1 if failed else 0
-
-
-def cmd_validate(argv):
-    p = argparse.ArgumentParser(prog="orchestrate.py validate",
-                                description="Validate a controller FMU against the reference plants (docs/validation.md).")
-    p.add_argument("fmu", help="the controller FMU (FMI 2.0 or 3.0 co-simulation)")
-    p.add_argument("--map", help="map of the standard ports onto the FMU's variables (docs/validation.md)")
-    p.add_argument("--suite", help="the suite file (default scenarios/validation/suite.yaml)")
-    p.add_argument("--sample-period", type=float, help="s (default: the FMU's default experiment step, else 0.01)")
-    p.add_argument("--out", help="report folder (default results/validation-<fmu name>)")
-    p.add_argument("--jobs", type=int, help="cases run in parallel (default 2)")
-    p.add_argument("--quiet", action="store_true")
-    p.add_argument("--debug", action="store_true")
-    args = p.parse_args(argv)
-    from .validation.harness import validate
-    from .validation.ports import BadInput as ValidationInput
-    try:
-        report, code = validate(args.fmu, args.map, args.suite, args.sample_period, args.out, args.jobs,
-                                log=(lambda *a: None) if args.quiet else print)
-    except ValidationInput as e:
-        raise BadInput(str(e).replace("\n", "; "))
-    out = Path(args.out) if args.out else None
-    n_pass = sum(c["passed"] for c in report["cases"])
-    print(f"{'PASS' if code == 0 else 'FAIL'}: {n_pass} of {len(report['cases'])} cases passed"
-          + ("" if report["static_checks_passed"] else "; a static check failed")
-          + f"; report in {out or 'results/validation-' + Path(args.fmu).stem}/report.md")
-    return code
-
-
-def cmd_export_ssp(argv):
+def cmd_export_ssp(cli, argv):
     p = argparse.ArgumentParser(prog="orchestrate.py export-ssp", description="Export a scenario as SSP 1.0.")
     p.add_argument("scenario")
     p.add_argument("-o", "--output", required=True, help="the .ssp archive to write")
@@ -235,39 +231,15 @@ def cmd_export_ssp(argv):
     p.add_argument("--debug", action="store_true")
     args = p.parse_args(argv)
     from . import ssp
-    from .scenario import resolve
-    data, source = load_scenario(args.scenario, args.set)
-    path = ssp.export(resolve(data, source), args.output)
-    print(f"wrote {path}")
+    scenario, resolved = cli.load(args.scenario, args.set)
+    with scenario:
+        print(f"wrote {ssp.export(resolved, args.output)}")
     return 0
 
 
-COMMANDS = {"campaign": cmd_campaign, "export-ssp": cmd_export_ssp, "run": cmd_run, "build": cmd_build, "describe": cmd_describe, "report": cmd_report,
-            "validate": cmd_validate}
-
-
 def main(argv=None):
-    argv = list(sys.argv[1:] if argv is None else argv)
-    if not argv or argv[0] in ("-h", "--help"):
-        print(USAGE)
-        return 0 if argv else 2
-    command = COMMANDS.get(argv[0])
-    rest = argv[1:] if command else argv
-    command = command or cmd_run
-    debug = "--debug" in argv
-    from .build import BuildError
-    from .campaign import CampaignError
-    from .scenario import ScenarioError
-    try:
-        return command(rest)
-    except (ScenarioError, BadInput, BuildError, CampaignError) as e:
-        if debug:
-            raise
-        print(f"error: {e}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
-        return 130
+    """The generic master's command line (no project commands)."""
+    return Cli().main(argv)
 
 
 if __name__ == "__main__":

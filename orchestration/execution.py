@@ -1,9 +1,12 @@
-"""An execution: slaves, the connections between them, and an integer clock.
+"""An execution: slaves, the connections between them, an integer clock, the algorithm
+that steps it and the observers that record it.
 
 Time runs on integer ticks, t_k = t_0 + k H (never by adding floats). A component with
 step multiple n steps every n ticks with step n H. How the components are stepped in a
-macro step is the algorithm's business (``algorithm.py``); what is recorded, the
-observers' (``observer.py``). The execution knows nothing about vehicles.
+macro step is the algorithm's business (``algorithm.py``, bound once); what is recorded,
+the observers' (``observer.py``): after macro step k, each component's ``row`` holds its
+outputs at t_k, and every observer is told ``step_complete(k, t_k)``. The execution knows
+nothing about vehicles.
 """
 import numpy as np
 
@@ -19,15 +22,17 @@ class Component:
     """A slave in an execution, with its value buffers.
 
     ``outputs`` holds the outputs the execution needs (connected or observed), read with
-    one FMI call; ``inputs`` the connected inputs, written with one FMI call; ``seen`` the
-    outputs as the loop used them in the current macro step (what observers record)."""
+    one FMI call; ``inputs`` the connected inputs, written with one FMI call; ``row`` the
+    outputs at the current communication point (what observers record): those before the
+    step for a component whose outputs after ``doStep(t, H)`` belong to t + H, those after
+    it for one whose outputs are its sample of t. The algorithm says which, once, through
+    ``record_after_step``."""
 
     def __init__(self, name, slave, step_multiple=1):
         self.name, self.slave, self.step_multiple = name, slave, step_multiple
         self.output_names, self.input_names = [], []
-        self._pending = []  # connections as added: (source, source index, input index, factor, offset)
-        self.links = []     # the same grouped per source, ready for gather()
         self.record_after_step = False
+        self._links = []  # (source, source index, input index, factor, offset), as connected
 
     def need_output(self, var):
         if var not in self.output_names:
@@ -39,16 +44,19 @@ class Component:
             self.input_names.append(var)
         return self.input_names.index(var)
 
+    def add_link(self, source, output_var, input_var, factor=1.0, offset=0.0):
+        """input_var = factor * source.output_var + offset, at every gather()."""
+        self._links.append((source, source.need_output(output_var), self.need_input(input_var), factor, offset))
+
     def open_ports(self):
         self.outputs = self.slave.real_port(self.output_names)
         self.inputs = self.slave.real_port(self.input_names)
-        self.seen = np.zeros(len(self.output_names))
+        self.row = np.zeros(len(self.output_names))
         grouped = {}
-        for src, si, di, f, o in self._pending:
-            grouped.setdefault(src.name, (src, [], [], [], []))
-            g = grouped[src.name]
+        for src, si, di, f, o in self._links:
+            g = grouped.setdefault(src.name, (src, [], [], [], []))
             g[1].append(si), g[2].append(di), g[3].append(f), g[4].append(o)
-        self.links = []
+        self.links = []  # per source, ready for gather()
         for src, si, di, f, o in grouped.values():
             f, o = np.array(f), np.array(o)
             identity = bool(np.all(f == 1.0) and np.all(o == 0.0))
@@ -64,13 +72,23 @@ class Component:
                 values[di] = src.outputs.values[si] * transform[0] + transform[1]
         self.inputs.write()
 
+    def advance(self, t, H):
+        """doStep(t, n H), the outputs read, ``row`` kept for the communication point t."""
+        if not self.record_after_step:
+            self.row[:] = self.outputs.values
+        self.slave.do_step(t, self.step_multiple * H)
+        self.outputs.read()
+        if self.record_after_step:
+            self.row[:] = self.outputs.values
+
     def due(self, k):
         return k % self.step_multiple == 0
 
 
 class Execution:
-    def __init__(self, start_time, step, n_steps):
+    def __init__(self, start_time, step, n_steps, algorithm):
         self.start_time, self.step, self.n_steps = start_time, step, n_steps
+        self.algorithm = algorithm
         self.components = {}
         self.connections = []
         self.observers = []
@@ -84,17 +102,15 @@ class Execution:
         return c
 
     def connect(self, src, src_var, dst, dst_var, factor=1.0, offset=0.0):
-        s, d = self.components[src], self.components[dst]
-        d._pending.append((s, s.need_output(src_var), d.need_input(dst_var), factor, offset))
+        self.components[dst].add_link(self.components[src], src_var, dst_var, factor, offset)
         self.connections.append((src, src_var, dst, dst_var, factor, offset))
 
     def add_observer(self, observer):
-        observer.attach(self)
         self.observers.append(observer)
 
-    def initialize(self, values, algorithm):
+    def initialize(self, values):
         """Parameters and start values before exitInitializationMode; then the initial
-        outputs propagated along the connections in execution order."""
+        outputs propagated along the connections in the algorithm's order."""
         stop = self.time(self.n_steps)
         for c in self.components.values():
             c.slave.instantiate()
@@ -105,23 +121,32 @@ class Execution:
             c.slave.exit_initialization()
             c.open_ports()
             c.outputs.read()
-        algorithm.attach(self)
-        for c in algorithm.order:
+        self.algorithm.attach(self)
+        for c in self.algorithm.order:
             c.gather()
             c.outputs.read()
+        for o in self.observers:
+            o.started(self)
 
-    def run(self, algorithm, progress=None):
-        """Step from tick 0 to n_steps, observers sampling every macro step and at the end."""
+    def run(self, progress=None):
+        """Step from tick 0 to n_steps; observers told of every communication point,
+        the stop time included. ``progress(k)`` after each macro step, if given."""
+        step, observers = self.algorithm.step, self.observers
+        lagging = [c for c in self.components.values() if c.step_multiple > 1]
         for k in range(self.n_steps):
-            algorithm.step(self, k)
-            for o in self.observers:
-                o.sample(k, self.time(k))
+            step(k)
+            for c in lagging:  # between its steps a component holds its outputs
+                if not c.due(k):
+                    c.row[:] = c.outputs.values
+            t = self.time(k)
+            for o in observers:
+                o.step_complete(k, t)
             if progress:
                 progress(k + 1)
         for c in self.components.values():  # the stop time: what each component holds there
-            c.seen[:] = c.outputs.values
-        for o in self.observers:
-            o.sample(self.n_steps, self.time(self.n_steps))
+            c.row[:] = c.outputs.values
+        for o in observers:
+            o.step_complete(self.n_steps, self.time(self.n_steps))
 
     def close(self):
         errors = []

@@ -46,15 +46,3 @@ def compute(series, spec, wall_time, simulated_time):
     out["real_time_factor"] = simulated_time / wall_time if wall_time > 0 else float("inf")
     return out
 
-
-def condition_26(M_bar, added_mass_scale=1.0):
-    """Eigenvalues of I - M^-1 M_bar (the paper's condition 26: inside the unit disc, the
-    time-delay estimate converges), M = M_RB + k M_A of the reference vehicle, sorted by
-    real part. ``M_bar`` is a 6x6 matrix or a diagonal."""
-    from fmus.common.kinetics import MA_diag, MRB
-    from fmus.common.spheroid import reference_vehicle
-    v = reference_vehicle()
-    M = np.array(MRB(v["m"], v["r_g"], v["I"])) + np.array(MA_diag([added_mass_scale * a for a in v["added_mass"]]))
-    M_bar = np.asarray(M_bar, float)
-    eig = np.linalg.eigvals(np.eye(6) - np.linalg.solve(M, np.diag(M_bar) if M_bar.ndim == 1 else M_bar))
-    return sorted(eig, key=lambda z: z.real)

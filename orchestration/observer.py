@@ -1,4 +1,7 @@
-"""Observers: what an execution records. ``TimeSeries`` keeps chosen signals, one row
+"""Observers: what an execution records. An observer has two calls, after libcosim's:
+``started(execution)`` once the components are initialized (their ports exist), and
+``step_complete(k, t)`` when the values of communication point k (time t) are final: each
+component's ``row`` and connected ``inputs``. ``TimeSeries`` keeps chosen signals, one row
 per communication point, in a preallocated array; writers turn it into files."""
 import numpy as np
 
@@ -11,19 +14,17 @@ class TimeSeries:
         self.signals = list(signals)  # [(component, variable)]
         self.names = [f"{c}.{v}" for c, v in self.signals]
 
-    def attach(self, execution):
-        self.execution = execution
+        self.rows = 0
+        self.time = np.zeros(0)
+        self.data = np.zeros((0, len(self.signals)))
+
+    def started(self, execution):
         n = execution.n_steps + 1
         self.time = np.full(n, np.nan)
         self.data = np.full((n, len(self.signals)), np.nan)
-        self.rows = 0
-        self._plan = []  # (array getter, indices into it, columns)
-        self._pending_plan = True
-
-    def _make_plan(self):
         groups = {}
         for col, (cname, var) in enumerate(self.signals):
-            c = self.execution.components[cname]
+            c = execution.components[cname]
             if var in c.output_names:
                 key, idx = (cname, "out"), c.output_names.index(var)
             else:
@@ -31,16 +32,13 @@ class TimeSeries:
             groups.setdefault(key, ([], []))
             groups[key][0].append(idx)
             groups[key][1].append(col)
-        self._plan = []
+        self._plan = []  # (array getter, indices into it, columns)
         for (cname, kind), (idx, cols) in groups.items():
-            c = self.execution.components[cname]
-            source = (lambda c=c: c.seen) if kind == "out" else (lambda c=c: c.inputs.values)
+            c = execution.components[cname]
+            source = (lambda c=c: c.row) if kind == "out" else (lambda c=c: c.inputs.values)
             self._plan.append((source, np.array(idx), np.array(cols)))
-        self._pending_plan = False
 
-    def sample(self, k, t):
-        if self._pending_plan:
-            self._make_plan()
+    def step_complete(self, k, t):
         row = self.data[k]
         for source, idx, cols in self._plan:
             row[cols] = source()[idx]
@@ -56,12 +54,11 @@ class TimeSeries:
 
 def write_csv(path, series):
     """The FMI cross-check layout: a header line of quoted names, "time" first, then
-    one row per communication point; fmpy.util.read_csv reads it."""
+    one row per communication point, every value as Python's shortest exact repr."""
     t, data = series.recorded()
     with open(path, "w", newline="") as f:
         f.write(",".join(['"time"'] + [f'"{n}"' for n in series.names]) + "\n")
-        for ti, row in zip(t, data):
-            f.write(",".join([repr(float(ti))] + [repr(float(v)) for v in row]) + "\n")
+        f.writelines(",".join(map(repr, [ti] + row)) + "\n" for ti, row in zip(t.tolist(), data.tolist()))
 
 
 def write_mat(path, series):

@@ -1,70 +1,75 @@
-"""Figures of a run: errors against time, control forces, the path in 3D."""
-import matplotlib
+"""Figures of recorded pose signals, one function per kind of figure; every report of the
+project draws its figures with these. matplotlib is imported only when a figure is drawn,
+and without pyplot (no GUI machinery: the Agg canvas straight away).
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+    errors_figure(t, e, ["position", "attitude"], title, path)   # e = tracking errors, N x 6
+    control_figure(t, tau, title, path)
+    path_figure(t, actual, reference, title, path)
+"""
+DPI = 100
+PANELS = {"position": ((0, 1, 2), ("x", "y", "z"), "position error (m)"),
+          "attitude": ((3, 4, 5), ("phi", "theta", "psi"), "attitude error (rad)")}
 
-from .metrics import tracking_errors  # noqa: E402
 
-POS_LABELS = ["x", "y", "z"]
-ATT_LABELS = [r"$\phi$", r"$\theta$", r"$\psi$"]
+def figure(figsize, rows=1, cols=1, **kw):
+    """(figure, axes array rows x cols) on an Agg canvas."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=figsize)
+    FigureCanvasAgg(fig)
+    return fig, fig.subplots(rows, cols, squeeze=False, **kw)
 
 
-def _errors_figure(t, e, labels, ylabel, title, path):
-    fig, ax = plt.subplots(figsize=(7, 4))
-    for i, label in enumerate(labels):
-        ax.plot(t, e[:, i], label=label, lw=1.0)
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel(ylabel)
-    ax.set_title(title)
-    ax.grid(True, alpha=0.3)
-    ax.legend()
+def save(fig, path):
     fig.tight_layout()
-    fig.savefig(path, dpi=110, metadata={"Software": None})
-    plt.close(fig)
+    fig.savefig(path, dpi=DPI, metadata={"Software": None})
 
 
-def run_figures(t, actual, reference, command, folder, title=""):
-    """position_error.png, attitude_error.png, control.png, path3d.png in ``folder``."""
-    folder.mkdir(parents=True, exist_ok=True)
-    written = []
-    if actual is not None and reference is not None:
-        e = tracking_errors(actual, reference)
-        _errors_figure(t, e[:, :3], POS_LABELS, "position error (m)", f"{title} position error",
-                       folder / "position_error.png")
-        _errors_figure(t, e[:, 3:], ATT_LABELS, "attitude error (rad)", f"{title} attitude error",
-                       folder / "attitude_error.png")
-        fig = plt.figure(figsize=(6, 5))
-        ax = fig.add_subplot(projection="3d")
-        ax.plot(reference[:, 0], reference[:, 1], reference[:, 2], "k--", lw=1, label="reference")
-        ax.plot(actual[:, 0], actual[:, 1], actual[:, 2], lw=1.2, label="vehicle")
-        ax.set_xlabel("x (m)"), ax.set_ylabel("y (m)"), ax.set_zlabel("z (m)")
-        ax.invert_zaxis()  # NED: down is positive
-        ax.legend()
-        ax.set_title(f"{title} path")
-        fig.tight_layout()
-        fig.savefig(folder / "path3d.png", dpi=110, metadata={"Software": None})
-        plt.close(fig)
-        written += ["position_error.png", "attitude_error.png", "path3d.png"]
-    if command is not None:
-        fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
-        for i, n in enumerate(["X", "Y", "Z"]):
-            a1.plot(t, command[:, i], label=n, lw=1)
-        for i, n in enumerate(["K", "M", "N"]):
-            a2.plot(t, command[:, 3 + i], label=n, lw=1)
-        a1.set_ylabel("force (N)"), a2.set_ylabel("moment (N m)"), a2.set_xlabel("time (s)")
-        for a in (a1, a2):
-            a.grid(True, alpha=0.3), a.legend(loc="upper right")
-        a1.set_title(f"{title} control")
-        fig.tight_layout()
-        fig.savefig(folder / "control.png", dpi=110, metadata={"Software": None})
-        plt.close(fig)
-        written.append("control.png")
-    return written
+def errors_figure(t, e, panels, title, path):
+    """The tracking errors against time, one panel per group ("position", "attitude")."""
+    fig, axes = figure((6.4, 3.6 if len(panels) == 1 else 2.3 * len(panels)), len(panels), sharex=True)
+    for ax, which in zip(axes[:, 0], panels):
+        idx, labels, ylabel = PANELS[which]
+        for i, lab in zip(idx, labels):
+            ax.plot(t, e[:, i], lw=1.0, label=lab)
+        ax.set_ylabel(ylabel)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    axes[-1, 0].set_xlabel("time (s)")
+    axes[0, 0].set_title(title, fontsize=10)
+    save(fig, path)
 
 
-def columns(series, signals):
-    if not signals:
-        return None
-    return np.column_stack([series.column(f"{c}.{v}") for c, v in signals])
+def control_figure(t, tau, title, path):
+    """Forces X, Y, Z and moments K, M, N against time."""
+    fig, axes = figure((6.4, 4.6), 2, sharex=True)
+    a1, a2 = axes[:, 0]
+    for i, n in enumerate(["X", "Y", "Z"]):
+        a1.plot(t, tau[:, i], label=n, lw=1)
+    for i, n in enumerate(["K", "M", "N"]):
+        a2.plot(t, tau[:, 3 + i], label=n, lw=1)
+    a1.set_ylabel("force (N)"), a2.set_ylabel("moment (N m)"), a2.set_xlabel("time (s)")
+    for a in (a1, a2):
+        a.grid(True, alpha=0.3), a.legend(fontsize=8, loc="upper right")
+    a1.set_title(title, fontsize=10)
+    save(fig, path)
+
+
+def path_figure(t, actual, reference, title, path):
+    """The path in plan (north against east) and the depth against time, NED: two flat
+    panels, a fraction of the cost of a 3-D projection."""
+    fig, axes = figure((8.0, 3.6), 1, 2)
+    plan, depth = axes[0]
+    plan.plot(reference[:, 1], reference[:, 0], "k--", lw=1, label="reference")
+    plan.plot(actual[:, 1], actual[:, 0], lw=1.2, label="vehicle")
+    plan.set_xlabel("y, east (m)"), plan.set_ylabel("x, north (m)")
+    plan.set_aspect("equal", adjustable="datalim")
+    depth.plot(t, reference[:, 2], "k--", lw=1, label="reference")
+    depth.plot(t, actual[:, 2], lw=1.2, label="vehicle")
+    depth.set_xlabel("time (s)"), depth.set_ylabel("z, down (m)")
+    depth.invert_yaxis()
+    for a in (plan, depth):
+        a.grid(True, alpha=0.3), a.legend(fontsize=8)
+    plan.set_title(title, fontsize=10)
+    save(fig, path)
+

@@ -1,23 +1,19 @@
 """Run a resolved scenario: slaves loaded, execution built, stepped, results written.
 
     result = run(resolved, out_dir)     # -> RunResult (error is None on success)
+    series, error = simulate(resolved)  # the same without writing anything
 """
-import hashlib
-import json
-import platform
-import shutil
-import sys
+import math
 import time
 from dataclasses import dataclass
 from pathlib import Path
-
-import yaml
 
 from . import fmi
 from .algorithm import ALGORITHMS
 from .execution import Execution
 from .metrics import compute
-from .observer import TimeSeries, write_csv, write_mat
+from .observer import TimeSeries
+from .runfolder import RunFolder
 
 
 @dataclass
@@ -30,7 +26,8 @@ class RunResult:
 
 
 def build_execution(resolved, on_log=None):
-    ex = Execution(resolved.start_time, resolved.step, resolved.n_steps)
+    algorithm = ALGORITHMS[resolved.algorithm](resolved.order)
+    ex = Execution(resolved.start_time, resolved.step, resolved.n_steps, algorithm)
     try:
         for cname, path in resolved.fmus.items():
             ex.add_component(cname, fmi.load(path, cname, on_log), resolved.step_multiples[cname])
@@ -51,19 +48,28 @@ def simulate(resolved, progress=None, on_log=None):
     ex = build_execution(resolved, on_log)
     series = TimeSeries(resolved.record)
     ex.add_observer(series)
-    algorithm = ALGORITHMS[resolved.algorithm](resolved.order)
     error = None
     try:
-        ex.initialize(resolved.values, algorithm)
-        ex.run(algorithm, progress)
+        ex.initialize(resolved.values)
+        ex.run(progress)
     except fmi.FMIError as e:
-        error = str(e)
+        error = str(e) + _non_finite_outputs(ex)
     finally:
         ex.close()
     return series, error
 
 
-def run(resolved, out_dir, mat=False, plots=True, progress=None, on_log=None):
+def _non_finite_outputs(ex):
+    """What the other components last output that is NaN or inf: often the cause of a failure."""
+    bad = []
+    for c in ex.components.values():
+        port = getattr(c, "outputs", None)
+        if port is not None:
+            bad += [f"{c.name}.{n}" for n, v in zip(port.names, port.values) if not math.isfinite(v)]
+    return f"; NaN or inf in the outputs {', '.join(bad[:6])}{' ...' if len(bad) > 6 else ''}" if bad else ""
+
+
+def run(resolved, out_dir, mat=False, plots="summary", progress=None, on_log=None):
     t0 = time.perf_counter()
     series, error = simulate(resolved, progress, on_log)
     wall = time.perf_counter() - t0
@@ -71,46 +77,8 @@ def run(resolved, out_dir, mat=False, plots=True, progress=None, on_log=None):
     metrics = compute(series, resolved.metrics, wall, simulated)
     if error:
         metrics["error"] = error
-    out_dir = Path(out_dir)
+    result = RunResult(series, metrics, Path(out_dir), error, wall)
     if error and not series.rows:  # failed before the first row: keep any earlier result intact
-        return RunResult(series, metrics, out_dir, error, wall)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    write_csv(out_dir / "results.csv", series)
-    if mat:
-        write_mat(out_dir / "results.mat", series)
-    (out_dir / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
-    if plots and series.rows:
-        from .plots import columns, run_figures
-        if (out_dir / "plots").exists():
-            shutil.rmtree(out_dir / "plots")
-        m = resolved.metrics
-        t = series.time[:series.rows]
-        run_figures(t, columns(series, m.get("actual")), columns(series, m.get("reference")),
-                    columns(series, m.get("command")), out_dir / "plots", resolved.name)
-    (out_dir / "scenario.resolved.yaml").write_text(resolved_yaml(resolved, wall))
-    return RunResult(series, metrics, out_dir, error, wall)
-
-
-def sha256(path):
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
-
-
-def resolved_yaml(resolved, wall_time):
-    """The scenario after extends and --set, with provenance."""
-    import fmpy
-    import numpy
-    import pythonfmu
-    data = {k: v for k, v in resolved.data.items() if not k.startswith("_")}
-    data["provenance"] = {
-        "scenario_file": resolved.file,
-        "fmus": {c: {"path": str(p), "sha256": sha256(p), "guid": resolved.model_descriptions[c].guid,
-                     "generation_tool": resolved.model_descriptions[c].generationTool}
-                 for c, p in resolved.fmus.items()},
-        "versions": {"python": platform.python_version(), "fmpy": fmpy.__version__,
-                     "pythonfmu": pythonfmu.__version__, "numpy": numpy.__version__},
-        "seed": resolved.seed,
-        "wall_time_s": wall_time,
-        "platform": platform.platform(),
-        "command": " ".join(sys.argv),
-    }
-    return yaml.safe_dump(data, sort_keys=False)
+        return result
+    RunFolder(out_dir).write(result, resolved, mat=mat, plots=plots)
+    return result

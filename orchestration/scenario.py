@@ -2,17 +2,23 @@
 ``scenario_schema.json``, with ``extends:`` and command-line ``--set`` overrides, then
 resolved against the FMUs' model descriptions.
 
-Every problem is a ``ScenarioError``: one line naming the file, the line where it is
-known, the key, and what was expected.
+    scenario = load(path, overrides)    # a Scenario: merged data, where each key came from
+    resolved = resolve(scenario)        # checked against the FMUs; a pure function of the files
+
+Every problem is a ``ScenarioError`` (bad input): one line naming the file, the line
+where it is known, the key, and what was expected.
 """
 import copy
 import difflib
 import json
 import re
+import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import yaml
+
+from .errors import BadInput
 
 SCHEMA = json.loads((Path(__file__).with_name("scenario_schema.json")).read_text())
 TOP_KEYS = list(SCHEMA["properties"])
@@ -20,7 +26,7 @@ COMPONENT_KEYS = list(SCHEMA["properties"]["components"]["additionalProperties"]
 _INDEXED = re.compile(r"^(.*)\[(\d+)\]$")
 
 
-class ScenarioError(ValueError):
+class ScenarioError(BadInput):
     pass
 
 
@@ -92,7 +98,7 @@ class Source:
         return f"{file}:{line}" if line else f"{file}"
 
 
-def _check_schema(data, file, source):
+def check_schema(data, file, source):
     import jsonschema
     validator = jsonschema.Draft202012Validator(SCHEMA)
     errors = sorted(validator.iter_errors(data), key=lambda e: list(e.absolute_path))
@@ -155,16 +161,40 @@ def _merge_scenarios(base, over):
     return _merge(base, over)
 
 
+@dataclass
+class Scenario:
+    """A scenario as loaded: its data after ``extends`` and ``--set``, where each key came
+    from, its file; ``workdir``, a temporary folder its FMUs were unpacked into (an SSP
+    archive), removed by ``close()``."""
+    data: dict
+    source: "Source"
+    file: Path
+    workdir: str = None
+
+    def where(self, *path):
+        return self.source.where(path, self.file)
+
+    def close(self):
+        if self.workdir:
+            shutil.rmtree(self.workdir, ignore_errors=True)
+            self.workdir = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
 def load(path, overrides=()):
-    """The merged scenario (after ``extends`` and ``--set``) as a dict, and its Source."""
+    """The merged scenario (after ``extends`` and ``--set``), checked against the schema."""
     path = Path(path).resolve()
     data, source = _load_merged(path, [])
     data.setdefault("name", path.stem)
     for item in overrides:
         apply_set(data, item)
-    _check_schema(data, path, source)
-    data["_file"] = str(path)
-    return data, source
+    check_schema(data, path, source)
+    return Scenario(data, source, path)
 
 
 def apply_set(data, item):
@@ -264,10 +294,24 @@ def _signal(spec, names, where, what):
     return cname, expanded
 
 
-def resolve(data, source, build_missing=True):
-    from fmpy import read_model_description
-    file = data["_file"]
-    where = lambda *p: source.where(p, file)
+def resolve(scenario):
+    """The scenario checked against its FMUs' model descriptions (read, never built)."""
+    data, where = scenario.data, scenario.where
+    start, step, n = _clock(data, where)
+    fmus, mds, names, multiples = _components(data["components"], n, where)
+    values = _values(data, names, where)
+    _sample_periods(data["components"], names, values, step, multiples, where)
+    connections, driven = _connections(data, names, where)
+    metrics = _metrics(data, names, where)
+    return Resolved(name=str(data["name"]), file=str(scenario.file), data=data, start_time=start, step=step,
+                    n_steps=n, algorithm=data.get("algorithm", "gauss-seidel"), order=_order(data, where),
+                    fmus=fmus, step_multiples=multiples, values=values, connections=connections,
+                    record=_record(data, names, mds, metrics, driven, where), metrics=metrics,
+                    seed=data.get("seed"), model_descriptions=mds)
+
+
+def _clock(data, where):
+    """(start time, macro step, number of steps)."""
     step = float(data["step"])
     if not step > 0:
         raise ScenarioError(f"{where('step')}: step = {step}: the macro step must be positive")
@@ -277,35 +321,41 @@ def resolve(data, source, build_missing=True):
     if n < 1 or abs(n * step - (stop - start)) > 1e-9 * step:
         raise ScenarioError(f"{where('stop_time')}: stop_time = {stop}: expected start_time + a whole "
                             f"number (>= 1) of steps of {step} s")
-    comps = data["components"]
+    return start, step, n
+
+
+def _components(comps, n, where):
+    from fmpy import read_model_description
     fmus, mds, names, multiples = {}, {}, {}, {}
     for cname, comp in comps.items():
+        w = where("components", cname, "fmu")
         path = Path(str(comp["fmu"]))
-        if build_missing:
-            build_if_ours(path)
         if not path.exists():
-            raise ScenarioError(f"{where('components', cname, 'fmu')}: components.{cname}.fmu: no FMU file {path}")
+            raise ScenarioError(f"{w}: components.{cname}.fmu: no FMU file {path}")
         try:
             md = read_model_description(str(path))
         except Exception as e:
-            raise ScenarioError(f"{where('components', cname, 'fmu')}: components.{cname}.fmu: {path} is not a "
-                                f"readable FMU: {e}")
+            raise ScenarioError(f"{w}: components.{cname}.fmu: {path} is not a readable FMU: {e}")
         if md.coSimulation is None:
-            raise ScenarioError(f"{where('components', cname, 'fmu')}: components.{cname}.fmu: {path} has no "
-                                f"co-simulation interface")
+            raise ScenarioError(f"{w}: components.{cname}.fmu: {path} has no co-simulation interface")
         fmus[cname], mds[cname], names[cname] = path, md, _Names(cname, md)
         sm = comp.get("step_multiple", 1)
+        w = where("components", cname, "step_multiple")
         if isinstance(sm, bool) or not isinstance(sm, int) or sm < 1:
-            raise ScenarioError(f"{where('components', cname, 'step_multiple')}: components.{cname}.step_multiple "
-                                f"= {sm!r}: expected a whole number >= 1")
+            raise ScenarioError(f"{w}: components.{cname}.step_multiple = {sm!r}: expected a whole number >= 1")
         if n % sm:
-            raise ScenarioError(f"{where('components', cname, 'step_multiple')}: components.{cname}.step_multiple "
-                                f"= {sm}: the run's {n} steps are not a whole number of steps of this component")
+            raise ScenarioError(f"{w}: components.{cname}.step_multiple = {sm}: the run's {n} steps are not a "
+                                f"whole number of steps of this component")
         multiples[cname] = sm
     _check_once_per_process(fmus, mds, where)
+    return fmus, mds, names, multiples
 
+
+def _values(data, names, where):
+    """component -> {variable: typed value}, vector shorthand expanded; the scenario's seed
+    given to every 'seed' parameter not set."""
     values = {}
-    for cname, comp in comps.items():
+    for cname, comp in data["components"].items():
         vals = {}
         for var, value in (comp.get("parameters") or {}).items():
             key = f"components.{cname}.parameters.{var}"
@@ -330,10 +380,43 @@ def resolve(data, source, build_missing=True):
         values[cname] = vals
     seed = data.get("seed")
     if seed is not None:
-        for cname in comps:
+        for cname in data["components"]:
             if "seed" in names[cname].vars and "seed" not in values[cname]:
                 values[cname]["seed"] = seed
+    return values
 
+
+SAMPLE_PERIOD_PARAMETER = "sample_period"  # what this project's sampled FMUs call it
+
+
+def _sample_periods(comps, names, values, step, multiples, where):
+    """lambda once: a sampled component's period is the macro step times its step multiple.
+    The master sets the component's period parameter (``sample_period_parameter``, default
+    'sample_period' where the FMU has one; ``false`` for none) to it; a value the scenario
+    gives must agree."""
+    for cname, comp in comps.items():
+        explicit = "sample_period_parameter" in comp
+        param = comp.get("sample_period_parameter", SAMPLE_PERIOD_PARAMETER)
+        if param is False:
+            continue
+        w = where("components", cname, "sample_period_parameter")
+        mv = names[cname].vars.get(param) if isinstance(param, str) else None
+        if mv is None or mv.causality != "parameter" or not _is_real(mv):
+            if explicit:
+                raise ScenarioError(f"{w}: components.{cname}.sample_period_parameter = {param!r}: expected a Real "
+                                    f"parameter of the FMU{names[cname].suggest(str(param))}, or false")
+            continue
+        period = step * multiples[cname]
+        given = values[cname].get(param)
+        if given is not None and abs(given - period) > 1e-9 * period:
+            raise ScenarioError(f"{where('components', cname, 'parameters', param)}: components.{cname}.parameters."
+                                f"{param} = {given:g} s, but the component steps every {period:g} s (step "
+                                f"{step:g} s x step_multiple {multiples[cname]}); state the period once, as 'step' "
+                                f"(and step_multiple), and leave {param} out")
+        values[cname][param] = period if given is None else given
+
+
+def _connections(data, names, where):
     connections, driven = [], {}
     for i, spec in enumerate(data.get("connections") or []):
         w = where("connections", i)
@@ -364,9 +447,11 @@ def resolve(data, source, build_missing=True):
                                     f"{driven[(dc, dv)]}")
             driven[(dc, dv)] = f"{sc}.{sv}"
             connections.append(Connection(sc, sv, dc, dv, f, o))
+    return connections, driven
 
-    algorithm = data.get("algorithm", "gauss-seidel")
-    order = data.get("order")
+
+def _order(data, where):
+    comps, order = data["components"], data.get("order")
     if order is not None:
         unknown = [c for c in order if c not in comps]
         if unknown:
@@ -374,21 +459,27 @@ def resolve(data, source, build_missing=True):
         if sorted(order) != sorted(comps):
             missing = [c for c in comps if c not in order]
             raise ScenarioError(f"{where('order')}: order must list every component once; missing {missing}")
+    return order
 
+
+def _metrics(data, names, where):
     metrics = {}
     for key, spec in (data.get("metrics") or {}).items():
         c, vs = _signal(spec, names, where("metrics", key), f"metrics.{key}")
         if len(vs) != 6:
             raise ScenarioError(f"{where('metrics', key)}: metrics.{key} = {spec}: expected a 6-vector")
         metrics[key] = [(c, v) for v in vs]
+    return metrics
 
+
+def _record(data, names, mds, metrics, driven, where):
     if "record" in data:
         record = []
         for i, spec in enumerate(data["record"]):
             c, vs = _signal(spec, names, where("record", i), "record")
             record += [(c, v) for v in vs]
     else:
-        record = [(c, v.name) for c in comps for v in mds[c].modelVariables
+        record = [(c, v.name) for c in data["components"] for v in mds[c].modelVariables
                   if v.causality == "output" and _is_real(v)]
     for sig in [s for sigs in metrics.values() for s in sigs]:
         if sig not in record:
@@ -397,12 +488,9 @@ def resolve(data, source, build_missing=True):
         mv = names[c].vars[v]
         if not _is_real(mv) or mv.causality not in ("output", "input") or \
                 (mv.causality == "input" and (c, v) not in driven):
-            raise ScenarioError(f"{file}: record {c}.{v}: only Real outputs and connected inputs are recorded")
-
-    return Resolved(name=str(data["name"]), file=file, data=data, start_time=start, step=step, n_steps=n,
-                    algorithm=algorithm, order=order, fmus=fmus, step_multiples=multiples, values=values,
-                    connections=connections, record=record, metrics=metrics, seed=seed,
-                    model_descriptions=mds)
+            raise ScenarioError(f"{where('record')}: record {c}.{v}: only Real outputs and connected inputs "
+                                f"are recorded")
+    return record
 
 
 def _is_real(v):
@@ -444,15 +532,3 @@ def _check_once_per_process(fmus, mds, where):
                 raise ScenarioError(f"{where('components', cname, 'fmu')}: components.{cname}: {path.name} declares "
                                     f"canBeInstantiatedOnlyOncePerProcess, and '{seen[key]}' already uses it")
             seen[key] = cname
-
-
-def build_if_ours(path):
-    """A path into this project's build/fmus/ is built on the fly when missing or stale."""
-    from . import build
-    try:
-        rel = path.resolve().relative_to(build.BUILD_DIR.resolve())
-    except ValueError:
-        return
-    name = rel.stem
-    if rel.suffix == ".fmu" and len(rel.parts) == 1 and name in build.sources() and build.is_stale(name):
-        build.build([name])

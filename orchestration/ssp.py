@@ -2,7 +2,7 @@
 other tools run, and run an SSP archive as a scenario.
 
     export(resolved, "system.ssp")      # SystemStructure.ssd + resources/*.fmu
-    data, source = load("system.ssp")   # the scenario form of scenario.py, then resolve()
+    scenario = load("system.ssp")       # a scenario.Scenario (its FMUs unpacked), then resolve()
 
 The export writes one connection per scalar, a LinearTransformation where the scenario
 has a factor or offset, the scenario's values as inline parameter bindings, the start and
@@ -18,6 +18,8 @@ import tempfile
 import zipfile
 from pathlib import Path
 from xml.etree import ElementTree as ET
+
+from .errors import BadInput
 
 NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
       "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
@@ -105,7 +107,7 @@ def export(resolved, path):
 
 # -- import -------------------------------------------------------------------------
 
-class SSPError(ValueError):
+class SSPError(BadInput):
     pass
 
 
@@ -130,20 +132,38 @@ def _parameter_set(pset, where):
 
 
 def load(path, overrides=()):
-    """An SSP archive (or an unpacked SystemStructure.ssd) as scenario data; the FMUs are
-    unpacked into a temporary folder named in data['_cleanup']."""
-    from .scenario import Source, _check_schema, apply_set
+    """An SSP archive (or an unpacked SystemStructure.ssd) as a scenario; an archive's
+    FMUs are unpacked into the scenario's ``workdir`` (removed by its ``close()``)."""
+    from .scenario import Scenario, Source, check_schema, apply_set
     path = Path(path).resolve()
-    cleanup = None
-    if path.suffix == ".ssp":
-        if not zipfile.is_zipfile(path):
-            raise SSPError(f"{path}: not an SSP archive (a zip file)")
-        cleanup = tempfile.mkdtemp(prefix="ssp_")
-        with zipfile.ZipFile(path) as z:
-            z.extractall(cleanup)
-        ssd = Path(cleanup) / "SystemStructure.ssd"
-    else:
-        ssd = path
+    workdir = None
+    try:
+        if path.suffix == ".ssp":
+            if not zipfile.is_zipfile(path):
+                raise SSPError(f"{path}: not an SSP archive (a zip file)")
+            workdir = tempfile.mkdtemp(prefix="ssp_")
+            with zipfile.ZipFile(path) as z:
+                z.extractall(workdir)
+            ssd = Path(workdir) / "SystemStructure.ssd"
+        else:
+            ssd = path
+        data = _scenario_data(path, ssd)
+        for item in overrides:
+            apply_set(data, item)
+        for key, what in (("step", "no step size (no osp:FixedStepAlgorithm annotation): give --set step=H"),
+                          ("stop_time", "no stop time (DefaultExperiment stopTime): give --set stop_time=T")):
+            if key not in data:
+                raise SSPError(f"{path}: {what}")
+        check_schema(data, path, Source())
+    except BaseException:
+        if workdir:
+            shutil.rmtree(workdir, ignore_errors=True)
+        raise
+    return Scenario(data, Source(), path, workdir)
+
+
+def _scenario_data(path, ssd):
+    """The scenario form (scenario.py's data) of a SystemStructure.ssd."""
     if not ssd.exists():
         raise SSPError(f"{path}: no SystemStructure.ssd at the archive's root")
     try:
@@ -156,32 +176,18 @@ def load(path, overrides=()):
     data = {"name": root.get("name") or path.stem, "components": {}, "connections": []}
     if system.get("description"):
         data["description"] = system.get("description")
-    base_step = None
     hints = {}
     for comp in system.find(q("ssd:Elements")) or []:
         name, source = comp.get("name"), comp.get("source")
         where = f"{path}: component '{name}'"
         if comp.tag != q("ssd:Component") or not source:
             raise SSPError(f"{where}: only ssd:Component elements with a source FMU are supported")
-        values = {}
-        for binding in comp.findall(f"{q('ssd:ParameterBindings')}/{q('ssd:ParameterBinding')}"):
-            if binding.find(q("ssd:ParameterMapping")) is not None:
-                raise SSPError(f"{where}: ssd:ParameterMapping is not supported; bind the FMU's own names")
-            prefix = binding.get("prefix", "")
-            if binding.get("source"):
-                ssv = ssd.parent / binding.get("source")
-                if not ssv.exists():
-                    raise SSPError(f"{where}: parameter binding source {binding.get('source')} not found")
-                pset = ET.parse(ssv).getroot()
-            else:
-                pset = binding.find(f"{q('ssd:ParameterValues')}/{q('ssv:ParameterSet')}")
-            if pset is not None:
-                values.update({prefix + k: v for k, v in _parameter_set(pset, where).items()})
         for ann in comp.findall(f"{q('ssd:Annotations')}/{q('ssc:Annotation')}"):
             hint = ann.find(q("osp:StepSizeHint")) if ann.get("type") == OSP else None
             if hint is not None:
                 hints[name] = float(hint.get("value"))
-        data["components"][name] = {"fmu": str((ssd.parent / source).resolve()), "parameters": values}
+        data["components"][name] = {"fmu": str((ssd.parent / source).resolve()),
+                                    "parameters": _bindings(comp, ssd, where)}
     for c in system.find(q("ssd:Connections")) or []:
         lt = c.find(q("ssc:LinearTransformation"))
         conn = {"from": f"{c.get('startElement')}.{c.get('startConnector')}",
@@ -189,8 +195,41 @@ def load(path, overrides=()):
         if lt is not None:
             conn.update(factor=float(lt.get("factor", 1.0)), offset=float(lt.get("offset", 0.0)))
         data["connections"].append(conn)
+    base_step, ours = _experiment(root, data)
+    step = ours.get("step", base_step)
+    if step is not None:
+        data["step"] = step
+        for name, h in hints.items():
+            data["components"][name]["step_multiple"] = max(1, round(h / step))
+    for key in ("algorithm", "order", "record", "metrics", "seed", "labels"):
+        if ours.get(key) is not None:
+            data[key] = ours[key]
+    return data
+
+
+def _bindings(comp, ssd, where):
+    """A component's parameter bindings, inline or from a separate .ssv file."""
+    values = {}
+    for binding in comp.findall(f"{q('ssd:ParameterBindings')}/{q('ssd:ParameterBinding')}"):
+        if binding.find(q("ssd:ParameterMapping")) is not None:
+            raise SSPError(f"{where}: ssd:ParameterMapping is not supported; bind the FMU's own names")
+        prefix = binding.get("prefix", "")
+        if binding.get("source"):
+            ssv = ssd.parent / binding.get("source")
+            if not ssv.exists():
+                raise SSPError(f"{where}: parameter binding source {binding.get('source')} not found")
+            pset = ET.parse(ssv).getroot()
+        else:
+            pset = binding.find(f"{q('ssd:ParameterValues')}/{q('ssv:ParameterSet')}")
+        if pset is not None:
+            values.update({prefix + k: v for k, v in _parameter_set(pset, where).items()})
+    return values
+
+
+def _experiment(root, data):
+    """Start and stop time into ``data``; (the OSP base step or None, our annotation's content)."""
     de = root.find(q("ssd:DefaultExperiment"))
-    ours = {}
+    base_step, ours = None, {}
     if de is not None:
         data["start_time"] = float(de.get("startTime", 0.0))
         if de.get("stopTime") is not None:
@@ -202,23 +241,4 @@ def load(path, overrides=()):
                     base_step = float(fs.get("baseStepSize"))
             elif ann.get("type") == OURS and ann.text:
                 ours = json.loads(ann.text)
-    step = ours.get("step", base_step)
-    if step is not None:
-        data["step"] = step
-        for name, h in hints.items():
-            data["components"][name]["step_multiple"] = max(1, round(h / step))
-    for key in ("algorithm", "order", "record", "metrics", "seed", "labels"):
-        if ours.get(key) is not None:
-            data[key] = ours[key]
-    for item in overrides:
-        apply_set(data, item)
-    for key, what in (("step", "no step size (no osp:FixedStepAlgorithm annotation): give --set step=H"),
-                      ("stop_time", "no stop time (DefaultExperiment stopTime): give --set stop_time=T")):
-        if key not in data:
-            if cleanup:
-                shutil.rmtree(cleanup, ignore_errors=True)
-            raise SSPError(f"{path}: {what}")
-    _check_schema(data, path, Source())
-    data["_file"] = str(path)
-    data["_cleanup"] = cleanup
-    return data, Source()
+    return base_step, ours

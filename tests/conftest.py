@@ -4,7 +4,7 @@ from pathlib import Path
 
 import pytest
 
-from orchestration import build
+from fmus import build
 
 
 @pytest.fixture(scope="session")

@@ -64,7 +64,6 @@ def closed_loop(fmus, unzipped, lam, T=32.0, controller="TDCController", plant_p
     """Reference -> controller -> plant in Gauss-Seidel order at the sample period, written
     here with the FMI calls alone (independent of the project's master). Returns the time
     series of eta, eta_ref and tau as lists of rows."""
-    import math
     from fmus.common.trajectory import helix
     eta0, _, _ = helix(0.0)
     p = {f"eta0[{i}]": v for i, v in enumerate(eta0, 1)}

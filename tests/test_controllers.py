@@ -8,7 +8,7 @@ from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
 
 from reference_model import MatrixModel
-from fmi_helpers import FMICallException, SingleFMU, closed_loop, tracking_errors, vec
+from fmi_helpers import FMICallException, SingleFMU, closed_loop, tracking_errors
 from fmus.common.control import TimeDelayControl
 from fmus.common.spheroid import reference_vehicle, rigid_body_diagonal
 from fmus.common.trajectory import helix

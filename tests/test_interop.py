@@ -13,7 +13,8 @@ import pytest
 from fmpy import read_model_description
 from fmpy.util import read_csv
 
-from orchestration import cli, libcosim, ssp
+from orchestration import libcosim, ssp
+from study import cli
 from orchestration.run import simulate
 from orchestration.scenario import load, resolve
 
@@ -63,7 +64,7 @@ def test_initial_unknowns_tell_what_the_plant_starts_from(fmus):
 
 def test_outputs_are_valid_in_initialization_mode(fmus, unzipped):
     """What libcosim reads before exitInitializationMode: eta0, not the build-time default."""
-    from fmi_helpers import SingleFMU, vec
+    from fmi_helpers import SingleFMU
     f = SingleFMU(fmus["UnderwaterVehicle"], unzipped(fmus["UnderwaterVehicle"]), "plant", initialize=False)
     f.slave.setupExperiment(startTime=0.0)
     f.slave.enterInitializationMode()
@@ -75,8 +76,8 @@ def test_outputs_are_valid_in_initialization_mode(fmus, unzipped):
 # -- SSP -------------------------------------------------------------------------------
 
 def resolved(name="helix_lambda0.01.yaml", sets=()):
-    data, source = load(PAPER / name, list(sets))
-    return resolve(data, source)
+    loaded = load(PAPER / name, list(sets))
+    return resolve(loaded)
 
 
 def test_exported_ssp_has_the_structure_other_tools_read(fmus, tmp_path):
@@ -258,8 +259,8 @@ connections:
   - controller.tau -> plant.tau
 """
     (tmp_path / "loop.yaml").write_text(text)
-    data, source = load(tmp_path / "loop.yaml")
-    r = resolve(data, source)
+    loaded = load(tmp_path / "loop.yaml")
+    r = resolve(loaded)
     series, error = simulate(r)
     assert error is None
     state = [f"plant.{n}[{i}]" for n in ("eta", "nu") for i in range(1, 7)]

@@ -9,8 +9,8 @@ import pytest
 import yaml
 from fmpy.util import read_csv
 
-from orchestration import cli
-from orchestration.inprocess import paper_loop
+from study import cli
+from study.inprocess import paper_loop
 from orchestration.run import simulate
 from orchestration.scenario import load, resolve
 from fmus.common.trajectory import helix
@@ -27,8 +27,8 @@ def scenario(tmp_path, text, name="s.yaml"):
 
 
 def run_resolved(path, sets=()):
-    data, source = load(path, sets)
-    r = resolve(data, source)
+    loaded = load(path, sets)
+    r = resolve(loaded)
     series, error = simulate(r)
     assert error is None, error
     return r, series
@@ -77,9 +77,9 @@ def test_multi_rate_component_holds_between_its_steps(fmus, tmp_path):
 
 def test_vector_shorthand_parameters_and_set_overrides(fmus, tmp_path):
     p = scenario(tmp_path, "extends: BASE\nstop_time: 0.5\n")
-    data, source = load(p, ["plant.current[1]=0.5", "step=0.1", "controller.sample_period=0.1",
+    loaded = load(p, ["plant.current[1]=0.5", "step=0.1", "controller.sample_period=0.1",
                             "controller.Kp=[1, 1, 1, 1, 1, 1]"])
-    r = resolve(data, source)
+    r = resolve(loaded)
     assert r.step == 0.1 and r.n_steps == 5
     assert r.values["plant"]["current[1]"] == 0.5
     assert [r.values["controller"][f"Kp[{i}]"] for i in range(1, 7)] == [1.0] * 6
@@ -128,10 +128,11 @@ metrics:
 def test_cli_writes_every_output(fmus, tmp_path):
     p = scenario(tmp_path, "extends: BASE\nstop_time: 1.0\nname: short\n")
     out = tmp_path / "out"
-    assert cli.main([str(p), "--out", str(out), "--mat", "--quiet"]) == 0
+    assert cli.main([str(p), "--out", str(out), "--mat", "--quiet", "--plots", "all"]) == 0
     for f in ("results.csv", "results.mat", "metrics.json", "scenario.resolved.yaml",
-              "plots/position_error.png", "plots/attitude_error.png", "plots/control.png", "plots/path3d.png"):
+              "plots/errors.png", "plots/control.png", "plots/path.png"):
         assert (out / f).exists(), f
+    assert not list(out.glob(".*.partial"))  # every file renamed into place when complete
     rows = read_csv(str(out / "results.csv"))
     assert rows.dtype.names[0] == "time" and "plant.eta[1]" in rows.dtype.names
     assert len(rows) == 101 and rows["time"][-1] == 1.0
@@ -143,6 +144,19 @@ def test_cli_writes_every_output(fmus, tmp_path):
     from scipy.io import loadmat
     mat = loadmat(str(out / "results.mat"))
     assert "plant_eta_1" in mat and mat["time"].size == 101
+
+
+@pytest.mark.parametrize("plots, figures", [("none", []), ("summary", ["errors.png"]),
+                                            ("all", ["control.png", "errors.png", "path.png"])])
+def test_only_the_figures_asked_for_are_drawn(fmus, tmp_path, plots, figures):
+    p = scenario(tmp_path, "extends: BASE\nstop_time: 0.2\n")
+    out = tmp_path / "out"
+    (out / "plots").mkdir(parents=True)
+    (out / "plots" / "path3d.png").write_bytes(b"an earlier run's figure")
+    args = [str(p), "--out", str(out), "--quiet"] + ([] if plots == "summary" else ["--plots", plots])
+    assert cli.main(args) == 0
+    drawn = sorted(f.name for f in (out / "plots").glob("*.png"))
+    assert drawn == figures  # an earlier run's figure never stands beside these results
 
 
 def test_same_scenario_same_results_bit_for_bit(fmus, tmp_path):

@@ -6,8 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orchestration import cli
-from orchestration.report import generate
+from study import cli
+from study.report import generate
 
 ROOT = Path(__file__).resolve().parent.parent
 PAPER = ROOT / "scenarios" / "paper"
@@ -24,7 +24,7 @@ def paper(fmus, tmp_path_factory):
 
 def _run(path):
     from orchestration.campaign import CaseResult
-    from orchestration.report import Run
+    from study.report import Run
     return Run(CaseResult(path.name, "", str(path)))
 
 
@@ -152,9 +152,12 @@ def test_condition_26_holds_for_every_added_mass():
     """Eqs. (27)-(30): the eigenvalues of I - M^-1 M_RB are real, in [0, 1), equal to k a / (m + k a)
     per axis for a diagonal M_A and the CG at the origin."""
     from fmus.common.spheroid import reference_vehicle, rigid_body_diagonal
-    from orchestration.report import rigid_body_condition_26 as condition_26
+    from study import condition26
     v = reference_vehicle()
     m = rigid_body_diagonal(v)
+    M_RB = condition26.rigid_body_inertia()
     for k in (0.5, 1.0, 1.5, 10.0):
         expected = sorted(k * a / (mi + k * a) for a, mi in zip(v["added_mass"], m))
-        assert np.allclose(condition_26(k), expected) and np.all(condition_26(k) < 1)
+        eig = condition26.eigenvalues(M_RB, k)
+        assert np.allclose(np.real(eig), expected) and np.allclose(np.imag(eig), 0) and condition26.holds(M_RB, k)
+    assert not condition26.holds(3.0 * np.array(m))  # M_bar > 2 M: an eigenvalue beyond -1

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from orchestration import cli
-from orchestration.validation.harness import validate
+from study import cli
+from study.validation.harness import validate
 
 ROOT = Path(__file__).resolve().parent.parent
 VALIDATION = ROOT / "scenarios" / "validation"

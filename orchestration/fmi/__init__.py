@@ -18,10 +18,12 @@ from pathlib import Path
 import numpy as np
 from fmpy import extract, read_model_description
 
+from ..errors import BadInput, RunFailure
+
 STATUS = {0: "ok", 1: "warning", 2: "discard", 3: "error", 4: "fatal", 5: "pending"}
 
 
-class FMIError(RuntimeError):
+class FMIError(RunFailure):
     def __init__(self, slave, call, status, time=None):
         self.slave, self.call, self.status, self.time = slave, call, status, time
         where = f" at t = {time:.6g} s" if time is not None else ""
@@ -35,7 +37,8 @@ class FMIError(RuntimeError):
 class RealPort:
     """A fixed set of Real variables read or written with one FMI call into a preallocated
     buffer; ``values`` is a numpy view onto that buffer. ``get``/``set`` are the version's
-    raw ctypes functions (FMI 3.0 takes the number of values once more: ``sized``)."""
+    ctypes functions as fmpy declared them on the FMU's library, called without fmpy's
+    per-call wrapper (FMI 3.0 takes the number of values once more: ``sized``)."""
 
     def __init__(self, slave, names, vr_type, real_type, get, set, sized=False):
         self.slave, self.names = slave, list(names)
@@ -43,7 +46,7 @@ class RealPort:
         self._vr = (vr_type * n)(*[slave.variables[v].valueReference for v in self.names])
         self._buf = (real_type * n)()
         self.values = np.ctypeslib.as_array(self._buf) if n else np.zeros(0)
-        self._get, self._set = get, set
+        self._get, self._set = getattr(slave.fmu.dll, get), getattr(slave.fmu.dll, set)
         self._extra = (n,) if sized else ()
         self._c = slave.fmu.component
 
@@ -118,11 +121,11 @@ class BaseSlave:
 def load(path, name, on_log=None):
     md = read_model_description(str(path))
     if md.coSimulation is None:
-        raise ValueError(f"{path}: not a co-simulation FMU (no <CoSimulation> element)")
+        raise BadInput(f"{path}: not a co-simulation FMU (no <CoSimulation> element)")
     if md.fmiVersion.startswith("2."):
         from .fmi2 import Fmi2Slave
         return Fmi2Slave(path, name, md, on_log)
     if md.fmiVersion.startswith("3."):
         from .fmi3 import Fmi3Slave
         return Fmi3Slave(path, name, md, on_log)
-    raise ValueError(f"{path}: FMI version {md.fmiVersion} is not supported (2.0 and 3.0 are)")
+    raise BadInput(f"{path}: FMI version {md.fmiVersion} is not supported (2.0 and 3.0 are)")

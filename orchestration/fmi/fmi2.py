@@ -22,7 +22,7 @@ class Fmi2Slave(BaseSlave):
     def instantiate(self):
         self._call("fmi2Instantiate", self.fmu.instantiate, False, self._callbacks, True)
         self._instantiated = True
-        self._do_step = self.fmu._functions["fmi2DoStep"]  # the raw call: the step loop's hot path
+        self._do_step = self.fmu.dll.fmi2DoStep  # without fmpy's wrapper: the step loop's hot path
 
     def enter_initialization(self, start_time, stop_time=None):
         self.time = start_time
@@ -50,8 +50,7 @@ class Fmi2Slave(BaseSlave):
             self._call(call, fn, vrs, [conv(x) for x in vals])
 
     def real_port(self, names):
-        fns = self.fmu._functions
-        return RealPort(self, names, fmi2ValueReference, fmi2Real, fns["fmi2GetReal"], fns["fmi2SetReal"])
+        return RealPort(self, names, fmi2ValueReference, fmi2Real, "fmi2GetReal", "fmi2SetReal")
 
     def do_step(self, t, H):
         self.time = t

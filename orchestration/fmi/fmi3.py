@@ -33,9 +33,7 @@ class Fmi3Slave(BaseSlave):
             self._call(f"fmi3Set{typ}", getattr(self.fmu, f"set{typ}"), [v.valueReference], [conv(value)])
 
     def real_port(self, names):
-        fns = self.fmu._functions
-        return RealPort(self, names, fmi3ValueReference, fmi3Float64, fns["fmi3GetFloat64"], fns["fmi3SetFloat64"],
-                        sized=True)
+        return RealPort(self, names, fmi3ValueReference, fmi3Float64, "fmi3GetFloat64", "fmi3SetFloat64", sized=True)
 
     def do_step(self, t, H):
         self.time = t

@@ -7,7 +7,7 @@ description: >-
   (stand-in prolate spheroid) tracking the helix for 32 s; plant RK4 at 0.01 s.
 start_time: 0.0
 stop_time: 32.0
-step: 0.01            # lambda: the controller sample period and the macro step
+step: 0.01            # lambda: the macro step, and so the controller sample period (set by the master)
 algorithm: gauss-seidel
 order: [reference, sensors, controller, plant]
 seed: 1
@@ -19,7 +19,6 @@ components:
   controller:
     fmu: ../../build/fmus/TDCController.fmu
     parameters:
-      sample_period: 0.01
       Kp: [2.25, 2.25, 2.25, 2.25, 2.25, 2.25]
       Kd: [3.0, 3.0, 3.0, 3.0, 3.0, 3.0]
   plant:

@@ -6,8 +6,4 @@ description: >-
 labels:
   figures: [3, 4]
   title: "lambda = 0.01 s"
-  lambda: 0.01
 step: 0.01
-components:
-  controller:
-    parameters: {sample_period: 0.01}

@@ -6,11 +6,8 @@ description: >-
 labels:
   figures: [13]
   title: "lambda = 0.01 s with sensor noise and ocean current disturbance"
-  lambda: 0.01
 step: 0.01
 components:
-  controller:
-    parameters: {sample_period: 0.01}
   plant:
     parameters:
       current: [0.7071, 0.7071, 0.0]

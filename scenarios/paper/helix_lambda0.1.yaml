@@ -6,8 +6,4 @@ description: >-
 labels:
   figures: [5, 6]
   title: "lambda = 0.1 s"
-  lambda: 0.1
 step: 0.1
-components:
-  controller:
-    parameters: {sample_period: 0.1}

@@ -6,11 +6,8 @@ description: >-
 labels:
   figures: [14]
   title: "lambda = 0.1 s with sensor noise and ocean current disturbance"
-  lambda: 0.1
 step: 0.1
 components:
-  controller:
-    parameters: {sample_period: 0.1}
   plant:
     parameters:
       current: [0.7071, 0.7071, 0.0]

@@ -6,11 +6,8 @@ description: >-
 labels:
   figures: [7, 8]
   title: "lambda = 0.1 s with non-zero initial error"
-  lambda: 0.1
 step: 0.1
 components:
-  controller:
-    parameters: {sample_period: 0.1}
   plant:
     parameters:
       # the reference's start plus (0.6, 0.5, 0.4) m and (10, 15, 20) deg in roll, pitch, yaw

@@ -4,6 +4,5 @@ components:
   controller:
     fmu: ../../build/fmus/ComputedTorqueController.fmu
     parameters:
-      sample_period: 0.01
       Kp: [2.25, 2.25, 2.25, 2.25, 2.25, 2.25]
       Kd: [3.0, 3.0, 3.0, 3.0, 3.0, 3.0]

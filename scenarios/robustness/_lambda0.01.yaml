@@ -1,2 +1,2 @@
-# lambda = 0.01 s: the base's macro step and sample period.
-labels: {lambda: 0.01}
+# lambda = 0.01 s: macro step and controller sample period.
+step: 0.01

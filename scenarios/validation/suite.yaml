@@ -1,7 +1,8 @@
 # The shipped validation suite: python orchestrate.py validate CONTROLLER.fmu (docs/validation.md).
 #
 # Every case is a scenario of this folder, run with the controller under test in place of
-# the 'controller' component, at the sample period given to the harness; every case runs
+# the 'controller' component, at the sample period given to the harness (the plant's RK4
+# step is the one its scenario sets); every case runs
 # twice (the results must be the same bit for bit), in its own process.
 #
 # Thresholds are set from what this project's TDCController achieves at lambda = 0.01 s
@@ -13,7 +14,6 @@
 description: >-
   Reference plants (nominal, added mass and damping x0.5 and x1.5, current, sensor noise,
   initial error) on the paper's helix, and a step in each axis from rest.
-plant_step: 0.01
 defaults:
   timeout_s: 120               # a case still running after this is killed: it hangs
   criteria:

@@ -8,7 +8,13 @@ from pathlib import Path
 
 import numpy as np
 
-from .ports import BadInput, controller_spec, default_sample_period, inertia_estimate, static_checks
+from fmus import build
+from orchestration import plots
+from orchestration.errors import BadInput
+from orchestration.runfolder import DEFAULT_ROOT, RunFolder
+
+from .. import condition26
+from .ports import controller_spec, default_sample_period, inertia_estimate, static_checks
 from .sandbox import run_in_sandbox
 from .suite import evaluate, load_suite, measure
 
@@ -16,24 +22,25 @@ ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_SUITE = ROOT / "scenarios" / "validation" / "suite.yaml"
 
 
+def default_folder(fmu):
+    return DEFAULT_ROOT / f"validation-{Path(fmu).stem}"
+
+
 def validate(fmu, map_path=None, suite_path=None, sample_period=None, out=None, jobs=None, log=print):
     """Returns (report dict, exit code). Bad input raises BadInput (exit code 2)."""
-    from .. import build
-    from ..scenario import build_if_ours
     fmu = Path(fmu)
-    build_if_ours(fmu)  # build/fmus/TDCController.fmu from a clean checkout
+    build.build()  # the reference plants, the suite's other FMUs and ours, before anything reads them
     if not fmu.exists():
         raise BadInput(f"{fmu}: no such FMU file")
     spec = controller_spec(fmu, map_path)
     suite = load_suite(suite_path or DEFAULT_SUITE)
     sp = float(sample_period) if sample_period is not None else default_sample_period(fmu)
-    findings = static_checks(spec, sp, suite.plant_step)
+    findings = static_checks(spec, sp, suite.plant_steps)
     fatal = [f for f in findings if f.fatal]
     if fatal:
         raise BadInput("\n".join(f.message for f in fatal))
-    out = Path(out or ROOT / "results" / f"validation-{fmu.stem}")
+    out = Path(out or default_folder(fmu)).resolve()
     out.mkdir(parents=True, exist_ok=True)
-    build.build()  # the reference plant and the suite's other FMUs, before the sandboxes start
     jobs = max(1, jobs or 2)
     runs = [(case, k) for case in suite.cases for k in (1, 2)]  # twice: determinism
 
@@ -41,7 +48,7 @@ def validate(fmu, map_path=None, suite_path=None, sample_period=None, out=None, 
         case, k = item
         spec_json = {"scenario": str(case.scenario), "set": case.set + [f"step={sp}"], "fmu": str(fmu.resolve()),
                      "ports": {p: asdict(v) for p, v in spec.ports.items()}, "parameters": spec.parameters,
-                     "sample_period": sp}
+                     "sample_period_parameter": spec.sample_period_parameter}
         return run_in_sandbox(spec_json, out / "cases" / case.name / f"run{k}", case.timeout_s)
 
     with ThreadPoolExecutor(jobs) as pool:
@@ -66,10 +73,8 @@ def validate(fmu, map_path=None, suite_path=None, sample_period=None, out=None, 
 
 
 def _read(run_dir):
-    from fmpy.util import read_csv
-    rows = read_csv(str(run_dir / "results.csv"))
-    cols = lambda s: np.column_stack([rows[f"{s}[{i}]"] for i in range(1, 7)])
-    return rows["time"], cols("plant.eta"), cols("reference.eta_ref"), cols("plant.tau")
+    run = RunFolder(run_dir).read()
+    return run.time, run.metric_signal("actual"), run.metric_signal("reference"), run.metric_signal("command")
 
 
 def _judge(case, case_dir, s1, r1, s2, r2, sp):
@@ -80,7 +85,7 @@ def _judge(case, case_dir, s1, r1, s2, r2, sp):
         reasons.append(r1)
     res["criteria"].append(("finished", None, None, finished))
     data = None
-    if (case_dir / "run1" / "results.csv").exists() and s1.get("rows", 0) > 0:
+    if (case_dir / "run1" / "metrics.json").exists() and s1.get("rows", 0) > 0:
         data = _read(case_dir / "run1")
     finite = data is not None and all(np.all(np.isfinite(x)) for x in data[1:])
     res["criteria"].append(("finite", None, None, finite and finished))
@@ -108,24 +113,9 @@ def _judge(case, case_dir, s1, r1, s2, r2, sp):
 
 
 def _plot(case, data, path):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from ..metrics import tracking_errors
+    from orchestration.metrics import tracking_errors
     t, actual, ref, _ = data
-    e = tracking_errors(actual, ref)
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(6.4, 4.6), sharex=True)
-    for i, n in enumerate("xyz"):
-        a1.plot(t, e[:, i], lw=1, label=n)
-    for i, n in enumerate(("phi", "theta", "psi")):
-        a2.plot(t, e[:, 3 + i], lw=1, label=n)
-    a1.set_ylabel("position error (m)"), a2.set_ylabel("attitude error (rad)"), a2.set_xlabel("time (s)")
-    for a in (a1, a2):
-        a.grid(True, alpha=0.3), a.legend(fontsize=7, loc="upper right")
-    a1.set_title(case.name, fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=90, metadata={"Software": None})
-    plt.close(fig)
+    plots.errors_figure(t, tracking_errors(actual, ref), ["position", "attitude"], case.name, path)
     return str(path.relative_to(path.parents[2]))
 
 
@@ -135,10 +125,9 @@ def condition_26(spec):
     M_bar = inertia_estimate(spec)
     if M_bar is None:
         return None
-    from ..metrics import condition_26 as eigenvalues
     out = []
     for k, label in ((1.0, "nominal"), (0.5, "added mass x0.5"), (1.5, "added mass x1.5")):
-        eig = eigenvalues(M_bar, k)
+        eig = condition26.eigenvalues(M_bar, k)
         out.append({"plant": label, "eigenvalues": [z.real if abs(z.imag) < 1e-12 else str(z) for z in eig],
                     "in_unit_disc": bool(np.all(np.abs(eig) < 1.0))})
     return {"M_bar": M_bar, "plants": out}

@@ -3,7 +3,7 @@ hangs or leaks takes down only that process. The parent keeps a timeout and a me
 limit on it and reads what it left: case.json, results.csv, fmu.log (written line by
 line, so a crash leaves the FMU's last words).
 
-    python -m orchestration.validation.sandbox SPEC.json     (the child's side)
+    python -m study.validation.sandbox SPEC.json     (the child's side)
 """
 import json
 import os
@@ -21,7 +21,7 @@ def run_in_sandbox(spec, out_dir, timeout):
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "spec.json").write_text(json.dumps(spec, indent=1))
-    for f in ("case.json", "results.csv", "fmu.log"):
+    for f in ("case.json", "results.csv", "metrics.json", "fmu.log"):
         (out_dir / f).unlink(missing_ok=True)
 
     def limit():
@@ -29,7 +29,7 @@ def run_in_sandbox(spec, out_dir, timeout):
         resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT, MEMORY_LIMIT))
 
     t0 = time.perf_counter()
-    proc = subprocess.Popen([sys.executable, "-m", "orchestration.validation.sandbox", str(out_dir / "spec.json")],
+    proc = subprocess.Popen([sys.executable, "-m", "study.validation.sandbox", str(out_dir / "spec.json")],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True,
                             preexec_fn=limit if os.name == "posix" else None,
                             cwd=str(Path(__file__).resolve().parents[2]))
@@ -60,49 +60,27 @@ def _log_tail(out_dir, n=5):
 
 
 def child(spec_file):
-    spec = json.loads(Path(spec_file).read_text())
-    out = Path(spec_file).parent
-    from ..algorithm import ALGORITHMS
-    from ..fmi import FMIError
-    from ..observer import TimeSeries, write_csv
-    from ..run import build_execution
-    from ..scenario import load, resolve
+    """One case: the scenario with the controller under test, run into this folder."""
+    from orchestration.run import run
+    from orchestration.scenario import load, resolve
     from .ports import ControllerSpec, Port
     from .suite import substitute_controller
+    spec = json.loads(Path(spec_file).read_text())
+    out = Path(spec_file).parent
     log = open(out / "fmu.log", "a", buffering=1)
 
     def on_log(slave, status, category, message):
         log.write(f"[{slave.name}] {message.strip()}\n")
 
-    status = {"error": None}
-    t0 = time.perf_counter()
-    data, source = load(spec["scenario"], spec["set"])
-    cs = ControllerSpec(Path(spec["fmu"]), {k: Port(**v) for k, v in spec["ports"].items()}, spec["parameters"])
-    data = substitute_controller(data, cs, spec["sample_period"])
-    resolved = resolve(data, source)
-    ex = build_execution(resolved, on_log)
-    series = TimeSeries(resolved.record)
-    ex.add_observer(series)
-    algorithm = ALGORITHMS[resolved.algorithm](resolved.order)
-    try:
-        ex.initialize(resolved.values, algorithm)
-        ex.run(algorithm)
-    except FMIError as e:
-        status["error"] = f"FMU error: {e}"
-        ctrl = ex.components.get("controller")
-        if ctrl is not None and not all(map(_finite, ctrl.outputs.values)):
-            status["error"] = f"the controller output NaN or inf at t = {ctrl.slave.time:g} s; {status['error']}"
-    finally:
-        ex.close()
-    status["wall_time_s"] = time.perf_counter() - t0
-    status["rows"] = series.rows
-    status["stop_time"] = resolved.start_time + resolved.n_steps * resolved.step
-    write_csv(out / "results.csv", series)
+    scenario = load(spec["scenario"], spec["set"])
+    cs = ControllerSpec(Path(spec["fmu"]), {k: Port(**v) for k, v in spec["ports"].items()}, spec["parameters"],
+                        sample_period_parameter=spec["sample_period_parameter"])
+    substitute_controller(scenario.data, cs)
+    resolved = resolve(scenario)
+    result = run(resolved, out, plots="none", on_log=on_log)
+    status = {"error": f"FMU error: {result.error}" if result.error else None, "wall_time_s": result.wall_time,
+              "rows": result.series.rows, "stop_time": resolved.start_time + resolved.n_steps * resolved.step}
     (out / "case.json").write_text(json.dumps(status))
-
-
-def _finite(x):
-    return x == x and abs(x) != float("inf")
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """Build every FMU source into ``build/fmus/<ModelIdentifier>.fmu``.
 
-    python -m orchestration.build [--force] [NAME ...]
+    python -m fmus.build [--force] [NAME ...]      (also: python orchestrate.py build)
 
 An FMU source is ``fmus/<kind>/<ModelIdentifier>.py``. Each FMU carries the shared
 maths of ``fmus/common`` in its resources, under a package name of its own
@@ -22,14 +22,16 @@ import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+from orchestration.errors import BadInput, RunFailure
+
 ROOT = Path(__file__).resolve().parent.parent
 SOURCES = ROOT / "fmus"
 COMMON = SOURCES / "common"
 BUILD_DIR = ROOT / "build" / "fmus"
 
 
-class BuildError(RuntimeError):
-    pass
+class BuildError(RunFailure):
+    """A build that failed (pythonfmu's message inside)."""
 
 
 def sources():
@@ -39,7 +41,7 @@ def sources():
         if script.parent == COMMON or not script.stem[:1].isupper():
             continue
         if script.stem in found:
-            raise BuildError(f"two FMU sources named {script.stem}: {found[script.stem]} and {script}")
+            raise BadInput(f"two FMU sources named {script.stem}: {found[script.stem]} and {script}")
         found[script.stem] = script
     return found
 
@@ -107,7 +109,7 @@ def build(names=None, force=False, build_dir=BUILD_DIR, log=None):
     names = list(sources()) if not names else list(names)
     unknown = [n for n in names if n not in sources()]
     if unknown:
-        raise BuildError(f"unknown FMU source(s) {unknown}; known: {sorted(sources())}")
+        raise BadInput(f"unknown FMU source(s) {unknown}; known: {sorted(sources())}")
     todo = [n for n in names if force or is_stale(n, build_dir)]
     with ThreadPoolExecutor(max_workers=max(1, min(len(todo), os.cpu_count() or 1))) as pool:
         for path in pool.map(lambda n: build_one(n, build_dir), todo):
@@ -116,16 +118,31 @@ def build(names=None, force=False, build_dir=BUILD_DIR, log=None):
     return {n: fmu_path(n, build_dir) for n in names}
 
 
+def ensure_built(paths):
+    """Build what is missing or stale among ``paths`` that point into build/fmus/ (the
+    scenarios name our FMUs there; a clean checkout has none yet). Other paths are left."""
+    names = []
+    for path in paths:
+        try:
+            rel = Path(path).resolve().relative_to(BUILD_DIR.resolve())
+        except ValueError:
+            continue
+        if rel.suffix == ".fmu" and len(rel.parts) == 1 and rel.stem in sources() and is_stale(rel.stem):
+            names.append(rel.stem)
+    if names:
+        build(names)
+
+
 def main(argv=None):
-    parser = argparse.ArgumentParser(prog="python -m orchestration.build", description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m fmus.build", description=__doc__.split("\n\n")[0])
     parser.add_argument("names", nargs="*", help="ModelIdentifiers to build (default: all)")
     parser.add_argument("--force", action="store_true", help="rebuild even when up to date")
     args = parser.parse_args(argv)
     try:
         paths = build(args.names, force=args.force, log=print)
-    except BuildError as e:
+    except (BadInput, RunFailure) as e:
         print(f"error: {e}", file=sys.stderr)
-        return 2
+        return e.exit_code
     for name, path in paths.items():
         print(f"{name}: {path}")
     return 0

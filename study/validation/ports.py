@@ -7,6 +7,8 @@ from pathlib import Path
 
 import yaml
 
+from orchestration.errors import BadInput
+
 INPUTS = {"eta": ("m", "rad"), "eta_dot": ("m/s", "rad/s"), "eta_ddot": ("m/s2", "rad/s2"),
           "eta_ref": ("m", "rad"), "eta_ref_dot": ("m/s", "rad/s"), "eta_ref_ddot": ("m/s2", "rad/s2")}
 OUTPUTS = {"tau": ("N", "N.m")}
@@ -14,10 +16,6 @@ STANDARD = {**INPUTS, **OUTPUTS}
 # spellings of the same unit that tools write
 ALIASES = {"N.m": {"N.m", "N*m", "Nm", "N m"}, "m/s2": {"m/s2", "m/s^2", "m/(s*s)", "m/s**2"},
            "rad/s2": {"rad/s2", "rad/s^2", "rad/s**2"}}
-
-
-class BadInput(ValueError):
-    pass
 
 
 def port_names():
@@ -48,6 +46,7 @@ class ControllerSpec:
     parameters: dict = field(default_factory=dict)
     inertia_parameter: str = None     # the FMU's diagonal inertia estimate (for condition 26)
     map_file: str = None
+    sample_period_parameter: str = None  # the FMU's period parameter, if not 'sample_period'; false: none
 
 
 def load_map(path):
@@ -62,10 +61,11 @@ def load_map(path):
         raise BadInput(f"{path}{':' + str(mark.line + 1) if mark else ''}: YAML syntax error: {getattr(e, 'problem', e)}")
     if not isinstance(data, dict):
         raise BadInput(f"{path}: a map is a YAML mapping with 'ports' and 'parameters'")
-    unknown = set(data) - {"ports", "parameters", "inertia_parameter", "description"}
+    keys = ["ports", "parameters", "inertia_parameter", "sample_period_parameter", "description"]
+    unknown = set(data) - set(keys)
     if unknown:
         k = sorted(unknown)[0]
-        near = difflib.get_close_matches(k, ["ports", "parameters", "inertia_parameter", "description"], 1)
+        near = difflib.get_close_matches(k, keys, 1)
         raise BadInput(f"{path}: unknown key '{k}'" + (f" (did you mean '{near[0]}'?)" if near else ""))
     ports = {}
     for key, spec in (data.get("ports") or {}).items():
@@ -90,14 +90,17 @@ def load_map(path):
     params = data.get("parameters") or {}
     if not isinstance(params, dict):
         raise BadInput(f"{path}: parameters: expected a mapping of the FMU's parameter names to values")
-    return ports, params, data.get("inertia_parameter")
+    period = data.get("sample_period_parameter")
+    if period is not None and not isinstance(period, str) and period is not False:
+        raise BadInput(f"{path}: sample_period_parameter: expected the FMU's parameter name, or false")
+    return ports, params, data.get("inertia_parameter"), period
 
 
 def controller_spec(fmu, map_path=None):
-    ports, params, inertia = ({}, {}, None) if map_path is None else load_map(map_path)
+    ports, params, inertia, period = ({}, {}, None, None) if map_path is None else load_map(map_path)
     for std in port_names():
         ports.setdefault(std, Port(std, std))  # without a map: the standard names
-    return ControllerSpec(Path(fmu), ports, params, inertia, str(map_path) if map_path else None)
+    return ControllerSpec(Path(fmu), ports, params, inertia, str(map_path) if map_path else None, period)
 
 
 @dataclass
@@ -108,7 +111,7 @@ class Finding:
     fatal: bool = False   # bad input: nothing can run
 
 
-def static_checks(spec, sample_period, plant_step=0.01):
+def static_checks(spec, sample_period, plant_steps):
     """Findings about the FMU itself; fatal ones are bad input."""
     from fmpy import read_model_description
     from fmpy.validation import validate_fmu
@@ -162,12 +165,13 @@ def static_checks(spec, sample_period, plant_step=0.01):
             near = difflib.get_close_matches(name, list(variables), 3)
             out.append(Finding(f"parameter {name}", False, f"{where}: parameters.{name}: the FMU has no such variable"
                                + (f" (close: {', '.join(near)})" if near else ""), True))
-    ratio = sample_period / plant_step
-    if not sample_period > 0 or abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
-        out.append(Finding("sample period", False, f"--sample-period {sample_period} s is not a whole number (>= 1) "
-                                                   f"of the plant's {plant_step} s RK4 steps", True))
-    else:
-        out.append(Finding("sample period", True, f"{sample_period} s = {round(ratio)} plant steps of {plant_step} s"))
+    for h in plant_steps:  # the reference plants' RK4 steps, as the suite's scenarios set them
+        ratio = sample_period / h
+        if not sample_period > 0 or abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
+            out.append(Finding("sample period", False, f"--sample-period {sample_period} s is not a whole number "
+                                                       f"(>= 1) of the plant's {h} s RK4 steps", True))
+        else:
+            out.append(Finding("sample period", True, f"{sample_period} s = {round(ratio)} plant steps of {h} s"))
     cs = md.coSimulation
     if cs.canBeInstantiatedOnlyOncePerProcess:
         out.append(Finding("capabilities", True, "canBeInstantiatedOnlyOncePerProcess: every case runs in its own process"))

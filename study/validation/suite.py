@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from ..metrics import summarize, tracking_errors
-from .ports import BadInput
+from orchestration.errors import BadInput
+from orchestration.metrics import summarize, tracking_errors
 
 CRITERIA = {  # name: (unit, what)
     "position_error_max_m": ("m", "largest position error norm"),
@@ -35,14 +35,18 @@ class Case:
     criteria: dict = field(default_factory=dict)
     description: str = ""
     timeout_s: float = 120.0
+    plant_step: float = None   # s: the reference plant's RK4 step, as the case's scenario sets it
 
 
 @dataclass
 class Suite:
     file: Path
     description: str
-    plant_step: float
     cases: list
+
+    @property
+    def plant_steps(self):
+        return sorted({c.plant_step for c in self.cases})
 
 
 def load_suite(path):
@@ -72,8 +76,23 @@ def load_suite(path):
         if not scenario.exists():
             raise BadInput(f"{path}: cases.{name}.scenario: no file {scenario}")
         cases.append(Case(name, scenario, list(c.get("set") or []), criteria, c.get("description", ""),
-                          float(c.get("timeout_s", defaults.get("timeout_s", 120.0)))))
-    return Suite(path, data.get("description", ""), float(data.get("plant_step", 0.01)), cases)
+                          float(c.get("timeout_s", defaults.get("timeout_s", 120.0))), _plant_step(scenario)))
+    return Suite(path, data.get("description", ""), cases)
+
+
+def _plant_step(scenario, name="plant"):
+    """The plant's RK4 step h: what the scenario sets, else the plant FMU's default."""
+    from fmpy import read_model_description
+    from orchestration.scenario import load
+    comp = load(scenario).data["components"].get(name)
+    if comp is None:
+        raise BadInput(f"{scenario}: components: a validation case needs a '{name}' component")
+    h = (comp.get("parameters") or {}).get("h")
+    if h is None:
+        h = next((v.start for v in read_model_description(comp["fmu"]).modelVariables if v.name == "h"), None)
+    if h is None:
+        raise BadInput(f"{scenario}: components.{name}: the plant has no RK4 step parameter 'h'")
+    return float(h)
 
 
 # -- rewiring the controller ---------------------------------------------------------
@@ -92,16 +111,13 @@ def _elements(var):
     return [(f"{var}[{i}]", i) for i in range(1, 7)]
 
 
-def substitute_controller(data, spec, sample_period, name="controller"):
+def substitute_controller(data, spec, name="controller"):
     """The scenario with the FMU under test as component ``name``: its connections rewired
-    through the map (names, factors, offsets), its parameters the map's."""
-    from fmpy import read_model_description
-    md = read_model_description(str(spec.fmu))
-    names = {v.name for v in md.modelVariables}
-    params = dict(spec.parameters)
-    if "sample_period" in names and "sample_period" not in params:
-        params["sample_period"] = sample_period
-    data["components"][name] = {"fmu": str(spec.fmu.resolve()), "parameters": params}
+    through the map (names, factors, offsets), its parameters the map's; its sample period
+    is the scenario's step, set by the master into the map's ``sample_period_parameter``."""
+    data["components"][name] = {"fmu": str(spec.fmu.resolve()), "parameters": dict(spec.parameters)}
+    if spec.sample_period_parameter is not None:
+        data["components"][name]["sample_period_parameter"] = spec.sample_period_parameter
     conns = []
     for conn in data.get("connections") or []:
         a, b, f, o = _parse(conn)

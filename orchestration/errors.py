@@ -1,0 +1,16 @@
+"""The two kinds of failure every module raises, and what the CLI makes of them.
+
+``BadInput``: the user's files or options are wrong (a scenario key, an FMU that does
+not fit, a map, a suite); nothing ran. One line naming the file, key or variable and
+what was expected. Exit code 2.
+``RunFailure``: the input was good but the run failed (an FMU error, a worker that
+died); what was computed until then is kept. Exit code 1.
+"""
+
+
+class BadInput(ValueError):
+    exit_code = 2
+
+
+class RunFailure(RuntimeError):
+    exit_code = 1

@@ -1,0 +1,154 @@
+"""A run's folder: what one run writes, and the one way to read it back (reports, the
+validation harness and campaigns all read runs through here).
+
+    folder = RunFolder(path)
+    folder.write(result, resolved, mat=False, plots="summary")
+    run = folder.read()            # RunData: time, signals by name, metrics, the scenario as run
+
+Files: ``results.csv`` (the FMI cross-check layout), ``results.mat`` (asked for),
+``metrics.json``, ``scenario.resolved.yaml`` (the scenario after extends and --set, with
+provenance), ``plots/*.png`` (as asked: none; summary, the tracking errors; all, with the
+command and the path). Each file is written under a temporary name in the folder and
+renamed when complete, so a file there is always whole; the figures come last, after the
+results are safe. The default folder of a run is ``results/<name>`` under the current
+directory (``DEFAULT_ROOT``), for every command.
+"""
+import hashlib
+import json
+import os
+import platform
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from .metrics import tracking_errors
+from .observer import write_csv, write_mat
+
+DEFAULT_ROOT = Path("results")
+PLOTS = ("none", "summary", "all")
+
+
+def default_folder(name):
+    return DEFAULT_ROOT / name
+
+
+def _atomic(path, write):
+    """write(temporary path), then rename it to path."""
+    tmp = path.with_name(f".{path.name}.partial")
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def _write_text(path, text):
+    _atomic(path, lambda p: p.write_text(text))
+
+
+@dataclass
+class RunData:
+    """A finished run read back: time, every recorded signal by name, the metrics, and
+    the scenario as it ran (``scenario.resolved.yaml``)."""
+    folder: Path
+    time: np.ndarray
+    columns: dict
+    metrics: dict
+    scenario: dict
+
+    def signal(self, spec):
+        """'plant.eta' -> N x 6 (its elements [1]..[n]); 'plant.x' -> N."""
+        if spec in self.columns:
+            return self.columns[spec]
+        n = 1
+        while f"{spec}[{n}]" in self.columns:
+            n += 1
+        if n == 1:
+            raise KeyError(f"{self.folder}: no signal {spec} in results.csv")
+        return np.column_stack([self.columns[f"{spec}[{i}]"] for i in range(1, n)])
+
+    def metric_signal(self, key):
+        """The signal the scenario names as metrics.<key> (actual, reference, command)."""
+        return self.signal(self.scenario["metrics"][key])
+
+    @property
+    def errors(self):
+        """Tracking errors eta_ref - eta (metrics.py), N x 6."""
+        return tracking_errors(self.metric_signal("actual"), self.metric_signal("reference"))
+
+
+def read_csv(path):
+    """(time, {name: column}) of a results.csv."""
+    path = Path(path)
+    with open(path) as f:
+        names = [n.strip().strip('"') for n in f.readline().rstrip("\n").split(",")]
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    if data.shape[0] == 0:
+        data = np.zeros((0, len(names)))
+    columns = {n: data[:, i] for i, n in enumerate(names)}
+    return columns.pop("time"), columns
+
+
+class RunFolder:
+    def __init__(self, path):
+        self.path = Path(path)
+
+    def write(self, result, resolved, mat=False, plots="summary"):
+        out = self.path
+        out.mkdir(parents=True, exist_ok=True)
+        _atomic(out / "results.csv", lambda p: write_csv(p, result.series))
+        if mat:
+            _atomic(out / "results.mat", lambda p: write_mat(p, result.series))
+        _write_text(out / "metrics.json", json.dumps(result.metrics, indent=2) + "\n")
+        _write_text(out / "scenario.resolved.yaml", resolved_yaml(resolved, result.wall_time))
+        for old in (out / "plots").glob("*.png"):  # an earlier run's figures would not match
+            old.unlink()
+        if plots != "none" and result.series.rows:
+            self.draw(result.series, resolved, plots)
+
+    def draw(self, series, resolved, plots):
+        from . import plots as fig
+        folder = self.path / "plots"
+        folder.mkdir(exist_ok=True)
+        t, spec, title = series.time[:series.rows], resolved.metrics, resolved.name
+        col = lambda key: np.column_stack([series.column(f"{c}.{v}") for c, v in spec[key]]) if key in spec else None
+        actual, reference, command = col("actual"), col("reference"), col("command")
+        if actual is not None and reference is not None:
+            fig.errors_figure(t, tracking_errors(actual, reference), ["position", "attitude"],
+                              f"{title}: tracking errors", folder / "errors.png")
+            if plots == "all":
+                fig.path_figure(t, actual, reference, f"{title}: path", folder / "path.png")
+        if command is not None and plots == "all":
+            fig.control_figure(t, command, f"{title}: command", folder / "control.png")
+
+    def read(self):
+        t, columns = read_csv(self.path / "results.csv")
+        metrics = json.loads((self.path / "metrics.json").read_text())
+        scenario = yaml.safe_load((self.path / "scenario.resolved.yaml").read_text())
+        return RunData(self.path, t, columns, metrics, scenario)
+
+
+def sha256(path):
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def resolved_yaml(resolved, wall_time):
+    """The scenario after extends and --set, with provenance."""
+    import fmpy
+    data = dict(resolved.data)
+    versions = {"python": platform.python_version(), "fmpy": fmpy.__version__, "numpy": np.__version__}
+    data["provenance"] = {
+        "scenario_file": resolved.file,
+        "fmus": {c: {"path": str(p), "sha256": sha256(p), "guid": resolved.model_descriptions[c].guid,
+                     "generation_tool": resolved.model_descriptions[c].generationTool}
+                 for c, p in resolved.fmus.items()},
+        "versions": versions,
+        "seed": resolved.seed,
+        "wall_time_s": wall_time,
+        "platform": platform.platform(),
+        "command": " ".join(sys.argv),
+    }
+    return yaml.safe_dump(data, sort_keys=False)

@@ -1,0 +1,83 @@
+"""``orchestrate.py``: the generic master's commands (orchestration/cli.py) and this
+project's: ``build`` (the FMUs), ``report`` (a folder of scenarios), ``validate`` (a
+controller FMU). Scenarios that name our FMUs in build/fmus/ get them built first.
+"""
+import argparse
+import sys
+from pathlib import Path
+
+from orchestration.cli import Cli, parallel_options
+from orchestration.errors import BadInput
+
+
+def prepare(scenario):
+    """Our FMUs that the scenario names, built when missing or stale."""
+    from fmus.build import ensure_built
+    ensure_built(c["fmu"] for c in scenario.data["components"].values() if isinstance(c, dict) and "fmu" in c)
+
+
+def cmd_build(cli, argv):
+    from fmus import build
+    return build.main(argv)
+
+
+def cmd_report(cli, argv):
+    p = argparse.ArgumentParser(prog="orchestrate.py report", description="Run a folder of scenarios and report.")
+    p.add_argument("folder", help="a folder of scenarios (files named _*.yaml are partials, not run)")
+    p.add_argument("--out", required=True, help="where README.md and the figures go")
+    p.add_argument("--runs", help="where the runs' results go (default results/report-<folder>)")
+    parallel_options(p)
+    args = p.parse_args(argv)
+    if not Path(args.folder).is_dir():
+        raise BadInput(f"{args.folder}: not a folder of scenarios")
+    from fmus import build
+    from .report import generate
+    build.build()
+    readme, failed = generate(args.folder, args.out, args.runs, args.jobs, args.quiet, args.scheduler)
+    print(f"wrote {readme}" + (f"; {len(failed)} run(s) failed: " + ", ".join(c.name for c in failed) if failed else ""))
+    return 1 if failed else 0
+
+
+def cmd_validate(cli, argv):
+    p = argparse.ArgumentParser(prog="orchestrate.py validate",
+                                description="Validate a controller FMU against the reference plants (docs/validation.md).")
+    p.add_argument("fmu", help="the controller FMU (FMI 2.0 or 3.0 co-simulation)")
+    p.add_argument("--map", help="map of the standard ports onto the FMU's variables (docs/validation.md)")
+    p.add_argument("--suite", help="the suite file (default scenarios/validation/suite.yaml)")
+    p.add_argument("--sample-period", type=float, help="s (default: the FMU's default experiment step, else 0.01)")
+    p.add_argument("--out", help="report folder (default results/validation-<fmu name>)")
+    p.add_argument("--jobs", type=int, help="cases run in parallel (default 2)")
+    p.add_argument("--quiet", action="store_true")
+    p.add_argument("--debug", action="store_true")
+    args = p.parse_args(argv)
+    from .validation.harness import default_folder, validate
+    try:
+        report, code = validate(args.fmu, args.map, args.suite, args.sample_period, args.out, args.jobs,
+                                log=(lambda *a: None) if args.quiet else print)
+    except BadInput as e:
+        raise BadInput(str(e).replace("\n", "; "))
+    n_pass = sum(c["passed"] for c in report["cases"])
+    print(f"{'PASS' if code == 0 else 'FAIL'}: {n_pass} of {len(report['cases'])} cases passed"
+          + ("" if report["static_checks_passed"] else "; a static check failed")
+          + f"; report in {args.out or default_folder(args.fmu)}/report.md")
+    return code
+
+
+COMMANDS = {
+    "build": (cmd_build, "orchestrate.py build [--force] [NAME ...]",
+              "build this project's FMUs that are missing or stale into build/fmus/ (python -m fmus.build)"),
+    "report": (cmd_report, "orchestrate.py report FOLDER --out DIR [--jobs N | --scheduler tcp://HOST:PORT]",
+               "run every scenario of a folder in parallel processes and write its report\n"
+               "                  (the folder's _report.yaml: the paper's figures and claims, robustness)"),
+    "validate": (cmd_validate, "orchestrate.py validate CONTROLLER.fmu [--map MAP.yaml] [--suite SUITE.yaml] [--out DIR]",
+                 "check a controller FMU and run it against the reference plants\n"
+                 "                  (docs/validation.md); exit 0 pass, 1 fail, 2 bad input"),
+}
+
+
+def main(argv=None):
+    return Cli(COMMANDS, prepare).main(argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
