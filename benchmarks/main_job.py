@@ -48,7 +48,7 @@ def main(argv=None):
         finally:
             subprocess.run(["git", "worktree", "remove", "--force", str(base)], cwd=ROOT, check=False)
     print(f"{SCENARIO}, {args.rounds} interleaved rounds, Python {sys.version.split()[0]}")
-    print(f"| checkout | median (s) | min (s) | max (s) |\n|---|---|---|---|")
+    print("| checkout | median (s) | min (s) | max (s) |\n|---|---|---|---|")
     for name, t in times.items():
         print(f"| {name} | {statistics.median(t):.3f} | {min(t):.3f} | {max(t):.3f} |")
     ours, theirs = (statistics.median(t) for t in times.values())

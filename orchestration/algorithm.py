@@ -18,13 +18,11 @@ class OrderError(BadInput):
     pass
 
 
-def derive_order(execution):
-    """Topological order of the connections, each component after its sources; edges out of
-    components whose outputs are all continuous (plants) are delays, cut first. Ties keep
-    the order in which components are listed."""
-    names = list(execution.components)
-    continuous = {n for n in names if _all_outputs_continuous(execution.components[n])}
-    edges = {(s, d) for s, _, d, *_ in execution.connections if s != d and s not in continuous}
+def derive_order(names, connections, continuous):
+    """Topological order of the connections ((source, destination) pairs), each component
+    after its sources; edges out of ``continuous`` components (whose outputs are all
+    continuous: plants) are delays, cut first. Ties keep the order of ``names``."""
+    edges = {(s, d) for s, d in connections if s != d and s not in continuous}
     order, placed = [], set()
     while len(order) < len(names):
         ready = [n for n in names if n not in placed and all(s in placed for s, d in edges if d == n)]
@@ -37,9 +35,14 @@ def derive_order(execution):
     return order
 
 
-def _all_outputs_continuous(component):
-    outs = [v for v in component.slave.variables.values() if v.causality == "output"]
+def outputs_continuous(variables):
+    """Whether a model's outputs are all continuous (its outputs after doStep(t, H) are those of t + H)."""
+    outs = [v for v in variables if v.causality == "output"]
     return bool(outs) and all(v.variability == "continuous" for v in outs)
+
+
+def _continuous(component):
+    return outputs_continuous(component.slave.variables.values())
 
 
 class GaussSeidel:
@@ -50,13 +53,15 @@ class GaussSeidel:
 
     def attach(self, execution):
         self.execution = execution
-        names = self.given_order or derive_order(execution)
-        self.order = [execution.components[n] for n in names]
+        comps = execution.components
+        names = self.given_order or derive_order(list(comps), [(s, d) for s, _, d, *_ in execution.connections],
+                                                 {n for n, c in comps.items() if _continuous(c)})
+        self.order = [comps[n] for n in names]
         for c in self.order:
             # a row holds the values of its time t_k: a continuous component's outputs after
             # doStep(t_k, H) are those of t_k + H, so it is recorded before its step; a sampled
             # one's are its sample of t_k (docs/interfaces.md), recorded after
-            c.record_after_step = not _all_outputs_continuous(c)
+            c.record_after_step = not _continuous(c)
 
     def step(self, k):
         ex = self.execution

@@ -135,6 +135,8 @@ def execute(resolved, out, args):
     finally:
         if progress:
             progress.close()
+    if result.figures_error:
+        print(f"warning: the figures were not drawn: {result.figures_error}", file=sys.stderr)
     if result.error:
         kept = f"; partial results in {out}/" if result.series.rows else "; nothing was written"
         print(f"error: {result.error}{kept}", file=sys.stderr)

@@ -5,7 +5,16 @@ and without pyplot (no GUI machinery: the Agg canvas straight away).
     errors_figure(t, e, ["position", "attitude"], title, path)   # e = tracking errors, N x 6
     control_figure(t, tau, title, path)
     path_figure(t, actual, reference, title, path)
+
+``Painter`` draws them in a helper process instead: started when a run starts, it imports
+matplotlib on the other core while the run steps, and draws while the results are
+written; a failure there costs no result.
 """
+import os
+import pickle
+import subprocess
+import sys
+
 DPI = 100
 PANELS = {"position": ((0, 1, 2), ("x", "y", "z"), "position error (m)"),
           "attitude": ((3, 4, 5), ("phi", "theta", "psi"), "attitude error (rad)")}
@@ -21,8 +30,11 @@ def figure(figsize, rows=1, cols=1, **kw):
 
 
 def save(fig, path):
+    """The figure as a PNG at ``path``, written under a temporary name and renamed."""
     fig.tight_layout()
-    fig.savefig(path, dpi=DPI, metadata={"Software": None})
+    tmp = path.with_name(f".{path.name}.partial")
+    fig.savefig(tmp, format="png", dpi=DPI, metadata={"Software": None})
+    os.replace(tmp, path)
 
 
 def errors_figure(t, e, panels, title, path):
@@ -73,3 +85,44 @@ def path_figure(t, actual, reference, title, path):
     plan.set_title(title, fontsize=10)
     save(fig, path)
 
+
+
+class Painter:
+    """A helper process that draws figures: ``draw([(function name, args), ...])``, then
+    ``wait()``, which returns None or the helper's one-line error."""
+
+    def __init__(self):
+        self.proc = subprocess.Popen([sys.executable, "-m", "orchestration.plots"], stdin=subprocess.PIPE,
+                                     stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+
+    def draw(self, jobs):
+        try:
+            pickle.dump(jobs, self.proc.stdin)
+            self.proc.stdin.close()
+        except OSError:  # the helper died; wait() says why
+            pass
+
+    def wait(self):
+        err = self.proc.stderr.read()
+        self.proc.stderr.close()
+        lines = err.decode(errors="replace").strip().splitlines()
+        return None if self.proc.wait() == 0 else (lines[-1] if lines else f"exit code {self.proc.returncode}")
+
+    def cancel(self):
+        self.proc.kill()
+        self.proc.wait()
+        for f in (self.proc.stdin, self.proc.stderr):
+            f.close()
+
+
+def _serve():
+    figure((1, 1))  # matplotlib imported before the jobs arrive
+    for name, args in pickle.load(sys.stdin.buffer):
+        globals()[name](*args)
+
+
+if __name__ == "__main__":
+    try:
+        _serve()
+    except Exception as e:
+        sys.exit(f"{type(e).__name__}: {e}")

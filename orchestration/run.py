@@ -13,6 +13,7 @@ from .algorithm import ALGORITHMS
 from .execution import Execution
 from .metrics import compute
 from .observer import TimeSeries
+from .plots import Painter
 from .runfolder import RunFolder
 
 
@@ -23,6 +24,7 @@ class RunResult:
     out_dir: Path
     error: str = None
     wall_time: float = 0.0
+    figures_error: str = None  # why the figures asked for are missing
 
 
 def build_execution(resolved, on_log=None):
@@ -70,15 +72,21 @@ def _non_finite_outputs(ex):
 
 
 def run(resolved, out_dir, mat=False, plots="summary", progress=None, on_log=None):
-    t0 = time.perf_counter()
-    series, error = simulate(resolved, progress, on_log)
-    wall = time.perf_counter() - t0
-    simulated = series.time[series.rows - 1] - resolved.start_time if series.rows else 0.0
-    metrics = compute(series, resolved.metrics, wall, simulated)
-    if error:
-        metrics["error"] = error
-    result = RunResult(series, metrics, Path(out_dir), error, wall)
-    if error and not series.rows:  # failed before the first row: keep any earlier result intact
+    painter = Painter() if plots != "none" else None  # matplotlib loads while the run steps
+    try:
+        t0 = time.perf_counter()
+        series, error = simulate(resolved, progress, on_log)
+        wall = time.perf_counter() - t0
+        simulated = series.time[series.rows - 1] - resolved.start_time if series.rows else 0.0
+        metrics = compute(series, resolved.metrics, wall, simulated)
+        if error:
+            metrics["error"] = error
+        result = RunResult(series, metrics, Path(out_dir), error, wall)
+        if error and not series.rows:  # failed before the first row: keep any earlier result intact
+            return result
+        result.figures_error = RunFolder(out_dir).write(result, resolved, mat=mat, plots=plots, painter=painter)
+        painter = None  # done with
         return result
-    RunFolder(out_dir).write(result, resolved, mat=mat, plots=plots)
-    return result
+    finally:
+        if painter:
+            painter.cancel()

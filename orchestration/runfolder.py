@@ -96,33 +96,45 @@ class RunFolder:
     def __init__(self, path):
         self.path = Path(path)
 
-    def write(self, result, resolved, mat=False, plots="summary"):
+    def write(self, result, resolved, mat=False, plots="summary", painter=None):
+        """Every file of the run; the figures by ``painter`` (plots.Painter) while the
+        results are written, if one is given, else after them. Returns None, or why the
+        figures are missing."""
         out = self.path
         out.mkdir(parents=True, exist_ok=True)
+        for old in (out / "plots").glob("*.png"):  # an earlier run's figures would not match
+            old.unlink()
+        jobs = self.figures(result.series, resolved, plots) if plots != "none" and result.series.rows else []
+        if jobs:
+            (out / "plots").mkdir(exist_ok=True)
+        if painter:
+            painter.draw(jobs)
         _atomic(out / "results.csv", lambda p: write_csv(p, result.series))
         if mat:
             _atomic(out / "results.mat", lambda p: write_mat(p, result.series))
         _write_text(out / "metrics.json", json.dumps(result.metrics, indent=2) + "\n")
         _write_text(out / "scenario.resolved.yaml", resolved_yaml(resolved, result.wall_time))
-        for old in (out / "plots").glob("*.png"):  # an earlier run's figures would not match
-            old.unlink()
-        if plots != "none" and result.series.rows:
-            self.draw(result.series, resolved, plots)
-
-    def draw(self, series, resolved, plots):
+        if painter:
+            return painter.wait()
         from . import plots as fig
-        folder = self.path / "plots"
-        folder.mkdir(exist_ok=True)
+        for name, args in jobs:
+            getattr(fig, name)(*args)
+        return None
+
+    def figures(self, series, resolved, plots):
+        """[(plots function, args)] for the figures ``plots`` asks for (summary, all)."""
+        folder, jobs = self.path / "plots", []
         t, spec, title = series.time[:series.rows], resolved.metrics, resolved.name
         col = lambda key: np.column_stack([series.column(f"{c}.{v}") for c, v in spec[key]]) if key in spec else None
         actual, reference, command = col("actual"), col("reference"), col("command")
         if actual is not None and reference is not None:
-            fig.errors_figure(t, tracking_errors(actual, reference), ["position", "attitude"],
-                              f"{title}: tracking errors", folder / "errors.png")
+            jobs.append(("errors_figure", (t, tracking_errors(actual, reference), ["position", "attitude"],
+                                           f"{title}: tracking errors", folder / "errors.png")))
             if plots == "all":
-                fig.path_figure(t, actual, reference, f"{title}: path", folder / "path.png")
+                jobs.append(("path_figure", (t, actual, reference, f"{title}: path", folder / "path.png")))
         if command is not None and plots == "all":
-            fig.control_figure(t, command, f"{title}: command", folder / "control.png")
+            jobs.append(("control_figure", (t, command, f"{title}: command", folder / "control.png")))
+        return jobs
 
     def read(self):
         t, columns = read_csv(self.path / "results.csv")

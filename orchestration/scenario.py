@@ -303,8 +303,9 @@ def resolve(scenario):
     _sample_periods(data["components"], names, values, step, multiples, where)
     connections, driven = _connections(data, names, where)
     metrics = _metrics(data, names, where)
+    algorithm = data.get("algorithm", "gauss-seidel")
     return Resolved(name=str(data["name"]), file=str(scenario.file), data=data, start_time=start, step=step,
-                    n_steps=n, algorithm=data.get("algorithm", "gauss-seidel"), order=_order(data, where),
+                    n_steps=n, algorithm=algorithm, order=_order(data, algorithm, mds, connections, where),
                     fmus=fmus, step_multiples=multiples, values=values, connections=connections,
                     record=_record(data, names, mds, metrics, driven, where), metrics=metrics,
                     seed=data.get("seed"), model_descriptions=mds)
@@ -450,8 +451,16 @@ def _connections(data, names, where):
     return connections, driven
 
 
-def _order(data, where):
+def _order(data, algorithm, mds, connections, where):
+    """The order given, or under Gauss-Seidel the one the connections imply (algorithm.py)."""
+    from .algorithm import OrderError, derive_order, outputs_continuous
     comps, order = data["components"], data.get("order")
+    if order is None and algorithm == "gauss-seidel":
+        continuous = {c for c in comps if outputs_continuous(mds[c].modelVariables)}
+        try:
+            return derive_order(list(comps), [(c.src, c.dst) for c in connections], continuous)
+        except OrderError as e:
+            raise ScenarioError(f"{where('connections')}: {e}")
     if order is not None:
         unknown = [c for c in order if c not in comps]
         if unknown:

@@ -228,6 +228,12 @@ BAD = {
                                   "step_multiple", ":4"),
     "wrong_type": ("extends: BASE\ncomponents:\n  plant:\n    parameters: {m: heavy}\n",
                    "m is Real; 'heavy' is not a number", ":4"),
+    "sample_period_disagrees": ("extends: BASE\ncomponents:\n  controller:\n    parameters: {sample_period: 0.1}\n",
+                                "sample_period = 0.1 s, but the component steps every 0.01 s", ":4"),
+    "no_such_period_parameter": ("extends: BASE\ncomponents:\n  controller:\n    sample_period_parameter: lam\n",
+                                 "sample_period_parameter = 'lam': expected a Real parameter", ":4"),
+    "sampled_loop_without_order": ("extends: BASE\norder: null\nconnections:\n  - controller.tau -> sensors.eta_true\n"
+                                   "  - sensors.eta -> controller.eta\n", "form a loop", ""),
 }
 
 

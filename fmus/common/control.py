@@ -10,7 +10,10 @@ from .kinematics import Jdot_times, Jinv_times, ssa
 
 def tracking_acceleration(eta, eta_dot, eta_ref, eta_ref_dot, eta_ref_ddot, Kp, Kd):
     """u = eta_d'' + K_D (eta_d' - eta') + K_P (eta_d - eta): eq. (11), with the heading
-    error wrapped to (-pi, pi] so that a turn never goes the long way round."""
+    error wrapped to (-pi, pi] so that a turn never goes the long way round.
+
+    eta, eta_ref (m, rad); their rates (m/s, rad/s); eta_ref'' (m/s2, rad/s2); Kp (1/s2),
+    Kd (1/s), per axis. Returns (u in m/s2, rad/s2; the error eta_d - eta)."""
     e = [r - x for r, x in zip(eta_ref, eta)]
     e[5] = ssa(e[5])
     return [a + kd * (rd - xd) + kp * ei
@@ -18,7 +21,7 @@ def tracking_acceleration(eta, eta_dot, eta_ref, eta_ref_dot, eta_ref_ddot, Kp, 
 
 
 def saturate(tau, tau_max):
-    """Clamp each axis to +-tau_max; tau_max = 0 means no limit on that axis."""
+    """tau (N, N m) clamped per axis to +-tau_max; tau_max = 0 means no limit on that axis."""
     return [max(-m, min(m, t)) if m > 0.0 else t for t, m in zip(tau, tau_max)]
 
 
@@ -50,11 +53,14 @@ class TimeDelayControl:
         self._eta_dot_prev = None
 
     def acceleration_sample(self, eta_dot, eta_ddot):
+        """a_k (m/s2, rad/s2): the measured eta'', or the backward difference of eta'."""
         if self.source == 1 and self._eta_dot_prev is not None:
             return [(a - b) / self.lam for a, b in zip(eta_dot, self._eta_dot_prev)]
         return list(eta_ddot)  # source 0, or the first sample of source 1
 
     def update(self, eta, eta_dot, eta_ddot, eta_ref, eta_ref_dot, eta_ref_ddot):
+        """tau_k (N, N m, body axes) from the samples of t_k: the measured eta (m, rad) and
+        its first and second derivatives, and the reference's."""
         u, _ = tracking_acceleration(eta, eta_dot, eta_ref, eta_ref_dot, eta_ref_ddot, self.Kp, self.Kd)
         a = self.acceleration_sample(eta_dot, eta_ddot)
         v = Jinv_times(eta, [ui - ai for ui, ai in zip(u, a)])

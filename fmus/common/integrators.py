@@ -2,6 +2,7 @@
 
 
 def rk4_step(f, x, h):
+    """x(t + h) from x(t) by the classical fourth-order Runge-Kutta step of x' = f(x)."""
     k1 = f(x)
     k2 = f([a + 0.5 * h * b for a, b in zip(x, k1)])
     k3 = f([a + 0.5 * h * b for a, b in zip(x, k2)])
@@ -25,6 +26,7 @@ def substeps(H, h):
 
 
 def integrate(f, x, H, h):
+    """x advanced over a communication step H (s) in RK4 steps of at most h (s)."""
     for step in substeps(H, h):
         x = rk4_step(f, x, step)
     return x

@@ -18,10 +18,12 @@ def ssa(angle):
 
 
 def Rzyx(phi, theta, psi):
-    """Rotation body -> NED."""
-    cphi, sphi = math.cos(phi), math.sin(phi)
-    cth, sth = math.cos(theta), math.sin(theta)
-    cpsi, spsi = math.cos(psi), math.sin(psi)
+    """R(Theta): rotation body -> NED, 3 x 3, of the Euler angles (rad)."""
+    return Rzyx_cs(math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), math.cos(psi), math.sin(psi))
+
+
+def Rzyx_cs(cphi, sphi, cth, sth, cpsi, spsi):
+    """R(Theta) of the angles' cosines and sines (shared by a caller that needs them too)."""
     return [
         [cpsi * cth, -spsi * cphi + cpsi * sth * sphi, spsi * sphi + cpsi * cphi * sth],
         [spsi * cth, cpsi * cphi + sphi * sth * spsi, -cpsi * sphi + sth * spsi * cphi],
@@ -30,9 +32,12 @@ def Rzyx(phi, theta, psi):
 
 
 def Tzyx(phi, theta):
-    """Body angular velocity -> Euler angle rates."""
-    cphi, sphi = math.cos(phi), math.sin(phi)
-    cth, tth = math.cos(theta), math.tan(theta)
+    """T(Theta): body angular velocity (rad/s) -> Euler angle rates (rad/s), 3 x 3."""
+    return Tzyx_cs(math.cos(phi), math.sin(phi), math.cos(theta), math.tan(theta))
+
+
+def Tzyx_cs(cphi, sphi, cth, tth):
+    """T(Theta) of cos and sin of phi, cos and tan of theta."""
     return [[1.0, sphi * tth, cphi * tth],
             [0.0, cphi, -sphi],
             [0.0, sphi / cth, cphi / cth]]
@@ -47,30 +52,34 @@ def Tzyx_inv(phi, theta):
             [0.0, -sphi, cth * cphi]]
 
 
-def _mv3(A, x):
+def mv3(A, x):
+    """A x, 3 x 3."""
     return [A[0][0] * x[0] + A[0][1] * x[1] + A[0][2] * x[2],
             A[1][0] * x[0] + A[1][1] * x[1] + A[1][2] * x[2],
             A[2][0] * x[0] + A[2][1] * x[1] + A[2][2] * x[2]]
 
 
-def _mtv3(A, x):
-    """A^T x."""
+def mtv3(A, x):
+    """A^T x, 3 x 3."""
     return [A[0][0] * x[0] + A[1][0] * x[1] + A[2][0] * x[2],
             A[0][1] * x[0] + A[1][1] * x[1] + A[2][1] * x[2],
             A[0][2] * x[0] + A[1][2] * x[1] + A[2][2] * x[2]]
 
 
 def J_times(eta, nu):
-    """J(eta) nu: eq. (5)."""
-    R = Rzyx(eta[3], eta[4], eta[5])
-    T = Tzyx(eta[3], eta[4])
-    return _mv3(R, nu[0:3]) + _mv3(T, nu[3:6])
+    """eta' = J(eta) nu: eq. (5); eta (m, rad), nu (m/s, rad/s) -> eta' (m/s, rad/s)."""
+    return J_times_RT(Rzyx(eta[3], eta[4], eta[5]), Tzyx(eta[3], eta[4]), nu)
+
+
+def J_times_RT(R, T, nu):
+    """J nu with J = diag(R, T) given."""
+    return mv3(R, nu[0:3]) + mv3(T, nu[3:6])
 
 
 def Jinv_times(eta, v):
     """J(eta)^-1 v, with R^-1 = R^T and the analytic T^-1 (paper section 5)."""
     R = Rzyx(eta[3], eta[4], eta[5])
-    return _mtv3(R, v[0:3]) + _mv3(Tzyx_inv(eta[3], eta[4]), v[3:6])
+    return mtv3(R, v[0:3]) + mv3(Tzyx_inv(eta[3], eta[4]), v[3:6])
 
 
 def Jdot_times(eta, nu, v):
@@ -94,9 +103,9 @@ def Jdot_times(eta, nu, v):
             [0.0,
              (cphi * phid + sphi * tth * thd) / cth,
              (-sphi * phid + cphi * tth * thd) / cth]]
-    return _mv3(R, w_x_v) + _mv3(Tdot, v[3:6])
+    return mv3(R, w_x_v) + mv3(Tdot, v[3:6])
 
 
 def rotate_to_body(eta, v_ned):
     """R(Theta)^T v: an NED vector in body axes."""
-    return _mtv3(Rzyx(eta[3], eta[4], eta[5]), v_ned)
+    return mtv3(Rzyx(eta[3], eta[4], eta[5]), v_ned)

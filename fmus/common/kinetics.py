@@ -8,10 +8,10 @@ from .linalg import Smtrx, block, matmul
 
 
 def MRB(m, r_g, I_g):
-    """Rigid-body inertia about the body origin CO.
+    """Rigid-body inertia M_RB about the body origin CO, 6 x 6 (kg, kg m, kg m^2): eq. (2).
 
-    I_g = (I_x, I_y, I_z) are the principal moments about the CG; the parallel-axis
-    theorem moves them to CO: I_o = I_g - m S(r_g)^2.
+    m (kg); r_g (m), the CG in body axes; I_g = (I_x, I_y, I_z) (kg m^2), the principal
+    moments about the CG, moved to CO by the parallel-axis theorem: I_o = I_g - m S(r_g)^2.
     """
     S = Smtrx(r_g)
     SS = matmul(S, S)
@@ -22,7 +22,8 @@ def MRB(m, r_g, I_g):
 
 
 def MA_diag(added_mass):
-    """Added mass of a vehicle symmetric about three planes: diag(-X_u', ..., -N_r')."""
+    """Added mass M_A of a vehicle symmetric about three planes: diag(-X_u', ..., -N_r')
+    (kg, kg m^2), 6 x 6."""
     return [[added_mass[i] if i == j else 0.0 for j in range(6)] for i in range(6)]
 
 
@@ -46,8 +47,7 @@ def coriolis_times(Ms, nu):
 
     With d1 = M[0:3] nu, d2 = M[3:6] nu: C nu = [-d1 x nu2 ; -d1 x nu1 - d2 x nu2].
     """
-    d = [Ms[i][0] * nu[0] + Ms[i][1] * nu[1] + Ms[i][2] * nu[2]
-         + Ms[i][3] * nu[3] + Ms[i][4] * nu[4] + Ms[i][5] * nu[5] for i in range(6)]
+    d = [r[0] * nu[0] + r[1] * nu[1] + r[2] * nu[2] + r[3] * nu[3] + r[4] * nu[4] + r[5] * nu[5] for r in Ms]
     u, v, w, p, q, r = nu
     return [-(d[1] * r - d[2] * q),
             -(d[2] * p - d[0] * r),
@@ -58,14 +58,18 @@ def coriolis_times(Ms, nu):
 
 
 def damping_times(D_lin, D_quad, nu):
-    """D(nu) nu with D = D_L + D_Q |nu|, both diagonal: eq. (4)."""
+    """D(nu) nu (N, N m) with D = D_L + D_Q |nu|, both diagonal: eq. (4); nu (m/s, rad/s)."""
     return [dl * x + dq * abs(x) * x for dl, dq, x in zip(D_lin, D_quad, nu)]
 
 
 def gvect(W, B, theta, phi, r_g, r_b):
-    """Restoring forces and moments g(eta) of weight W at r_g and buoyancy B at r_b."""
-    sth, cth = math.sin(theta), math.cos(theta)
-    sphi, cphi = math.sin(phi), math.cos(phi)
+    """Restoring forces and moments g(eta) (N, N m) of weight W (N) at r_g and buoyancy B
+    (N) at r_b (m, body axes), at pitch theta and roll phi (rad)."""
+    return gvect_cs(W, B, math.sin(theta), math.cos(theta), math.sin(phi), math.cos(phi), r_g, r_b)
+
+
+def gvect_cs(W, B, sth, cth, sphi, cphi, r_g, r_b):
+    """g(eta) of the sines and cosines of theta and phi."""
     xg, yg, zg = r_g
     xb, yb, zb = r_b
     return [(W - B) * sth,

@@ -14,6 +14,12 @@ def matvec(A, x):
     return [sum(a * b for a, b in zip(row, x)) for row in A]
 
 
+def matvec6(A, x):
+    """A x for a 6 x 6 A, unrolled: the same sums as matvec, in the same order (from 0.0,
+    as sum() starts, so that an exact zero has the same sign)."""
+    return [0.0 + r[0] * x[0] + r[1] * x[1] + r[2] * x[2] + r[3] * x[3] + r[4] * x[4] + r[5] * x[5] for r in A]
+
+
 def matmul(A, B):
     Bt = list(zip(*B))
     return [[sum(a * b for a, b in zip(row, col)) for col in Bt] for row in A]

@@ -15,6 +15,7 @@ class GaussianNoise:
         self.silent = not any(self.sigmas)
 
     def sample(self, truth):
+        """truth + noise, channel by channel, in the truth's units (sigma in the same)."""
         if self.silent:  # no noise at all: nothing to draw, no stream to keep aligned
             return list(truth)
         g = self.rng.gauss

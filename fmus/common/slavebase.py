@@ -9,24 +9,12 @@ The maths lives in the other modules of this package, free of FMI.
 """
 import functools
 import traceback
-from xml.etree.ElementTree import Element, SubElement
 
 from pythonfmu import Fmi2Causality, Fmi2Initial, Fmi2Slave, Fmi2Variability, Integer, Real
 from pythonfmu.enums import Fmi2Status
 
+from . import model_description
 from .linalg import check_finite as _check_finite
-
-# unit name -> SI base-unit exponents, for <UnitDefinitions>
-UNITS = {
-    "m": {"m": 1}, "rad": {"rad": 1}, "s": {"s": 1}, "kg": {"kg": 1},
-    "m/s": {"m": 1, "s": -1}, "rad/s": {"rad": 1, "s": -1},
-    "m/s2": {"m": 1, "s": -2}, "rad/s2": {"rad": 1, "s": -2},
-    "N": {"kg": 1, "m": 1, "s": -2}, "N.m": {"kg": 1, "m": 2, "s": -2},
-    "kg.m2": {"kg": 1, "m": 2},
-    "N.s/m": {"kg": 1, "s": -1}, "N.m.s/rad": {"kg": 1, "m": 2, "s": -1, "rad": -1},
-    "N.s2/m2": {"kg": 1, "m": -1}, "N.m.s2/rad2": {"kg": 1, "m": 2, "rad": -2},
-    "1/s": {"s": -1}, "1/s2": {"s": -2}, "1/s3": {"s": -3},
-}
 
 POSE_UNITS = ["m", "m", "m", "rad", "rad", "rad"]
 POSE_RATE_UNITS = ["m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s"]
@@ -191,42 +179,6 @@ class Slave(Fmi2Slave):
 
     # -- modelDescription ----------------------------------------------------
     def to_xml(self, model_options=dict()):
-        """pythonfmu's modelDescription plus units, and outputs declared without
-        direct feedthrough: no output changes when an input is set between steps."""
-        root = super().to_xml(model_options)
-        used = sorted(set(self._units.values()))
-        if used:
-            defs = Element("UnitDefinitions")
-            for u in used:
-                SubElement(SubElement(defs, "Unit", {"name": u}), "BaseUnit",
-                           {k: str(v) for k, v in UNITS[u].items()})
-            position = list(root).index(root.find("CoSimulation")) + 1
-            root.insert(position, defs)
-        for sv in root.find("ModelVariables"):
-            unit = self._units.get(sv.get("name"))
-            if unit and sv.find("Real") is not None:
-                sv.find("Real").set("unit", unit)
-        structure = root.find("ModelStructure")
-        outputs = structure.find("Outputs")
-        if outputs is not None:
-            for unknown in outputs:
-                unknown.set("dependencies", "")
-            self._initial_unknowns(root, structure)
-        return root
-
-    def _initial_unknowns(self, root, structure):
-        """<InitialUnknowns>: every output, with the parameters and inputs its initial value
-        is computed from (ModelVariables indices, 1-based, ascending)."""
-        index = {sv.get("name"): i for i, sv in enumerate(root.find("ModelVariables"), 1)}
-        base = lambda name: name.split("[")[0]
-        params = [n for n, sv in zip(index, root.find("ModelVariables")) if sv.get("causality") == "parameter"]
-        node = SubElement(structure, "InitialUnknowns")
-        for unknown in structure.find("Outputs"):
-            name = next(n for n, i in index.items() if i == int(unknown.get("index")))
-            if self.initial_dependencies is None:
-                deps = params
-            else:
-                wanted = set(self.initial_dependencies.get(base(name), []))
-                deps = [n for n in index if base(n) in wanted]
-            SubElement(node, "Unknown", {"index": unknown.get("index"),
-                                         "dependencies": " ".join(str(index[d]) for d in sorted(deps, key=index.get))})
+        """pythonfmu's modelDescription with units, no direct feedthrough and truthful
+        InitialUnknowns (model_description.py)."""
+        return model_description.complete(super().to_xml(model_options), self._units, self.initial_dependencies)

@@ -19,6 +19,8 @@ G = 9.81      # m/s^2
 
 
 def lamb_k_factors(a, b):
+    """Lamb's added-mass k-factors (k1 axial, k2 transverse, k' rotational) of a prolate
+    spheroid with semi-axes a > b (m); dimensionless."""
     e = math.sqrt(1.0 - (b / a) ** 2)
     L = math.log((1.0 + e) / (1.0 - e))
     alpha0 = 2.0 * (1.0 - e * e) / e ** 3 * (0.5 * L - e)

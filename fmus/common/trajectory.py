@@ -9,8 +9,9 @@ T_ACCEL, T_CRUISE_END, T_STOP = 5.0, 27.0, 32.0
 
 
 def arc_length(t):
-    """(s, s', s'') of the paper's three-piece profile: accelerate for 5 s, 2 m/s to
-    t = 27 s, decelerate to rest at t = 32 s (s = 54 m), hold after that."""
+    """(s in m, s' in m/s, s'' in m/s2) at t (s) of the paper's three-piece profile:
+    accelerate for 5 s, 2 m/s to t = 27 s, decelerate to rest at t = 32 s (s = 54 m),
+    hold after that."""
     if t < 0.0:
         return 0.0, 0.0, 0.0
     if t < T_ACCEL:
@@ -28,7 +29,9 @@ def arc_length(t):
 
 
 def helix(t, r=10.0, b=0.3, center=(0.0, 0.0, 0.0), psi_offset=math.pi / 2):
-    """(eta_ref, eta_ref', eta_ref'') at time t, exact derivatives by the chain rule."""
+    """(eta_ref in m, rad; eta_ref' in m/s, rad/s; eta_ref'' in m/s2, rad/s2) at time t
+    (s), exact derivatives by the chain rule; radius r (m), climb b per metre of path,
+    centre (m, NED), heading offset (rad)."""
     a = math.sqrt(1.0 - b * b) / r
     s, sd, sdd = arc_length(t)
     c, sn = math.cos(a * s), math.sin(a * s)

@@ -9,8 +9,8 @@ import math
 
 from . import kinematics as kin
 from .integrators import integrate
-from .kinetics import MA_diag, MRB, coriolis_times, damping_times, gvect, is_positive_definite, symmetric
-from .linalg import all_finite, check_finite, inverse, matvec
+from .kinetics import MA_diag, MRB, coriolis_times, damping_times, gvect, gvect_cs, is_positive_definite, symmetric
+from .linalg import all_finite, check_finite, inverse, matvec, matvec6
 
 STATE_LIMIT = 1e6  # |state| beyond this is a blow-up, not a vehicle
 
@@ -51,17 +51,26 @@ class Vehicle:
         self.D_lin, self.D_quad = list(D_lin), list(D_quad)
 
     def relative_velocity(self, eta, nu, v_c):
-        """nu_r = nu - [R^T v_c ; 0] (eq. 34) and the current in body axes."""
-        vc_b = kin.rotate_to_body(eta, v_c)
+        """nu_r = nu - [R^T v_c ; 0] (eq. 34) and the current in body axes (m/s)."""
+        return self._relative_velocity(kin.Rzyx(eta[3], eta[4], eta[5]), nu, v_c)
+
+    @staticmethod
+    def _relative_velocity(R, nu, v_c):
+        vc_b = kin.mtv3(R, v_c)
         return [nu[0] - vc_b[0], nu[1] - vc_b[1], nu[2] - vc_b[2], nu[3], nu[4], nu[5]], vc_b
 
     def nu_dot(self, eta, nu, tau, v_c):
-        """nu' from eq. (35) plus the rotation of the current in body axes."""
-        nu_r, vc_b = self.relative_velocity(eta, nu, v_c)
+        """nu' (m/s2, rad/s2) from eq. (35) plus the rotation of the current in body axes;
+        eta (m, rad), nu (m/s, rad/s), tau (N, N m), v_c (m/s, NED)."""
+        g = gvect(self.W, self.B, eta[4], eta[3], self.r_g, self.r_b)
+        return self._nu_dot(kin.Rzyx(eta[3], eta[4], eta[5]), g, nu, tau, v_c)
+
+    def _nu_dot(self, R, g, nu, tau, v_c):
+        """nu' with R(Theta) and g(eta) given."""
+        nu_r, vc_b = self._relative_velocity(R, nu, v_c)
         c = coriolis_times(self.M_sym, nu_r)
         d = damping_times(self.D_lin, self.D_quad, nu_r)
-        g = gvect(self.W, self.B, eta[4], eta[3], self.r_g, self.r_b)
-        nu_r_dot = matvec(self.M_inv, [t - a - b - e for t, a, b, e in zip(tau, c, d, g)])
+        nu_r_dot = matvec6(self.M_inv, [t - a - b - e for t, a, b, e in zip(tau, c, d, g)])
         p, q, r = nu[3], nu[4], nu[5]
         # -S(omega) vc_b = vc_b x omega
         return [nu_r_dot[0] + vc_b[1] * r - vc_b[2] * q,
@@ -77,8 +86,15 @@ class Vehicle:
         return [a + b + e + f for a, b, e, f in zip(matvec(self.M, nu_dot), c, d, g)]
 
     def state_derivative(self, x, tau, v_c):
-        eta, nu = x[0:6], x[6:12]
-        return kin.J_times(eta, nu) + self.nu_dot(eta, nu, tau, v_c)
+        """[eta'; nu'] at x = [eta; nu] (eqs. 5 and 35): the hot path of RK4. One evaluation
+        takes the sines and cosines once and shares R(Theta) between J and the current; the
+        operations are those of J_times and nu_dot, so the bits are the same."""
+        phi, theta, nu = x[3], x[4], x[6:12]
+        cphi, sphi, cth, sth = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
+        R = kin.Rzyx_cs(cphi, sphi, cth, sth, math.cos(x[5]), math.sin(x[5]))
+        T = kin.Tzyx_cs(cphi, sphi, cth, math.tan(theta))
+        g = gvect_cs(self.W, self.B, sth, cth, sphi, cphi, self.r_g, self.r_b)
+        return kin.J_times_RT(R, T, nu) + self._nu_dot(R, g, nu, tau, v_c)
 
 
 class VehicleSimulation:

@@ -1,0 +1,58 @@
+"""What pythonfmu's modelDescription lacks and this project's FMUs declare: units
+(<UnitDefinitions> and each Real's unit), outputs without direct feedthrough, and
+<InitialUnknowns> with the parameters and inputs each output's initial value is computed
+from."""
+from xml.etree.ElementTree import Element, SubElement
+
+# unit name -> SI base-unit exponents, for <UnitDefinitions>
+UNITS = {
+    "m": {"m": 1}, "rad": {"rad": 1}, "s": {"s": 1}, "kg": {"kg": 1},
+    "m/s": {"m": 1, "s": -1}, "rad/s": {"rad": 1, "s": -1},
+    "m/s2": {"m": 1, "s": -2}, "rad/s2": {"rad": 1, "s": -2},
+    "N": {"kg": 1, "m": 1, "s": -2}, "N.m": {"kg": 1, "m": 2, "s": -2},
+    "kg.m2": {"kg": 1, "m": 2},
+    "N.s/m": {"kg": 1, "s": -1}, "N.m.s/rad": {"kg": 1, "m": 2, "s": -1, "rad": -1},
+    "N.s2/m2": {"kg": 1, "m": -1}, "N.m.s2/rad2": {"kg": 1, "m": 2, "rad": -2},
+    "1/s": {"s": -1}, "1/s2": {"s": -2}, "1/s3": {"s": -3},
+}
+
+
+def complete(root, units, initial_dependencies):
+    """``root`` (pythonfmu's <fmiModelDescription>) completed; ``units`` maps variable names
+    to unit names of UNITS; ``initial_dependencies`` maps output vectors to the variables
+    their initial value depends on (None: every parameter)."""
+    used = sorted(set(units.values()))
+    if used:
+        defs = Element("UnitDefinitions")
+        for u in used:
+            SubElement(SubElement(defs, "Unit", {"name": u}), "BaseUnit", {k: str(v) for k, v in UNITS[u].items()})
+        root.insert(list(root).index(root.find("CoSimulation")) + 1, defs)
+    for sv in root.find("ModelVariables"):
+        unit = units.get(sv.get("name"))
+        if unit and sv.find("Real") is not None:
+            sv.find("Real").set("unit", unit)
+    structure = root.find("ModelStructure")
+    outputs = structure.find("Outputs")
+    if outputs is not None:
+        for unknown in outputs:  # no output changes when an input is set between steps
+            unknown.set("dependencies", "")
+        initial_unknowns(root, structure, initial_dependencies)
+    return root
+
+
+def initial_unknowns(root, structure, initial_dependencies):
+    """<InitialUnknowns>: every output, with the parameters and inputs its initial value
+    is computed from (ModelVariables indices, 1-based, ascending)."""
+    index = {sv.get("name"): i for i, sv in enumerate(root.find("ModelVariables"), 1)}
+    base = lambda name: name.split("[")[0]
+    params = [n for n, sv in zip(index, root.find("ModelVariables")) if sv.get("causality") == "parameter"]
+    node = SubElement(structure, "InitialUnknowns")
+    for unknown in structure.find("Outputs"):
+        name = next(n for n, i in index.items() if i == int(unknown.get("index")))
+        if initial_dependencies is None:
+            deps = params
+        else:
+            wanted = set(initial_dependencies.get(base(name), []))
+            deps = [n for n in index if base(n) in wanted]
+        SubElement(node, "Unknown", {"index": unknown.get("index"),
+                                     "dependencies": " ".join(str(index[d]) for d in sorted(deps, key=index.get))})
