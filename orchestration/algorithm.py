@@ -1,8 +1,16 @@
 """Fixed-step master algorithms: how an execution's components step in a macro step.
 
-``GaussSeidel``: components step one after another, each with the newest outputs of
-those before it. With docs/interfaces.md's convention (sampled components before the
-continuous plant) this is the paper's sampled-data loop with no extra delay.
+Two kinds of component (docs/scenarios.md): a *sampled* one (docs/interfaces.md) computes
+its outputs of t_k in doStep(t_k, H); any other follows FMI, its outputs after
+doStep(t_k, H) being those of t_k + H, so that its outputs of t_k are known before the step,
+and those that depend directly on inputs (declared feedthrough) follow the inputs of t_k.
+
+``GaussSeidel``: at t_k, in an order in which every component comes after the sampled and
+feedthrough components it reads, each sets its inputs; a sampled one steps, a feedthrough
+one's outputs are read again. Then the others step from t_k. So every component steps
+with its sources' values of t_k, whatever the order the components are listed in: with
+docs/interfaces.md's convention this is the paper's sampled-data loop with no extra delay,
+and a feedthrough chain is consistent at every communication point.
 ``Jacobi``: every component steps with the outputs of the previous communication point,
 like libcosim's fixed-step algorithm and every parallel master: one macro step of delay
 on each connection that Gauss-Seidel would have passed on within the step.
@@ -18,31 +26,36 @@ class OrderError(BadInput):
     pass
 
 
-def derive_order(names, connections, continuous):
-    """Topological order of the connections ((source, destination) pairs), each component
-    after its sources; edges out of ``continuous`` components (whose outputs are all
-    continuous: plants) are delays, cut first. Ties keep the order of ``names``."""
-    edges = {(s, d) for s, d in connections if s != d and s not in continuous}
+def derive_order(names, constraints):
+    """A topological order of ``constraints`` [(source, destination, 'src.out -> dst.in')]:
+    each destination after its source; ties keep the order of ``names``. A cycle is an
+    OrderError naming its connections."""
     order, placed = [], set()
     while len(order) < len(names):
-        ready = [n for n in names if n not in placed and all(s in placed for s, d in edges if d == n)]
+        ready = [n for n in names if n not in placed and all(s in placed for s, d, _ in constraints if d == n)]
         if not ready:
-            left = [n for n in names if n not in placed]
-            raise OrderError(f"the connections between {left} form a loop with no continuous component "
-                             f"to break it; give the execution order with 'order:'")
+            left = {n for n in names if n not in placed}
+            raise OrderError(f"the connections {', '.join(_cycle(left, constraints))} form a loop of sampled or "
+                             f"direct-feedthrough components (an algebraic loop where every one is feedthrough): "
+                             f"no order gives each its inputs of the same time; break it with a continuous "
+                             f"component, or give the order with 'order:' if a delay is meant")
         order.append(ready[0])
         placed.add(ready[0])
     return order
 
 
-def outputs_continuous(variables):
-    """Whether a model's outputs are all continuous (its outputs after doStep(t, H) are those of t + H)."""
-    outs = [v for v in variables if v.causality == "output"]
-    return bool(outs) and all(v.variability == "continuous" for v in outs)
-
-
-def _continuous(component):
-    return outputs_continuous(component.slave.variables.values())
+def _cycle(left, constraints):
+    """The connections of one cycle among the components ``left``."""
+    into = {}
+    for s, d, label in constraints:
+        if s in left and d in left:
+            into.setdefault(d, (s, label))
+    node, seen = next(iter(sorted(into))), []
+    while node not in [n for n, _ in seen]:
+        seen.append((node, into[node][1]))
+        node = into[node][0]
+    start = [n for n, _ in seen].index(node)
+    return [label for _, label in reversed(seen[start:])]
 
 
 class GaussSeidel:
@@ -54,14 +67,13 @@ class GaussSeidel:
     def attach(self, execution):
         self.execution = execution
         comps = execution.components
-        names = self.given_order or derive_order(list(comps), [(s, d) for s, _, d, *_ in execution.connections],
-                                                 {n for n, c in comps.items() if _continuous(c)})
-        self.order = [comps[n] for n in names]
+        self.order = [comps[n] for n in (self.given_order or list(comps))]
+        self.after = [c for c in self.order if not c.sampled]  # step from t_k once all have their inputs
         for c in self.order:
-            # a row holds the values of its time t_k: a continuous component's outputs after
-            # doStep(t_k, H) are those of t_k + H, so it is recorded before its step; a sampled
-            # one's are its sample of t_k (docs/interfaces.md), recorded after
-            c.record_after_step = not _continuous(c)
+            # a row holds the values of its time t_k: a sampled component's outputs after its
+            # doStep(t_k) are its sample of t_k (docs/interfaces.md), recorded after the step;
+            # any other's are those of t_k + H, so it is recorded before
+            c.record_after_step = c.sampled
 
     def step(self, k):
         ex = self.execution
@@ -69,7 +81,21 @@ class GaussSeidel:
         for c in self.order:
             if c.due(k):
                 c.gather()
+                if c.sampled:
+                    c.advance(t, H)
+                elif c.feedthrough:
+                    c.outputs.read()  # its outputs of t_k follow its inputs of t_k
+        for c in self.after:
+            if c.due(k):
                 c.advance(t, H)
+
+    def finish(self):
+        """At the last communication point, where nothing steps: feedthrough outputs follow
+        their inputs there."""
+        for c in self.order:
+            if c.feedthrough and not c.sampled:
+                c.gather()
+                c.outputs.read()
 
 
 class Jacobi:
@@ -92,6 +118,9 @@ class Jacobi:
             c.gather()
         for c in due:
             c.advance(t, H)
+
+    def finish(self):
+        pass
 
 
 ALGORITHMS = {"gauss-seidel": GaussSeidel, "jacobi": Jacobi}

@@ -135,6 +135,8 @@ def execute(resolved, out, args):
     finally:
         if progress:
             progress.close()
+    if result.stopped and not args.quiet:
+        print(f"note: {result.stopped}", file=sys.stderr)
     if result.figures_error:
         print(f"warning: the figures were not drawn: {result.figures_error}", file=sys.stderr)
     if result.error:

@@ -10,6 +10,8 @@ nothing about vehicles.
 """
 import numpy as np
 
+from .fmi import STOP
+
 
 def _as_slice(indices):
     """A run of consecutive indices as a slice (cheaper than fancy indexing in the step loop)."""
@@ -28,8 +30,11 @@ class Component:
     it for one whose outputs are its sample of t. The algorithm says which, once, through
     ``record_after_step``."""
 
-    def __init__(self, name, slave, step_multiple=1):
+    def __init__(self, name, slave, step_multiple=1, sampled=False, feedthrough=False, stops=None):
         self.name, self.slave, self.step_multiple = name, slave, step_multiple
+        self.stops = stops if stops is not None else []  # (component, time): FMUs that asked to stop
+        self.sampled = sampled          # its outputs after doStep(t, H) are its sample of t
+        self.feedthrough = feedthrough  # some output it gives depends directly on an input
         self.output_names, self.input_names = [], []
         self.record_after_step = False
         self._links = []  # (source, source index, input index, factor, offset), as connected
@@ -76,7 +81,8 @@ class Component:
         """doStep(t, n H), the outputs read, ``row`` kept for the communication point t."""
         if not self.record_after_step:
             self.row[:] = self.outputs.values
-        self.slave.do_step(t, self.step_multiple * H)
+        if self.slave.do_step(t, self.step_multiple * H) is STOP:
+            self.stops.append((self.name, self.slave.stop_time))
         self.outputs.read()
         if self.record_after_step:
             self.row[:] = self.outputs.values
@@ -92,12 +98,13 @@ class Execution:
         self.components = {}
         self.connections = []
         self.observers = []
+        self.stops = []  # (component, time) of FMUs that asked to end the simulation
 
     def time(self, k):
         return self.start_time + k * self.step
 
-    def add_component(self, name, slave, step_multiple=1):
-        c = Component(name, slave, step_multiple)
+    def add_component(self, name, slave, step_multiple=1, sampled=False, feedthrough=False):
+        c = Component(name, slave, step_multiple, sampled, feedthrough, self.stops)
         self.components[name] = c
         return c
 
@@ -129,10 +136,12 @@ class Execution:
             o.started(self)
 
     def run(self, progress=None):
-        """Step from tick 0 to n_steps; observers told of every communication point,
-        the stop time included. ``progress(k)`` after each macro step, if given."""
-        step, observers = self.algorithm.step, self.observers
+        """Step from tick 0 to n_steps, or to the end of the macro step in which an FMU asked
+        to stop (``stops``); observers told of every communication point, the last one
+        included. ``progress(k)`` after each macro step, if given. Returns the last tick."""
+        step, observers, stops = self.algorithm.step, self.observers, self.stops
         lagging = [c for c in self.components.values() if c.step_multiple > 1]
+        last = self.n_steps
         for k in range(self.n_steps):
             step(k)
             for c in lagging:  # between its steps a component holds its outputs
@@ -143,17 +152,22 @@ class Execution:
                 o.step_complete(k, t)
             if progress:
                 progress(k + 1)
-        for c in self.components.values():  # the stop time: what each component holds there
+            if stops:
+                last = k + 1
+                break
+        self.algorithm.finish()
+        for c in self.components.values():  # the last time: what each component holds there
             c.row[:] = c.outputs.values
         for o in observers:
-            o.step_complete(self.n_steps, self.time(self.n_steps))
+            o.step_complete(last, self.time(last))
+        return last
 
     def close(self):
+        """Every slave terminated and freed as its state allows; the errors of doing so."""
         errors = []
         for c in self.components.values():
             try:
                 c.slave.close()
             except Exception as e:  # free every slave, then report
                 errors.append(e)
-        if errors:
-            raise errors[0]
+        return errors

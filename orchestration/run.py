@@ -25,6 +25,7 @@ class RunResult:
     error: str = None
     wall_time: float = 0.0
     figures_error: str = None  # why the figures asked for are missing
+    stopped: str = None        # which FMU asked to end the run, and when
 
 
 def build_execution(resolved, on_log=None):
@@ -32,7 +33,8 @@ def build_execution(resolved, on_log=None):
     ex = Execution(resolved.start_time, resolved.step, resolved.n_steps, algorithm)
     try:
         for cname, path in resolved.fmus.items():
-            ex.add_component(cname, fmi.load(path, cname, on_log), resolved.step_multiples[cname])
+            ex.add_component(cname, fmi.load(path, cname, on_log), resolved.step_multiples[cname],
+                             resolved.sampled[cname], bool(resolved.feedthrough[cname]))
     except Exception:
         ex.close()
         raise
@@ -47,18 +49,31 @@ def build_execution(resolved, on_log=None):
 
 def simulate(resolved, progress=None, on_log=None):
     """(series, error message or None): on an FMU failure, what was recorded until then."""
+    series, error, _ = _simulate(resolved, progress, on_log)
+    return series, error
+
+
+def _simulate(resolved, progress, on_log):
+    """(series, error or None, why it stopped early or None)."""
     ex = build_execution(resolved, on_log)
     series = TimeSeries(resolved.record)
     ex.add_observer(series)
-    error = None
+    error = stopped = None
     try:
         ex.initialize(resolved.values)
-        ex.run(progress)
+        last = ex.run(progress)
+        if ex.stops:
+            name, when = ex.stops[0]
+            stopped = (f"component '{name}' asked to end the simulation"
+                       + (f" (last successful time {when:g} s)" if when is not None else "")
+                       + f"; the run ends at t = {ex.time(last):g} s")
     except fmi.FMIError as e:
         error = str(e) + _non_finite_outputs(ex)
     finally:
-        ex.close()
-    return series, error
+        closing = ex.close()
+    if closing and error is None:  # the first error is the one to report
+        error = str(closing[0])
+    return series, error, stopped
 
 
 def _non_finite_outputs(ex):
@@ -75,13 +90,15 @@ def run(resolved, out_dir, mat=False, plots="summary", progress=None, on_log=Non
     painter = Painter() if plots != "none" else None  # matplotlib loads while the run steps
     try:
         t0 = time.perf_counter()
-        series, error = simulate(resolved, progress, on_log)
+        series, error, stopped = _simulate(resolved, progress, on_log)
         wall = time.perf_counter() - t0
         simulated = series.time[series.rows - 1] - resolved.start_time if series.rows else 0.0
         metrics = compute(series, resolved.metrics, wall, simulated)
         if error:
             metrics["error"] = error
-        result = RunResult(series, metrics, Path(out_dir), error, wall)
+        if stopped:
+            metrics["stopped"] = stopped
+        result = RunResult(series, metrics, Path(out_dir), error, wall, stopped=stopped)
         if error and not series.rows:  # failed before the first row: keep any earlier result intact
             return result
         result.figures_error = RunFolder(out_dir).write(result, resolved, mat=mat, plots=plots, painter=painter)

@@ -255,6 +255,8 @@ class Resolved:
     metrics: dict       # {"actual": [(c, v)] * 6, ...}
     seed: int = None
     model_descriptions: dict = field(default_factory=dict)
+    sampled: dict = field(default_factory=dict)      # component -> bool (algorithm.py)
+    feedthrough: dict = field(default_factory=dict)  # component -> {output: [inputs it depends on directly]}
 
 
 class _Names:
@@ -304,11 +306,46 @@ def resolve(scenario):
     connections, driven = _connections(data, names, where)
     metrics = _metrics(data, names, where)
     algorithm = data.get("algorithm", "gauss-seidel")
+    sampled = {c: bool(comp.get("sampled", declares_sampled(fmus[c]))) for c, comp in data["components"].items()}
+    feedthrough = {c: direct_inputs(md) for c, md in mds.items()}
     return Resolved(name=str(data["name"]), file=str(scenario.file), data=data, start_time=start, step=step,
-                    n_steps=n, algorithm=algorithm, order=_order(data, algorithm, mds, connections, where),
+                    n_steps=n, algorithm=algorithm,
+                    order=_order(data, algorithm, connections, sampled, feedthrough, where),
                     fmus=fmus, step_multiples=multiples, values=values, connections=connections,
                     record=_record(data, names, mds, metrics, driven, where), metrics=metrics,
-                    seed=data.get("seed"), model_descriptions=mds)
+                    seed=data.get("seed"), model_descriptions=mds, sampled=sampled, feedthrough=feedthrough)
+
+
+SAMPLED_TOOL = "org.tdc-cosim"  # the vendor annotation by which this project's FMUs say they are sampled
+
+
+def declares_sampled(path):
+    """Whether the FMU's model description says, in a <VendorAnnotations><Tool name=
+    "org.tdc-cosim"><Sampled/> element, that its outputs after doStep(t, H) are its sample
+    of t (docs/interfaces.md). FMI has no attribute for it; other FMUs follow FMI."""
+    import zipfile
+    from xml.etree import ElementTree as ET
+    with zipfile.ZipFile(path) as z:
+        root = ET.fromstring(z.read("modelDescription.xml"))
+    return root.find(f"VendorAnnotations/Tool[@name='{SAMPLED_TOOL}']/Sampled") is not None
+
+
+def direct_inputs(md):
+    """{output: [the inputs it depends on directly]} from ModelStructure (FMI 2 Outputs, FMI 3
+    Output); an output without 'dependencies' depends on every input (the standard's rule);
+    a dependency of kind 'fixed' or 'constant' is on start values only, not direct."""
+    inputs = [v.name for v in md.modelVariables if v.causality == "input"]
+    out = {}
+    for u in md.outputs:
+        if u.dependencies is None:
+            deps = inputs
+        else:
+            kinds = u.dependenciesKind or ["dependent"] * len(u.dependencies)
+            deps = [d.name for d, kind in zip(u.dependencies, kinds)
+                    if d.causality == "input" and kind not in ("fixed", "constant")]
+        if deps:
+            out[u.variable.name] = deps
+    return out
 
 
 def _clock(data, where):
@@ -451,14 +488,20 @@ def _connections(data, names, where):
     return connections, driven
 
 
-def _order(data, algorithm, mds, connections, where):
-    """The order given, or under Gauss-Seidel the one the connections imply (algorithm.py)."""
-    from .algorithm import OrderError, derive_order, outputs_continuous
+def _order(data, algorithm, connections, sampled, feedthrough, where):
+    """The order given, or under Gauss-Seidel the one the connections imply: each component
+    after the sampled components it reads and the feedthrough outputs it reads (algorithm.py)."""
+    from .algorithm import OrderError, derive_order
     comps, order = data["components"], data.get("order")
     if order is None and algorithm == "gauss-seidel":
-        continuous = {c for c in comps if outputs_continuous(mds[c].modelVariables)}
+        constraints = [(c.src, c.dst, f"{c.src}.{c.src_var} -> {c.dst}.{c.dst_var}") for c in connections
+                       if sampled[c.src] or c.src_var in feedthrough[c.src]]
+        loops = [label for s, d, label in constraints if s == d and not sampled[s]]
         try:
-            return derive_order(list(comps), [(c.src, c.dst) for c in connections], continuous)
+            if loops:
+                raise OrderError(f"the connection {loops[0]} feeds an output back into an input it depends on "
+                                 f"directly: an algebraic loop")
+            return derive_order(list(comps), [x for x in constraints if x[0] != x[1]])
         except OrderError as e:
             raise ScenarioError(f"{where('connections')}: {e}")
     if order is not None:

@@ -43,3 +43,13 @@ def third_party(tmp_path_factory):
         assert r.returncode == 0, r.stderr
         built[src.stem] = out / f"{src.stem}.fmu"
     return built
+
+
+@pytest.fixture(scope="session")
+def c_fmus(tmp_path_factory):
+    """The FMUs of tests/fmus/, written in C as another tool would export them, built with gcc."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("c_fmu_build", Path(__file__).parent / "fmus" / "build.py")
+    builder = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(builder)
+    return builder.build_all(tmp_path_factory.mktemp("c_fmus"))

@@ -139,8 +139,8 @@ record:
         assert cli.main([str(tmp_path / src), "--out", str(tmp_path / out), "--quiet", "--no-plots"]) == 0
     a, b = (read_csv(str(tmp_path / o / "results.csv")) for o in ("a", "b"))
     assert np.array_equal(a["plant.tau[1]"], b["plant.tau[1]"])
-    # Gauss-Seidel, pump first: at t_k the plant takes the pump's y after its step, t_k + 0.1
-    assert list(b["plant.tau[1]"][:-1]) == pytest.approx([250.0 * (t + 0.1) + 5.0 for t in b["time"][:-1]])
+    # the pump follows FMI (y = t after its step to t): over [t_k, t_k + 0.1] the plant takes y(t_k) = t_k
+    assert list(b["plant.tau[1]"][:-1]) == pytest.approx([250.0 * t + 5.0 for t in b["time"][:-1]])
 
 
 SSD_BY_ANOTHER_TOOL = """<?xml version="1.0" encoding="UTF-8"?>

@@ -100,6 +100,7 @@ stop_time: 3.0
 components:
   controller:
     fmu: {third_party['VendorController']}
+    sampled: true        # it computes tau_k in doStep(t_k), as docs/interfaces.md asks of controllers
     parameters:          # another FMU replaces the component whole: only its own names
       mass: {M_RB}
       use_estimate: 0
@@ -281,8 +282,9 @@ def test_debug_shows_the_traceback(fmus, tmp_path):
 
 
 def test_fmi3_component_runs_beside_fmi2(fmus, third_party, tmp_path):
-    """Gain3 (FMI 3.0, continuous output y = k u) fed by the plant's x: in every row y = 3 x,
-    both recorded at the row's own time (continuous outputs before their step)."""
+    """Gain3 (FMI 3.0, y = k u computed in doStep: a sampled component) fed by the plant's x:
+    in every row y = 3 x, both recorded at the row's own time; at the stop time, where no
+    step samples again, the gain holds its last sample (docs/scenarios.md)."""
     p = scenario(tmp_path, f"""step: 0.1
 stop_time: 1.0
 components:
@@ -291,6 +293,7 @@ components:
     parameters: {{nu0: [1, 0, 0, 0, 0, 0]}}
   gain:
     fmu: {third_party['Gain3']}
+    sampled: true      # it computes y = k u in doStep: its output after doStep(t) is its sample of t
     parameters: {{k: 3.0}}
 connections:
   - plant.eta[1] -> gain.u
@@ -302,4 +305,4 @@ record:
     assert r.model_descriptions["gain"].fmiVersion.startswith("3.")
     x, y = series.column("plant.eta[1]"), series.column("gain.y")
     assert x[0] == 0.0 and x[-1] > 0.5
-    assert list(y) == [3.0 * v for v in x]
+    assert list(y[:-1]) == [3.0 * v for v in x[:-1]] and y[-1] == y[-2]

@@ -17,10 +17,15 @@ UNITS = {
 }
 
 
-def complete(root, units, initial_dependencies):
+SAMPLED_TOOL = "org.tdc-cosim"  # <VendorAnnotations><Tool name=...><Sampled/></Tool>: the master reads it
+
+
+def complete(root, units, initial_dependencies, sampled=False):
     """``root`` (pythonfmu's <fmiModelDescription>) completed; ``units`` maps variable names
     to unit names of UNITS; ``initial_dependencies`` maps output vectors to the variables
-    their initial value depends on (None: every parameter)."""
+    their initial value depends on (None: every parameter). ``sampled``: the outputs after
+    doStep(t, H) are the component's sample of t (docs/interfaces.md), said in a vendor
+    annotation, as FMI has no attribute for it."""
     used = sorted(set(units.values()))
     if used:
         defs = Element("UnitDefinitions")
@@ -37,6 +42,12 @@ def complete(root, units, initial_dependencies):
         for unknown in outputs:  # no output changes when an input is set between steps
             unknown.set("dependencies", "")
         initial_unknowns(root, structure, initial_dependencies)
+    if sampled:
+        vendor = root.find("VendorAnnotations")
+        if vendor is None:
+            vendor = Element("VendorAnnotations")
+            root.insert(list(root).index(root.find("ModelVariables")), vendor)
+        SubElement(SubElement(vendor, "Tool", {"name": SAMPLED_TOOL}), "Sampled")
     return root
 
 

@@ -181,4 +181,5 @@ class Slave(Fmi2Slave):
     def to_xml(self, model_options=dict()):
         """pythonfmu's modelDescription with units, no direct feedthrough and truthful
         InitialUnknowns (model_description.py)."""
-        return model_description.complete(super().to_xml(model_options), self._units, self.initial_dependencies)
+        return model_description.complete(super().to_xml(model_options), self._units, self.initial_dependencies,
+                                          sampled=self.discrete_outputs)

@@ -5,7 +5,8 @@
     slave.set_values({"Kp[1]": 2.0, ...}); slave.exit_initialization()
     port = slave.real_port(["eta[1]", ...])   # preallocated buffer, one FMI call per read/write
     port.read(); port.values  /  port.values[:] = ...; port.write()
-    slave.do_step(t, H); slave.close()
+    slave.do_step(t, H)    # STOP when the FMU asks to end the simulation (slave.stop_time: when)
+    slave.close()           # terminate and free as the instance's state allows
 
 A failed call raises ``FMIError`` naming the component, its FMU file, the time and
 the lines the FMU logged. The wrappers know nothing about scenarios or vehicles.
@@ -21,6 +22,7 @@ from fmpy import extract, read_model_description
 from ..errors import BadInput, RunFailure
 
 STATUS = {0: "ok", 1: "warning", 2: "discard", 3: "error", 4: "fatal", 5: "pending"}
+STOP = "stop"  # what do_step returns when the FMU asks to end the simulation (FMI 2 fmi2Terminated, FMI 3 terminateSimulation)
 
 
 class FMIError(RunFailure):
@@ -76,13 +78,17 @@ class BaseSlave:
         self._dir = tempfile.mkdtemp(prefix=f"fmu_{name}_")
         self.unzipdir = extract(str(path), unzipdir=self._dir)
         self.time = None
-        self._instantiated = False
+        self.stop_time = None  # set when the FMU asks to stop: its last successful time
+        self.errors_logged = 0  # messages of status error or fatal the FMU logged
+        self.state = "none"    # none, instantiated, initialization, initialized
         self.worst = 0  # worst status seen: after error only freeing is allowed, after fatal nothing
 
     def _logged(self, status, category, message):
         category = (category or b"").decode(errors="replace")
         message = (message or b"").decode(errors="replace")
         self.log.append((status, message))
+        if status >= 3:
+            self.errors_logged += 1
         if self.on_log:
             self.on_log(self, status, category, message)
 
@@ -101,15 +107,17 @@ class BaseSlave:
         return status
 
     def terminate_and_free(self):
-        """FMI: after a fatal status no call is allowed (the library stays loaded); after an
-        error, only freeing the instance."""
-        if self._instantiated and self.worst < 4:
-            self._instantiated = False
-            try:
-                if self.worst < 3:
-                    self.fmu.terminate()
-            finally:
-                self.fmu.freeInstance()
+        """By the state the instance is in, as FMI allows: after a fatal status no call (the
+        library stays loaded); after an error, or before initialization is complete (FMI
+        forbids Terminate there), only freeing; else terminate, then free."""
+        state, self.state = self.state, "none"
+        if state == "none" or self.worst >= 4:
+            return
+        try:
+            if self.worst < 3 and state == "initialized":
+                self.fmu.terminate()
+        finally:
+            self.fmu.freeInstance()
 
     def close(self):
         try:

@@ -1,8 +1,10 @@
 """FMI 2.0 co-simulation slave over fmpy's FMU2Slave, with a fast path for reals."""
-from fmpy.fmi2 import (FMU2Slave, defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE,
-                       fmi2Real, fmi2ValueReference)
+from ctypes import byref
 
-from . import BaseSlave, RealPort
+from fmpy.fmi2 import (FMU2Slave, defaultCallbacks, fmi2Boolean, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE,
+                       fmi2LastSuccessfulTime, fmi2Real, fmi2Terminated, fmi2ValueReference)
+
+from . import STOP, BaseSlave, RealPort
 
 
 class Fmi2Slave(BaseSlave):
@@ -21,16 +23,18 @@ class Fmi2Slave(BaseSlave):
 
     def instantiate(self):
         self._call("fmi2Instantiate", self.fmu.instantiate, False, self._callbacks, True)
-        self._instantiated = True
+        self.state = "instantiated"
         self._do_step = self.fmu.dll.fmi2DoStep  # without fmpy's wrapper: the step loop's hot path
 
     def enter_initialization(self, start_time, stop_time=None):
         self.time = start_time
         self._call("fmi2SetupExperiment", self.fmu.setupExperiment, None, start_time, stop_time)
         self._call("fmi2EnterInitializationMode", self.fmu.enterInitializationMode)
+        self.state = "initialization"
 
     def exit_initialization(self):
         self._call("fmi2ExitInitializationMode", self.fmu.exitInitializationMode)
+        self.state = "initialized"
 
     def set_values(self, values):
         """Set variables of any type by name (parameters, start values)."""
@@ -54,6 +58,20 @@ class Fmi2Slave(BaseSlave):
 
     def do_step(self, t, H):
         self.time = t
+        logged = self.errors_logged
         status = self._do_step(self.fmu.component, t, H, 1)
         if status:
+            if status == 2 and self.errors_logged == logged and self._asks_to_stop():
+                return STOP
             self.check("fmi2DoStep", status, t)
+
+    def _asks_to_stop(self):
+        """After a discard: fmi2Terminated says a requested stop from a failure. (A discard
+        with an error logged in the same step is a failure whatever fmi2Terminated says:
+        pythonfmu FMUs report fmi2Terminated after every discard.)"""
+        flag, when = fmi2Boolean(), fmi2Real()
+        if self.fmu.dll.fmi2GetBooleanStatus(self.fmu.component, fmi2Terminated, byref(flag)) or not flag.value:
+            return False
+        status = self.fmu.dll.fmi2GetRealStatus(self.fmu.component, fmi2LastSuccessfulTime, byref(when))
+        self.stop_time = when.value if status == 0 else None
+        return True

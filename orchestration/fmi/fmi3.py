@@ -1,7 +1,7 @@
 """FMI 3.0 co-simulation slave over fmpy's FMU3Slave (scalar Float64 fast path)."""
 from fmpy.fmi3 import FMU3Slave, fmi3Float64, fmi3ValueReference
 
-from . import BaseSlave, RealPort
+from . import STOP, BaseSlave, RealPort
 
 
 class Fmi3Slave(BaseSlave):
@@ -15,14 +15,16 @@ class Fmi3Slave(BaseSlave):
     def instantiate(self):
         log = lambda env, status, category, message: self._logged(status, category, message)
         self._call("fmi3InstantiateCoSimulation", self.fmu.instantiate, False, True, False, False, log)
-        self._instantiated = True
+        self.state = "instantiated"
 
     def enter_initialization(self, start_time, stop_time=None):
         self.time = start_time
         self._call("fmi3EnterInitializationMode", self.fmu.enterInitializationMode, None, start_time, stop_time)
+        self.state = "initialization"
 
     def exit_initialization(self):
         self._call("fmi3ExitInitializationMode", self.fmu.exitInitializationMode)
+        self.state = "initialized"
 
     def set_values(self, values):
         for name, value in values.items():
@@ -37,4 +39,10 @@ class Fmi3Slave(BaseSlave):
 
     def do_step(self, t, H):
         self.time = t
-        self._call("fmi3DoStep", self.fmu.doStep, t, H)
+        event, terminate, early, last = self._call("fmi3DoStep", self.fmu.doStep, t, H)
+        if terminate:
+            self.stop_time = last if early else t + H
+            return STOP
+        if early:  # instantiated with earlyReturnAllowed = false: a step that ended early is a failure
+            self.log.append((3, f"fmi3DoStep returned early at t = {last:g} s, which the master did not allow"))
+            self.check("fmi3DoStep", 3, t)

@@ -115,7 +115,8 @@ def substitute_controller(data, spec, name="controller"):
     """The scenario with the FMU under test as component ``name``: its connections rewired
     through the map (names, factors, offsets), its parameters the map's; its sample period
     is the scenario's step, set by the master into the map's ``sample_period_parameter``."""
-    data["components"][name] = {"fmu": str(spec.fmu.resolve()), "parameters": dict(spec.parameters)}
+    # a controller computes its command of t_k in doStep(t_k) (docs/interfaces.md): sampled
+    data["components"][name] = {"fmu": str(spec.fmu.resolve()), "parameters": dict(spec.parameters), "sampled": True}
     if spec.sample_period_parameter is not None:
         data["components"][name]["sample_period_parameter"] = spec.sample_period_parameter
     conns = []

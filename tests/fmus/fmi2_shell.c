@@ -1,0 +1,371 @@
+/* The FMI 2.0 functions of a test FMU, over the hooks of the model file that includes
+ * this one (fmi2_shell.h says which). Every function exists, as fmpy loads them all;
+ * those a test FMU does not support return fmi2Error with a logged reason. */
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fmi2_shell.h"
+
+#define STRLEN 256
+#define AT_LEAST_1(n) ((n) > 0 ? (n) : 1)
+
+typedef enum { ST_INSTANTIATED, ST_INITIALIZATION, ST_RUNNING, ST_EVENT, ST_TERMINATED, ST_FAILED } State;
+
+typedef struct {
+    double r[AT_LEAST_1(NR)];
+    int i[AT_LEAST_1(NI)];
+    int b[AT_LEAST_1(NB)];
+    char s[AT_LEAST_1(NS)][STRLEN];
+    double time;
+    State state;
+    int me;                    /* a model exchange instance */
+    int terminate;             /* the model asks to stop the simulation */
+    int next_event_defined;
+    double next_event;
+    double last_successful_time;
+    fmi2CallbackFunctions cb;
+    char name[128];
+} Instance;
+
+static void logmsg(const Instance *m, fmi2Status status, const char *fmt, ...) {
+    char text[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(text, sizeof text, fmt, ap);
+    va_end(ap);
+    if (m->cb.logger)
+        m->cb.logger(m->cb.componentEnvironment, m->name, status, "logStatusError", text);
+}
+
+/* the model's hooks */
+static void model_start(Instance *m);
+static fmi2Status model_initialize(Instance *m);
+static void model_update(Instance *m);
+static void model_indicators(const Instance *m, double *z);
+static void model_event(Instance *m);
+static fmi2Status model_step(Instance *m, double t, double h);
+
+static fmi2Status fail(Instance *m, const char *what) {
+    logmsg(m, fmi2Error, "%s", what);
+    return fmi2Error;
+}
+
+FMI2_EXPORT const char *fmi2GetTypesPlatform(void) { return "default"; }
+FMI2_EXPORT const char *fmi2GetVersion(void) { return "2.0"; }
+
+FMI2_EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, fmi2String resources,
+                                          const fmi2CallbackFunctions *functions, fmi2Boolean visible,
+                                          fmi2Boolean loggingOn) {
+    (void)guid, (void)resources, (void)visible, (void)loggingOn;
+    Instance *m = calloc(1, sizeof(Instance));
+    if (!m)
+        return NULL;
+    m->cb = *functions;
+    snprintf(m->name, sizeof m->name, "%s", name ? name : "");
+    m->me = type == fmi2ModelExchange;
+    m->state = ST_INSTANTIATED;
+    model_start(m);
+    return m;
+}
+
+FMI2_EXPORT void fmi2FreeInstance(fmi2Component c) { free(c); }
+
+FMI2_EXPORT fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n, const fmi2String cat[]) {
+    (void)c, (void)on, (void)n, (void)cat;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tolDefined, fmi2Real tol, fmi2Real start,
+                                           fmi2Boolean stopDefined, fmi2Real stop) {
+    (void)tolDefined, (void)tol, (void)stopDefined, (void)stop;
+    ((Instance *)c)->time = start;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
+    ((Instance *)c)->state = ST_INITIALIZATION;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
+    Instance *m = c;
+    fmi2Status s = model_initialize(m);
+    if (s > fmi2Warning) {
+        m->state = ST_FAILED;
+        return s;
+    }
+    model_update(m);
+    m->state = m->me ? ST_EVENT : ST_RUNNING;
+    return s;
+}
+
+FMI2_EXPORT fmi2Status fmi2Terminate(fmi2Component c) {
+    Instance *m = c;
+    if (m->state == ST_INITIALIZATION || m->state == ST_INSTANTIATED)
+        return fail(m, "fmi2Terminate is not allowed before initialization is complete");
+    m->state = ST_TERMINATED;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component c) {
+    Instance *m = c;
+    model_start(m);
+    m->state = ST_INSTANTIATED;
+    m->terminate = 0;
+    return fmi2OK;
+}
+
+static int bad_vr(const Instance *m, fmi2ValueReference vr, size_t n, const char *kind) {
+    if (vr < n)
+        return 0;
+    logmsg(m, fmi2Error, "value reference %u is not a %s variable", (unsigned)vr, kind);
+    return 1;
+}
+
+#define CHECK_VR(m, vr, n, kind) \
+    if (bad_vr(m, vr, n, kind))  \
+        return fmi2Error;
+
+FMI2_EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real v[]) {
+    Instance *m = c;
+    model_update(m);
+    for (size_t k = 0; k < n; k++) {
+        CHECK_VR(m, vr[k], NR, "Real")
+        v[k] = m->r[vr[k]];
+    }
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Integer v[]) {
+    Instance *m = c;
+    model_update(m);
+    for (size_t k = 0; k < n; k++) {
+        CHECK_VR(m, vr[k], NI, "Integer")
+        v[k] = m->i[vr[k]];
+    }
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Boolean v[]) {
+    Instance *m = c;
+    model_update(m);
+    for (size_t k = 0; k < n; k++) {
+        CHECK_VR(m, vr[k], NB, "Boolean")
+        v[k] = m->b[vr[k]];
+    }
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2String v[]) {
+    Instance *m = c;
+    model_update(m);
+    for (size_t k = 0; k < n; k++) {
+        CHECK_VR(m, vr[k], NS, "String")
+        v[k] = m->s[vr[k]];
+    }
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real v[]) {
+    Instance *m = c;
+    for (size_t k = 0; k < n; k++) {
+        CHECK_VR(m, vr[k], NR, "Real")
+        m->r[vr[k]] = v[k];
+    }
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer v[]) {
+    Instance *m = c;
+    for (size_t k = 0; k < n; k++) {
+        CHECK_VR(m, vr[k], NI, "Integer")
+        m->i[vr[k]] = v[k];
+    }
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Boolean v[]) {
+    Instance *m = c;
+    for (size_t k = 0; k < n; k++) {
+        CHECK_VR(m, vr[k], NB, "Boolean")
+        m->b[vr[k]] = v[k] != 0;
+    }
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2String v[]) {
+    Instance *m = c;
+    for (size_t k = 0; k < n; k++) {
+        CHECK_VR(m, vr[k], NS, "String")
+        snprintf(m->s[vr[k]], STRLEN, "%s", v[k] ? v[k] : "");
+    }
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s) { (void)s; return fail(c, "no FMU state"); }
+FMI2_EXPORT fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s) { (void)s; return fail(c, "no FMU state"); }
+FMI2_EXPORT fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s) { (void)s; return fail(c, "no FMU state"); }
+FMI2_EXPORT fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *n) {
+    (void)s, (void)n;
+    return fail(c, "no FMU state");
+}
+FMI2_EXPORT fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte b[], size_t n) {
+    (void)s, (void)b, (void)n;
+    return fail(c, "no FMU state");
+}
+FMI2_EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b[], size_t n, fmi2FMUstate *s) {
+    (void)s, (void)b, (void)n;
+    return fail(c, "no FMU state");
+}
+FMI2_EXPORT fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference u[], size_t nu,
+                                                    const fmi2ValueReference z[], size_t nz, const fmi2Real dv[],
+                                                    fmi2Real dz[]) {
+    (void)u, (void)nu, (void)z, (void)nz, (void)dv, (void)dz;
+    return fail(c, "no directional derivatives");
+}
+
+/* -- model exchange ------------------------------------------------------------------ */
+FMI2_EXPORT fmi2Status fmi2EnterEventMode(fmi2Component c) {
+    ((Instance *)c)->state = ST_EVENT;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info) {
+    Instance *m = c;
+    model_event(m);
+    model_update(m);
+    info->newDiscreteStatesNeeded = 0;
+    info->terminateSimulation = m->terminate;
+    info->nominalsOfContinuousStatesChanged = 0;
+    info->valuesOfContinuousStatesChanged = 1;
+    info->nextEventTimeDefined = m->next_event_defined;
+    info->nextEventTime = m->next_event;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c) {
+    ((Instance *)c)->state = ST_RUNNING;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean noSetFMUStatePriorToCurrentPoint,
+                                                   fmi2Boolean *enterEventMode, fmi2Boolean *terminateSimulation) {
+    (void)c, (void)noSetFMUStatePriorToCurrentPoint;
+    *enterEventMode = 0;
+    *terminateSimulation = 0;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2SetTime(fmi2Component c, fmi2Real t) {
+    ((Instance *)c)->time = t;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t nx) {
+    Instance *m = c;
+    if (nx != (size_t)NX)
+        return fail(m, "wrong number of continuous states");
+    for (size_t k = 0; k < nx; k++)
+        m->r[k] = x[k];
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx) {
+    Instance *m = c;
+    if (nx != (size_t)NX)
+        return fail(m, "wrong number of continuous states");
+    for (size_t k = 0; k < nx; k++)
+        x[k] = m->r[k];
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real dx[], size_t nx) {
+    Instance *m = c;
+    if (nx != (size_t)NX)
+        return fail(m, "wrong number of continuous states");
+    model_update(m);
+    for (size_t k = 0; k < nx; k++)
+        dx[k] = m->r[NX + k];
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real z[], size_t nz) {
+    Instance *m = c;
+    if (nz != (size_t)NZ)
+        return fail(m, "wrong number of event indicators");
+    model_update(m);
+    model_indicators(m, z);
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x[], size_t nx) {
+    (void)c;
+    for (size_t k = 0; k < nx; k++)
+        x[k] = 1.0;
+    return fmi2OK;
+}
+
+/* -- co-simulation ------------------------------------------------------------------- */
+FMI2_EXPORT fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n,
+                                                   const fmi2Integer order[], const fmi2Real v[]) {
+    (void)vr, (void)n, (void)order, (void)v;
+    return fail(c, "cannot interpolate inputs");
+}
+
+FMI2_EXPORT fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n,
+                                                    const fmi2Integer order[], fmi2Real v[]) {
+    (void)vr, (void)n, (void)order, (void)v;
+    return fail(c, "no output derivatives");
+}
+
+FMI2_EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSetPrior) {
+    Instance *m = c;
+    (void)noSetPrior;
+    if (m->state != ST_RUNNING)
+        return fail(m, "fmi2DoStep outside step mode");
+    fmi2Status s = model_step(m, t, h);
+    if (s <= fmi2Warning) {
+        m->time = t + h;
+        m->last_successful_time = m->time;
+    }
+    if (m->terminate) {  /* a requested stop: discard, and fmi2Terminated says why */
+        logmsg(m, fmi2OK, "the model asks to terminate at t = %g s", m->last_successful_time);
+        return fmi2Discard;
+    }
+    return s;
+}
+
+FMI2_EXPORT fmi2Status fmi2CancelStep(fmi2Component c) { return fail(c, "cannot cancel a step"); }
+
+FMI2_EXPORT fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *v) {
+    (void)s, (void)v;
+    return fail(c, "no such status");
+}
+
+FMI2_EXPORT fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *v) {
+    Instance *m = c;
+    if (s != fmi2LastSuccessfulTime)
+        return fail(m, "no such status");
+    *v = m->last_successful_time;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *v) {
+    (void)s, (void)v;
+    return fail(c, "no such status");
+}
+
+FMI2_EXPORT fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *v) {
+    Instance *m = c;
+    if (s != fmi2Terminated)
+        return fail(m, "no such status");
+    *v = m->terminate;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *v) {
+    (void)s, (void)v;
+    return fail(c, "no such status");
+}
