@@ -24,7 +24,8 @@ class Component:
     """A slave in an execution, with its value buffers.
 
     ``outputs`` holds the outputs the execution needs (connected or observed), read with
-    one FMI call; ``inputs`` the connected inputs, written with one FMI call; ``row`` the
+    one FMI call per type; ``inputs`` the connected inputs, written likewise; ``row`` the
+    numeric
     outputs at the current communication point (what observers record): those before the
     step for a component whose outputs after ``doStep(t, H)`` belong to t + H, those after
     it for one whose outputs are its sample of t. The algorithm says which, once, through
@@ -50,42 +51,49 @@ class Component:
         return self.input_names.index(var)
 
     def add_link(self, source, output_var, input_var, factor=1.0, offset=0.0):
-        """input_var = factor * source.output_var + offset, at every gather()."""
-        self._links.append((source, source.need_output(output_var), self.need_input(input_var), factor, offset))
+        """input_var = factor * source.output_var + offset, at every gather() (an Integer into
+        a Real, a Float32 into a Float64, converted by value)."""
+        source.need_output(output_var)
+        self.need_input(input_var)
+        self._links.append((source, output_var, input_var, factor, offset))
 
     def open_ports(self):
-        self.outputs = self.slave.real_port(self.output_names)
-        self.inputs = self.slave.real_port(self.input_names)
-        self.row = np.zeros(len(self.output_names))
+        self.outputs = self.slave.ports(self.output_names)
+        self.inputs = self.slave.ports(self.input_names)
+        self.row = np.zeros(self.outputs.row_size)
+
+    def bind_links(self):
+        """The connections into this component as copies between typed ports (once every
+        component's ports are open)."""
         grouped = {}
-        for src, si, di, f, o in self._links:
-            g = grouped.setdefault(src.name, (src, [], [], [], []))
-            g[1].append(si), g[2].append(di), g[3].append(f), g[4].append(o)
-        self.links = []  # per source, ready for gather()
-        for src, si, di, f, o in grouped.values():
+        for src, sv, dv, f, o in self._links:
+            (sp, si), (dp, di) = src.outputs.where[sv], self.inputs.where[dv]
+            g = grouped.setdefault((id(sp), id(dp)), (sp, dp, [], [], [], []))
+            g[2].append(si), g[3].append(di), g[4].append(f), g[5].append(o)
+        self.links = []  # per pair of typed ports, ready for gather()
+        for sp, dp, si, di, f, o in grouped.values():
             f, o = np.array(f), np.array(o)
             identity = bool(np.all(f == 1.0) and np.all(o == 0.0))
-            self.links.append((src, _as_slice(si), _as_slice(di), None if identity else (f, o)))
+            self.links.append((sp.values, _as_slice(si), dp.values, _as_slice(di), None if identity else (f, o)))
 
     def gather(self):
         """Inputs from the sources' current outputs, through the linear transformations."""
-        values = self.inputs.values
-        for src, si, di, transform in self.links:
+        for src, si, dst, di, transform in self.links:
             if transform is None:
-                values[di] = src.outputs.values[si]
+                dst[di] = src[si]
             else:
-                values[di] = src.outputs.values[si] * transform[0] + transform[1]
+                dst[di] = src[si] * transform[0] + transform[1]
         self.inputs.write()
 
     def advance(self, t, H):
         """doStep(t, n H), the outputs read, ``row`` kept for the communication point t."""
         if not self.record_after_step:
-            self.row[:] = self.outputs.values
+            self.outputs.to_row(self.row)
         if self.slave.do_step(t, self.step_multiple * H) is STOP:
             self.stops.append((self.name, self.slave.stop_time))
         self.outputs.read()
         if self.record_after_step:
-            self.row[:] = self.outputs.values
+            self.outputs.to_row(self.row)
 
     def due(self, k):
         return k % self.step_multiple == 0
@@ -128,6 +136,8 @@ class Execution:
             c.slave.exit_initialization()
             c.open_ports()
             c.outputs.read()
+        for c in self.components.values():
+            c.bind_links()
         self.algorithm.attach(self)
         for c in self.algorithm.order:
             c.gather()
@@ -146,7 +156,7 @@ class Execution:
             step(k)
             for c in lagging:  # between its steps a component holds its outputs
                 if not c.due(k):
-                    c.row[:] = c.outputs.values
+                    c.outputs.to_row(c.row)
             t = self.time(k)
             for o in observers:
                 o.step_complete(k, t)
@@ -157,7 +167,7 @@ class Execution:
                 break
         self.algorithm.finish()
         for c in self.components.values():  # the last time: what each component holds there
-            c.row[:] = c.outputs.values
+            c.outputs.to_row(c.row)
         for o in observers:
             o.step_complete(last, self.time(last))
         return last

@@ -22,26 +22,22 @@ class TimeSeries:
         n = execution.n_steps + 1
         self.time = np.full(n, np.nan)
         self.data = np.full((n, len(self.signals)), np.nan)
-        groups = {}
+        groups = {}  # array -> (indices into it, columns): outputs from the row, inputs from their port
         for col, (cname, var) in enumerate(self.signals):
             c = execution.components[cname]
-            if var in c.output_names:
-                key, idx = (cname, "out"), c.output_names.index(var)
+            if var in c.outputs.row_index:
+                array, idx = c.row, c.outputs.row_index[var]
             else:
-                key, idx = (cname, "in"), c.input_names.index(var)
-            groups.setdefault(key, ([], []))
-            groups[key][0].append(idx)
-            groups[key][1].append(col)
-        self._plan = []  # (array getter, indices into it, columns)
-        for (cname, kind), (idx, cols) in groups.items():
-            c = execution.components[cname]
-            source = (lambda c=c: c.row) if kind == "out" else (lambda c=c: c.inputs.values)
-            self._plan.append((source, np.array(idx), np.array(cols)))
+                port, idx = c.inputs.where[var]
+                array = port.values
+            g = groups.setdefault(id(array), (array, [], []))
+            g[1].append(idx), g[2].append(col)
+        self._plan = [(array, np.array(idx), np.array(cols)) for array, idx, cols in groups.values()]
 
     def step_complete(self, k, t):
         row = self.data[k]
-        for source, idx, cols in self._plan:
-            row[cols] = source()[idx]
+        for array, idx, cols in self._plan:
+            row[cols] = array[idx]
         self.time[k] = t
         self.rows = k + 1
 

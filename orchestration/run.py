@@ -80,9 +80,9 @@ def _non_finite_outputs(ex):
     """What the other components last output that is NaN or inf: often the cause of a failure."""
     bad = []
     for c in ex.components.values():
-        port = getattr(c, "outputs", None)
-        if port is not None:
-            bad += [f"{c.name}.{n}" for n, v in zip(port.names, port.values) if not math.isfinite(v)]
+        for port in (c.outputs.ports if hasattr(c, "outputs") else []):
+            if port.values.dtype.kind == "f":
+                bad += [f"{c.name}.{n}" for n, v in zip(port.names, port.values) if not math.isfinite(v)]
     return f"; NaN or inf in the outputs {', '.join(bad[:6])}{' ...' if len(bad) > 6 else ''}" if bad else ""
 
 

@@ -477,9 +477,10 @@ def _connections(data, names, where):
                                     + (" (an input connected to an input)" if smv.causality == "input" else ""))
             if dmv.causality != "input":
                 raise ScenarioError(f"{w}: connection {a} -> {b}: {dc}.{dv} is {dmv.causality}, not an input")
-            if not (_is_real(smv) and _is_real(dmv)):
+            problem = _connectable(smv, dmv, f, o)
+            if problem:
                 raise ScenarioError(f"{w}: connection {a} -> {b}: {sc}.{sv} ({smv.type}) -> {dc}.{dv} ({dmv.type}): "
-                                    f"only Real/Float64 signals are connected")
+                                    f"{problem}")
             if (dc, dv) in driven:
                 raise ScenarioError(f"{w}: connection {a} -> {b}: input {dc}.{dv} is already driven by "
                                     f"{driven[(dc, dv)]}")
@@ -530,23 +531,50 @@ def _record(data, names, mds, metrics, driven, where):
         for i, spec in enumerate(data["record"]):
             c, vs = _signal(spec, names, where("record", i), "record")
             record += [(c, v) for v in vs]
-    else:
+    else:  # every output a CSV column can hold
         record = [(c, v.name) for c in data["components"] for v in mds[c].modelVariables
-                  if v.causality == "output" and _is_real(v)]
+                  if v.causality == "output" and v.type not in TEXT]
     for sig in [s for sigs in metrics.values() for s in sigs]:
         if sig not in record:
             record.append(sig)
     for c, v in record:
         mv = names[c].vars[v]
-        if not _is_real(mv) or mv.causality not in ("output", "input") or \
-                (mv.causality == "input" and (c, v) not in driven):
-            raise ScenarioError(f"{where('record')}: record {c}.{v}: only Real outputs and connected inputs "
+        if mv.type in TEXT:
+            raise ScenarioError(f"{where('record')}: record {c}.{v}: {mv.type} variables are not written to "
+                                f"results.csv (numbers only)")
+        if mv.causality not in ("output", "input") or (mv.causality == "input" and (c, v) not in driven):
+            raise ScenarioError(f"{where('record')}: record {c}.{v}: only outputs and connected inputs "
                                 f"are recorded")
     return record
 
 
+REALS = ("Real", "Float64", "Float32")
+INTEGERS = ("Integer", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64")
+TEXT = ("String", "Binary")
+# FMI 2.0 and 3.0 names of one type: a connection between them needs no conversion
+SAME = {"Real": "Float64", "Integer": "Int32"}
+INTEGER_RANGE = {"Int8": (-2 ** 7, 2 ** 7 - 1), "UInt8": (0, 2 ** 8 - 1), "Int16": (-2 ** 15, 2 ** 15 - 1),
+                 "UInt16": (0, 2 ** 16 - 1), "Int32": (-2 ** 31, 2 ** 31 - 1), "Integer": (-2 ** 31, 2 ** 31 - 1),
+                 "UInt32": (0, 2 ** 32 - 1), "Int64": (-2 ** 63, 2 ** 63 - 1), "UInt64": (0, 2 ** 64 - 1),
+                 "Enumeration": (-2 ** 63, 2 ** 63 - 1)}
+
+
 def _is_real(v):
-    return v.type in ("Real", "Float64", "Float32")
+    return v.type in REALS
+
+
+def _connectable(src, dst, factor, offset):
+    """None if src may drive dst (docs/scenarios.md: the same type; an integer into a Real
+    or Float64, a Float32 into a Float64, converted by value), else why not."""
+    s, d = SAME.get(src.type, src.type), SAME.get(dst.type, dst.type)
+    if "Binary" in (s, d):
+        return "Binary variables are not connected"
+    if s != d and not ((src.type in INTEGERS and d == "Float64") or (s == "Float32" and d == "Float64")):
+        return ("only the same type is connected, or an integer into a Real/Float64 and a Float32 into a "
+                "Float64 (docs/scenarios.md)")
+    if (factor != 1.0 or offset != 0.0) and d not in ("Float64", "Float32"):
+        return "a factor or offset needs a Real destination"
+    return None
 
 
 def _typed(value, mv, where, key):
@@ -556,14 +584,25 @@ def _typed(value, mv, where, key):
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ScenarioError(f"{where}: {key}: {mv.name} is Real; {value!r} is not a number")
         return float(value)
-    if mv.type in ("Integer", "Enumeration") or mv.type.startswith(("Int", "UInt")):
+    if mv.type in INTEGER_RANGE:
         if isinstance(value, bool) or not isinstance(value, int):
             raise ScenarioError(f"{where}: {key}: {mv.name} is {mv.type}; {value!r} is not a whole number")
+        lo, hi = INTEGER_RANGE[mv.type]
+        if not lo <= value <= hi:
+            raise ScenarioError(f"{where}: {key}: {mv.name} is {mv.type}; {value} is outside [{lo}, {hi}]")
         return value
     if mv.type == "Boolean":
         if not isinstance(value, bool):
             raise ScenarioError(f"{where}: {key}: {mv.name} is Boolean; expected true or false")
         return value
+    if mv.type == "Binary":  # hex digits ("0a ff"), or bytes (YAML !!binary)
+        if isinstance(value, bytes):
+            return value
+        try:
+            return bytes.fromhex(str(value))
+        except ValueError:
+            raise ScenarioError(f"{where}: {key}: {mv.name} is Binary; expected hex digits (e.g. '0a1b') or "
+                                f"!!binary, not {value!r}")
     return str(value)
 
 

@@ -130,3 +130,102 @@ def test_a_controller_that_fails_in_initialization_is_reported_with_its_log(fmus
         assert "AttributeError" not in case["reason"]
     log = (tmp_path / "out" / "cases" / "helix_nominal" / "run1" / "fmu.log").read_text()
     assert "delay_samples = 0 must be at least 1" in log
+
+
+FEEDTHROUGH_VALUES = {"real_param": 1.5, "int_param": 3, "bool_param": True, "string_param": "hello",
+                      "real_in": 2.5, "int_in": -7, "enum_in": 3, "bool_in": True, "string_in": "abc"}
+
+
+def test_every_fmi2_type_is_set_and_recorded_as_fmpy_does(c_fmus, tmp_path):
+    params = "".join(f"      {k}: {v!r}\n".replace("True", "true") for k, v in FEEDTHROUGH_VALUES.items())
+    rows = run(tmp_path, f"step: 0.1\nstop_time: 0.5\ncomponents:\n  ft:\n    fmu: {c_fmus['Feedthrough']}\n"
+                         f"    parameters:\n{params}")
+    ref = simulate_fmu(str(c_fmus["Feedthrough"]), stop_time=0.5, output_interval=0.1, start_values=FEEDTHROUGH_VALUES)
+    assert rows.dtype.names == ("time", "ft.real_out", "ft.int_out", "ft.enum_out", "ft.bool_out")  # no strings
+    for name in ("real_out", "int_out", "enum_out", "bool_out"):
+        assert list(rows[f"ft.{name}"]) == [float(v) for v in ref[name]], name
+    assert list(rows["ft.int_out"]) == [-7.0] * 6 and list(rows["ft.bool_out"]) == [1.0] * 6
+
+
+def test_integers_into_reals_and_strings_along_connections(c_fmus, tmp_path):
+    """Counter.counter (Integer) into a Real input, converted by value; into an Integer input
+    as it is; a String output into a String input."""
+    from orchestration.run import build_execution
+    from orchestration.scenario import load, resolve
+    text = f"""step: 0.5
+stop_time: 3.0
+components:
+  n: {{fmu: {c_fmus['Counter']}}}
+  a: {{fmu: {c_fmus['Feedthrough']}, parameters: {{string_in: "from a"}}}}
+  b: {{fmu: {c_fmus['Feedthrough']}}}
+connections:
+  - n.counter -> a.real_in
+  - n.counter -> a.int_in
+  - a.string_out -> b.string_in
+record: [n.counter, a.real_out, a.int_out]
+"""
+    rows = run(tmp_path, text)
+    assert list(rows["a.real_out"]) == list(rows["n.counter"]) == list(rows["a.int_out"])
+    assert list(rows["n.counter"]) == [0, 0, 1, 1, 2, 2, 3]
+    r = resolve(load(scenario(tmp_path, text)))
+    ex = build_execution(r)
+    try:
+        ex.initialize(r.values)
+        ex.run()
+        port, j = ex.components["b"].inputs.where["string_in"]
+        assert port.values[j] == "from a"  # set on b through fmi2SetString, read back from a's output
+    finally:
+        ex.close()
+
+
+def test_an_fmu_that_asks_to_stop_ends_the_run_cleanly(c_fmus, tmp_path, capsys):
+    """Counter asks to stop when it reaches 9 (fmi2Discard, fmi2Terminated true): the run ends
+    at t = 9 s with exit 0, as fmpy's does, its metrics say so."""
+    import json
+    rows = run(tmp_path, f"step: 0.2\nstop_time: 20.0\ncomponents:\n  n: {{fmu: {c_fmus['Counter']}}}\n")
+    ref = simulate_fmu(str(c_fmus["Counter"]), stop_time=20.0, output_interval=0.2)
+    assert rows["time"][-1] == pytest.approx(9.0) and ref["time"][-1] == pytest.approx(9.0)
+    assert np.allclose(rows["time"], ref["time"], rtol=0, atol=1e-12)
+    assert list(rows["n.counter"]) == list(map(float, ref["counter"]))
+    m = json.loads((tmp_path / "out" / "metrics.json").read_text())
+    assert "asked to end the simulation" in m["stopped"] and "t = 9 s" in m["stopped"] and "error" not in m
+
+
+FMI3_VALUES = {"float32_in": 1.5, "float64_in": -2.25, "int8_in": -5, "uint8_in": 250, "int16_in": -30000,
+               "uint16_in": 60000, "int32_in": -2 ** 31, "uint32_in": 2 ** 32 - 1, "int64_in": -2 ** 40,
+               "uint64_in": 2 ** 40, "boolean_in": True, "enum_in": 3, "string_in": "text",
+               "binary_in": "0a1b", "stop_at": 0.3}
+
+
+def test_every_fmi3_type_float32_included_and_terminate_simulation(c_fmus, tmp_path, capsys):
+    """Feedthrough3 (FMI 3.0): every type set from YAML, recorded as fmpy records it (Float32
+    through fmi3GetFloat32, Binary from hex digits), and its terminateSimulation at 0.3 s ends
+    the run there with exit 0."""
+    params = "".join(f"      {k}: {v!r}\n".replace("True", "true") for k, v in FMI3_VALUES.items())
+    rows = run(tmp_path, f"step: 0.1\nstop_time: 1.0\ncomponents:\n  ft:\n    fmu: {c_fmus['Feedthrough3']}\n"
+                         f"    parameters:\n{params}")
+    ref = simulate_fmu(str(c_fmus["Feedthrough3"]), stop_time=1.0, output_interval=0.1, start_values=FMI3_VALUES)
+    assert list(rows["time"]) == pytest.approx([0.0, 0.1, 0.2, 0.3]) and len(ref) == 4
+    for name in ref.dtype.names[1:]:
+        assert list(rows[f"ft.{name}"]) == [float(v) for v in ref[name]], name
+    assert rows["ft.float32_out"][0] == 1.5 and rows["ft.uint8_out"][0] == 250.0
+
+
+def test_a_float32_output_drives_a_float64_input_and_not_the_other_way(c_fmus, tmp_path, capsys):
+    text = f"""step: 0.1
+stop_time: 0.5
+components:
+  a: {{fmu: {c_fmus['Feedthrough3']}, parameters: {{float32_in: 0.1}}}}
+  b: {{fmu: {c_fmus['Feedthrough3']}}}
+connections:
+  - a.float32_out -> b.float64_in
+  - a.int8_out -> b.float64_in
+record: [a.float32_out, b.float64_out]
+"""
+    run(tmp_path, text, code=2)  # b.float64_in driven twice
+    assert "already driven" in capsys.readouterr().err
+    rows = run(tmp_path, text.replace("  - a.int8_out -> b.float64_in\n", ""))
+    assert list(rows["b.float64_out"]) == [float(np.float32(0.1))] * 6  # the Float32's value, widened
+    run(tmp_path, text.replace("a.float32_out -> b.float64_in", "a.float64_out -> b.float32_in")
+        .replace("  - a.int8_out -> b.float64_in\n", ""), code=2)
+    assert "a.float64_out (Float64) -> b.float32_in (Float32): only the same type" in capsys.readouterr().err

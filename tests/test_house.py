@@ -75,7 +75,7 @@ class LastValue:
 
     def started(self, execution):
         c = execution.components[self.component]
-        self.row, self.index = (lambda: c.row), c.output_names.index(self.variable)
+        self.row, self.index = (lambda: c.row), c.outputs.row_index[self.variable]
 
     def step_complete(self, k, t):
         self.calls.append((k, t, float(self.row()[self.index])))

@@ -238,18 +238,18 @@ BAD = {
 }
 
 
-def test_type_mismatch_is_bad_input(fmus, third_party, tmp_path, capsys):
+def test_type_mismatch_is_bad_input(fmus, c_fmus, tmp_path, capsys):
     p = scenario(tmp_path, f"""step: 0.1
 stop_time: 1.0
 components:
-  pump: {{fmu: {third_party['FailingAt']}}}
+  ft: {{fmu: {c_fmus['Feedthrough']}}}
   plant: {{fmu: BUILD/UnderwaterVehicle.fmu}}
 connections:
-  - pump.steps -> plant.tau[1]
+  - plant.eta[1] -> ft.int_in
 """)
     assert cli.main([str(p), "--quiet"]) == 2
-    assert "pump.steps (Integer) -> plant.tau[1] (Real): only Real/Float64 signals are connected" in \
-        capsys.readouterr().err
+    assert "plant.eta[1] (Real) -> ft.int_in (Integer): only the same type is connected, or an integer into a " \
+           "Real/Float64" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("case", sorted(BAD))

@@ -3,8 +3,8 @@
     slave = load(path, name)            # FMI 2.0 or 3.0 co-simulation
     slave.instantiate(); slave.enter_initialization(start, stop)
     slave.set_values({"Kp[1]": 2.0, ...}); slave.exit_initialization()
-    port = slave.real_port(["eta[1]", ...])   # preallocated buffer, one FMI call per read/write
-    port.read(); port.values  /  port.values[:] = ...; port.write()
+    ports = slave.ports(["eta[1]", "mode", ...])   # preallocated buffers, one FMI call per type
+    ports.read(); ports.where["eta[1]"] -> (port, i): port.values[i]  /  port.values[:] = ...; ports.write()
     slave.do_step(t, H)    # STOP when the FMU asks to end the simulation (slave.stop_time: when)
     slave.close()           # terminate and free as the instance's state allows
 
@@ -36,38 +36,97 @@ class FMIError(RunFailure):
                          f"{STATUS.get(status, status)}{where}{logged}")
 
 
-class RealPort:
-    """A fixed set of Real variables read or written with one FMI call into a preallocated
-    buffer; ``values`` is a numpy view onto that buffer. ``get``/``set`` are the version's
-    ctypes functions as fmpy declared them on the FMU's library, called without fmpy's
-    per-call wrapper (FMI 3.0 takes the number of values once more: ``sized``)."""
+class Kind:
+    """How one FMI type is got and set: the ctypes element type and the functions' names;
+    ``sized``: FMI 3.0 passes the number of values as well; ``text``: strings."""
 
-    def __init__(self, slave, names, vr_type, real_type, get, set, sized=False):
-        self.slave, self.names = slave, list(names)
+    def __init__(self, name, ctype, get, set, sized=False, text=False):
+        self.name, self.ctype, self.get, self.set, self.sized, self.text = name, ctype, get, set, sized, text
+
+
+class Port:
+    """Variables of one FMI type read or written with one FMI call into a preallocated
+    buffer; ``values`` is a numpy view onto it (for strings, an object array of str). The
+    calls are the version's ctypes functions as fmpy declared them on the FMU's library,
+    called without fmpy's per-call wrapper (the step loop's hot path)."""
+
+    def __init__(self, slave, names, kind):
+        self.slave, self.names, self.kind = slave, list(names), kind
         self.n = n = len(self.names)
-        self._vr = (vr_type * n)(*[slave.variables[v].valueReference for v in self.names])
-        self._buf = (real_type * n)()
-        self.values = np.ctypeslib.as_array(self._buf) if n else np.zeros(0)
-        self._get, self._set = getattr(slave.fmu.dll, get), getattr(slave.fmu.dll, set)
-        self._extra = (n,) if sized else ()
+        self._vr = (slave.vr_type * n)(*[slave.variables[v].valueReference for v in self.names])
+        self._buf = (kind.ctype * n)()
+        self.values = np.empty(n, dtype=object) if kind.text else np.ctypeslib.as_array(self._buf)
+        if kind.text:
+            self.values[:] = ""
+        self._get, self._set = getattr(slave.fmu.dll, kind.get), getattr(slave.fmu.dll, kind.set)
+        self._extra = (n,) if kind.sized else ()
         self._c = slave.fmu.component
 
     def read(self):
-        if self.n:
-            status = self._get(self._c, self._vr, self.n, self._buf, *self._extra)
-            if status:
-                self.slave.check(self._get.__name__, status, self.slave.time)
+        status = self._get(self._c, self._vr, self.n, self._buf, *self._extra)
+        if status:
+            self.slave.check(self.kind.get, status, self.slave.time)
+        if self.kind.text:
+            self.values[:] = [(b or b"").decode("utf-8", errors="replace") for b in self._buf]
 
     def write(self):
-        if self.n:
-            status = self._set(self._c, self._vr, self.n, self._buf, *self._extra)
-            if status:
-                self.slave.check(self._set.__name__, status, self.slave.time)
+        if self.kind.text:
+            self._buf[:] = [str(s).encode("utf-8") for s in self.values]
+        status = self._set(self._c, self._vr, self.n, self._buf, *self._extra)
+        if status:
+            self.slave.check(self.kind.set, status, self.slave.time)
+
+
+class Ports:
+    """A component's chosen variables, of any types: one Port per FMI type, each read or
+    written with one call. ``where[name]`` = (port, index); the numeric ones (all but
+    strings) also have a place in a float row (``row_index``) for recording."""
+
+    def __init__(self, slave, names):
+        groups = {}
+        for name in names:
+            groups.setdefault(slave.kind_of(name), []).append(name)
+        self.ports = [Port(slave, ns, kind) for kind, ns in groups.items()]
+        self.where = {n: (p, i) for p in self.ports for i, n in enumerate(p.names)}
+        self.numeric, self.row_index, at = [], {}, 0
+        for p in self.ports:
+            if not p.kind.text:
+                self.numeric.append((p.values, slice(at, at + p.n)))
+                self.row_index.update({n: at + i for i, n in enumerate(p.names)})
+                at += p.n
+        self.row_size = at
+
+    def read(self):
+        for p in self.ports:
+            p.read()
+
+    def write(self):
+        for p in self.ports:
+            p.write()
+
+    def to_row(self, row):
+        """The numeric values into a float row (Boolean as 0/1, Enumeration as its integer)."""
+        for values, place in self.numeric:
+            row[place] = values
 
 
 class BaseSlave:
     """What both FMI versions share: model description, extraction, the log, status
-    checks and the rules for shutting an instance down."""
+    checks and the rules for shutting an instance down. A version's slave gives ``KINDS``
+    (FMI type -> Kind), ``vr_type`` and ``set_values``."""
+
+    KINDS, SAME_FUNCTIONS = {}, {}
+
+    def kind_of(self, name):
+        """The Kind by which variable ``name`` is got and set."""
+        t = self.variables[name].type
+        kind = self.KINDS.get(self.SAME_FUNCTIONS.get(t, t))
+        if kind is None:
+            raise BadInput(f"component '{self.name}': {name} is {t}, which the master does not exchange")
+        return kind
+
+    def ports(self, names):
+        return Ports(self, names)
 
     def __init__(self, path, name, model_description=None, on_log=None):
         self.path, self.name = Path(path), name

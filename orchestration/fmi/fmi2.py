@@ -1,14 +1,20 @@
-"""FMI 2.0 co-simulation slave over fmpy's FMU2Slave, with a fast path for reals."""
+"""FMI 2.0 co-simulation slave over fmpy's FMU2Slave, every type through typed ports."""
 from ctypes import byref
 
 from fmpy.fmi2 import (FMU2Slave, defaultCallbacks, fmi2Boolean, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE,
-                       fmi2LastSuccessfulTime, fmi2Real, fmi2Terminated, fmi2ValueReference)
+                       fmi2Integer, fmi2LastSuccessfulTime, fmi2Real, fmi2String, fmi2Terminated, fmi2ValueReference)
 
-from . import STOP, BaseSlave, RealPort
+from . import STOP, BaseSlave, Kind
 
 
 class Fmi2Slave(BaseSlave):
     version = "2.0"
+    vr_type = fmi2ValueReference
+    KINDS = {"Real": Kind("Real", fmi2Real, "fmi2GetReal", "fmi2SetReal"),
+             "Integer": Kind("Integer", fmi2Integer, "fmi2GetInteger", "fmi2SetInteger"),
+             "Boolean": Kind("Boolean", fmi2Boolean, "fmi2GetBoolean", "fmi2SetBoolean"),
+             "String": Kind("String", fmi2String, "fmi2GetString", "fmi2SetString", text=True)}
+    SAME_FUNCTIONS = {"Enumeration": "Integer"}
 
     def __init__(self, path, name, md, on_log=None):
         super().__init__(path, name, md, on_log)
@@ -48,13 +54,10 @@ class Fmi2Slave(BaseSlave):
         setters = {"Real": ("fmi2SetReal", f.setReal, float), "Integer": ("fmi2SetInteger", f.setInteger, int),
                    "Enumeration": ("fmi2SetInteger", f.setInteger, int),
                    "Boolean": ("fmi2SetBoolean", f.setBoolean, bool),
-                   "String": ("fmi2SetString", f.setString, lambda s: str(s).encode())}
+                   "String": ("fmi2SetString", f.setString, str)}  # fmpy encodes the text
         for typ, (vrs, vals) in by_type.items():
             call, fn, conv = setters[typ]
             self._call(call, fn, vrs, [conv(x) for x in vals])
-
-    def real_port(self, names):
-        return RealPort(self, names, fmi2ValueReference, fmi2Real, "fmi2GetReal", "fmi2SetReal")
 
     def do_step(self, t, H):
         self.time = t

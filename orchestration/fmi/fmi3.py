@@ -1,11 +1,18 @@
-"""FMI 3.0 co-simulation slave over fmpy's FMU3Slave (scalar Float64 fast path)."""
-from fmpy.fmi3 import FMU3Slave, fmi3Float64, fmi3ValueReference
+"""FMI 3.0 co-simulation slave over fmpy's FMU3Slave, every type through typed ports."""
+from fmpy import fmi3
+from fmpy.fmi3 import FMU3Slave, fmi3ValueReference
 
-from . import STOP, BaseSlave, RealPort
+from . import STOP, BaseSlave, Kind
+
+NUMBERS = ["Float64", "Float32", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64", "Boolean"]
 
 
 class Fmi3Slave(BaseSlave):
     version = "3.0"
+    vr_type = fmi3ValueReference
+    KINDS = {**{t: Kind(t, getattr(fmi3, f"fmi3{t}"), f"fmi3Get{t}", f"fmi3Set{t}", sized=True) for t in NUMBERS},
+             "String": Kind("String", fmi3.fmi3String, "fmi3GetString", "fmi3SetString", sized=True, text=True)}
+    SAME_FUNCTIONS = {"Enumeration": "Int64"}
 
     def __init__(self, path, name, md, on_log=None):
         super().__init__(path, name, md, on_log)
@@ -27,15 +34,12 @@ class Fmi3Slave(BaseSlave):
         self.state = "initialized"
 
     def set_values(self, values):
+        """Parameters and start values by name, typed as resolve() typed them (Binary: bytes)."""
         for name, value in values.items():
             v = self.variables[name]
-            typ = "Int64" if v.type == "Enumeration" else v.type
-            conv = float if typ.startswith("Float") else bool if typ == "Boolean" else \
-                (lambda s: str(s).encode()) if typ == "String" else int
+            typ = self.SAME_FUNCTIONS.get(v.type, v.type)
+            conv = {"Float64": float, "Float32": float, "Boolean": bool, "String": str, "Binary": bytes}.get(typ, int)
             self._call(f"fmi3Set{typ}", getattr(self.fmu, f"set{typ}"), [v.valueReference], [conv(value)])
-
-    def real_port(self, names):
-        return RealPort(self, names, fmi3ValueReference, fmi3Float64, "fmi3GetFloat64", "fmi3SetFloat64", sized=True)
 
     def do_step(self, t, H):
         self.time = t

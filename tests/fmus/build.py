@@ -19,9 +19,10 @@ def build(name, out, extra_flags=()):
     subprocess.run(["gcc", *CFLAGS, *extra_flags, f"-I{HERE}", "-o", str(so), str(HERE / f"{name}.c"), "-lm"],
                    check=True, capture_output=True, text=True)
     fmu = out / f"{name}.fmu"
+    fmi3 = 'fmiVersion="3.0"' in (HERE / f"{name}.xml").read_text()
     with zipfile.ZipFile(fmu, "w") as z:
         z.write(HERE / f"{name}.xml", "modelDescription.xml")
-        z.write(so, f"binaries/linux64/{name}.so")
+        z.write(so, f"binaries/{'x86_64-linux' if fmi3 else 'linux64'}/{name}.so")
     return fmu
 
 

@@ -1,0 +1,300 @@
+/* A small FMI 3.0 co-simulation shell for the project's test FMUs, written from the FMI 3.0
+ * specification for these tests (not the Modelica Association's headers).
+ *
+ * Value references: one range per type, vr = BASE_<type> + index into that type's array;
+ * an array variable of n elements takes n consecutive indices (model_size(vr) says n).
+ * A model file defines N_F64 .. N_BIN, the hooks below, then includes this file. Functions
+ * a test FMU does not support exist (fmpy loads them all) and return fmi3Error. No global
+ * state: everything lives in the instance. */
+#include <stdarg.h>
+#include <stdbool.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define EXPORT __attribute__((visibility("default")))
+#define AT_LEAST_1(n) ((n) > 0 ? (n) : 1)
+#define STRLEN 256
+#define BINLEN 64
+
+typedef enum { fmi3OK, fmi3Warning, fmi3Discard, fmi3Error, fmi3Fatal } fmi3Status;
+typedef void (*fmi3LogMessageCallback)(void *env, fmi3Status status, const char *category, const char *message);
+
+enum { BASE_F64 = 0, BASE_F32 = 1000, BASE_I8 = 2000, BASE_U8 = 3000, BASE_I16 = 4000, BASE_U16 = 5000,
+       BASE_I32 = 6000, BASE_U32 = 7000, BASE_I64 = 8000, BASE_U64 = 9000, BASE_BOOL = 10000, BASE_STR = 11000,
+       BASE_BIN = 12000 };
+
+typedef enum { ST_INSTANTIATED, ST_CONFIGURATION, ST_INITIALIZATION, ST_STEP, ST_TERMINATED } State;
+
+typedef struct {
+    double f64[AT_LEAST_1(N_F64)];
+    float f32[AT_LEAST_1(N_F32)];
+    int8_t i8[AT_LEAST_1(N_I8)];
+    uint8_t u8[AT_LEAST_1(N_U8)];
+    int16_t i16[AT_LEAST_1(N_I16)];
+    uint16_t u16[AT_LEAST_1(N_U16)];
+    int32_t i32[AT_LEAST_1(N_I32)];
+    uint32_t u32[AT_LEAST_1(N_U32)];
+    int64_t i64[AT_LEAST_1(N_I64)];
+    uint64_t u64[AT_LEAST_1(N_U64)];
+    bool b[AT_LEAST_1(N_BOOL)];
+    char s[AT_LEAST_1(N_STR)][STRLEN];
+    uint8_t bin[AT_LEAST_1(N_BIN)][BINLEN];
+    size_t bin_size[AT_LEAST_1(N_BIN)];
+    double time;
+    State state;
+    bool terminate;
+    void *env;
+    fmi3LogMessageCallback log;
+    char name[128];
+} Instance;
+
+static void logmsg(const Instance *m, fmi3Status status, const char *fmt, ...) {
+    char text[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(text, sizeof text, fmt, ap);
+    va_end(ap);
+    if (m->log)
+        m->log(m->env, status, "logStatusError", text);
+}
+
+/* the model's hooks */
+static void model_start(Instance *m);
+static size_t model_size(const Instance *m, unsigned vr);
+static fmi3Status model_initialize(Instance *m);
+static void model_update(Instance *m);
+static fmi3Status model_step(Instance *m, double t, double h);
+
+EXPORT const char *fmi3GetVersion(void) { return "3.0"; }
+EXPORT fmi3Status fmi3SetDebugLogging(void *c, bool on, size_t n, const char *const cat[]) {
+    (void)c, (void)on, (void)n, (void)cat;
+    return fmi3OK;
+}
+
+EXPORT void *fmi3InstantiateCoSimulation(const char *name, const char *token, const char *resources, bool visible,
+                                         bool loggingOn, bool eventModeUsed, bool earlyReturnAllowed,
+                                         const unsigned requiredIntermediateVariables[], size_t n, void *env,
+                                         fmi3LogMessageCallback log, void *intermediateUpdate) {
+    (void)token, (void)resources, (void)visible, (void)loggingOn, (void)eventModeUsed, (void)earlyReturnAllowed;
+    (void)requiredIntermediateVariables, (void)n, (void)intermediateUpdate;
+    Instance *m = calloc(1, sizeof(Instance));
+    if (!m)
+        return NULL;
+    snprintf(m->name, sizeof m->name, "%s", name ? name : "");
+    m->env = env, m->log = log, m->state = ST_INSTANTIATED;
+    model_start(m);
+    return m;
+}
+
+EXPORT void fmi3FreeInstance(void *c) { free(c); }
+
+EXPORT fmi3Status fmi3EnterInitializationMode(void *c, bool tolDefined, double tol, double start, bool stopDefined,
+                                              double stop) {
+    Instance *m = c;
+    (void)tolDefined, (void)tol, (void)stopDefined, (void)stop;
+    m->time = start, m->state = ST_INITIALIZATION;
+    return fmi3OK;
+}
+
+EXPORT fmi3Status fmi3ExitInitializationMode(void *c) {
+    Instance *m = c;
+    fmi3Status s = model_initialize(m);
+    if (s > fmi3Warning)
+        return s;
+    model_update(m);
+    m->state = ST_STEP;
+    return s;
+}
+
+EXPORT fmi3Status fmi3EnterConfigurationMode(void *c) {
+    ((Instance *)c)->state = ST_CONFIGURATION;
+    return fmi3OK;
+}
+
+EXPORT fmi3Status fmi3ExitConfigurationMode(void *c) {
+    ((Instance *)c)->state = ST_INSTANTIATED;
+    return fmi3OK;
+}
+
+EXPORT fmi3Status fmi3Terminate(void *c) {
+    Instance *m = c;
+    if (m->state == ST_INITIALIZATION || m->state == ST_INSTANTIATED) {
+        logmsg(m, fmi3Error, "fmi3Terminate before initialization is complete");
+        return fmi3Error;
+    }
+    m->state = ST_TERMINATED;
+    return fmi3OK;
+}
+
+EXPORT fmi3Status fmi3Reset(void *c) {
+    Instance *m = c;
+    model_start(m);
+    m->state = ST_INSTANTIATED, m->terminate = false;
+    return fmi3OK;
+}
+
+/* get and set: nValues must be the number of elements of all the value references */
+static int span(const Instance *m, const unsigned vr[], size_t nvr, size_t nValues, unsigned base, size_t n) {
+    size_t total = 0;
+    for (size_t k = 0; k < nvr; k++) {
+        if (vr[k] < base || vr[k] - base >= n) {
+            logmsg(m, fmi3Error, "value reference %u is not a variable of this type", vr[k]);
+            return 0;
+        }
+        total += model_size(m, vr[k]);
+    }
+    if (total != nValues) {
+        logmsg(m, fmi3Error, "nValues = %zu, but the value references have %zu elements", nValues, total);
+        return 0;
+    }
+    return 1;
+}
+
+#define ACCESSORS(Name, ctype, field, base, count)                                                        \
+    EXPORT fmi3Status fmi3Get##Name(void *c, const unsigned vr[], size_t nvr, ctype v[], size_t nValues) { \
+        Instance *m = c;                                                                                   \
+        if (!span(m, vr, nvr, nValues, base, AT_LEAST_1(count)) || (count) == 0)                           \
+            return fmi3Error;                                                                              \
+        model_update(m);                                                                                   \
+        for (size_t k = 0, j = 0; k < nvr; k++)                                                            \
+            for (size_t e = 0; e < model_size(m, vr[k]); e++)                                              \
+                v[j++] = m->field[vr[k] - (base) + e];                                                     \
+        return fmi3OK;                                                                                     \
+    }                                                                                                      \
+    EXPORT fmi3Status fmi3Set##Name(void *c, const unsigned vr[], size_t nvr, const ctype v[], size_t nValues) { \
+        Instance *m = c;                                                                                   \
+        if (!span(m, vr, nvr, nValues, base, AT_LEAST_1(count)) || (count) == 0)                           \
+            return fmi3Error;                                                                              \
+        for (size_t k = 0, j = 0; k < nvr; k++)                                                            \
+            for (size_t e = 0; e < model_size(m, vr[k]); e++)                                              \
+                m->field[vr[k] - (base) + e] = v[j++];                                                     \
+        return fmi3OK;                                                                                     \
+    }
+
+ACCESSORS(Float64, double, f64, BASE_F64, N_F64)
+ACCESSORS(Float32, float, f32, BASE_F32, N_F32)
+ACCESSORS(Int8, int8_t, i8, BASE_I8, N_I8)
+ACCESSORS(UInt8, uint8_t, u8, BASE_U8, N_U8)
+ACCESSORS(Int16, int16_t, i16, BASE_I16, N_I16)
+ACCESSORS(UInt16, uint16_t, u16, BASE_U16, N_U16)
+ACCESSORS(Int32, int32_t, i32, BASE_I32, N_I32)
+ACCESSORS(UInt32, uint32_t, u32, BASE_U32, N_U32)
+ACCESSORS(Int64, int64_t, i64, BASE_I64, N_I64)
+ACCESSORS(UInt64, uint64_t, u64, BASE_U64, N_U64)
+ACCESSORS(Boolean, bool, b, BASE_BOOL, N_BOOL)
+
+EXPORT fmi3Status fmi3GetString(void *c, const unsigned vr[], size_t nvr, const char *v[], size_t nValues) {
+    Instance *m = c;
+    if (!span(m, vr, nvr, nValues, BASE_STR, AT_LEAST_1(N_STR)))
+        return fmi3Error;
+    model_update(m);
+    for (size_t k = 0; k < nvr; k++)
+        v[k] = m->s[vr[k] - BASE_STR];
+    return fmi3OK;
+}
+
+EXPORT fmi3Status fmi3SetString(void *c, const unsigned vr[], size_t nvr, const char *const v[], size_t nValues) {
+    Instance *m = c;
+    if (!span(m, vr, nvr, nValues, BASE_STR, AT_LEAST_1(N_STR)))
+        return fmi3Error;
+    for (size_t k = 0; k < nvr; k++)
+        snprintf(m->s[vr[k] - BASE_STR], STRLEN, "%s", v[k] ? v[k] : "");
+    return fmi3OK;
+}
+
+EXPORT fmi3Status fmi3GetBinary(void *c, const unsigned vr[], size_t nvr, size_t sizes[], const uint8_t *v[],
+                                size_t nValues) {
+    Instance *m = c;
+    if (!span(m, vr, nvr, nValues, BASE_BIN, AT_LEAST_1(N_BIN)))
+        return fmi3Error;
+    model_update(m);
+    for (size_t k = 0; k < nvr; k++)
+        v[k] = m->bin[vr[k] - BASE_BIN], sizes[k] = m->bin_size[vr[k] - BASE_BIN];
+    return fmi3OK;
+}
+
+EXPORT fmi3Status fmi3SetBinary(void *c, const unsigned vr[], size_t nvr, const size_t sizes[],
+                                const uint8_t *const v[], size_t nValues) {
+    Instance *m = c;
+    if (!span(m, vr, nvr, nValues, BASE_BIN, AT_LEAST_1(N_BIN)))
+        return fmi3Error;
+    for (size_t k = 0; k < nvr; k++) {
+        if (sizes[k] > BINLEN) {
+            logmsg(m, fmi3Error, "a binary value of %zu bytes; at most %d", sizes[k], BINLEN);
+            return fmi3Error;
+        }
+        memcpy(m->bin[vr[k] - BASE_BIN], v[k], sizes[k]);
+        m->bin_size[vr[k] - BASE_BIN] = sizes[k];
+    }
+    return fmi3OK;
+}
+
+EXPORT fmi3Status fmi3DoStep(void *c, double t, double h, bool noSetFMUStatePriorToCurrentPoint,
+                             bool *eventHandlingNeeded, bool *terminateSimulation, bool *earlyReturn,
+                             double *lastSuccessfulTime) {
+    Instance *m = c;
+    (void)noSetFMUStatePriorToCurrentPoint;
+    if (m->state != ST_STEP) {
+        logmsg(m, fmi3Error, "fmi3DoStep outside step mode");
+        return fmi3Error;
+    }
+    fmi3Status s = model_step(m, t, h);
+    if (s <= fmi3Warning)
+        m->time = t + h;
+    *eventHandlingNeeded = false, *earlyReturn = false;
+    *terminateSimulation = m->terminate;
+    *lastSuccessfulTime = m->time;
+    return s;
+}
+
+/* What these test FMUs do not support: present, refusing. Their parameters are never read. */
+#define UNSUPPORTED(name)                                                    \
+    EXPORT fmi3Status name(void *c, ...) {                                  \
+        logmsg(c, fmi3Error, "%s is not supported by this test FMU", #name); \
+        return fmi3Error;                                                    \
+    }
+
+EXPORT void *fmi3InstantiateModelExchange(const char *n, const char *t, const char *r, bool v, bool l, void *e,
+                                          fmi3LogMessageCallback cb) {
+    (void)n, (void)t, (void)r, (void)v, (void)l, (void)e, (void)cb;
+    return NULL;
+}
+EXPORT void *fmi3InstantiateScheduledExecution(const char *n, ...) { (void)n; return NULL; }
+UNSUPPORTED(fmi3EnterEventMode)
+UNSUPPORTED(fmi3GetClock)
+UNSUPPORTED(fmi3SetClock)
+UNSUPPORTED(fmi3GetNumberOfVariableDependencies)
+UNSUPPORTED(fmi3GetVariableDependencies)
+UNSUPPORTED(fmi3GetFMUState)
+UNSUPPORTED(fmi3SetFMUState)
+UNSUPPORTED(fmi3FreeFMUState)
+UNSUPPORTED(fmi3SerializedFMUStateSize)
+UNSUPPORTED(fmi3SerializeFMUState)
+UNSUPPORTED(fmi3DeserializeFMUState)
+UNSUPPORTED(fmi3GetDirectionalDerivative)
+UNSUPPORTED(fmi3GetAdjointDerivative)
+UNSUPPORTED(fmi3GetIntervalDecimal)
+UNSUPPORTED(fmi3GetIntervalFraction)
+UNSUPPORTED(fmi3GetShiftDecimal)
+UNSUPPORTED(fmi3GetShiftFraction)
+UNSUPPORTED(fmi3SetIntervalDecimal)
+UNSUPPORTED(fmi3SetIntervalFraction)
+UNSUPPORTED(fmi3SetShiftDecimal)
+UNSUPPORTED(fmi3SetShiftFraction)
+UNSUPPORTED(fmi3EvaluateDiscreteStates)
+UNSUPPORTED(fmi3UpdateDiscreteStates)
+UNSUPPORTED(fmi3EnterContinuousTimeMode)
+UNSUPPORTED(fmi3CompletedIntegratorStep)
+UNSUPPORTED(fmi3SetTime)
+UNSUPPORTED(fmi3SetContinuousStates)
+UNSUPPORTED(fmi3GetContinuousStateDerivatives)
+UNSUPPORTED(fmi3GetEventIndicators)
+UNSUPPORTED(fmi3GetContinuousStates)
+UNSUPPORTED(fmi3GetNominalsOfContinuousStates)
+UNSUPPORTED(fmi3GetNumberOfEventIndicators)
+UNSUPPORTED(fmi3GetNumberOfContinuousStates)
+UNSUPPORTED(fmi3EnterStepMode)
+UNSUPPORTED(fmi3GetOutputDerivatives)
+UNSUPPORTED(fmi3ActivateModelPartition)
