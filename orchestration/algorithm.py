@@ -80,7 +80,7 @@ class GaussSeidel:
         t, H = ex.time(k), ex.step
         for c in self.order:
             if c.due(k):
-                c.gather()
+                c.gather(k)
                 if c.sampled:
                     c.advance(t, H)
                 elif c.feedthrough:
@@ -89,12 +89,12 @@ class GaussSeidel:
             if c.due(k):
                 c.advance(t, H)
 
-    def finish(self):
-        """At the last communication point, where nothing steps: feedthrough outputs follow
+    def finish(self, k):
+        """At the last communication point k, where nothing steps: feedthrough outputs follow
         their inputs there."""
         for c in self.order:
             if c.feedthrough and not c.sampled:
-                c.gather()
+                c.gather(k)
                 c.outputs.read()
 
 
@@ -115,11 +115,11 @@ class Jacobi:
         t, H = ex.time(k), ex.step
         due = [c for c in self.order if c.due(k)]
         for c in due:
-            c.gather()
+            c.gather(k)
         for c in due:
             c.advance(t, H)
 
-    def finish(self):
+    def finish(self, k):
         pass
 
 

@@ -38,6 +38,7 @@ class Component:
         self.feedthrough = feedthrough  # some output it gives depends directly on an input
         self.output_names, self.input_names = [], []
         self.record_after_step = False
+        self.table = None  # (rows per tick, input names): inputs from an input file
         self._links = []  # (source, source index, input index, factor, offset), as connected
 
     def need_output(self, var):
@@ -62,9 +63,23 @@ class Component:
         self.inputs = self.slave.ports(self.input_names)
         self.row = np.zeros(self.outputs.row_size)
 
+    def take_inputs_from(self, names, rows):
+        """Inputs ``names`` from ``rows[k]`` at tick k (an input file, resampled by resolve())."""
+        for n in names:
+            self.need_input(n)
+        self.table = (np.asarray(rows, float), list(names))
+
     def bind_links(self):
         """The connections into this component as copies between typed ports (once every
         component's ports are open)."""
+        self.table_links = []
+        if self.table is not None:
+            by_port = {}
+            for col, name in enumerate(self.table[1]):
+                port, i = self.inputs.where[name]
+                g = by_port.setdefault(id(port), (port.values, [], []))
+                g[1].append(i), g[2].append(col)
+            self.table_links = [(values, np.array(i), np.array(cols)) for values, i, cols in by_port.values()]
         grouped = {}
         for src, sv, dv, f, o in self._links:
             (sp, si), (dp, di) = src.outputs.where[sv], self.inputs.where[dv]
@@ -76,13 +91,18 @@ class Component:
             identity = bool(np.all(f == 1.0) and np.all(o == 0.0))
             self.links.append((sp.values, _as_slice(si), dp.values, _as_slice(di), None if identity else (f, o)))
 
-    def gather(self):
-        """Inputs from the sources' current outputs, through the linear transformations."""
+    def gather(self, k):
+        """Inputs of tick k: from the sources' current outputs, through the linear
+        transformations, and from the input file."""
         for src, si, dst, di, transform in self.links:
             if transform is None:
                 dst[di] = src[si]
             else:
                 dst[di] = src[si] * transform[0] + transform[1]
+        if self.table_links:
+            row = self.table[0][k]
+            for values, i, cols in self.table_links:
+                values[i] = row[cols]
         self.inputs.write()
 
     def advance(self, t, H):
@@ -140,7 +160,7 @@ class Execution:
             c.bind_links()
         self.algorithm.attach(self)
         for c in self.algorithm.order:
-            c.gather()
+            c.gather(0)
             c.outputs.read()
         for o in self.observers:
             o.started(self)
@@ -165,7 +185,7 @@ class Execution:
             if stops:
                 last = k + 1
                 break
-        self.algorithm.finish()
+        self.algorithm.finish(last)
         for c in self.components.values():  # the last time: what each component holds there
             c.outputs.to_row(c.row)
         for o in observers:

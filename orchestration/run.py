@@ -40,6 +40,8 @@ def build_execution(resolved, on_log=None):
         raise
     for c in resolved.connections:
         ex.connect(c.src, c.src_var, c.dst, c.dst_var, c.factor, c.offset)
+    for cname, (names, rows) in resolved.input_tables.items():
+        ex.components[cname].take_inputs_from(names, rows)
     for cname, var in resolved.record:  # observed outputs join the components' read buffers
         comp = ex.components[cname]
         if var not in comp.input_names:

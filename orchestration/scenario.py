@@ -9,6 +9,7 @@ Every problem is a ``ScenarioError`` (bad input): one line naming the file, the 
 where it is known, the key, and what was expected.
 """
 import copy
+import csv
 import difflib
 import json
 import re
@@ -16,6 +17,7 @@ import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
 import yaml
 
 from .errors import BadInput
@@ -128,8 +130,9 @@ def _load_merged(path, seen):
     data, lines = _load_yaml(path)
     comps = data.get("components")
     for cname, comp in (comps.items() if isinstance(comps, dict) else []):
-        if isinstance(comp, dict) and "fmu" in comp:  # FMU paths are relative to the file that gives them
-            comp["fmu"] = str((path.parent / str(comp["fmu"])).resolve())
+        for key in ("fmu", "input_file"):  # paths are relative to the file that gives them
+            if isinstance(comp, dict) and key in comp:
+                comp[key] = str((path.parent / str(comp[key])).resolve())
     parents = data.pop("extends", [])
     parents = [parents] if isinstance(parents, str) else parents
     if not isinstance(parents, list):
@@ -256,6 +259,7 @@ class Resolved:
     seed: int = None
     model_descriptions: dict = field(default_factory=dict)
     sampled: dict = field(default_factory=dict)      # component -> bool (algorithm.py)
+    input_tables: dict = field(default_factory=dict) # component -> (input names, values at every tick)
     feedthrough: dict = field(default_factory=dict)  # component -> {output: [inputs it depends on directly]}
 
 
@@ -304,6 +308,7 @@ def resolve(scenario):
     values = _values(data, names, where)
     _sample_periods(data["components"], names, values, step, multiples, where)
     connections, driven = _connections(data, names, where)
+    tables = _input_tables(data, names, driven, start, step, n, values, where)
     metrics = _metrics(data, names, where)
     algorithm = data.get("algorithm", "gauss-seidel")
     sampled = {c: bool(comp.get("sampled", declares_sampled(fmus[c]))) for c, comp in data["components"].items()}
@@ -313,7 +318,8 @@ def resolve(scenario):
                     order=_order(data, algorithm, connections, sampled, feedthrough, where),
                     fmus=fmus, step_multiples=multiples, values=values, connections=connections,
                     record=_record(data, names, mds, metrics, driven, where), metrics=metrics,
-                    seed=data.get("seed"), model_descriptions=mds, sampled=sampled, feedthrough=feedthrough)
+                    seed=data.get("seed"), model_descriptions=mds, sampled=sampled, feedthrough=feedthrough,
+                    input_tables=tables)
 
 
 SAMPLED_TOOL = "org.tdc-cosim"  # the vendor annotation by which this project's FMUs say they are sampled
@@ -487,6 +493,67 @@ def _connections(data, names, where):
             driven[(dc, dv)] = f"{sc}.{sv}"
             connections.append(Connection(sc, sv, dc, dv, f, o))
     return connections, driven
+
+
+def _input_tables(data, names, driven, start, step, n, values, where):
+    """Each component's ``input_file`` (the FMI cross-check layout: a header of names, time
+    first, then one row per time) resampled at every tick t_k: continuous Real inputs
+    interpolated linearly, the others held from the last row at or before t_k (at a time
+    given twice, the later row); before the first row and after the last, held. Its
+    values at t_0 are also the inputs' start values."""
+    tables = {}
+    for cname, comp in data["components"].items():
+        if "input_file" not in comp:
+            continue
+        key, w = f"components.{cname}.input_file", where("components", cname, "input_file")
+        path = Path(comp["input_file"])
+        try:
+            with open(path, newline="") as f:
+                header = next(csv.reader(f), [])
+            rows = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+        except OSError as e:
+            raise ScenarioError(f"{w}: {key}: cannot read {path}: {e.strerror}")
+        except ValueError as e:
+            raise ScenarioError(f"{w}: {key}: {path}: expected numbers under the header: {e}")
+        header = [h.strip() for h in header]
+        if not header or header[0] != "time" or rows.shape[1] != len(header) or not len(rows):
+            raise ScenarioError(f"{w}: {key}: {path}: expected a header 'time' then input names, and rows of "
+                                f"as many numbers")
+        t = rows[:, 0]
+        if np.any(np.diff(t) < 0):
+            i = int(np.nonzero(np.diff(t) < 0)[0][0])
+            raise ScenarioError(f"{w}: {key}: {path}: the time decreases at row {i + 3} ({t[i + 1]} after {t[i]})")
+        for name in header[1:]:
+            mv = names[cname].vars.get(name)
+            if mv is None or mv.causality != "input":
+                raise ScenarioError(f"{w}: {key}: {path}: column '{name}' names no input of '{cname}'"
+                                    f"{names[cname].suggest(name)}")
+            if mv.type in TEXT:
+                raise ScenarioError(f"{w}: {key}: {path}: column '{name}': {mv.type} inputs do not come from files")
+            if (cname, name) in driven:
+                raise ScenarioError(f"{w}: {key}: {path}: column '{name}': the input is driven by {driven[(cname, name)]}")
+        ticks = start + np.arange(n + 1) * step
+        last = np.clip(np.searchsorted(t, ticks, side="right") - 1, 0, len(t) - 1)  # the row at or before t_k
+        columns = []
+        for j, name in enumerate(header[1:], 1):
+            held = rows[last, j]
+            mv = names[cname].vars[name]
+            if _is_real(mv) and mv.variability == "continuous":
+                after = np.minimum(last + 1, len(t) - 1)
+                span = t[after] - t[last]
+                frac = np.where((span > 0) & (ticks > t[last]), (ticks - t[last]) / np.where(span > 0, span, 1.0), 0.0)
+                held = held + frac * (rows[after, j] - held)
+            columns.append(held)
+            values[cname][name] = _typed(_number(held[0], mv), mv, w, key)
+        tables[cname] = (header[1:], np.column_stack(columns))
+    return tables
+
+
+def _number(x, mv):
+    """A table value as the variable's kind of number."""
+    if mv.type == "Boolean":
+        return bool(x)
+    return float(x) if _is_real(mv) else int(round(x))
 
 
 def _order(data, algorithm, connections, sampled, feedthrough, where):

@@ -229,3 +229,54 @@ record: [a.float32_out, b.float64_out]
     run(tmp_path, text.replace("a.float32_out -> b.float64_in", "a.float64_out -> b.float32_in")
         .replace("  - a.int8_out -> b.float64_in\n", ""), code=2)
     assert "a.float64_out (Float64) -> b.float32_in (Float32): only the same type" in capsys.readouterr().err
+
+
+INPUT_CSV = '''"time","real_in","int_in","bool_in"
+0.0,0.0,0,0
+0.5,1.0,1,1
+0.5,1.0,4,0
+1.0,-1.0,2,1
+'''
+
+
+def test_inputs_from_a_file_interpolated_or_held(c_fmus, tmp_path):
+    """The FMI cross-check rules, checked by hand: real_in (continuous) linear between the
+    rows, int_in and bool_in held from the last row at or before t (at 0.5 s, given twice,
+    the later row), held after the last row."""
+    (tmp_path / "in.csv").write_text(INPUT_CSV)
+    rows = run(tmp_path, f"step: 0.1\nstop_time: 1.3\ncomponents:\n  ft:\n    fmu: {c_fmus['Feedthrough']}\n"
+                         f"    input_file: in.csv\nrecord: [ft.real_out, ft.int_out, ft.bool_out]\n")
+    t = rows["time"]
+    assert rows["ft.real_out"] == pytest.approx(np.interp(t, [0.0, 0.5, 1.0], [0.0, 1.0, -1.0]), abs=1e-15)
+    assert list(rows["ft.int_out"]) == [0] * 5 + [4] * 5 + [2] * 4
+    assert list(rows["ft.bool_out"]) == [0] * 5 + [0] * 5 + [1] * 4
+
+
+def test_inputs_from_a_file_against_fmpy(c_fmus, tmp_path):
+    """fmpy.simulate_fmu records right after doStep, before it applies the inputs of that
+    time: its direct-feedthrough outputs show the previous input. The master records each
+    communication point with its inputs set, so the two differ by exactly that one step."""
+    (tmp_path / "in.csv").write_text(INPUT_CSV.replace("0.5,1.0,1,1\n", ""))
+    rows = run(tmp_path, f"step: 0.1\nstop_time: 1.0\ncomponents:\n  ft:\n    fmu: {c_fmus['Feedthrough']}\n"
+                         f"    input_file: in.csv\nrecord: [ft.real_out, ft.int_out]\n")
+    ref = simulate_fmu(str(c_fmus["Feedthrough"]), stop_time=1.0, output_interval=0.1,
+                       input=read_csv(str(tmp_path / "in.csv")), output=["real_out", "int_out"])
+    assert np.allclose(rows["time"], ref["time"], rtol=0, atol=1e-12)
+    assert rows["ft.real_out"][:-1] == pytest.approx(ref["real_out"][1:], abs=1e-12)
+    assert list(rows["ft.int_out"][:-1]) == list(map(float, ref["int_out"][1:]))
+
+
+@pytest.mark.parametrize("csv_text, words", [
+    ('"time","reel_in"\n0,1\n', "column 'reel_in' names no input of 'ft' (did you mean 'real_in'"),
+    ('"time","real_in"\n0,1\n1,2\n0.5,3\n', "the time decreases at row 4 (0.5 after 1.0)"),
+    ('"time","real_in"\n0,abc\n', "expected numbers under the header"),
+    ('"t","real_in"\n0,1\n', "expected a header 'time'"),
+    (None, "cannot read"),
+])
+def test_a_bad_input_file_is_one_clear_line(c_fmus, tmp_path, capsys, csv_text, words):
+    if csv_text is not None:
+        (tmp_path / "in.csv").write_text(csv_text)
+    run(tmp_path, f"step: 0.1\nstop_time: 1.0\ncomponents:\n  ft:\n    fmu: {c_fmus['Feedthrough']}\n"
+                  f"    input_file: in.csv\n", code=2)
+    err = capsys.readouterr().err.strip()
+    assert words in err and "components.ft.input_file" in err and "s.yaml:6" in err and err.count("\n") == 0, err
