@@ -126,7 +126,9 @@ def execute(resolved, out, args):
             print(f"warning: component '{slave.name}': {message.strip()}", file=sys.stderr)
 
     progress = None if args.quiet or not sys.stderr.isatty() else Progress(resolved.n_steps, resolved.name)
-    tool = [c for c, md in resolved.model_descriptions.items() if md.coSimulation.needsExecutionTool]
+    from .scenario import interface_element
+    tool = [c for c, md in resolved.model_descriptions.items()
+            if interface_element(md, resolved.interfaces[c]).needsExecutionTool]
     if tool and not args.quiet:
         print(f"note: {', '.join(tool)} declare needsExecutionTool (pythonfmu FMUs need a Python runtime); "
               f"it is present here", file=sys.stderr)

@@ -59,7 +59,7 @@ def _fmt_start(starts):
 
 def markdown(path):
     md, rows = port_groups(path)
-    lines = [f"### `{md.coSimulation.modelIdentifier}`", "", md.description or "", "",
+    lines = [f"### `{(md.coSimulation or md.modelExchange).modelIdentifier}`", "", md.description or "", "",
              "| variable | causality | type | unit | default | description |", "|---|---|---|---|---|---|"]
     order = {"input": 0, "output": 1, "parameter": 2}
     for name, causality, typ, units, starts, desc in sorted(rows, key=lambda r: order.get(r[1], 3)):

@@ -260,6 +260,8 @@ class Resolved:
     model_descriptions: dict = field(default_factory=dict)
     sampled: dict = field(default_factory=dict)      # component -> bool (algorithm.py)
     input_tables: dict = field(default_factory=dict) # component -> (input names, values at every tick)
+    interfaces: dict = field(default_factory=dict)   # component -> co-simulation | model-exchange
+    solvers: dict = field(default_factory=dict)      # component -> {tolerance, max_step} (model exchange)
     feedthrough: dict = field(default_factory=dict)  # component -> {output: [inputs it depends on directly]}
 
 
@@ -304,7 +306,7 @@ def resolve(scenario):
     """The scenario checked against its FMUs' model descriptions (read, never built)."""
     data, where = scenario.data, scenario.where
     start, step, n = _clock(data, where)
-    fmus, mds, names, multiples = _components(data["components"], n, where)
+    fmus, mds, names, multiples, interfaces, solvers = _components(data["components"], n, where)
     values = _values(data, names, where)
     _sample_periods(data["components"], names, values, step, multiples, where)
     connections, driven = _connections(data, names, where)
@@ -319,7 +321,7 @@ def resolve(scenario):
                     fmus=fmus, step_multiples=multiples, values=values, connections=connections,
                     record=_record(data, names, mds, metrics, driven, where), metrics=metrics,
                     seed=data.get("seed"), model_descriptions=mds, sampled=sampled, feedthrough=feedthrough,
-                    input_tables=tables)
+                    input_tables=tables, interfaces=interfaces, solvers=solvers)
 
 
 SAMPLED_TOOL = "org.tdc-cosim"  # the vendor annotation by which this project's FMUs say they are sampled
@@ -370,7 +372,7 @@ def _clock(data, where):
 
 def _components(comps, n, where):
     from fmpy import read_model_description
-    fmus, mds, names, multiples = {}, {}, {}, {}
+    fmus, mds, names, multiples, interfaces, solvers = {}, {}, {}, {}, {}, {}
     for cname, comp in comps.items():
         w = where("components", cname, "fmu")
         path = Path(str(comp["fmu"]))
@@ -380,8 +382,8 @@ def _components(comps, n, where):
             md = read_model_description(str(path))
         except Exception as e:
             raise ScenarioError(f"{w}: components.{cname}.fmu: {path} is not a readable FMU: {e}")
-        if md.coSimulation is None:
-            raise ScenarioError(f"{w}: components.{cname}.fmu: {path} has no co-simulation interface")
+        interfaces[cname] = _interface(cname, comp, path, md, where)
+        solvers[cname] = _solver(cname, comp, interfaces[cname], where)
         fmus[cname], mds[cname], names[cname] = path, md, _Names(cname, md)
         sm = comp.get("step_multiple", 1)
         w = where("components", cname, "step_multiple")
@@ -391,8 +393,43 @@ def _components(comps, n, where):
             raise ScenarioError(f"{w}: components.{cname}.step_multiple = {sm}: the run's {n} steps are not a "
                                 f"whole number of steps of this component")
         multiples[cname] = sm
-    _check_once_per_process(fmus, mds, where)
-    return fmus, mds, names, multiples
+    _check_once_per_process(fmus, mds, interfaces, where)
+    return fmus, mds, names, multiples, interfaces, solvers
+
+
+INTERFACES = ("co-simulation", "model-exchange")
+
+
+def interface_element(md, interface):
+    """The model description's <CoSimulation> or <ModelExchange>."""
+    return md.coSimulation if interface == "co-simulation" else md.modelExchange
+
+
+def _interface(cname, comp, path, md, where):
+    """The interface the entry asks for, else co-simulation where the FMU has it."""
+    w = where("components", cname, "interface")
+    interface = comp.get("interface") or ("co-simulation" if md.coSimulation is not None else "model-exchange")
+    if interface not in INTERFACES:
+        raise ScenarioError(f"{w}: components.{cname}.interface = {interface!r}: expected one of {list(INTERFACES)}")
+    if interface_element(md, interface) is None:
+        raise ScenarioError(f"{where('components', cname, 'fmu')}: components.{cname}.fmu: {path} has no "
+                            f"{interface} interface")
+    if interface == "model-exchange" and not md.fmiVersion.startswith("2."):
+        raise ScenarioError(f"{where('components', cname, 'fmu')}: components.{cname}.fmu: {path}: the master "
+                            f"integrates FMI 2.0 model exchange only (this is FMI {md.fmiVersion})")
+    return interface
+
+
+def _solver(cname, comp, interface, where):
+    """A model-exchange component's integrator settings: tolerance and max_step."""
+    given = comp.get("solver") or {}
+    w = where("components", cname, "solver")
+    if given and interface != "model-exchange":
+        raise ScenarioError(f"{w}: components.{cname}.solver: only a model-exchange component has a solver")
+    for key, value in given.items():
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
+            raise ScenarioError(f"{w}: components.{cname}.solver.{key} = {value!r}: expected a positive number")
+    return {k: float(v) for k, v in given.items()}
 
 
 def _values(data, names, where):
@@ -483,7 +520,7 @@ def _connections(data, names, where):
                                     + (" (an input connected to an input)" if smv.causality == "input" else ""))
             if dmv.causality != "input":
                 raise ScenarioError(f"{w}: connection {a} -> {b}: {dc}.{dv} is {dmv.causality}, not an input")
-            problem = _connectable(smv, dmv, f, o)
+            problem = connectable(smv, dmv, f, o)
             if problem:
                 raise ScenarioError(f"{w}: connection {a} -> {b}: {sc}.{sv} ({smv.type}) -> {dc}.{dv} ({dmv.type}): "
                                     f"{problem}")
@@ -630,7 +667,7 @@ def _is_real(v):
     return v.type in REALS
 
 
-def _connectable(src, dst, factor, offset):
+def connectable(src, dst, factor=1.0, offset=0.0):
     """None if src may drive dst (docs/scenarios.md: the same type; an integer into a Real
     or Float64, a Float32 into a Float64, converted by value), else why not."""
     s, d = SAME.get(src.type, src.type), SAME.get(dst.type, dst.type)
@@ -642,6 +679,11 @@ def _connectable(src, dst, factor, offset):
     if (factor != 1.0 or offset != 0.0) and d not in ("Float64", "Float32"):
         return "a factor or offset needs a Real destination"
     return None
+
+
+def typed(value, mv, where, key):
+    """``value`` as variable ``mv`` takes it, or a ScenarioError naming ``key``."""
+    return _typed(value, mv, where, key)
 
 
 def _typed(value, mv, where, key):
@@ -681,10 +723,10 @@ def _per_element(x, n, where, what):
     return [float(x)] * n
 
 
-def _check_once_per_process(fmus, mds, where):
+def _check_once_per_process(fmus, mds, interfaces, where):
     seen = {}
     for cname, path in fmus.items():
-        if mds[cname].coSimulation.canBeInstantiatedOnlyOncePerProcess:
+        if interface_element(mds[cname], interfaces[cname]).canBeInstantiatedOnlyOncePerProcess:
             key = path.resolve()
             if key in seen:
                 raise ScenarioError(f"{where('components', cname, 'fmu')}: components.{cname}: {path.name} declares "

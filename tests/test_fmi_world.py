@@ -280,3 +280,59 @@ def test_a_bad_input_file_is_one_clear_line(c_fmus, tmp_path, capsys, csv_text, 
                   f"    input_file: in.csv\n", code=2)
     err = capsys.readouterr().err.strip()
     assert words in err and "components.ft.input_file" in err and "s.yaml:6" in err and err.count("\n") == 0, err
+
+
+def bouncing_ball(t, h0=1.0, g=9.81, e=0.7):
+    """The analytic height: free fall between impacts, the speed times e at each."""
+    out = []
+    for ti in t:
+        tau, v0, h = ti, 0.0, h0
+        while True:  # flights: from height h with upward speed v0
+            flight = (v0 + np.sqrt(v0 * v0 + 2 * g * h)) / g
+            if tau < flight:
+                out.append(h + v0 * tau - 0.5 * g * tau * tau)
+                break
+            tau -= flight
+            v0, h = e * (g * flight - v0), 0.0
+    return np.array(out)
+
+
+def test_model_exchange_bouncing_ball_against_the_analytic_impacts(c_fmus, tmp_path):
+    rows = run(tmp_path, f"step: 0.01\nstop_time: 2.0\ncomponents:\n  ball:\n    fmu: {c_fmus['BouncingBall']}\n"
+                         f"    solver: {{tolerance: 1.0e-10}}\n")
+    assert rows["ball.h"] == pytest.approx(bouncing_ball(rows["time"]), abs=1e-7)
+    flips = rows["time"][1:][np.diff(np.sign(rows["ball.v"])) > 0]  # the first grid point after each impact
+    t1 = np.sqrt(2 / 9.81)
+    for impact, seen in zip([t1, t1 + 1.4 * np.sqrt(2 * 9.81) / 9.81], flips):
+        assert 0 < seen - impact <= 0.01
+
+
+def test_model_exchange_van_der_pol_against_scipy_and_fmpy(c_fmus, tmp_path):
+    from scipy.integrate import solve_ivp
+    rows = run(tmp_path, f"step: 0.1\nstop_time: 10.0\ncomponents:\n  vdp:\n    fmu: {c_fmus['VanDerPol']}\n"
+                         f"    solver: {{tolerance: 1.0e-9}}\n")
+    t = rows["time"]
+    ref = solve_ivp(lambda _, x: [x[1], (1 - x[0] ** 2) * x[1] - x[0]], (0, 10), [2.0, 0.0], method="DOP853",
+                    t_eval=t, rtol=1e-12, atol=1e-12)
+    assert rows["vdp.x0"] == pytest.approx(ref.y[0], abs=1e-6) and rows["vdp.x1"] == pytest.approx(ref.y[1], abs=1e-6)
+    theirs = simulate_fmu(str(c_fmus["VanDerPol"]), stop_time=10.0, output_interval=0.1, relative_tolerance=1e-9)
+    assert rows["vdp.x0"] == pytest.approx(theirs["x0"], abs=1e-6)
+
+
+def test_an_fmu_with_both_interfaces_runs_as_model_exchange_when_asked(c_fmus, tmp_path):
+    rows = run(tmp_path, f"step: 0.1\nstop_time: 2.0\ncomponents:\n  d:\n    fmu: {c_fmus['Dahlquist']}\n"
+                         f"    interface: model-exchange\n    solver: {{tolerance: 1.0e-10, max_step: 0.05}}\n")
+    assert rows["d.x"] == pytest.approx(np.exp(-rows["time"]), abs=1e-8)  # not forward Euler's 0.9 ** k
+
+
+@pytest.mark.parametrize("entry, words", [
+    ("    fmu: FEEDTHROUGH\n    interface: model-exchange\n", "has no model-exchange interface"),
+    ("    fmu: FEEDTHROUGH\n    solver: {tolerance: 1.0e-6}\n", "only a model-exchange component has a solver"),
+    ("    fmu: BALL\n    solver: {tolerance: -1}\n", "solver.tolerance = -1: expected a positive number"),
+    ("    fmu: BALL\n    interface: hybrid\n", "interface: 'hybrid' is not one of"),
+])
+def test_bad_interface_settings_are_one_line(c_fmus, tmp_path, capsys, entry, words):
+    entry = entry.replace("FEEDTHROUGH", str(c_fmus["Feedthrough"])).replace("BALL", str(c_fmus["BouncingBall"]))
+    run(tmp_path, f"step: 0.1\nstop_time: 1.0\ncomponents:\n  c:\n{entry}", code=2)
+    err = capsys.readouterr().err.strip()
+    assert words in err and err.count("\n") == 0, err

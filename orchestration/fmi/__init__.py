@@ -70,6 +70,7 @@ class Port:
             self.values[:] = [(b or b"").decode("utf-8", errors="replace") for b in self._buf]
 
     def write(self):
+        self.slave.inputs_changed = True  # a model-exchange slave takes it as an event
         if self.kind.text:
             self._buf[:] = [str(s).encode("utf-8") for s in self.values]
         status = self._set(self._c, self._vr, self.n, self._buf, *self._extra)
@@ -139,6 +140,7 @@ class BaseSlave:
         self.time = None
         self.stop_time = None  # set when the FMU asks to stop: its last successful time
         self.errors_logged = 0  # messages of status error or fatal the FMU logged
+        self.inputs_changed = False
         self.state = "none"    # none, instantiated, initialization, initialized
         self.worst = 0  # worst status seen: after error only freeing is allowed, after fatal nothing
 
@@ -185,8 +187,16 @@ class BaseSlave:
             shutil.rmtree(self._dir, ignore_errors=True)
 
 
-def load(path, name, on_log=None):
+def load(path, name, on_log=None, interface="co-simulation", solver=None):
+    """A slave for the FMU at ``path``: its co-simulation interface, or its model-exchange
+    one integrated by the master (``solver``: tolerance, max_step)."""
     md = read_model_description(str(path))
+    if interface == "model-exchange":
+        if md.modelExchange is None or not md.fmiVersion.startswith("2."):
+            raise BadInput(f"{path}: no FMI 2.0 <ModelExchange> interface (the master integrates FMI 2.0 model "
+                           f"exchange only)")
+        from .fmi2 import Fmi2ModelExchangeSlave
+        return Fmi2ModelExchangeSlave(path, name, md, on_log, **(solver or {}))
     if md.coSimulation is None:
         raise BadInput(f"{path}: not a co-simulation FMU (no <CoSimulation> element)")
     if md.fmiVersion.startswith("2."):

@@ -8,6 +8,7 @@ from pathlib import Path
 import yaml
 
 from orchestration.errors import BadInput
+from orchestration.scenario import ScenarioError, connectable, typed
 
 INPUTS = {"eta": ("m", "rad"), "eta_dot": ("m/s", "rad/s"), "eta_ddot": ("m/s2", "rad/s2"),
           "eta_ref": ("m", "rad"), "eta_ref_dot": ("m/s", "rad/s"), "eta_ref_ddot": ("m/s2", "rad/s2")}
@@ -29,6 +30,14 @@ def expected_unit(port):
 
 def same_unit(a, b):
     return a == b or any(a in s and b in s for s in ALIASES.values())
+
+
+class _Real:
+    """The standard ports' side of a connection: Real (the plant, the reference, the sensors)."""
+    type = "Real"
+
+
+REAL = _Real()
 
 
 @dataclass
@@ -148,8 +157,10 @@ def static_checks(spec, sample_period, plant_steps):
             out.append(Finding(f"port {std}", False, f"{where}: {std} -> '{port.variable}' is {v.causality}; "
                                                      f"expected an {causality}", True))
             continue
-        if v.type not in ("Real", "Float64"):
-            out.append(Finding(f"port {std}", False, f"{where}: {std} -> '{port.variable}' is {v.type}; expected Real", True))
+        # the master's rule, so that validate and orchestrate.py accept the same FMUs
+        problem = connectable(v, REAL) if causality == "output" else connectable(REAL, v)
+        if problem:
+            out.append(Finding(f"port {std}", False, f"{where}: {std} -> '{port.variable}' is {v.type}: {problem}", True))
             continue
         unit = getattr(v, "unit", None) or (v.declaredType.unit if getattr(v, "declaredType", None) else None)
         want = expected_unit(std)
@@ -160,11 +171,17 @@ def static_checks(spec, sample_period, plant_steps):
                                + ("converted by the map's factor %g and offset %g" % (port.factor, port.offset) if scaled
                                   else "give a factor (and offset) in the map to convert")))
     for name, value in spec.parameters.items():
-        base = name if name in variables else None
-        if base is None and not any(k.startswith(name + "[") for k in variables):
+        elements = [name] if name in variables else [k for k in variables if k.startswith(name + "[")]
+        if not elements:
             near = difflib.get_close_matches(name, list(variables), 3)
             out.append(Finding(f"parameter {name}", False, f"{where}: parameters.{name}: the FMU has no such variable"
                                + (f" (close: {', '.join(near)})" if near else ""), True))
+            continue
+        for element, item in zip(elements, value if isinstance(value, list) else [value]):
+            try:  # an Integer mode, a Boolean enable held true: typed as the master types them
+                typed(item, variables[element], where, f"parameters.{name}")
+            except ScenarioError as e:
+                out.append(Finding(f"parameter {name}", False, str(e), True))
     for h in plant_steps:  # the reference plants' RK4 steps, as the suite's scenarios set them
         ratio = sample_period / h
         if not sample_period > 0 or abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
