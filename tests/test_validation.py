@@ -133,3 +133,25 @@ def test_sample_period_must_be_whole_plant_steps(fmus, tmp_path, capsys):
     assert cli.main(["validate", str(fmus["TDCController"]), "--sample-period", "0.015", "--out",
                      str(tmp_path), "--quiet"]) == 2
     assert "not a whole number" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("map_text, words", [
+    ("parameters: {use_estimate: 1.5}\n", "use_estimate is Integer; 1.5 is not a whole number"),
+    ("parameters: {use_estimate: 1, dt: yes}\n", "dt is Real; True is not a number"),
+])
+def test_map_parameters_are_typed_as_the_master_types_them(fmus, third_party, tmp_path, capsys, map_text, words):
+    (tmp_path / "map.yaml").write_text(map_text + "ports: {eta: y, eta_dot: yd, eta_ddot: ydd, eta_ref: r, "
+                                       "eta_ref_dot: rd, eta_ref_ddot: rdd, tau: F}\n")
+    assert cli.main(["validate", str(third_party["VendorController"]), "--map", str(tmp_path / "map.yaml"),
+                     "--out", str(tmp_path / "out"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert words in err and "Traceback" not in err, err
+
+
+def test_a_controller_input_the_master_cannot_drive_is_refused_as_the_master_would(fmus, c_fmus, tmp_path, capsys):
+    """Feedthrough's int_in as eta[1]: the plant's Real cannot drive an Integer, in
+    validate as in orchestrate.py."""
+    (tmp_path / "map.yaml").write_text("ports:\n  eta[1]: int_in\n")
+    assert cli.main(["validate", str(c_fmus["Feedthrough"]), "--map", str(tmp_path / "map.yaml"),
+                     "--out", str(tmp_path / "out"), "--quiet"]) == 2
+    assert "eta[1] -> 'int_in' is Integer: only the same type is connected" in capsys.readouterr().err
