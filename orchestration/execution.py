@@ -61,6 +61,8 @@ class Component:
     def open_ports(self):
         self.outputs = self.slave.ports(self.output_names)
         self.inputs = self.slave.ports(self.input_names)
+        for port in self.inputs.partial:  # an array input written whole keeps its other elements
+            port.read()
         self.row = np.zeros(self.outputs.row_size)
 
     def take_inputs_from(self, names, rows):
@@ -149,6 +151,7 @@ class Execution:
         stop = self.time(self.n_steps)
         for c in self.components.values():
             c.slave.instantiate()
+            c.slave.configure(values.get(c.name) or {})
             c.slave.enter_initialization(self.start_time, stop)
             if values.get(c.name):
                 c.slave.set_values(values[c.name])

@@ -33,7 +33,8 @@ def build_execution(resolved, on_log=None):
     ex = Execution(resolved.start_time, resolved.step, resolved.n_steps, algorithm)
     try:
         for cname, path in resolved.fmus.items():
-            slave = fmi.load(path, cname, on_log, resolved.interfaces[cname], resolved.solvers[cname])
+            slave = fmi.load(path, cname, on_log, resolved.interfaces[cname], resolved.solvers[cname],
+                             resolved.shapes[cname])
             ex.add_component(cname, slave, resolved.step_multiples[cname],
                              resolved.sampled[cname], bool(resolved.feedthrough[cname]))
     except Exception:

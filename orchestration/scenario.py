@@ -21,6 +21,7 @@ import numpy as np
 import yaml
 
 from .errors import BadInput
+from .fmi import arrays
 
 SCHEMA = json.loads((Path(__file__).with_name("scenario_schema.json")).read_text())
 TOP_KEYS = list(SCHEMA["properties"])
@@ -262,15 +263,33 @@ class Resolved:
     input_tables: dict = field(default_factory=dict) # component -> (input names, values at every tick)
     interfaces: dict = field(default_factory=dict)   # component -> co-simulation | model-exchange
     solvers: dict = field(default_factory=dict)      # component -> {tolerance, max_step} (model exchange)
+    shapes: dict = field(default_factory=dict)       # component -> {FMI 3.0 array: shape}
     feedthrough: dict = field(default_factory=dict)  # component -> {output: [inputs it depends on directly]}
 
 
-class _Names:
-    """Variables of one component's FMU, with vector shorthand."""
+class Element:
+    """One element of an FMI 3.0 array variable, seen as a scalar variable of its own name."""
 
-    def __init__(self, cname, md):
+    def __init__(self, variable, name, index, size):
+        self.variable, self.name, self.index, self.size = variable, name, index, size
+
+    def __getattr__(self, attribute):
+        return getattr(self.variable, attribute)
+
+
+class _Names:
+    """Variables of one component's FMU, with vector shorthand: structured names
+    ``eta[1]``.. (FMI 2.0) and the elements of FMI 3.0 arrays (fmi/arrays.py)."""
+
+    def __init__(self, cname, md, shape_of=None):
         self.cname = cname
-        self.vars = {v.name: v for v in md.modelVariables}
+        self.shape_of = shape_of or {}
+        self.vars, self.arrays = {}, {}
+        for name, (v, i, size) in arrays.elements(md, self.shape_of).items():
+            self.vars[name] = v if v.name == name else Element(v, name, i, size)
+        for v in md.modelVariables:
+            if v.name in self.shape_of:
+                self.arrays[v.name] = arrays.element_names(v.name, self.shape_of[v.name])
         self.vectors = {}
         for v in md.modelVariables:
             m = _INDEXED.match(v.name)
@@ -278,15 +297,22 @@ class _Names:
                 self.vectors.setdefault(m.group(1), []).append(int(m.group(2)))
 
     def expand(self, var):
-        """['x'] for a scalar, ['eta[1]', .., 'eta[6]'] for a vector, or None."""
+        """['x'] for a scalar, ['eta[1]', .., 'eta[6]'] for a vector or an array, or None."""
+        if var in self.arrays:
+            return self.arrays[var]
         if var in self.vars:
             return [var]
         if var in self.vectors:
             return [f"{var}[{i}]" for i in sorted(self.vectors[var])]
         return None
 
+    def base(self, name):
+        """The FMU variable a name belongs to (an array for its elements)."""
+        v = self.vars.get(name)
+        return v.variable.name if isinstance(v, Element) else name
+
     def suggest(self, var):
-        return close(var, list(self.vars) + list(self.vectors), n=3)
+        return close(var, list(self.vars) + list(self.vectors) + list(self.arrays), n=3)
 
 
 def _signal(spec, names, where, what):
@@ -314,14 +340,16 @@ def resolve(scenario):
     metrics = _metrics(data, names, where)
     algorithm = data.get("algorithm", "gauss-seidel")
     sampled = {c: bool(comp.get("sampled", declares_sampled(fmus[c]))) for c, comp in data["components"].items()}
-    feedthrough = {c: direct_inputs(md) for c, md in mds.items()}
+    feedthrough = {c: {e: deps for out, deps in direct_inputs(md).items() for e in names[c].expand(out)}
+                   for c, md in mds.items()}
     return Resolved(name=str(data["name"]), file=str(scenario.file), data=data, start_time=start, step=step,
                     n_steps=n, algorithm=algorithm,
                     order=_order(data, algorithm, connections, sampled, feedthrough, where),
                     fmus=fmus, step_multiples=multiples, values=values, connections=connections,
                     record=_record(data, names, mds, metrics, driven, where), metrics=metrics,
                     seed=data.get("seed"), model_descriptions=mds, sampled=sampled, feedthrough=feedthrough,
-                    input_tables=tables, interfaces=interfaces, solvers=solvers)
+                    input_tables=tables, interfaces=interfaces, solvers=solvers,
+                    shapes={c: n.shape_of for c, n in names.items()})
 
 
 SAMPLED_TOOL = "org.tdc-cosim"  # the vendor annotation by which this project's FMUs say they are sampled
@@ -384,7 +412,12 @@ def _components(comps, n, where):
             raise ScenarioError(f"{w}: components.{cname}.fmu: {path} is not a readable FMU: {e}")
         interfaces[cname] = _interface(cname, comp, path, md, where)
         solvers[cname] = _solver(cname, comp, interfaces[cname], where)
-        fmus[cname], mds[cname], names[cname] = path, md, _Names(cname, md)
+        try:
+            shape_of = arrays.shapes(md, comp.get("parameters") or {})
+        except (TypeError, ValueError) as e:
+            raise ScenarioError(f"{where('components', cname, 'parameters')}: components.{cname}: an array size "
+                                f"from a structural parameter is not a whole number: {e}")
+        fmus[cname], mds[cname], names[cname] = path, md, _Names(cname, md, shape_of)
         sm = comp.get("step_multiple", 1)
         w = where("components", cname, "step_multiple")
         if isinstance(sm, bool) or not isinstance(sm, int) or sm < 1:
@@ -444,6 +477,12 @@ def _values(data, names, where):
             expanded = names[cname].expand(var)
             if expanded is None:
                 raise ScenarioError(f"{w}: {key}: '{cname}' has no variable '{var}'{names[cname].suggest(var)}")
+            if isinstance(value, list) and value and all(isinstance(row, list) for row in value):
+                shape = names[cname].shape_of.get(var)  # a 2-D array, row by row
+                if not shape or len(shape) != 2 or len(value) != shape[0] or any(len(r) != shape[1] for r in value):
+                    raise ScenarioError(f"{w}: {key}: a nested list needs a 2-D array variable of that shape"
+                                        f" ({var} is {shape or 'not an array'})")
+                value = [x for row in value for x in row]
             if isinstance(value, list):
                 if len(expanded) == 1 and expanded[0] == var:
                     raise ScenarioError(f"{w}: {key}: '{var}' is a scalar; give one value, not a list")
@@ -454,7 +493,7 @@ def _values(data, names, where):
                 raise ScenarioError(f"{w}: {key}: '{var}' is a vector {var}[1..{len(expanded)}]; give a list")
             for v_name, v_value in zip(expanded, value if isinstance(value, list) else [value]):
                 mv = names[cname].vars[v_name]
-                if mv.causality not in ("parameter", "input"):
+                if mv.causality not in ("parameter", "structuralParameter", "input"):
                     raise ScenarioError(f"{w}: {key}: '{v_name}' is {mv.causality} ({mv.variability}); only "
                                         f"parameters and inputs take values")
                 vals[v_name] = _typed(v_value, mv, w, key)
@@ -636,8 +675,8 @@ def _record(data, names, mds, metrics, driven, where):
             c, vs = _signal(spec, names, where("record", i), "record")
             record += [(c, v) for v in vs]
     else:  # every output a CSV column can hold
-        record = [(c, v.name) for c in data["components"] for v in mds[c].modelVariables
-                  if v.causality == "output" and v.type not in TEXT]
+        record = [(c, e) for c in data["components"] for v in mds[c].modelVariables
+                  if v.causality == "output" and v.type not in TEXT for e in names[c].expand(v.name)]
     for sig in [s for sigs in metrics.values() for s in sigs]:
         if sig not in record:
             record.append(sig)

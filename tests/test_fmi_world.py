@@ -336,3 +336,73 @@ def test_bad_interface_settings_are_one_line(c_fmus, tmp_path, capsys, entry, wo
     run(tmp_path, f"step: 0.1\nstop_time: 1.0\ncomponents:\n  c:\n{entry}", code=2)
     err = capsys.readouterr().err.strip()
     assert words in err and err.count("\n") == 0, err
+
+
+A3 = [[-1.0, 0.5, 0.0], [0.0, -2.0, 0.25], [0.1, 0.0, -0.5]]
+
+
+def euler(A, B, x0, u, h, steps):
+    """x_{k+1} = x_k + h (A x_k + B u): what StateSpace3 computes, by hand."""
+    x, out = np.array(x0, float), []
+    for _ in range(steps + 1):
+        out.append(x.copy())
+        x = x + h * (np.array(A) @ x + np.array(B) @ np.array(u))
+    return np.array(out)
+
+
+def test_fmi3_arrays_set_from_nested_lists_and_recorded_element_by_element(c_fmus, tmp_path):
+    rows = run(tmp_path, f"""step: 0.1
+stop_time: 0.5
+components:
+  ss:
+    fmu: {c_fmus['StateSpace3']}
+    parameters:
+      A: {A3}
+      x0: [1.0, 2.0, 3.0]
+      u: [0.5, 0.0, -1.0]
+""")
+    ref = simulate_fmu(str(c_fmus["StateSpace3"]), stop_time=0.5, output_interval=0.1,
+                       start_values={"A": sum(A3, []), "x0": [1.0, 2.0, 3.0], "u": [0.5, 0.0, -1.0]})
+    ours = np.column_stack([rows[f"ss.y[{i}]"] for i in (1, 2, 3)])
+    assert np.allclose(ours, ref["y"], rtol=1e-13, atol=0)
+    assert np.allclose(ours, euler(A3, np.eye(3), [1.0, 2.0, 3.0], [0.5, 0.0, -1.0], 0.1, 5), rtol=1e-13, atol=0)
+
+
+def test_a_structural_parameter_sizes_the_arrays_and_connections_take_arrays_or_elements(c_fmus, tmp_path):
+    """n = 2 before initialization (configuration mode): a.y drives b.u whole; a.y[2] drives
+    c.u[1] alone, c.u[2] keeping its parameter value."""
+    A2, I2 = [[-1.0, 0.0], [0.0, -1.0]], [[1.0, 0.0], [0.0, 1.0]]  # an array resized has no defined start
+    rows = run(tmp_path, f"""step: 0.1
+stop_time: 0.5
+components:
+  a: {{fmu: {c_fmus['StateSpace3']}, parameters: {{n: 2, A: {A2}, B: {I2}, x0: [1.0, 2.0]}}}}
+  b: {{fmu: {c_fmus['StateSpace3']}, parameters: {{n: 2, A: {A2}, B: {I2}, x0: [0.0, 0.0]}}}}
+  c: {{fmu: {c_fmus['StateSpace3']}, parameters: {{n: 2, A: {A2}, B: {I2}, x0: [0.0, 0.0], u: [9.0, 4.0]}}}}
+connections:
+  - a.y -> b.u
+  - a.y[2] -> c.u[1]
+""")
+    a = euler(-np.eye(2), np.eye(2), [1.0, 2.0], [0.0, 0.0], 0.1, 5)
+    b, c = np.zeros(2), np.zeros(2)
+    expected_b, expected_c = [], []
+    for k in range(6):  # the plants step with each other's values of t_k
+        expected_b.append(b.copy()), expected_c.append(c.copy())
+        b = b + 0.1 * (-b + a[k])
+        c = c + 0.1 * (-c + np.array([a[k][1], 4.0]))
+    assert np.allclose(np.column_stack([rows["a.y[1]"], rows["a.y[2]"]]), a, rtol=1e-13, atol=0)
+    assert np.allclose(np.column_stack([rows["b.y[1]"], rows["b.y[2]"]]), expected_b, rtol=1e-13, atol=1e-15)
+    assert np.allclose(np.column_stack([rows["c.y[1]"], rows["c.y[2]"]]), expected_c, rtol=1e-13, atol=1e-15)
+
+
+@pytest.mark.parametrize("entry, words", [
+    ("parameters: {A: [[1.0, 2.0], [3.0, 4.0]]}", "a nested list needs a 2-D array variable of that shape"),
+    ("parameters: {x0: [1.0, 2.0]}", "2 values for x0[1..3]"),
+    ("parameters: {n: 2}\nconnections:\n  - ss.y -> other.u", "2 outputs to 3 inputs"),
+])
+def test_array_shapes_are_checked(c_fmus, tmp_path, capsys, entry, words):
+    head, _, rest = entry.partition("\n")
+    text = (f"step: 0.1\nstop_time: 0.5\ncomponents:\n  ss: {{fmu: {c_fmus['StateSpace3']}, {head}}}\n"
+            f"  other: {{fmu: {c_fmus['StateSpace3']}}}\n{rest}\n")
+    run(tmp_path, text, code=2)
+    err = capsys.readouterr().err.strip()
+    assert words in err and err.count("\n") == 0, err

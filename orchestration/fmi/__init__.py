@@ -20,6 +20,7 @@ import numpy as np
 from fmpy import extract, read_model_description
 
 from ..errors import BadInput, RunFailure
+from . import arrays
 
 STATUS = {0: "ok", 1: "warning", 2: "discard", 3: "error", 4: "fatal", 5: "pending"}
 STOP = "stop"  # what do_step returns when the FMU asks to end the simulation (FMI 2 fmi2Terminated, FMI 3 terminateSimulation)
@@ -51,19 +52,23 @@ class Port:
     called without fmpy's per-call wrapper (the step loop's hot path)."""
 
     def __init__(self, slave, names, kind):
-        self.slave, self.names, self.kind = slave, list(names), kind
-        self.n = n = len(self.names)
-        self._vr = (slave.vr_type * n)(*[slave.variables[v].valueReference for v in self.names])
+        self.slave, self.kind = slave, kind
+        variables = list(dict.fromkeys(slave.elements[n][0] for n in names))  # an array is got whole
+        self.names = [e for v in variables for e in (arrays.element_names(v.name, slave.shape_of[v.name])
+                                                      if v.name in slave.shape_of else [v.name])]
+        self.n = n = len(self.names)  # elements
+        self.nvr = len(variables)
+        self._vr = (slave.vr_type * self.nvr)(*[v.valueReference for v in variables])
         self._buf = (kind.ctype * n)()
         self.values = np.empty(n, dtype=object) if kind.text else np.ctypeslib.as_array(self._buf)
         if kind.text:
             self.values[:] = ""
         self._get, self._set = getattr(slave.fmu.dll, kind.get), getattr(slave.fmu.dll, kind.set)
-        self._extra = (n,) if kind.sized else ()
+        self._extra = (n,) if kind.sized else ()  # FMI 3.0: the number of elements
         self._c = slave.fmu.component
 
     def read(self):
-        status = self._get(self._c, self._vr, self.n, self._buf, *self._extra)
+        status = self._get(self._c, self._vr, self.nvr, self._buf, *self._extra)
         if status:
             self.slave.check(self.kind.get, status, self.slave.time)
         if self.kind.text:
@@ -73,7 +78,7 @@ class Port:
         self.slave.inputs_changed = True  # a model-exchange slave takes it as an event
         if self.kind.text:
             self._buf[:] = [str(s).encode("utf-8") for s in self.values]
-        status = self._set(self._c, self._vr, self.n, self._buf, *self._extra)
+        status = self._set(self._c, self._vr, self.nvr, self._buf, *self._extra)
         if status:
             self.slave.check(self.kind.set, status, self.slave.time)
 
@@ -88,6 +93,8 @@ class Ports:
         for name in names:
             groups.setdefault(slave.kind_of(name), []).append(name)
         self.ports = [Port(slave, ns, kind) for kind, ns in groups.items()]
+        # ports holding array elements nobody asked for: read them before a first write
+        self.partial = [p for p, ns in zip(self.ports, groups.values()) if p.n > len(ns)]
         self.where = {n: (p, i) for p in self.ports for i, n in enumerate(p.names)}
         self.numeric, self.row_index, at = [], {}, 0
         for p in self.ports:
@@ -119,8 +126,8 @@ class BaseSlave:
     KINDS, SAME_FUNCTIONS = {}, {}
 
     def kind_of(self, name):
-        """The Kind by which variable ``name`` is got and set."""
-        t = self.variables[name].type
+        """The Kind by which variable (or array element) ``name`` is got and set."""
+        t = self.elements[name][0].type
         kind = self.KINDS.get(self.SAME_FUNCTIONS.get(t, t))
         if kind is None:
             raise BadInput(f"component '{self.name}': {name} is {t}, which the master does not exchange")
@@ -129,10 +136,15 @@ class BaseSlave:
     def ports(self, names):
         return Ports(self, names)
 
+    def configure(self, values):
+        """Structural parameters, set before initialization (FMI 3.0 configuration mode)."""
+
     def __init__(self, path, name, model_description=None, on_log=None):
         self.path, self.name = Path(path), name
         self.md = model_description or read_model_description(str(path))
         self.variables = {v.name: v for v in self.md.modelVariables}
+        self.shape_of = {}  # FMI 3.0 arrays: name -> shape
+        self.elements = arrays.elements(self.md, {})  # name -> (variable, flat index, size)
         self.log = collections.deque(maxlen=200)
         self.on_log = on_log
         self._dir = tempfile.mkdtemp(prefix=f"fmu_{name}_")
@@ -187,9 +199,10 @@ class BaseSlave:
             shutil.rmtree(self._dir, ignore_errors=True)
 
 
-def load(path, name, on_log=None, interface="co-simulation", solver=None):
+def load(path, name, on_log=None, interface="co-simulation", solver=None, shapes=None):
     """A slave for the FMU at ``path``: its co-simulation interface, or its model-exchange
-    one integrated by the master (``solver``: tolerance, max_step)."""
+    one integrated by the master (``solver``: tolerance, max_step); ``shapes``: the sizes
+    of FMI 3.0 arrays (fmi/arrays.py)."""
     md = read_model_description(str(path))
     if interface == "model-exchange":
         if md.modelExchange is None or not md.fmiVersion.startswith("2."):
@@ -204,5 +217,5 @@ def load(path, name, on_log=None, interface="co-simulation", solver=None):
         return Fmi2Slave(path, name, md, on_log)
     if md.fmiVersion.startswith("3."):
         from .fmi3 import Fmi3Slave
-        return Fmi3Slave(path, name, md, on_log)
+        return Fmi3Slave(path, name, md, on_log, shapes)
     raise BadInput(f"{path}: FMI version {md.fmiVersion} is not supported (2.0 and 3.0 are)")

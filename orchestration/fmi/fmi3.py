@@ -2,7 +2,7 @@
 from fmpy import fmi3
 from fmpy.fmi3 import FMU3Slave, fmi3ValueReference
 
-from . import STOP, BaseSlave, Kind
+from . import STOP, BaseSlave, Kind, arrays
 
 NUMBERS = ["Float64", "Float32", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64", "Boolean"]
 
@@ -14,8 +14,10 @@ class Fmi3Slave(BaseSlave):
              "String": Kind("String", fmi3.fmi3String, "fmi3GetString", "fmi3SetString", sized=True, text=True)}
     SAME_FUNCTIONS = {"Enumeration": "Int64"}
 
-    def __init__(self, path, name, md, on_log=None):
+    def __init__(self, path, name, md, on_log=None, shapes=None):
         super().__init__(path, name, md, on_log)
+        self.shape_of = dict(shapes or {})
+        self.elements = arrays.elements(md, self.shape_of)
         self.fmu = FMU3Slave(guid=md.guid, unzipDirectory=self.unzipdir,
                              modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
 
@@ -33,13 +35,30 @@ class Fmi3Slave(BaseSlave):
         self._call("fmi3ExitInitializationMode", self.fmu.exitInitializationMode)
         self.state = "initialized"
 
+    def configure(self, values):
+        """Structural parameters in configuration mode, before initialization (FMI 3.0)."""
+        structural = {n: x for n, x in values.items() if self.elements[n][0].causality == "structuralParameter"}
+        if structural:
+            self._call("fmi3EnterConfigurationMode", self.fmu.enterConfigurationMode)
+            self._set(structural)
+            self._call("fmi3ExitConfigurationMode", self.fmu.exitConfigurationMode)
+
     def set_values(self, values):
-        """Parameters and start values by name, typed as resolve() typed them (Binary: bytes)."""
+        """Parameters and start values by name (array elements too), typed as resolve()
+        typed them (Binary: bytes); an array is set whole, its other elements at their start."""
+        self._set({n: x for n, x in values.items() if self.elements[n][0].causality != "structuralParameter"})
+
+    def _set(self, values):
+        whole = {}
         for name, value in values.items():
-            v = self.variables[name]
+            v, i, size = self.elements[name]
+            if v.name not in whole:
+                whole[v.name] = (v, arrays.start_values(v, size) if v.name in self.shape_of else [None])
+            whole[v.name][1][i] = value
+        for v, items in whole.values():
             typ = self.SAME_FUNCTIONS.get(v.type, v.type)
             conv = {"Float64": float, "Float32": float, "Boolean": bool, "String": str, "Binary": bytes}.get(typ, int)
-            self._call(f"fmi3Set{typ}", getattr(self.fmu, f"set{typ}"), [v.valueReference], [conv(value)])
+            self._call(f"fmi3Set{typ}", getattr(self.fmu, f"set{typ}"), [v.valueReference], [conv(x) for x in items])
 
     def do_step(self, t, H):
         self.time = t

@@ -1,4 +1,4 @@
-/* A small FMI 3.0 co-simulation shell for the project's test FMUs, written from the FMI 3.0
+/* A small FMI 3.0 shell (co-simulation; model exchange with FMI3_ME and fmi3_me.c) for the project's test FMUs, written from the FMI 3.0
  * specification for these tests (not the Modelica Association's headers).
  *
  * Value references: one range per type, vr = BASE_<type> + index into that type's array;
@@ -256,12 +256,15 @@ EXPORT fmi3Status fmi3DoStep(void *c, double t, double h, bool noSetFMUStatePrio
         return fmi3Error;                                                    \
     }
 
+EXPORT void *fmi3InstantiateScheduledExecution(const char *n, ...) { (void)n; return NULL; }
+#ifdef FMI3_ME
+#include "fmi3_me.c"
+#else
 EXPORT void *fmi3InstantiateModelExchange(const char *n, const char *t, const char *r, bool v, bool l, void *e,
                                           fmi3LogMessageCallback cb) {
     (void)n, (void)t, (void)r, (void)v, (void)l, (void)e, (void)cb;
     return NULL;
 }
-EXPORT void *fmi3InstantiateScheduledExecution(const char *n, ...) { (void)n; return NULL; }
 UNSUPPORTED(fmi3EnterEventMode)
 UNSUPPORTED(fmi3GetClock)
 UNSUPPORTED(fmi3SetClock)
@@ -283,7 +286,6 @@ UNSUPPORTED(fmi3SetIntervalDecimal)
 UNSUPPORTED(fmi3SetIntervalFraction)
 UNSUPPORTED(fmi3SetShiftDecimal)
 UNSUPPORTED(fmi3SetShiftFraction)
-UNSUPPORTED(fmi3EvaluateDiscreteStates)
 UNSUPPORTED(fmi3UpdateDiscreteStates)
 UNSUPPORTED(fmi3EnterContinuousTimeMode)
 UNSUPPORTED(fmi3CompletedIntegratorStep)
@@ -295,6 +297,8 @@ UNSUPPORTED(fmi3GetContinuousStates)
 UNSUPPORTED(fmi3GetNominalsOfContinuousStates)
 UNSUPPORTED(fmi3GetNumberOfEventIndicators)
 UNSUPPORTED(fmi3GetNumberOfContinuousStates)
+#endif
+UNSUPPORTED(fmi3EvaluateDiscreteStates)
 UNSUPPORTED(fmi3EnterStepMode)
 UNSUPPORTED(fmi3GetOutputDerivatives)
 UNSUPPORTED(fmi3ActivateModelPartition)
