@@ -447,9 +447,6 @@ def _interface(cname, comp, path, md, where):
     if interface_element(md, interface) is None:
         raise ScenarioError(f"{where('components', cname, 'fmu')}: components.{cname}.fmu: {path} has no "
                             f"{interface} interface")
-    if interface == "model-exchange" and not md.fmiVersion.startswith("2."):
-        raise ScenarioError(f"{where('components', cname, 'fmu')}: components.{cname}.fmu: {path}: the master "
-                            f"integrates FMI 2.0 model exchange only (this is FMI {md.fmiVersion})")
     return interface
 
 

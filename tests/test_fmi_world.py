@@ -297,8 +297,10 @@ def bouncing_ball(t, h0=1.0, g=9.81, e=0.7):
     return np.array(out)
 
 
-def test_model_exchange_bouncing_ball_against_the_analytic_impacts(c_fmus, tmp_path):
-    rows = run(tmp_path, f"step: 0.01\nstop_time: 2.0\ncomponents:\n  ball:\n    fmu: {c_fmus['BouncingBall']}\n"
+@pytest.mark.parametrize("ball", ["BouncingBall", "BouncingBall3"])
+def test_model_exchange_bouncing_ball_against_the_analytic_impacts(c_fmus, tmp_path, ball):
+    """FMI 2.0 and FMI 3.0 model exchange."""
+    rows = run(tmp_path, f"step: 0.01\nstop_time: 2.0\ncomponents:\n  ball:\n    fmu: {c_fmus[ball]}\n"
                          f"    solver: {{tolerance: 1.0e-10}}\n")
     assert rows["ball.h"] == pytest.approx(bouncing_ball(rows["time"]), abs=1e-7)
     flips = rows["time"][1:][np.diff(np.sign(rows["ball.v"])) > 0]  # the first grid point after each impact

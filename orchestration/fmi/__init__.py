@@ -205,9 +205,11 @@ def load(path, name, on_log=None, interface="co-simulation", solver=None, shapes
     of FMI 3.0 arrays (fmi/arrays.py)."""
     md = read_model_description(str(path))
     if interface == "model-exchange":
-        if md.modelExchange is None or not md.fmiVersion.startswith("2."):
-            raise BadInput(f"{path}: no FMI 2.0 <ModelExchange> interface (the master integrates FMI 2.0 model "
-                           f"exchange only)")
+        if md.modelExchange is None:
+            raise BadInput(f"{path}: no <ModelExchange> interface")
+        if md.fmiVersion.startswith("3."):
+            from .fmi3 import Fmi3ModelExchangeSlave
+            return Fmi3ModelExchangeSlave(path, name, md, on_log, shapes, **(solver or {}))
         from .fmi2 import Fmi2ModelExchangeSlave
         return Fmi2ModelExchangeSlave(path, name, md, on_log, **(solver or {}))
     if md.coSimulation is None:

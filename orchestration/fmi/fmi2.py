@@ -5,6 +5,7 @@ from fmpy.fmi2 import (FMU2Slave, defaultCallbacks, fmi2Boolean, fmi2CallbackFun
                        fmi2Integer, fmi2LastSuccessfulTime, fmi2Real, fmi2String, fmi2Terminated, fmi2ValueReference)
 
 from . import STOP, BaseSlave, Kind
+from .me import ModelExchange
 
 
 class Fmi2Slave(BaseSlave):
@@ -84,22 +85,9 @@ class Fmi2Slave(BaseSlave):
         return True
 
 
-class _HeldInputs:
-    """The solver's view of the inputs: held over the macro step (zero-order hold), so it
-    has nothing to apply between communication points."""
 
-    def apply(self, time, **_):
-        pass
-
-
-class Fmi2ModelExchangeSlave(Fmi2Slave):
-    """An FMI 2.0 model-exchange FMU behind the same interface as a co-simulation slave:
-    do_step(t, H) integrates it from t to t + H with CVode (fmpy.sundials), inputs held,
-    handling state events (event indicators), time events (nextEventTime) and step events
-    (completedIntegratorStep) as FMI 2.0 prescribes: event mode, newDiscreteStates until
-    no new discrete states are needed, continuous-time mode, the solver restarted. Inputs
-    set since the last step are an event too. ``tolerance`` is CVode's relative tolerance
-    (absolute: it times the states' nominal values); ``max_step`` its largest step."""
+class Fmi2ModelExchangeSlave(ModelExchange, Fmi2Slave):
+    """An FMI 2.0 model-exchange FMU stepped by the master (me.py)."""
 
     def __init__(self, path, name, md, on_log=None, tolerance=1e-6, max_step=None):
         BaseSlave.__init__(self, path, name, md, on_log)
@@ -107,76 +95,14 @@ class Fmi2ModelExchangeSlave(Fmi2Slave):
         self.fmu = FMU2Model(guid=md.guid, unzipDirectory=self.unzipdir,
                              modelIdentifier=md.modelExchange.modelIdentifier, instanceName=name)
         self._callbacks = self._make_callbacks()
-        self.tolerance, self.max_step = tolerance, max_step
-        self.solver = None
-        self.next_event = None
+        ModelExchange.__init__(self, tolerance, max_step)
 
     def instantiate(self):
         self._call("fmi2Instantiate", self.fmu.instantiate, False, self._callbacks, True)
         self.state = "instantiated"
 
-    def exit_initialization(self):
-        super().exit_initialization()
-        if self._discrete_update(self.time) is STOP:  # the initial event iteration
-            self.log.append((3, "the model asked to terminate in its initial event iteration"))
-            self.check("fmi2NewDiscreteStates", 3, self.time)
-        self._call("fmi2EnterContinuousTimeMode", self.fmu.enterContinuousTimeMode)
-        self.inputs_changed = False
+    def _new_discrete_states(self):
+        return self._call("fmi2NewDiscreteStates", self.fmu.newDiscreteStates)
 
-    def _discrete_update(self, time):
-        """newDiscreteStates until none are needed; STOP if the model asks to terminate."""
-        needed = True
-        while needed:
-            needed, terminate, _, _, defined, next_time = self._call("fmi2NewDiscreteStates", self.fmu.newDiscreteStates)
-            if terminate:
-                self.stop_time = time
-                return STOP
-        self.next_event = next_time if defined else None
-        return None
-
-    def _event(self, time):
-        self._call("fmi2EnterEventMode", self.fmu.enterEventMode)
-        if self._discrete_update(time) is STOP:
-            return STOP
-        self._call("fmi2EnterContinuousTimeMode", self.fmu.enterContinuousTimeMode)
-        self.solver.reset(time)
-        return None
-
-    def _make_solver(self, t, H):
-        from fmpy.sundials import CVodeSolver
-        md, fmu = self.md, self.fmu
-        self.solver = CVodeSolver(nx=md.numberOfContinuousStates, nz=md.numberOfEventIndicators,
-                                  get_x=fmu.getContinuousStates, set_x=fmu.setContinuousStates,
-                                  get_dx=fmu.getDerivatives, get_z=fmu.getEventIndicators,
-                                  get_nominals=fmu.getNominalsOfContinuousStates, set_time=fmu.setTime,
-                                  input=_HeldInputs(), startTime=t, maxStep=self.max_step or H,
-                                  relativeTolerance=self.tolerance)
-
-    def do_step(self, t, H):
-        self.time = t
-        end = t + H
-        if self.solver is None:
-            self._make_solver(t, H)
-        elif self.inputs_changed and self._event(t) is STOP:
-            return STOP
-        self.inputs_changed = False
-        needs_completed = self.md.modelExchange.needsCompletedIntegratorStep
-        time, eps = t, 1e-12 * max(1.0, abs(end))
-        while time < end - eps:
-            target = end if self.next_event is None or self.next_event >= end - eps else self.next_event
-            try:
-                state_event, _, time = self.solver.step(time, target)
-            except RuntimeError as e:
-                self.log.append((3, str(e)))
-                self.check("CVode", 3, time)
-            self._call("fmi2SetTime", self.fmu.setTime, time)
-            step_event = terminate = False
-            if needs_completed:
-                step_event, terminate = self._call("fmi2CompletedIntegratorStep", self.fmu.completedIntegratorStep)
-            if terminate:
-                self.stop_time = time
-                return STOP
-            time_event = self.next_event is not None and abs(time - self.next_event) <= eps
-            if (state_event or time_event or step_event) and self._event(time) is STOP:
-                return STOP
-        return None
+    def _derivatives(self):
+        return self.fmu.getDerivatives

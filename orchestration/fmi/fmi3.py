@@ -3,6 +3,7 @@ from fmpy import fmi3
 from fmpy.fmi3 import FMU3Slave, fmi3ValueReference
 
 from . import STOP, BaseSlave, Kind, arrays
+from .me import ModelExchange
 
 NUMBERS = ["Float64", "Float32", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64", "Boolean"]
 
@@ -69,3 +70,27 @@ class Fmi3Slave(BaseSlave):
         if early:  # instantiated with earlyReturnAllowed = false: a step that ended early is a failure
             self.log.append((3, f"fmi3DoStep returned early at t = {last:g} s, which the master did not allow"))
             self.check("fmi3DoStep", 3, t)
+
+
+class Fmi3ModelExchangeSlave(ModelExchange, Fmi3Slave):
+    """An FMI 3.0 model-exchange FMU stepped by the master (me.py)."""
+
+    def __init__(self, path, name, md, on_log=None, shapes=None, tolerance=1e-6, max_step=None):
+        BaseSlave.__init__(self, path, name, md, on_log)
+        from fmpy.fmi3 import FMU3Model
+        self.shape_of = dict(shapes or {})
+        self.elements = arrays.elements(md, self.shape_of)
+        self.fmu = FMU3Model(guid=md.guid, unzipDirectory=self.unzipdir,
+                             modelIdentifier=md.modelExchange.modelIdentifier, instanceName=name)
+        ModelExchange.__init__(self, tolerance, max_step)
+
+    def instantiate(self):
+        log = lambda env, status, category, message: self._logged(status, category, message)
+        self._call("fmi3InstantiateModelExchange", self.fmu.instantiate, False, True, log)
+        self.state = "instantiated"
+
+    def _new_discrete_states(self):
+        return self._call("fmi3UpdateDiscreteStates", self.fmu.updateDiscreteStates)
+
+    def _derivatives(self):
+        return self.fmu.getContinuousStateDerivatives

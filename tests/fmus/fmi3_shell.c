@@ -257,15 +257,6 @@ EXPORT fmi3Status fmi3DoStep(void *c, double t, double h, bool noSetFMUStatePrio
     }
 
 EXPORT void *fmi3InstantiateScheduledExecution(const char *n, ...) { (void)n; return NULL; }
-#ifdef FMI3_ME
-#include "fmi3_me.c"
-#else
-EXPORT void *fmi3InstantiateModelExchange(const char *n, const char *t, const char *r, bool v, bool l, void *e,
-                                          fmi3LogMessageCallback cb) {
-    (void)n, (void)t, (void)r, (void)v, (void)l, (void)e, (void)cb;
-    return NULL;
-}
-UNSUPPORTED(fmi3EnterEventMode)
 UNSUPPORTED(fmi3GetClock)
 UNSUPPORTED(fmi3SetClock)
 UNSUPPORTED(fmi3GetNumberOfVariableDependencies)
@@ -286,6 +277,20 @@ UNSUPPORTED(fmi3SetIntervalDecimal)
 UNSUPPORTED(fmi3SetIntervalFraction)
 UNSUPPORTED(fmi3SetShiftDecimal)
 UNSUPPORTED(fmi3SetShiftFraction)
+UNSUPPORTED(fmi3EvaluateDiscreteStates)
+UNSUPPORTED(fmi3EnterStepMode)
+UNSUPPORTED(fmi3GetOutputDerivatives)
+UNSUPPORTED(fmi3ActivateModelPartition)
+
+#ifdef FMI3_ME
+#include "fmi3_me.c"
+#else
+EXPORT void *fmi3InstantiateModelExchange(const char *n, const char *t, const char *r, bool v, bool l, void *e,
+                                          fmi3LogMessageCallback cb) {
+    (void)n, (void)t, (void)r, (void)v, (void)l, (void)e, (void)cb;
+    return NULL;
+}
+UNSUPPORTED(fmi3EnterEventMode)
 UNSUPPORTED(fmi3UpdateDiscreteStates)
 UNSUPPORTED(fmi3EnterContinuousTimeMode)
 UNSUPPORTED(fmi3CompletedIntegratorStep)
@@ -298,7 +303,3 @@ UNSUPPORTED(fmi3GetNominalsOfContinuousStates)
 UNSUPPORTED(fmi3GetNumberOfEventIndicators)
 UNSUPPORTED(fmi3GetNumberOfContinuousStates)
 #endif
-UNSUPPORTED(fmi3EvaluateDiscreteStates)
-UNSUPPORTED(fmi3EnterStepMode)
-UNSUPPORTED(fmi3GetOutputDerivatives)
-UNSUPPORTED(fmi3ActivateModelPartition)
