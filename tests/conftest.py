@@ -46,10 +46,16 @@ def third_party(tmp_path_factory):
 
 
 @pytest.fixture(scope="session")
-def c_fmus(tmp_path_factory):
-    """The FMUs of tests/fmus/, written in C as another tool would export them, built with gcc."""
+def c_fmu_builder():
+    """tests/fmus/build.py: builds the C test FMUs (build(name, folder, extra_flags), models())."""
     import importlib.util
     spec = importlib.util.spec_from_file_location("c_fmu_build", Path(__file__).parent / "fmus" / "build.py")
     builder = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(builder)
-    return builder.build_all(tmp_path_factory.mktemp("c_fmus"))
+    return builder
+
+
+@pytest.fixture(scope="session")
+def c_fmus(c_fmu_builder, tmp_path_factory):
+    """The FMUs of tests/fmus/, written in C as another tool would export them, built with gcc."""
+    return c_fmu_builder.build_all(tmp_path_factory.mktemp("c_fmus"))

@@ -408,3 +408,37 @@ def test_array_shapes_are_checked(c_fmus, tmp_path, capsys, entry, words):
     run(tmp_path, text, code=2)
     err = capsys.readouterr().err.strip()
     assert words in err and err.count("\n") == 0, err
+
+
+SANITIZED_RUNS = """
+import sys
+from fmpy import simulate_fmu
+from study import cli
+folder = sys.argv[1]
+runs = {"Dahlquist": {}, "Feedthrough": {"start_values": {"string_in": "abc", "int_in": 3}}, "Counter": {},
+        "BouncingBall": {}, "VanDerPol": {}, "Feedthrough3": {"start_values": {"binary_in": "0a1b", "stop_at": 0.3}},
+        "StateSpace3": {}, "BouncingBall3": {}}
+for name, kw in runs.items():
+    simulate_fmu(f"{folder}/{name}.fmu", stop_time=1.0, output_interval=0.1, **kw)
+    assert cli.main([f"{folder}/{name}.yaml", "--out", f"{folder}/out-{name}", "--quiet", "--plots", "none"]) == 0
+print("ran", len(runs))
+"""
+
+
+def test_the_test_fmus_are_clean_under_address_and_undefined_behaviour_sanitizers(c_fmu_builder, tmp_path):
+    """Each C test FMU built with -fsanitize=address,undefined (any finding aborts), run by
+    fmpy and by the master in a process with the sanitizers' runtimes preloaded."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+    for name in c_fmu_builder.models():
+        c_fmu_builder.build(name, tmp_path, extra_flags=["-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-g"])
+        (tmp_path / f"{name}.yaml").write_text(f"step: 0.1\nstop_time: 1.0\ncomponents:\n  c: {{fmu: {name}.fmu}}\n")
+    runtimes = [subprocess.run(["gcc", f"-print-file-name={lib}"], capture_output=True, text=True).stdout.strip()
+                for lib in ("libasan.so", "libubsan.so")]
+    env = {**os.environ, "LD_PRELOAD": " ".join(runtimes), "ASAN_OPTIONS": "detect_leaks=0"}
+    out = subprocess.run([sys.executable, "-c", SANITIZED_RUNS, str(tmp_path)], capture_output=True, text=True,
+                         env=env, cwd=Path(__file__).parent.parent, timeout=300)
+    assert out.returncode == 0 and "ran 8" in out.stdout, out.stderr[-3000:]
+    assert "AddressSanitizer" not in out.stderr and "runtime error" not in out.stderr, out.stderr[-3000:]
