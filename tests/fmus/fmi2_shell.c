@@ -128,35 +128,31 @@ static int bad_vr(const Instance *m, fmi2ValueReference vr, size_t n, const char
     if (bad_vr(m, vr, n, kind))  \
         return fmi2Error;
 
-FMI2_EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real v[]) {
-    Instance *m = c;
-    model_update(m);
-    for (size_t k = 0; k < n; k++) {
-        CHECK_VR(m, vr[k], NR, "Real")
-        v[k] = m->r[vr[k]];
+#define ACCESSORS(Name, ctype, field, count, convert)                                                        \
+    FMI2_EXPORT fmi2Status fmi2Get##Name(fmi2Component c, const fmi2ValueReference vr[], size_t n, ctype v[]) { \
+        Instance *m = c;                                                                                      \
+        model_update(m);                                                                                      \
+        for (size_t k = 0; k < n; k++) {                                                                      \
+            CHECK_VR(m, vr[k], count, #Name)                                                                  \
+            v[k] = m->field[vr[k]];                                                                           \
+        }                                                                                                     \
+        return fmi2OK;                                                                                        \
+    }                                                                                                         \
+    FMI2_EXPORT fmi2Status fmi2Set##Name(fmi2Component c, const fmi2ValueReference vr[], size_t n,             \
+                                         const ctype v[]) {                                                   \
+        Instance *m = c;                                                                                      \
+        for (size_t k = 0; k < n; k++) {                                                                      \
+            CHECK_VR(m, vr[k], count, #Name)                                                                  \
+            m->field[vr[k]] = convert(v[k]);                                                                  \
+        }                                                                                                     \
+        return fmi2OK;                                                                                        \
     }
-    return fmi2OK;
-}
 
-FMI2_EXPORT fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Integer v[]) {
-    Instance *m = c;
-    model_update(m);
-    for (size_t k = 0; k < n; k++) {
-        CHECK_VR(m, vr[k], NI, "Integer")
-        v[k] = m->i[vr[k]];
-    }
-    return fmi2OK;
-}
-
-FMI2_EXPORT fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Boolean v[]) {
-    Instance *m = c;
-    model_update(m);
-    for (size_t k = 0; k < n; k++) {
-        CHECK_VR(m, vr[k], NB, "Boolean")
-        v[k] = m->b[vr[k]];
-    }
-    return fmi2OK;
-}
+#define AS_IS(x) (x)
+#define AS_BOOLEAN(x) ((x) != 0)
+ACCESSORS(Real, fmi2Real, r, NR, AS_IS)
+ACCESSORS(Integer, fmi2Integer, i, NI, AS_IS)
+ACCESSORS(Boolean, fmi2Boolean, b, NB, AS_BOOLEAN)
 
 FMI2_EXPORT fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2String v[]) {
     Instance *m = c;
@@ -164,33 +160,6 @@ FMI2_EXPORT fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference v
     for (size_t k = 0; k < n; k++) {
         CHECK_VR(m, vr[k], NS, "String")
         v[k] = m->s[vr[k]];
-    }
-    return fmi2OK;
-}
-
-FMI2_EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real v[]) {
-    Instance *m = c;
-    for (size_t k = 0; k < n; k++) {
-        CHECK_VR(m, vr[k], NR, "Real")
-        m->r[vr[k]] = v[k];
-    }
-    return fmi2OK;
-}
-
-FMI2_EXPORT fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer v[]) {
-    Instance *m = c;
-    for (size_t k = 0; k < n; k++) {
-        CHECK_VR(m, vr[k], NI, "Integer")
-        m->i[vr[k]] = v[k];
-    }
-    return fmi2OK;
-}
-
-FMI2_EXPORT fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Boolean v[]) {
-    Instance *m = c;
-    for (size_t k = 0; k < n; k++) {
-        CHECK_VR(m, vr[k], NB, "Boolean")
-        m->b[vr[k]] = v[k] != 0;
     }
     return fmi2OK;
 }

@@ -7,13 +7,7 @@ static void model_event(Instance *m);
 EXPORT void *fmi3InstantiateModelExchange(const char *name, const char *token, const char *resources, bool visible,
                                           bool loggingOn, void *env, fmi3LogMessageCallback log) {
     (void)token, (void)resources, (void)visible, (void)loggingOn;
-    Instance *m = calloc(1, sizeof(Instance));
-    if (!m)
-        return NULL;
-    snprintf(m->name, sizeof m->name, "%s", name ? name : "");
-    m->env = env, m->log = log, m->state = ST_INSTANTIATED;
-    model_start(m);
-    return m;
+    return new_instance(name, env, log);
 }
 
 EXPORT fmi3Status fmi3EnterEventMode(void *c) { (void)c; return fmi3OK; }

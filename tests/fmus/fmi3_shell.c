@@ -67,6 +67,16 @@ static fmi3Status model_initialize(Instance *m);
 static void model_update(Instance *m);
 static fmi3Status model_step(Instance *m, double t, double h);
 
+static Instance *new_instance(const char *name, void *env, fmi3LogMessageCallback log) {
+    Instance *m = calloc(1, sizeof(Instance));
+    if (!m)
+        return NULL;
+    snprintf(m->name, sizeof m->name, "%s", name ? name : "");
+    m->env = env, m->log = log, m->state = ST_INSTANTIATED;
+    model_start(m);
+    return m;
+}
+
 EXPORT const char *fmi3GetVersion(void) { return "3.0"; }
 EXPORT fmi3Status fmi3SetDebugLogging(void *c, bool on, size_t n, const char *const cat[]) {
     (void)c, (void)on, (void)n, (void)cat;
@@ -79,13 +89,7 @@ EXPORT void *fmi3InstantiateCoSimulation(const char *name, const char *token, co
                                          fmi3LogMessageCallback log, void *intermediateUpdate) {
     (void)token, (void)resources, (void)visible, (void)loggingOn, (void)eventModeUsed, (void)earlyReturnAllowed;
     (void)requiredIntermediateVariables, (void)n, (void)intermediateUpdate;
-    Instance *m = calloc(1, sizeof(Instance));
-    if (!m)
-        return NULL;
-    snprintf(m->name, sizeof m->name, "%s", name ? name : "");
-    m->env = env, m->log = log, m->state = ST_INSTANTIATED;
-    model_start(m);
-    return m;
+    return new_instance(name, env, log);
 }
 
 EXPORT void fmi3FreeInstance(void *c) { free(c); }
