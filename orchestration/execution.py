@@ -25,8 +25,7 @@ class Component:
 
     ``outputs`` holds the outputs the execution needs (connected or observed), read with
     one FMI call per type; ``inputs`` the connected inputs, written likewise; ``row`` the
-    numeric
-    outputs at the current communication point (what observers record): those before the
+    numeric outputs at the current communication point (what observers record): those before the
     step for a component whose outputs after ``doStep(t, H)`` belong to t + H, those after
     it for one whose outputs are its sample of t. The algorithm says which, once, through
     ``record_after_step``."""
@@ -39,7 +38,7 @@ class Component:
         self.output_names, self.input_names = [], []
         self.record_after_step = False
         self.table = None  # (rows per tick, input names): inputs from an input file
-        self._links = []  # (source, source index, input index, factor, offset), as connected
+        self._links = []  # (source, output name, input name, factor, offset), as connected
 
     def need_output(self, var):
         if var not in self.output_names:
