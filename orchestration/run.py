@@ -34,7 +34,7 @@ def build_execution(resolved, on_log=None):
     try:
         for cname, path in resolved.fmus.items():
             slave = fmi.load(path, cname, on_log, resolved.interfaces[cname], resolved.solvers[cname],
-                             resolved.shapes[cname])
+                             resolved.shapes[cname], resolved.model_descriptions[cname])
             ex.add_component(cname, slave, resolved.step_multiples[cname],
                              resolved.sampled[cname], bool(resolved.feedthrough[cname]))
     except Exception:

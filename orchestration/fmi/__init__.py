@@ -199,11 +199,11 @@ class BaseSlave:
             shutil.rmtree(self._dir, ignore_errors=True)
 
 
-def load(path, name, on_log=None, interface="co-simulation", solver=None, shapes=None):
+def load(path, name, on_log=None, interface="co-simulation", solver=None, shapes=None, model_description=None):
     """A slave for the FMU at ``path``: its co-simulation interface, or its model-exchange
     one integrated by the master (``solver``: tolerance, max_step); ``shapes``: the sizes
-    of FMI 3.0 arrays (fmi/arrays.py)."""
-    md = read_model_description(str(path))
+    of FMI 3.0 arrays (fmi/arrays.py); ``model_description``: fmpy's, if already read."""
+    md = model_description or read_model_description(str(path))
     if interface == "model-exchange":
         if md.modelExchange is None:
             raise BadInput(f"{path}: no <ModelExchange> interface")
