@@ -12,8 +12,10 @@ import copy
 import csv
 import difflib
 import json
+import math
 import re
 import shutil
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -33,6 +35,9 @@ class ScenarioError(BadInput):
     pass
 
 
+NAME = re.compile(r"^[A-Za-z0-9_.+-]+$")  # a run's name: it names its folder under results/
+
+
 def close(word, options, n=1):
     m = difflib.get_close_matches(word, list(options), n=n, cutoff=0.5)
     return f" (did you mean {' or '.join(repr(x) for x in m)}?)" if m else ""
@@ -40,32 +45,82 @@ def close(word, options, n=1):
 
 # -- YAML with line numbers ------------------------------------------------------
 
-def _load_yaml(path):
-    """(data, lines): plain Python data and {key path tuple: line number}."""
+# Limits on what a scenario file may be (docs/scenarios.md): beyond them it is refused.
+MAX_FILE_BYTES = 1 << 20   # a scenario file is text of at most 1 MiB
+MAX_VALUES = 100_000       # YAML values, counted after aliases are expanded
+MAX_DEPTH = 50             # levels of nesting
+MAX_DIGITS = 30            # digits of an integer
+
+
+class _Loader(yaml.SafeLoader):
+    """PyYAML's safe loader, reading floats as YAML 1.2 does (``1e-3``, ``1e12``: numbers)."""
+
+
+_Loader.add_implicit_resolver("tag:yaml.org,2002:float", re.compile(r"""^[-+]?(?:
+    [0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+ | \.[0-9_]+[eE][-+]?[0-9]+)$""", re.X), list("-+0123456789."))
+
+
+def read_text(path, what="scenario"):
+    """A small regular file's text, or a ScenarioError saying why not (a device, a folder,
+    too large, not UTF-8)."""
+    path = Path(path)
     try:
-        text = Path(path).read_text()
+        info = path.stat()
+        if not stat.S_ISREG(info.st_mode):
+            raise ScenarioError(f"{path}: not a regular file; a {what} is a text file")
+        if info.st_size > MAX_FILE_BYTES:
+            raise ScenarioError(f"{path}: {info.st_size} bytes; a {what} file is at most {MAX_FILE_BYTES} bytes")
+        return path.read_bytes().decode("utf-8")
     except OSError as e:
-        raise ScenarioError(f"{path}: cannot read the scenario: {e.strerror}")
+        raise ScenarioError(f"{path}: cannot read the {what}: {e.strerror}")
+    except UnicodeDecodeError as e:
+        raise ScenarioError(f"{path}: not UTF-8 text (byte {e.start} is 0x{e.object[e.start]:02x})")
+
+
+def parse_yaml(text, where):
+    """YAML text as plain data, refusing what would hang or explode a reader."""
+    return _parse(text, where)[0]
+
+
+def _parse(text, where):
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        node = yaml.compose(text, Loader=_Loader)
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
-        where = f":{mark.line + 1}" if mark else ""
-        raise ScenarioError(f"{path}{where}: YAML syntax error: {getattr(e, 'problem', e)}")
-    lines = {}
+        raise ScenarioError(f"{where}{f':{mark.line + 1}' if mark else ''}: YAML syntax error: "
+                            f"{getattr(e, 'problem', e)}")
+    except RecursionError:
+        raise ScenarioError(f"{where}: nested too deeply (at most {MAX_DEPTH} levels)")
+    lines, count = {}, [0]
 
     def walk(n, p):
-        lines[p] = n.start_mark.line + 1
+        count[0] += 1
+        line = n.start_mark.line + 1
+        if count[0] > MAX_VALUES:
+            raise ScenarioError(f"{where}:{line}: more than {MAX_VALUES} values once YAML aliases are expanded")
+        if len(p) > MAX_DEPTH:
+            raise ScenarioError(f"{where}:{line}: nested too deeply (at most {MAX_DEPTH} levels)")
+        lines[p] = line
         if isinstance(n, yaml.MappingNode):
             for k, v in n.value:
+                if not (isinstance(k, yaml.ScalarNode) and k.tag.endswith(":str")):
+                    raise ScenarioError(f"{where}:{k.start_mark.line + 1}: the key {k.value!r} is not text (YAML reads "
+                                        f"it as {k.tag.rsplit(':', 1)[-1]}); quote it")
                 lines[p + (k.value,)] = k.start_mark.line + 1
                 walk(v, p + (k.value,))
         elif isinstance(n, yaml.SequenceNode):
             for i, v in enumerate(n.value):
                 walk(v, p + (i,))
+        elif n.tag.endswith(":int") and len(n.value.lstrip("+-")) > MAX_DIGITS:
+            raise ScenarioError(f"{where}:{line}: an integer of {len(n.value)} digits (at most {MAX_DIGITS})")
     if node is not None:
         walk(node, ())
-    data = yaml.safe_load(text)
+    return yaml.load(text, Loader=_Loader), lines
+
+
+def _load_yaml(path):
+    """(data, lines): plain Python data and {key path tuple: line number}."""
+    data, lines = _parse(read_text(path), path)
     if not isinstance(data, dict):
         raise ScenarioError(f"{path}: a scenario is a YAML mapping of keys, not {type(data).__name__}")
     return data, lines
@@ -123,11 +178,14 @@ def check_schema(data, file, source):
     raise ScenarioError(f"{source.where(path, file)}: {key}: {e.message}")
 
 
-def _load_merged(path, seen):
+def _load_merged(path, seen, cache):
     """A file merged over its ``extends`` parents, FMU paths made absolute; no checks yet
-    (a parent may be a partial scenario)."""
+    (a parent may be a partial scenario). Each file is read and merged once (``cache``)."""
     if path in seen:
         raise ScenarioError(f"{path}: 'extends' loops back to this file")
+    if path in cache:
+        data, source = cache[path]
+        return copy.deepcopy(data), source
     data, lines = _load_yaml(path)
     comps = data.get("components")
     for cname, comp in (comps.items() if isinstance(comps, dict) else []):
@@ -144,12 +202,13 @@ def _load_merged(path, seen):
         if not ppath.exists():
             line = lines.get(("extends", i), lines.get(("extends",), "?"))
             raise ScenarioError(f"{path}:{line}: extends: no file {ppath}")
-        base, psource = _load_merged(ppath, seen + [path])
+        base, psource = _load_merged(ppath, seen + [path], cache)
         merged = _merge_scenarios(merged, base)
         source.origin.update(psource.origin)
     merged.pop("name", None)  # a name belongs to its own file
     data = _merge_scenarios(merged, data)
     source.add(path, lines)
+    cache[path] = (copy.deepcopy(data), source)
     return data, source
 
 
@@ -157,7 +216,8 @@ def _merge_scenarios(base, over):
     """``_merge``, except that a component given another FMU is replaced whole: the
     parent's parameters for a different FMU are not inherited."""
     base = copy.deepcopy(base)
-    for cname, comp in (over.get("components") or {}).items():
+    comps = over.get("components")
+    for cname, comp in (comps.items() if isinstance(comps, dict) else []):
         inherited = (base.get("components") or {}).get(cname)
         if isinstance(comp, dict) and isinstance(inherited, dict) and "fmu" in comp \
                 and comp["fmu"] != inherited.get("fmu"):
@@ -174,6 +234,13 @@ class Scenario:
     source: "Source"
     file: Path
     workdir: str = None
+
+    def __post_init__(self):
+        name = str(self.data.get("name", ""))
+        if not NAME.match(name) or name in (".", ".."):
+            self.close()
+            raise ScenarioError(f"{self.where('name')}: name = {name!r}: a run's name is a file name (letters, "
+                                f"digits, '_', '-', '.', '+'), since it names the run folder")
 
     def where(self, *path):
         return self.source.where(path, self.file)
@@ -193,7 +260,7 @@ class Scenario:
 def load(path, overrides=()):
     """The merged scenario (after ``extends`` and ``--set``), checked against the schema."""
     path = Path(path).resolve()
-    data, source = _load_merged(path, [])
+    data, source = _load_merged(path, [], {})
     data.setdefault("name", path.stem)
     for item in overrides:
         apply_set(data, item)
@@ -207,10 +274,7 @@ def apply_set(data, item):
     if "=" not in item:
         raise ScenarioError(f"--set {item}: expected KEY=VALUE")
     key, text = item.split("=", 1)
-    try:
-        value = yaml.safe_load(text)
-    except yaml.YAMLError:
-        raise ScenarioError(f"--set {item}: the value {text!r} is not valid YAML")
+    value = parse_yaml(text, f"--set {key}")
     head, _, rest = key.partition(".")
     comps = data.get("components") or {}
     if head in comps and rest:
@@ -338,6 +402,8 @@ def resolve(scenario):
     connections, driven = _connections(data, names, where)
     tables = _input_tables(data, names, driven, start, step, n, values, where)
     metrics = _metrics(data, names, where)
+    record = _record(data, names, mds, metrics, driven, where)
+    _check_size(data, n, len(record), where)
     algorithm = data.get("algorithm", "gauss-seidel")
     sampled = {c: bool(comp.get("sampled", declares_sampled(fmus[c]))) for c, comp in data["components"].items()}
     feedthrough = {c: {e: deps for out, deps in direct_inputs(md).items() for e in names[c].expand(out)}
@@ -346,7 +412,7 @@ def resolve(scenario):
                     n_steps=n, algorithm=algorithm,
                     order=_order(data, algorithm, connections, sampled, feedthrough, where),
                     fmus=fmus, step_multiples=multiples, values=values, connections=connections,
-                    record=_record(data, names, mds, metrics, driven, where), metrics=metrics,
+                    record=record, metrics=metrics,
                     seed=data.get("seed"), model_descriptions=mds, sampled=sampled, feedthrough=feedthrough,
                     input_tables=tables, interfaces=interfaces, solvers=solvers,
                     shapes={c: n.shape_of for c, n in names.items()})
@@ -384,8 +450,27 @@ def direct_inputs(md):
     return out
 
 
+LIMITS = {"max_steps": 10_000_000, "max_recorded_values": 200_000_000}  # raised by a scenario's 'limits:'
+
+
+def _check_size(data, n, columns, where):
+    """Refuse a run whose size is absurd before it starts (docs/scenarios.md, limits)."""
+    limits = {**LIMITS, **(data.get("limits") or {})}
+    if n > limits["max_steps"]:
+        raise ScenarioError(f"{where('step')}: {n} macro steps, more than limits.max_steps = {limits['max_steps']}; "
+                            f"raise it in the scenario ('limits: {{max_steps: ...}}') if that is meant")
+    values = (n + 1) * (columns + 1)
+    if values > limits["max_recorded_values"]:
+        raise ScenarioError(f"{where('record')}: {n + 1} rows x {columns + 1} columns = {values} recorded values "
+                            f"({8 * values / 2 ** 30:.1f} GiB), more than limits.max_recorded_values = "
+                            f"{limits['max_recorded_values']}; record fewer signals, or raise the limit")
+
+
 def _clock(data, where):
     """(start time, macro step, number of steps)."""
+    for key in ("step", "start_time", "stop_time"):
+        if key in data and not math.isfinite(data[key]):
+            raise ScenarioError(f"{where(key)}: {key} = {data[key]}: expected a finite number of seconds")
     step = float(data["step"])
     if not step > 0:
         raise ScenarioError(f"{where('step')}: step = {step}: the macro step must be positive")
@@ -538,6 +623,8 @@ def _connections(data, names, where):
     for i, spec in enumerate(data.get("connections") or []):
         w = where("connections", i)
         if isinstance(spec, str):
+            if spec.count("->") != 1:
+                raise ScenarioError(f"{w}: connection {spec!r}: expected one 'component.output -> component.input'")
             a, b = [s.strip() for s in spec.split("->")]
             factor, offset = 1.0, 0.0
         else:
@@ -752,11 +839,12 @@ def _typed(value, mv, where, key):
 
 
 def _per_element(x, n, where, what):
-    if isinstance(x, list):
-        if len(x) != n:
-            raise ScenarioError(f"{where}: {what}: {len(x)} values for {n} connected signals")
-        return [float(v) for v in x]
-    return [float(x)] * n
+    values = x if isinstance(x, list) else [x] * n
+    if len(values) != n:
+        raise ScenarioError(f"{where}: {what}: {len(values)} values for {n} connected signals")
+    if not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in values):
+        raise ScenarioError(f"{where}: {what}: expected finite numbers, not {x!r}")
+    return [float(v) for v in values]
 
 
 def _check_once_per_process(fmus, mds, interfaces, where):

@@ -5,10 +5,9 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import yaml
 
 from orchestration.errors import BadInput
-from orchestration.scenario import ScenarioError, connectable, typed
+from orchestration.scenario import ScenarioError, connectable, parse_yaml, read_text, typed
 
 INPUTS = {"eta": ("m", "rad"), "eta_dot": ("m/s", "rad/s"), "eta_ddot": ("m/s2", "rad/s2"),
           "eta_ref": ("m", "rad"), "eta_ref_dot": ("m/s", "rad/s"), "eta_ref_ddot": ("m/s2", "rad/s2")}
@@ -61,13 +60,7 @@ class ControllerSpec:
 def load_map(path):
     """The map file (docs/validation.md) -> (ports {standard: Port}, parameters, inertia_parameter)."""
     path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text()) or {}
-    except OSError as e:
-        raise BadInput(f"{path}: cannot read the map: {e.strerror}")
-    except yaml.YAMLError as e:
-        mark = getattr(e, "problem_mark", None)
-        raise BadInput(f"{path}{':' + str(mark.line + 1) if mark else ''}: YAML syntax error: {getattr(e, 'problem', e)}")
+    data = parse_yaml(read_text(path, "map"), path) or {}
     if not isinstance(data, dict):
         raise BadInput(f"{path}: a map is a YAML mapping with 'ports' and 'parameters'")
     keys = ["ports", "parameters", "inertia_parameter", "sample_period_parameter", "description"]

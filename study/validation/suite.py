@@ -6,7 +6,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from orchestration.errors import BadInput
 from orchestration.metrics import summarize, tracking_errors
@@ -50,13 +49,9 @@ class Suite:
 
 
 def load_suite(path):
+    from orchestration.scenario import parse_yaml, read_text
     path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except OSError as e:
-        raise BadInput(f"{path}: cannot read the suite: {e.strerror}")
-    except yaml.YAMLError as e:
-        raise BadInput(f"{path}: YAML syntax error: {e}")
+    data = parse_yaml(read_text(path, "suite"), path)
     if not isinstance(data, dict) or not isinstance(data.get("cases"), dict) or not data["cases"]:
         raise BadInput(f"{path}: a suite has 'cases', a mapping of case names to {{scenario, criteria}}")
     defaults = data.get("defaults") or {}

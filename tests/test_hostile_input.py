@@ -1,0 +1,83 @@
+"""Hostile but realistic scenario files (issue 12's findings 1-4, 6 and 7): each ends in one
+line, exit code 2, no traceback, in bounded time and memory."""
+from pathlib import Path
+
+import pytest
+
+from study import cli
+
+ROOT = Path(__file__).resolve().parent.parent
+BASE = ROOT / "scenarios" / "paper" / "_base.yaml"
+
+ALIAS_BOMB = "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
+    f"{n}: &{n} [{', '.join(['*' + p] * 9)}]\n" for p, n in zip("abcdefgh", "bcdefghi")) + "step: 0.1\n"
+
+
+def one_line_error(capsys, args, code=2):
+    assert cli.main([*args, "--quiet", "--plots", "none"]) == code
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "Traceback" not in err and err.startswith("error: "), err
+    return err
+
+
+@pytest.mark.parametrize("text, words", [
+    (ALIAS_BOMB, "more than 100000 values once YAML aliases are expanded"),
+    ("a: " + "[" * 200 + "]" * 200 + "\n", "nested too deeply"),
+    ("extends: BASE\nseed: " + "9" * 5000 + "\n", "an integer of 5000 digits"),
+    ("extends: BASE\nstop_time: .inf\n", "stop_time = inf: expected a finite number"),
+    ("extends: BASE\nstop_time: .nan\n", "stop_time = nan: expected a finite number"),
+    ("extends: BASE\ntrue: 1\n", "the key 'true' is not text"),
+    ("extends: BASE\ncomponents: [a]\n", "components"),
+    ("extends: BASE\nconnections:\n  - {from: plant.eta, to: sensors.eta_true, factor: [a, b, c, d, e, f]}\n",
+     "factor"),
+    ("extends: BASE\nconnections:\n  - a.b -> c.d -> e.f\n", "connections.0"),
+    ("extends: /dev/zero\n", "not a regular file"),
+])
+def test_hostile_scenario_files_are_one_clear_line(fmus, tmp_path, capsys, text, words):
+    p = tmp_path / "s.yaml"
+    p.write_text(text.replace("BASE", str(BASE)))
+    err = one_line_error(capsys, [str(p), "--out", str(tmp_path / "out")])
+    assert words in err, err
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_file_that_is_not_utf8_is_one_clear_line(tmp_path, capsys):
+    p = tmp_path / "s.yaml"
+    p.write_bytes(b"name: caf\xe9\nstep: 0.1\n")
+    assert "not UTF-8 text (byte 9 is 0xe9)" in one_line_error(capsys, [str(p)])
+
+
+def test_extends_reads_each_file_once(fmus, tmp_path):
+    """25 files each extending the next twice: 2^25 reads if each were read every time."""
+    for i in range(25):
+        (tmp_path / f"f{i}.yaml").write_text(f"extends: [f{i + 1}.yaml, f{i + 1}.yaml]\n")
+    (tmp_path / "f25.yaml").write_text(f"extends: {BASE}\nstop_time: 0.1\n")
+    from orchestration.scenario import load
+    assert load(tmp_path / "f0.yaml").data["stop_time"] == 0.1
+
+
+def test_yaml_1_2_floats_are_numbers(fmus, tmp_path):
+    from orchestration.scenario import load
+    p = tmp_path / "s.yaml"
+    p.write_text(f"extends: {BASE}\nstop_time: 1e-1\nstep: 1e-2\n")
+    data = load(p, ["components.plant.parameters.h=1e-2"]).data
+    assert data["stop_time"] == 0.1 and data["step"] == 0.01
+
+
+@pytest.mark.parametrize("name", ["../..", "a/b", ".."])
+def test_a_scenario_name_cannot_point_the_run_folder_elsewhere(fmus, tmp_path, capsys, monkeypatch, name):
+    monkeypatch.chdir(tmp_path)
+    p = tmp_path / "s.yaml"
+    p.write_text(f"extends: {BASE}\nname: '{name}'\nstop_time: 0.1\n")
+    assert "name" in one_line_error(capsys, [str(p)])
+    assert sorted(x.name for x in tmp_path.iterdir()) == ["s.yaml"]
+
+
+def test_an_absurd_run_is_refused_before_it_starts_with_its_figures(fmus, tmp_path, capsys):
+    p = tmp_path / "s.yaml"
+    p.write_text(f"extends: {BASE}\n")
+    err = one_line_error(capsys, [str(p), "--set", "step=1.0e-10", "--out", str(tmp_path / "out")])
+    assert "320000000000 macro steps, more than limits.max_steps = 10000000" in err
+    err = one_line_error(capsys, [str(p), "--set", "step=1.0e-5", "--set", "limits.max_steps=100000000",
+                                  "--out", str(tmp_path / "out")])
+    assert "recorded values" in err and "GiB" in err and "max_recorded_values" in err
