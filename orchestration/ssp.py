@@ -13,6 +13,7 @@ that scenario -> SSP -> run equals the scenario run. The import takes inline bin
 bindings to a separate .ssv file.
 """
 import json
+import math
 import shutil
 import tempfile
 import zipfile
@@ -117,9 +118,9 @@ def _ssv_value(param, where):
         if e is not None:
             v = e.get("value")
             if typ == "Real":
-                return float(v)
+                return _number(v, f"{where}: parameter '{param.get('name')}'", float)
             if typ == "Integer":
-                return int(v)
+                return _number(v, f"{where}: parameter '{param.get('name')}'", int)
             if typ == "Boolean":
                 return v.strip().lower() in ("true", "1")
             return v
@@ -142,8 +143,7 @@ def load(path, overrides=()):
             if not zipfile.is_zipfile(path):
                 raise SSPError(f"{path}: not an SSP archive (a zip file)")
             workdir = tempfile.mkdtemp(prefix="ssp_")
-            with zipfile.ZipFile(path) as z:
-                z.extractall(workdir)
+            _unpack(path, workdir)
             ssd = Path(workdir) / "SystemStructure.ssd"
         else:
             ssd = path
@@ -185,17 +185,19 @@ def _scenario_data(path, ssd):
         for ann in comp.findall(f"{q('ssd:Annotations')}/{q('ssc:Annotation')}"):
             hint = ann.find(q("osp:StepSizeHint")) if ann.get("type") == OSP else None
             if hint is not None:
-                hints[name] = float(hint.get("value"))
-        data["components"][name] = {"fmu": str((ssd.parent / source).resolve()),
+                hints[name] = _number(hint.get("value"), f"{where}: osp:StepSizeHint value")
+        data["components"][name] = {"fmu": str(_inside(ssd.parent, source, f"{where}: source")),
                                     "parameters": _bindings(comp, ssd, where)}
     for c in system.find(q("ssd:Connections")) or []:
         lt = c.find(q("ssc:LinearTransformation"))
         conn = {"from": f"{c.get('startElement')}.{c.get('startConnector')}",
                 "to": f"{c.get('endElement')}.{c.get('endConnector')}"}
         if lt is not None:
-            conn.update(factor=float(lt.get("factor", 1.0)), offset=float(lt.get("offset", 0.0)))
+            w = f"{path}: connection {conn['from']} -> {conn['to']}: ssc:LinearTransformation"
+            conn.update(factor=_number(lt.get("factor", 1.0), f"{w} factor"),
+                        offset=_number(lt.get("offset", 0.0), f"{w} offset"))
         data["connections"].append(conn)
-    base_step, ours = _experiment(root, data)
+    base_step, ours = _experiment(root, data, path)
     step = ours.get("step", base_step)
     if step is not None:
         data["step"] = step
@@ -215,10 +217,13 @@ def _bindings(comp, ssd, where):
             raise SSPError(f"{where}: ssd:ParameterMapping is not supported; bind the FMU's own names")
         prefix = binding.get("prefix", "")
         if binding.get("source"):
-            ssv = ssd.parent / binding.get("source")
+            ssv = _inside(ssd.parent, binding.get("source"), f"{where}: parameter binding source")
             if not ssv.exists():
                 raise SSPError(f"{where}: parameter binding source {binding.get('source')} not found")
-            pset = ET.parse(ssv).getroot()
+            try:
+                pset = ET.parse(ssv).getroot()
+            except ET.ParseError as e:
+                raise SSPError(f"{where}: {binding.get('source')} is not valid XML: {e}")
         else:
             pset = binding.find(f"{q('ssd:ParameterValues')}/{q('ssv:ParameterSet')}")
         if pset is not None:
@@ -226,19 +231,56 @@ def _bindings(comp, ssd, where):
     return values
 
 
-def _experiment(root, data):
+def _number(text, what, kind=float):
+    """An attribute's number, or an SSPError saying which attribute and what it held."""
+    try:
+        value = kind(text)
+    except (TypeError, ValueError):
+        raise SSPError(f"{what} = {text!r}: expected a number")
+    if kind is float and not math.isfinite(value):
+        raise SSPError(f"{what} = {text!r}: expected a finite number")
+    return value
+
+
+def _inside(base, relative, what):
+    """``relative`` under the folder ``base``, or an SSPError: an SSP refers only to its own files."""
+    target = (base / str(relative)).resolve()
+    if not target.is_relative_to(base.resolve()):
+        raise SSPError(f"{what} {relative!r} points outside the archive; an SSP's files are its own")
+    return target
+
+
+def _unpack(path, folder):
+    """The archive into ``folder``, refusing what would flood the disk (a zip bomb)."""
+    with zipfile.ZipFile(path) as z:
+        members = z.infolist()
+        if len(members) > MAX_MEMBERS:
+            raise SSPError(f"{path}: {len(members)} files; an SSP archive holds at most {MAX_MEMBERS}")
+        size = sum(m.file_size for m in members)
+        if size > MAX_UNPACKED:
+            raise SSPError(f"{path}: unpacks to {size} bytes; at most {MAX_UNPACKED} ({MAX_UNPACKED >> 30} GiB)")
+        z.extractall(folder)
+
+
+MAX_MEMBERS, MAX_UNPACKED = 10_000, 1 << 30
+
+
+def _experiment(root, data, path):
     """Start and stop time into ``data``; (the OSP base step or None, our annotation's content)."""
     de = root.find(q("ssd:DefaultExperiment"))
     base_step, ours = None, {}
     if de is not None:
-        data["start_time"] = float(de.get("startTime", 0.0))
+        data["start_time"] = _number(de.get("startTime", 0.0), f"{path}: DefaultExperiment startTime")
         if de.get("stopTime") is not None:
-            data["stop_time"] = float(de.get("stopTime"))
+            data["stop_time"] = _number(de.get("stopTime"), f"{path}: DefaultExperiment stopTime")
         for ann in de.findall(f"{q('ssd:Annotations')}/{q('ssc:Annotation')}"):
             if ann.get("type") == OSP:
                 fs = ann.find(f"{q('osp:Algorithm')}/{q('osp:FixedStepAlgorithm')}")
                 if fs is not None:
-                    base_step = float(fs.get("baseStepSize"))
+                    base_step = _number(fs.get("baseStepSize"), f"{path}: osp:FixedStepAlgorithm baseStepSize")
             elif ann.get("type") == OURS and ann.text:
-                ours = json.loads(ann.text)
+                try:
+                    ours = json.loads(ann.text)
+                except ValueError as e:
+                    raise SSPError(f"{path}: the {OURS} annotation is not JSON: {e}")
     return base_step, ours

@@ -81,3 +81,39 @@ def test_an_absurd_run_is_refused_before_it_starts_with_its_figures(fmus, tmp_pa
     err = one_line_error(capsys, [str(p), "--set", "step=1.0e-5", "--set", "limits.max_steps=100000000",
                                   "--out", str(tmp_path / "out")])
     assert "recorded values" in err and "GiB" in err and "max_recorded_values" in err
+
+
+def _ssp(tmp_path, fmus, edit):
+    """Our SSP export of a short paper scenario, its SystemStructure.ssd passed through ``edit``."""
+    import zipfile
+    p = tmp_path / "s.yaml"
+    p.write_text(f"extends: {BASE}\nstop_time: 0.1\n")
+    assert cli.main(["export-ssp", str(p), "-o", str(tmp_path / "a.ssp")]) == 0
+    with zipfile.ZipFile(tmp_path / "a.ssp") as z, zipfile.ZipFile(tmp_path / "b.ssp", "w") as out:
+        for m in z.infolist():
+            data = z.read(m)
+            out.writestr(m, edit(data.decode()) if m.filename == "SystemStructure.ssd" else data)
+    return tmp_path / "b.ssp"
+
+
+@pytest.mark.parametrize("edit, words", [
+    (lambda t: t.replace('stopTime="0.1"', 'stopTime="abc"'), "DefaultExperiment stopTime = 'abc': expected a number"),
+    (lambda t: t.replace('source="resources/', 'source="/etc/'), "points outside the archive"),
+    (lambda t: t.replace('source="resources/', 'source="../../'), "points outside the archive"),
+])
+def test_a_hostile_ssp_is_one_clear_line_and_leaves_nothing_behind(fmus, tmp_path, capsys, edit, words):
+    import glob
+    import tempfile
+    before = set(glob.glob(f"{tempfile.gettempdir()}/ssp_*"))
+    ssp = _ssp(tmp_path, fmus, edit)
+    capsys.readouterr()
+    assert words in one_line_error(capsys, [str(ssp), "--out", str(tmp_path / "out")])
+    assert set(glob.glob(f"{tempfile.gettempdir()}/ssp_*")) == before  # the unpacked archive is removed
+
+
+def test_an_ssp_that_unpacks_too_large_is_refused(fmus, tmp_path, capsys, monkeypatch):
+    from orchestration import ssp as ssp_module
+    monkeypatch.setattr(ssp_module, "MAX_UNPACKED", 10_000)
+    ssp = _ssp(tmp_path, fmus, lambda t: t)
+    capsys.readouterr()
+    assert "unpacks to" in one_line_error(capsys, [str(ssp), "--out", str(tmp_path / "out")])

@@ -49,7 +49,8 @@ def test_simulate_fmu_surge_decay_matches_the_exponential(fmus):
     ("I[3]", 0.0, "I[3] = 0.0 must be positive"),
     ("added_mass[2]", -5.0, "added_mass[2] = -5.0 must not be negative"),
     ("D_lin[4]", -1.0, "D_lin[4] = -1.0 must not be negative"),
-    ("h", 0.0, "h = 0.0 must be positive"),
+    ("h", 0.0, "h = 0.0 s: the RK4 step must be at least 1e-06 s"),
+    ("h", 1.0e-9, "h = 1e-09 s: the RK4 step must be at least 1e-06 s"),
     ("eta0[2]", float("inf"), "eta0[2] = inf is not finite"),
 ])
 def test_bad_parameter_fails_initialization_with_its_message(fmus, unzipped, param, value, words):

@@ -13,6 +13,7 @@ from .kinetics import MA_diag, MRB, coriolis_times, damping_times, gvect, gvect_
 from .linalg import all_finite, check_finite, inverse, matvec, matvec6
 
 STATE_LIMIT = 1e6  # |state| beyond this is a blow-up, not a vehicle
+MIN_STEP = 1e-6    # s: the smallest RK4 step taken (a vehicle needs milliseconds at most)
 
 
 class ModelError(ValueError):
@@ -104,8 +105,9 @@ class VehicleSimulation:
         _check_finite("eta0", eta0)
         _check_finite("nu0", nu0)
         _check_finite("h", [h])
-        if h <= 0.0:
-            raise ModelError(f"h = {h} must be positive")
+        if not h >= MIN_STEP:
+            raise ModelError(f"h = {h} s: the RK4 step must be at least {MIN_STEP} s ({1 / MIN_STEP:.0f} steps per "
+                             f"simulated second); a smaller one would run for hours")
         self.vehicle = vehicle
         self.h = h
         self.x = list(eta0) + list(nu0)
