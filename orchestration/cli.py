@@ -133,10 +133,16 @@ def execute(resolved, out, args):
         print(f"note: {', '.join(tool)} declare needsExecutionTool (pythonfmu FMUs need a Python runtime); "
               f"it is present here", file=sys.stderr)
     try:
-        result = run.run(resolved, out, mat=args.mat, plots=args.plots, progress=progress, on_log=on_log)
+        result = run.run(resolved, out, mat=args.mat, plots=args.plots, progress=progress, on_log=on_log,
+                         keep_interrupted=args.out is not None)
     finally:
         if progress:
             progress.close()
+    if result.interrupted:
+        kept = f"the partial results, marked interrupted, are in {out}/" if args.out else \
+            f"nothing was written (give --out to keep a partial run); {out}/ is as it was"
+        print(f"interrupted: {result.stopped}; {kept}", file=sys.stderr)
+        return 130 if result.interrupted == "SIGINT" else 143
     if result.stopped and not args.quiet:
         print(f"note: {result.stopped}", file=sys.stderr)
     if result.figures_error:

@@ -4,6 +4,8 @@
     series, error = simulate(resolved)  # the same without writing anything
 """
 import math
+import signal
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,7 +27,8 @@ class RunResult:
     error: str = None
     wall_time: float = 0.0
     figures_error: str = None  # why the figures asked for are missing
-    stopped: str = None        # which FMU asked to end the run, and when
+    stopped: str = None        # which FMU asked to end the run, or which signal, and when
+    interrupted: str = None    # the signal that ended the run early (SIGINT, SIGTERM), if one did
 
 
 def build_execution(resolved, on_log=None):
@@ -57,20 +60,48 @@ def simulate(resolved, progress=None, on_log=None):
     return series, error
 
 
-def _simulate(resolved, progress, on_log):
+class Interrupt:
+    """While a run steps, SIGINT (Ctrl-C) and SIGTERM end it at the end of the macro step
+    instead of raising inside an FMU's code (where pythonfmu would turn it into fmi2Fatal).
+    A second signal acts as usual. ``signal`` names the first one, or is None."""
+
+    def __init__(self):
+        self.signal, self.stops, self._old = None, None, {}
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            for sig in (signal.SIGINT, signal.SIGTERM):
+                self._old[sig] = signal.signal(sig, self._caught)
+        return self
+
+    def _caught(self, signum, frame):
+        self.signal = signal.Signals(signum).name
+        signal.signal(signum, self._old.get(signum, signal.SIG_DFL))
+        if self.stops is not None:
+            self.stops.append((None, None))
+
+    def __exit__(self, *exc):
+        for sig, old in self._old.items():
+            signal.signal(sig, old)
+
+
+def _simulate(resolved, progress, on_log, interrupt=None):
     """(series, error or None, why it stopped early or None)."""
     ex = build_execution(resolved, on_log)
     series = TimeSeries(resolved.record)
     ex.add_observer(series)
+    if interrupt:
+        interrupt.stops = ex.stops
     error = stopped = None
     try:
         ex.initialize(resolved.values)
         last = ex.run(progress)
         if ex.stops:
             name, when = ex.stops[0]
-            stopped = (f"component '{name}' asked to end the simulation"
-                       + (f" (last successful time {when:g} s)" if when is not None else "")
-                       + f"; the run ends at t = {ex.time(last):g} s")
+            stopped = (f"interrupted by {interrupt.signal}" if name is None else
+                       f"component '{name}' asked to end the simulation"
+                       + (f" (last successful time {when:g} s)" if when is not None else ""))
+            stopped += f"; the run ends at t = {ex.time(last):g} s"
     except fmi.FMIError as e:
         error = str(e) + _non_finite_outputs(ex)
     finally:
@@ -90,21 +121,26 @@ def _non_finite_outputs(ex):
     return f"; NaN or inf in the outputs {', '.join(bad[:6])}{' ...' if len(bad) > 6 else ''}" if bad else ""
 
 
-def run(resolved, out_dir, mat=False, plots="summary", progress=None, on_log=None):
+def run(resolved, out_dir, mat=False, plots="summary", progress=None, on_log=None, keep_interrupted=True):
+    """Run and write the run folder. An interrupted run (Ctrl-C, SIGTERM) is written, marked
+    ``interrupted`` in metrics.json, only if ``keep_interrupted`` (the user named the folder);
+    else the folder, and any complete earlier result in it, is left as it was."""
     painter = Painter() if plots != "none" else None  # matplotlib loads while the run steps
     try:
         t0 = time.perf_counter()
-        series, error, stopped = _simulate(resolved, progress, on_log)
+        with Interrupt() as interrupt:
+            series, error, stopped = _simulate(resolved, progress, on_log, interrupt)
         wall = time.perf_counter() - t0
         simulated = series.time[series.rows - 1] - resolved.start_time if series.rows else 0.0
         metrics = compute(series, resolved.metrics, wall, simulated)
         if error:
             metrics["error"] = error
         if stopped:
-            metrics["stopped"] = stopped
-        result = RunResult(series, metrics, Path(out_dir), error, wall, stopped=stopped)
-        if error and not series.rows:  # failed before the first row: keep any earlier result intact
-            return result
+            metrics["interrupted" if interrupt.signal else "stopped"] = stopped
+        result = RunResult(series, metrics, Path(out_dir), error, wall, stopped=stopped,
+                           interrupted=interrupt.signal)
+        if (error and not series.rows) or (interrupt.signal and not keep_interrupted):
+            return result  # nothing, or nothing asked for, to write: an earlier result stays intact
         result.figures_error = RunFolder(out_dir).write(result, resolved, mat=mat, plots=plots, painter=painter)
         painter = None  # done with
         return result

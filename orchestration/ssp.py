@@ -142,7 +142,8 @@ def load(path, overrides=()):
         if path.suffix == ".ssp":
             if not zipfile.is_zipfile(path):
                 raise SSPError(f"{path}: not an SSP archive (a zip file)")
-            workdir = tempfile.mkdtemp(prefix="ssp_")
+            from .fmi import work_folder
+            workdir = tempfile.mkdtemp(prefix="ssp_", dir=work_folder())
             _unpack(path, workdir)
             ssd = Path(workdir) / "SystemStructure.ssd"
         else:

@@ -104,11 +104,11 @@ def _ssp(tmp_path, fmus, edit):
 def test_a_hostile_ssp_is_one_clear_line_and_leaves_nothing_behind(fmus, tmp_path, capsys, edit, words):
     import glob
     import tempfile
-    before = set(glob.glob(f"{tempfile.gettempdir()}/ssp_*"))
+    before = set(glob.glob(f"{tempfile.gettempdir()}/tdc-cosim-*/ssp_*"))
     ssp = _ssp(tmp_path, fmus, edit)
     capsys.readouterr()
     assert words in one_line_error(capsys, [str(ssp), "--out", str(tmp_path / "out")])
-    assert set(glob.glob(f"{tempfile.gettempdir()}/ssp_*")) == before  # the unpacked archive is removed
+    assert set(glob.glob(f"{tempfile.gettempdir()}/tdc-cosim-*/ssp_*")) == before  # the unpacked archive is removed
 
 
 def test_an_ssp_that_unpacks_too_large_is_refused(fmus, tmp_path, capsys, monkeypatch):
@@ -117,3 +117,56 @@ def test_an_ssp_that_unpacks_too_large_is_refused(fmus, tmp_path, capsys, monkey
     ssp = _ssp(tmp_path, fmus, lambda t: t)
     capsys.readouterr()
     assert "unpacks to" in one_line_error(capsys, [str(ssp), "--out", str(tmp_path / "out")])
+
+
+def test_unpacked_fmus_of_a_killed_process_are_removed_by_the_next(fmus, tmp_path):
+    """A run killed by SIGKILL cannot clean up: its folder <tmp>/tdc-cosim-<pid> stays
+    until a later process, finding that pid gone, removes it."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import tempfile
+    code = ("import sys, time; from orchestration import fmi; s = fmi.load(sys.argv[1], 'p'); "
+            "print(s._dir, flush=True); time.sleep(60)")
+    child = subprocess.Popen([sys.executable, "-c", code, str(fmus["HelixTrajectory"])], stdout=subprocess.PIPE,
+                             text=True, cwd=ROOT)
+    folder = Path(child.stdout.readline().strip())
+    assert folder.is_dir() and folder.parent.name == f"tdc-cosim-{child.pid}"
+    os.kill(child.pid, signal.SIGKILL)
+    child.wait()
+    assert folder.is_dir()  # left behind
+    out = subprocess.run([sys.executable, "-c", "from orchestration import fmi; print(fmi.work_folder())"],
+                         capture_output=True, text=True, cwd=ROOT, check=True)
+    assert not folder.parent.exists() and Path(out.stdout.strip()).parent == Path(tempfile.gettempdir())
+
+
+@pytest.mark.parametrize("named, signame, code", [(True, "SIGINT", 130), (False, "SIGINT", 130), (True, "SIGTERM", 143)])
+def test_a_signal_stops_the_run_cleanly(fmus, tmp_path, named, signame, code):
+    """Ctrl-C or SIGTERM mid-run: the run ends at the end of the macro step with exit 130 or
+    143, not as an FMU error; the partial result, marked interrupted, is written only into
+    a folder named with --out; a complete earlier result in the default folder stays."""
+    import json
+    import signal
+    import subprocess
+    import sys
+    import time
+    (tmp_path / "results" / "helix_lambda0.01").mkdir(parents=True)
+    earlier = tmp_path / "results" / "helix_lambda0.01" / "metrics.json"
+    earlier.write_text('{"complete": true}\n')
+    args = [sys.executable, str(ROOT / "orchestrate.py"), str(ROOT / "scenarios" / "paper" / "helix_lambda0.01.yaml"),
+            "--quiet", "--plots", "none", "--set", "stop_time=600"] + (["--out", str(tmp_path / "out")] if named else [])
+    child = subprocess.Popen(args, cwd=tmp_path, stderr=subprocess.PIPE, text=True)
+    time.sleep(3.0)
+    child.send_signal(getattr(signal, signame))
+    _, err = child.communicate(timeout=60)
+    assert child.returncode == code, err
+    assert "interrupted by " + signame in err and "Traceback" not in err and "fatal" not in err, err
+    assert earlier.read_text() == '{"complete": true}\n'
+    if named:
+        m = json.loads((tmp_path / "out" / "metrics.json").read_text())
+        assert "interrupted by " + signame in m["interrupted"] and "error" not in m
+        rows = (tmp_path / "out" / "results.csv").read_text().count("\n") - 1
+        assert 2 <= rows < 60001
+    else:
+        assert not (tmp_path / "out").exists()

@@ -11,7 +11,9 @@
 A failed call raises ``FMIError`` naming the component, its FMU file, the time and
 the lines the FMU logged. The wrappers know nothing about scenarios or vehicles.
 """
+import atexit
 import collections
+import os
 import shutil
 import tempfile
 from pathlib import Path
@@ -147,7 +149,7 @@ class BaseSlave:
         self.elements = arrays.elements(self.md, {})  # name -> (variable, flat index, size)
         self.log = collections.deque(maxlen=200)
         self.on_log = on_log
-        self._dir = tempfile.mkdtemp(prefix=f"fmu_{name}_")
+        self._dir = tempfile.mkdtemp(prefix=f"fmu_{name}_", dir=work_folder())
         self.unzipdir = extract(str(path), unzipdir=self._dir)
         self.time = None
         self.stop_time = None  # set when the FMU asks to stop: its last successful time
@@ -197,6 +199,32 @@ class BaseSlave:
             self.terminate_and_free()
         finally:
             shutil.rmtree(self._dir, ignore_errors=True)
+
+
+def _alive(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's
+        return True
+    return True
+
+
+def work_folder():
+    """This process's folder for unpacked FMUs and archives, <tmp>/tdc-cosim-<pid>. The
+    folders of processes that are gone (killed before they could clean up) are removed
+    when a process makes its own; its own is removed when it exits."""
+    base = Path(tempfile.gettempdir())
+    mine = base / f"tdc-cosim-{os.getpid()}"
+    if not mine.is_dir():
+        for old in base.glob("tdc-cosim-*"):
+            pid = old.name.rsplit("-", 1)[-1]
+            if pid.isdigit() and int(pid) != os.getpid() and not _alive(int(pid)):
+                shutil.rmtree(old, ignore_errors=True)
+        mine.mkdir(exist_ok=True)
+        atexit.register(shutil.rmtree, mine, True)
+    return mine
 
 
 def load(path, name, on_log=None, interface="co-simulation", solver=None, shapes=None, model_description=None):
