@@ -37,14 +37,15 @@ def scenario_files(folder):
     return sorted(p for p in Path(folder).glob("*.yaml") if not p.name.startswith("_"))
 
 
-def run_case(path, out_root, overrides=()):
+def run_case(path, out_root, overrides=(), folder=None):
+    """One run into out_root/<folder> (default: its name)."""
     from .run import run
     from .scenario import load, resolve
     try:
         resolved = resolve(load(path, overrides))
     except BadInput as e:
         return CaseResult(Path(path).stem, str(path), "", error=f"bad input: {e}")
-    out = Path(out_root) / resolved.name
+    out = Path(out_root) / (folder or resolved.name)
     result = run(resolved, out, plots="none")
     return CaseResult(resolved.name, str(path), str(out), dict(resolved.data.get("labels") or {}), result.metrics,
                       result.error)
@@ -58,20 +59,37 @@ def run_many(paths, out_root, jobs=None, overrides=(), quiet=False, scheduler=No
     if not quiet and sys.stderr.isatty():
         from tqdm import tqdm
         bar = tqdm(total=len(paths), unit="run", leave=False, file=sys.stderr)
+    cases = list(zip(paths, unique_folders(paths, overrides)))
     if scheduler:
-        results = _on_dask(paths, out_root, overrides, scheduler, bar)
+        results = _on_dask(cases, out_root, overrides, scheduler, bar)
     elif jobs == 1:
         results = {}
-        for p in paths:
-            results[p] = run_case(p, out_root, overrides)
+        for i, (p, folder) in enumerate(cases):
+            results[i] = run_case(p, out_root, overrides, folder)
             bar and bar.update(1)
     else:
         # spawn: a fresh interpreter per worker, no FMU state inherited from this process
         with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
-            results = _collect({pool.submit(run_case, p, out_root, overrides): p for p in paths}, as_completed, bar)
+            futures = {pool.submit(run_case, p, out_root, overrides, folder): (i, p) for i, (p, folder) in enumerate(cases)}
+            results = _collect(futures, as_completed, bar)
     if bar:
         bar.close()
-    return [results[p] for p in paths]
+    return [results[i] for i in range(len(cases))]
+
+
+def unique_folders(paths, overrides=()):
+    """Each run's folder: its scenario's name, made unique (name-2, name-3, ...) where two
+    scenarios share one, so that no run writes into another's folder."""
+    from .scenario import load
+    folders, seen = [], {}
+    for p in paths:
+        try:
+            name = str(load(p, overrides).data["name"])
+        except BadInput:
+            name = p.stem  # reported as bad input by its run
+        seen[name] = seen.get(name, 0) + 1
+        folders.append(name if seen[name] == 1 else f"{name}-{seen[name]}")
+    return folders
 
 
 class CampaignError(BadInput):
@@ -79,19 +97,19 @@ class CampaignError(BadInput):
 
 
 def _collect(futures, completed, bar):
-    """{path: CaseResult} as the futures (concurrent.futures or Dask) finish."""
+    """{index: CaseResult} as the futures (concurrent.futures or Dask; each -> (index, path)) finish."""
     results = {}
     for f in completed(futures):
-        p = futures[f]
+        i, p = futures[f]
         try:
-            results[p] = f.result()
+            results[i] = f.result()
         except Exception as e:  # a worker that died: report it, keep the rest
-            results[p] = CaseResult(p.stem, str(p), "", error=f"worker failed: {e!r}")
+            results[i] = CaseResult(p.stem, str(p), "", error=f"worker failed: {e!r}")
         bar and bar.update(1)
     return results
 
 
-def _on_dask(paths, out_root, overrides, scheduler, bar):
+def _on_dask(cases, out_root, overrides, scheduler, bar):
     try:
         from distributed import Client, as_completed as dask_completed
     except ImportError:
@@ -101,8 +119,8 @@ def _on_dask(paths, out_root, overrides, scheduler, bar):
     except (OSError, TimeoutError) as e:
         raise CampaignError(f"cannot reach the Dask scheduler at {scheduler}: {e}")
     with client:
-        futures = {client.submit(run_case, p, out_root, tuple(overrides), pure=False, key=f"run-{p.stem}-{i}"): p
-                   for i, p in enumerate(paths)}
+        futures = {client.submit(run_case, p, out_root, tuple(overrides), folder, pure=False,
+                                 key=f"run-{p.stem}-{i}"): (i, p) for i, (p, folder) in enumerate(cases)}
         return _collect(futures, dask_completed, bar)
 
 

@@ -125,6 +125,7 @@ def run(resolved, out_dir, mat=False, plots="summary", progress=None, on_log=Non
     """Run and write the run folder. An interrupted run (Ctrl-C, SIGTERM) is written, marked
     ``interrupted`` in metrics.json, only if ``keep_interrupted`` (the user named the folder);
     else the folder, and any complete earlier result in it, is left as it was."""
+    folder = RunFolder(out_dir).lock()
     painter = Painter() if plots != "none" else None  # matplotlib loads while the run steps
     try:
         t0 = time.perf_counter()
@@ -141,9 +142,10 @@ def run(resolved, out_dir, mat=False, plots="summary", progress=None, on_log=Non
                            interrupted=interrupt.signal)
         if (error and not series.rows) or (interrupt.signal and not keep_interrupted):
             return result  # nothing, or nothing asked for, to write: an earlier result stays intact
-        result.figures_error = RunFolder(out_dir).write(result, resolved, mat=mat, plots=plots, painter=painter)
+        result.figures_error = folder.write(result, resolved, mat=mat, plots=plots, painter=painter)
         painter = None  # done with
         return result
     finally:
         if painter:
             painter.cancel()
+        folder.unlock()

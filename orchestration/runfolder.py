@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from .errors import BadInput
 from .metrics import tracking_errors
 from .observer import write_csv, write_mat
 
@@ -95,6 +96,29 @@ def read_csv(path):
 class RunFolder:
     def __init__(self, path):
         self.path = Path(path)
+        self._lock = None
+
+    def lock(self):
+        """Hold the folder for this run (an advisory lock on the folder itself, released
+        when the run ends or its process dies): a second run into it is refused."""
+        import fcntl
+        self._made = not self.path.exists()
+        self.path.mkdir(parents=True, exist_ok=True)
+        fd = os.open(self.path, os.O_RDONLY)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(fd)
+            raise BadInput(f"{self.path}: another run is writing into this folder; give another --out, or wait")
+        self._lock = fd
+        return self
+
+    def unlock(self):
+        if self._lock is not None:
+            os.close(self._lock)
+            self._lock = None
+            if self._made and not any(self.path.iterdir()):  # nothing written: no folder either
+                self.path.rmdir()
 
     def write(self, result, resolved, mat=False, plots="summary", painter=None):
         """Every file of the run; the figures by ``painter`` (plots.Painter) while the

@@ -170,3 +170,33 @@ def test_a_signal_stops_the_run_cleanly(fmus, tmp_path, named, signame, code):
         assert 2 <= rows < 60001
     else:
         assert not (tmp_path / "out").exists()
+
+
+def test_a_second_run_into_a_folder_in_use_is_refused(fmus, tmp_path):
+    """Two runs into one --out at once: the second is refused with a message (exit 2)
+    while the first writes its complete result."""
+    import subprocess
+    import sys
+    import time
+    scenario = str(ROOT / "scenarios" / "paper" / "helix_lambda0.01.yaml")
+    args = [sys.executable, str(ROOT / "orchestrate.py"), scenario, "--quiet", "--plots", "none", "--out",
+            str(tmp_path / "out")]
+    first = subprocess.Popen(args + ["--set", "stop_time=200"], stderr=subprocess.PIPE, text=True)
+    time.sleep(2.5)
+    second = subprocess.run(args + ["--set", "stop_time=1"], capture_output=True, text=True, timeout=60)
+    _, err = first.communicate(timeout=120)
+    assert first.returncode == 0, err
+    assert second.returncode == 2 and "another run is writing into this folder" in second.stderr, second.stderr
+    assert (tmp_path / "out" / "results.csv").read_text().count("\n") == 20002  # the first run's, whole
+
+
+def test_two_scenarios_named_alike_in_a_campaign_get_their_own_folders(fmus, tmp_path):
+    from orchestration.campaign import run_many
+    for d in ("a", "b"):
+        (tmp_path / d).mkdir()
+        (tmp_path / d / "same.yaml").write_text(f"extends: {BASE}\nstop_time: 0.{2 if d == 'a' else 3}\n")
+    results = run_many([tmp_path / "a" / "same.yaml", tmp_path / "b" / "same.yaml"], tmp_path / "out", jobs=2,
+                       quiet=True)
+    assert [Path(r.out_dir).name for r in results] == ["same", "same-2"] and not any(r.error for r in results)
+    rows = [(Path(r.out_dir) / "results.csv").read_text().count("\n") for r in results]
+    assert rows == [22, 32]
