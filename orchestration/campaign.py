@@ -47,8 +47,12 @@ def run_case(path, out_root, overrides=(), folder=None):
         return CaseResult(Path(path).stem, str(path), "", error=f"bad input: {e}")
     out = Path(out_root) / (folder or resolved.name)
     result = run(resolved, out, plots="none")
+    error = result.error or (f"{INTERRUPTED}: {result.stopped}" if result.interrupted else None)
     return CaseResult(resolved.name, str(path), str(out), dict(resolved.data.get("labels") or {}), result.metrics,
-                      result.error)
+                      error)
+
+
+INTERRUPTED, NOT_RUN = "interrupted", "not run: the campaign was interrupted"
 
 
 def run_many(paths, out_root, jobs=None, overrides=(), quiet=False, scheduler=None):
@@ -60,21 +64,41 @@ def run_many(paths, out_root, jobs=None, overrides=(), quiet=False, scheduler=No
         from tqdm import tqdm
         bar = tqdm(total=len(paths), unit="run", leave=False, file=sys.stderr)
     cases = list(zip(paths, unique_folders(paths, overrides)))
-    if scheduler:
-        results = _on_dask(cases, out_root, overrides, scheduler, bar)
-    elif jobs == 1:
-        results = {}
-        for i, (p, folder) in enumerate(cases):
-            results[i] = run_case(p, out_root, overrides, folder)
-            bar and bar.update(1)
-    else:
-        # spawn: a fresh interpreter per worker, no FMU state inherited from this process
-        with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
-            futures = {pool.submit(run_case, p, out_root, overrides, folder): (i, p) for i, (p, folder) in enumerate(cases)}
-            results = _collect(futures, as_completed, bar)
-    if bar:
-        bar.close()
-    return [results[i] for i in range(len(cases))]
+    results = {}  # filled as runs finish, so that an interruption keeps every finished one
+    try:
+        if scheduler:
+            _on_dask(cases, out_root, overrides, scheduler, bar, results)
+        elif jobs == 1:
+            for i, (p, folder) in enumerate(cases):
+                results[i] = run_case(p, out_root, overrides, folder)
+                bar and bar.update(1)
+                if results[i].error and results[i].error.startswith(INTERRUPTED):
+                    break  # Ctrl-C ended this run: the campaign ends too
+        else:
+            # spawn: a fresh interpreter per worker, no FMU state inherited from this process
+            with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn"),
+                                     initializer=_ignore_sigint) as pool:
+                futures = {pool.submit(run_case, p, out_root, overrides, folder): (i, p)
+                           for i, (p, folder) in enumerate(cases)}
+                try:
+                    _collect(futures, as_completed, bar, results)
+                except KeyboardInterrupt:  # the workers, in the same process group, end their runs too
+                    pool.shutdown(wait=True, cancel_futures=True)
+                    _collect({f: c for f, c in futures.items() if f.done() and not f.cancelled()},
+                             lambda fs: list(fs), None, results)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        if bar:
+            bar.close()
+    return [results.get(i) or CaseResult(p.stem, str(p), "", error=NOT_RUN) for i, (p, _) in enumerate(cases)]
+
+
+def _ignore_sigint():
+    """A worker between runs ignores Ctrl-C (its run in progress ends cleanly on it, run.py),
+    so that the pool stays whole while the parent stops the campaign."""
+    import signal
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def unique_folders(paths, overrides=()):
@@ -96,9 +120,9 @@ class CampaignError(BadInput):
     pass
 
 
-def _collect(futures, completed, bar):
-    """{index: CaseResult} as the futures (concurrent.futures or Dask; each -> (index, path)) finish."""
-    results = {}
+def _collect(futures, completed, bar, results):
+    """Into ``results`` {index: CaseResult} as the futures (concurrent.futures or Dask; each
+    -> (index, path)) finish."""
     for f in completed(futures):
         i, p = futures[f]
         try:
@@ -106,10 +130,9 @@ def _collect(futures, completed, bar):
         except Exception as e:  # a worker that died: report it, keep the rest
             results[i] = CaseResult(p.stem, str(p), "", error=f"worker failed: {e!r}")
         bar and bar.update(1)
-    return results
 
 
-def _on_dask(cases, out_root, overrides, scheduler, bar):
+def _on_dask(cases, out_root, overrides, scheduler, bar, results):
     try:
         from distributed import Client, as_completed as dask_completed
     except ImportError:
@@ -121,7 +144,11 @@ def _on_dask(cases, out_root, overrides, scheduler, bar):
     with client:
         futures = {client.submit(run_case, p, out_root, tuple(overrides), folder, pure=False,
                                  key=f"run-{p.stem}-{i}"): (i, p) for i, (p, folder) in enumerate(cases)}
-        return _collect(futures, dask_completed, bar)
+        try:
+            _collect(futures, dask_completed, bar, results)
+        except KeyboardInterrupt:
+            client.cancel(list(futures))
+            raise
 
 
 def summary_table(results, out):

@@ -224,7 +224,7 @@ def cmd_campaign(cli, argv):
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override in every run")
     parallel_options(p)
     args = p.parse_args(argv)
-    from .campaign import run_many, summary_table
+    from .campaign import INTERRUPTED, NOT_RUN, run_many, summary_table
     paths = scenario_paths(args.scenarios)
     prepare_all(cli, paths, args.set)
     results = run_many(paths, args.out, args.jobs, args.set, args.quiet, args.scheduler)
@@ -232,6 +232,8 @@ def cmd_campaign(cli, argv):
     failed = [r for r in results if r.error]
     print(f"{len(results) - len(failed)} of {len(results)} runs finished; summary in {table}"
           + "".join(f"\n  {r.name}: {r.error}" for r in failed))
+    if any(r.error == NOT_RUN or r.error.startswith(INTERRUPTED) for r in failed):
+        return 130
     return 1 if failed else 0
 
 

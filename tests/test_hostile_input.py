@@ -200,3 +200,32 @@ def test_two_scenarios_named_alike_in_a_campaign_get_their_own_folders(fmus, tmp
     assert [Path(r.out_dir).name for r in results] == ["same", "same-2"] and not any(r.error for r in results)
     rows = [(Path(r.out_dir) / "results.csv").read_text().count("\n") for r in results]
     assert rows == [22, 32]
+
+
+def test_ctrl_c_on_a_campaign_keeps_what_finished_and_marks_the_rest(fmus, tmp_path):
+    """SIGINT to the campaign's process group, as a terminal sends it: the workers end their
+    runs, the summary is written with every finished run and the rest marked, exit 130."""
+    import csv
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+    out = tmp_path / "c"
+    child = subprocess.Popen([sys.executable, str(ROOT / "orchestrate.py"), "campaign",
+                              str(ROOT / "scenarios" / "robustness"), "--out", str(out), "--jobs", "2", "--quiet"],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    deadline = time.time() + 120
+    while time.time() < deadline and len(list(out.glob("*/metrics.json"))) < 3:
+        time.sleep(0.2)
+    os.killpg(child.pid, signal.SIGINT)
+    _, err = child.communicate(timeout=120)
+    assert child.returncode == 130, err
+    assert "Traceback" not in err, err
+    rows = list(csv.DictReader(open(out / "campaign.csv")))
+    assert len(rows) == 24
+    finished = [r for r in rows if not r["error"]]
+    rest = [r for r in rows if r["error"]]
+    assert len(finished) >= 2 and rest, rows
+    assert all(r["error"].startswith(("not run", "interrupted")) for r in rest), rest
+    assert all(r["position_error_max_m"] for r in finished)

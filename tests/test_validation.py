@@ -155,3 +155,17 @@ def test_a_controller_input_the_master_cannot_drive_is_refused_as_the_master_wou
     assert cli.main(["validate", str(c_fmus["Feedthrough"]), "--map", str(tmp_path / "map.yaml"),
                      "--out", str(tmp_path / "out"), "--quiet"]) == 2
     assert "eta[1] -> 'int_in' is Integer: only the same type is connected" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("kind, text, words", [
+    ("map", "ports:\n  eta: {variable: y, factor: .nan}\n", "ports.eta.factor = nan: expected a finite number"),
+    ("suite", "cases:\n  a: {scenario: VALIDATION/helix_nominal.yaml, timeout_s: -1}\n", "cases.a.timeout_s = -1"),
+    ("suite", "cases:\n  a: {scenario: /etc/passwd}\n", "/etc/passwd: a scenario is a YAML mapping"),
+])
+def test_a_bad_map_or_suite_is_bad_input_not_the_fmus_fault(fmus, third_party, tmp_path, capsys, kind, text, words):
+    f = tmp_path / f"{kind}.yaml"
+    f.write_text(text.replace("VALIDATION", str(VALIDATION)))
+    fmu = third_party["VendorController"] if kind == "map" else fmus["TDCController"]
+    assert cli.main(["validate", str(fmu), f"--{kind}", str(f), "--out", str(tmp_path / "out"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert words in err and "Traceback" not in err, err

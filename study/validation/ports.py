@@ -88,7 +88,8 @@ def load_map(path):
             if len(targets) > 1:  # vector shorthand: eta -> y means eta[i] -> y[i]
                 var = f"{var}[{n}]"
             pick = lambda v: v[n - 1] if isinstance(v, list) else v
-            ports[std] = Port(std, var, float(pick(s.get("factor", 1.0))), float(pick(s.get("offset", 0.0))))
+            ports[std] = Port(std, var, _number(pick(s.get("factor", 1.0)), f"{path}: ports.{key}.factor"),
+                              _number(pick(s.get("offset", 0.0)), f"{path}: ports.{key}.offset"))
     params = data.get("parameters") or {}
     if not isinstance(params, dict):
         raise BadInput(f"{path}: parameters: expected a mapping of the FMU's parameter names to values")
@@ -96,6 +97,13 @@ def load_map(path):
     if period is not None and not isinstance(period, str) and period is not False:
         raise BadInput(f"{path}: sample_period_parameter: expected the FMU's parameter name, or false")
     return ports, params, data.get("inertia_parameter"), period
+
+
+def _number(x, where):
+    """A finite number, or bad input naming where it was given."""
+    if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
+        raise BadInput(f"{where} = {x!r}: expected a finite number")
+    return float(x)
 
 
 def controller_spec(fmu, map_path=None):

@@ -65,13 +65,16 @@ def load_suite(path):
                 near = difflib.get_close_matches(k, list(CRITERIA), 1)
                 raise BadInput(f"{path}: cases.{name}.criteria.{k}: unknown criterion"
                                + (f" (did you mean '{near[0]}'?)" if near else f"; known: {', '.join(CRITERIA)}"))
-            if not isinstance(v, (int, float)) or isinstance(v, bool):
+            if not isinstance(v, (int, float)) or isinstance(v, bool) or math.isnan(v):
                 raise BadInput(f"{path}: cases.{name}.criteria.{k} = {v!r}: expected a number")
         scenario = (path.parent / c["scenario"]).resolve()
         if not scenario.exists():
             raise BadInput(f"{path}: cases.{name}.scenario: no file {scenario}")
+        timeout = c.get("timeout_s", defaults.get("timeout_s", 120.0))
+        if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not 0 < timeout < math.inf:
+            raise BadInput(f"{path}: cases.{name}.timeout_s = {timeout!r}: expected a positive number of seconds")
         cases.append(Case(name, scenario, list(c.get("set") or []), criteria, c.get("description", ""),
-                          float(c.get("timeout_s", defaults.get("timeout_s", 120.0))), _plant_step(scenario)))
+                          float(timeout), _plant_step(scenario)))
     return Suite(path, data.get("description", ""), cases)
 
 
