@@ -109,6 +109,17 @@ def test_a_misbehaving_controller_fails_with_the_reason_and_the_suite_completes(
     helix, step = report["cases"]
     assert not helix["passed"] and reason in helix["reason"], helix["reason"]
     assert step["passed"], step["reason"]  # the other case ran to its end regardless
+    ran_again = (tmp_path / "out" / "cases" / helix["name"] / "run2").exists()
+    assert ran_again == (mode != 3)  # a case that hung is not run a second time
+
+
+def test_the_timeout_is_a_multiple_of_what_the_reference_needs_with_a_floor(tmp_path):
+    from study.validation.suite import load_suite
+    for ref, expected in ((1.0, 60.0), (5.0, 100.0)):
+        (tmp_path / "s.yaml").write_text(f"defaults: {{reference_wall_time_s: {ref}}}\n"
+                                         f"cases:\n  a: {{scenario: {VALIDATION}/helix_nominal.yaml}}\n")
+        assert load_suite(tmp_path / "s.yaml").cases[0].timeout_s == expected
+
 
 
 @pytest.mark.parametrize("map_text, words", [

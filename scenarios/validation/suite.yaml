@@ -15,7 +15,8 @@ description: >-
   Reference plants (nominal, added mass and damping x0.5 and x1.5, current, sensor noise,
   initial error) on the paper's helix, and a step in each axis from rest.
 defaults:
-  timeout_s: 120               # a case still running after this is killed: it hangs
+  reference_wall_time_s: 1.0   # what our TDC needs per case here (0.4-1.0 s): a case still running
+                               # after 20 times that, and 60 s at least, is killed (it hangs)
   criteria:
     wall_time_max_s: 30        # TDC: 0.4-1.0 s per case here; 30 s leaves room for slow machines
     tau_force_max_N: 2000      # TDC needs at most 1020 N (y and z steps of 1 m); 2000 N: a thruster budget

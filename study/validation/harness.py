@@ -42,7 +42,6 @@ def validate(fmu, map_path=None, suite_path=None, sample_period=None, out=None, 
     out = Path(out or default_folder(fmu)).resolve()
     out.mkdir(parents=True, exist_ok=True)
     jobs = max(1, jobs or 2)
-    runs = [(case, k) for case in suite.cases for k in (1, 2)]  # twice: determinism
 
     def one(item):
         case, k = item
@@ -51,11 +50,13 @@ def validate(fmu, map_path=None, suite_path=None, sample_period=None, out=None, 
                      "sample_period_parameter": spec.sample_period_parameter}
         return run_in_sandbox(spec_json, out / "cases" / case.name / f"run{k}", case.timeout_s)
 
-    with ThreadPoolExecutor(jobs) as pool:
-        done = list(pool.map(one, runs))
+    with ThreadPoolExecutor(jobs) as pool:  # every case twice (determinism); a case that hung, once
+        first = list(pool.map(one, [(case, 1) for case in suite.cases]))
+        again = [c for c, (_, reason) in zip(suite.cases, first) if not (reason or "").startswith("timed out")]
+        second = dict(zip([c.name for c in again], pool.map(one, [(case, 2) for case in again])))
     results = []
-    for i, case in enumerate(suite.cases):
-        (s1, r1), (s2, r2) = done[2 * i], done[2 * i + 1]
+    for case, (s1, r1) in zip(suite.cases, first):
+        s2, r2 = second.get(case.name, ({}, "not run again: the first run timed out"))
         results.append(_judge(case, out / "cases" / case.name, s1, r1, s2, r2, sp))
         log(f"{'PASS' if results[-1]['passed'] else 'FAIL'}  {case.name}"
             + ("" if results[-1]["passed"] else f": {results[-1]['reason']}"))

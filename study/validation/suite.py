@@ -33,7 +33,7 @@ class Case:
     set: list = field(default_factory=list)
     criteria: dict = field(default_factory=dict)
     description: str = ""
-    timeout_s: float = 120.0
+    timeout_s: float = 60.0
     plant_step: float = None   # s: the reference plant's RK4 step, as the case's scenario sets it
 
 
@@ -70,12 +70,24 @@ def load_suite(path):
         scenario = (path.parent / c["scenario"]).resolve()
         if not scenario.exists():
             raise BadInput(f"{path}: cases.{name}.scenario: no file {scenario}")
-        timeout = c.get("timeout_s", defaults.get("timeout_s", 120.0))
+        timeout = c.get("timeout_s", defaults.get("timeout_s", _derived_timeout(defaults, path)))
         if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not 0 < timeout < math.inf:
             raise BadInput(f"{path}: cases.{name}.timeout_s = {timeout!r}: expected a positive number of seconds")
         cases.append(Case(name, scenario, list(c.get("set") or []), criteria, c.get("description", ""),
                           float(timeout), _plant_step(scenario)))
     return Suite(path, data.get("description", ""), cases)
+
+
+TIMEOUT_MULTIPLE, TIMEOUT_FLOOR = 20, 60.0  # s: a case is killed after 20 times what the reference needs, 60 s at least
+
+
+def _derived_timeout(defaults, path):
+    """The timeout of a case: TIMEOUT_MULTIPLE times the wall time the reference controller
+    needs (the suite's ``reference_wall_time_s``), at least TIMEOUT_FLOOR."""
+    ref = defaults.get("reference_wall_time_s", 0.0)
+    if isinstance(ref, bool) or not isinstance(ref, (int, float)) or not 0 <= ref < math.inf:
+        raise BadInput(f"{path}: defaults.reference_wall_time_s = {ref!r}: expected a number of seconds")
+    return max(TIMEOUT_FLOOR, TIMEOUT_MULTIPLE * ref)
 
 
 def _plant_step(scenario, name="plant"):
