@@ -165,12 +165,7 @@ def load(path, overrides=()):
 
 def _scenario_data(path, ssd):
     """The scenario form (scenario.py's data) of a SystemStructure.ssd."""
-    if not ssd.exists():
-        raise SSPError(f"{path}: no SystemStructure.ssd at the archive's root")
-    try:
-        root = ET.parse(ssd).getroot()
-    except ET.ParseError as e:
-        raise SSPError(f"{path}: SystemStructure.ssd is not valid XML: {e}")
+    root = _xml(ssd, f"{path}: SystemStructure.ssd", "at the archive's root")
     system = root.find(q("ssd:System"))
     if system is None:
         raise SSPError(f"{path}: SystemStructure.ssd has no ssd:System")
@@ -219,17 +214,22 @@ def _bindings(comp, ssd, where):
         prefix = binding.get("prefix", "")
         if binding.get("source"):
             ssv = _inside(ssd.parent, binding.get("source"), f"{where}: parameter binding source")
-            if not ssv.exists():
-                raise SSPError(f"{where}: parameter binding source {binding.get('source')} not found")
-            try:
-                pset = ET.parse(ssv).getroot()
-            except ET.ParseError as e:
-                raise SSPError(f"{where}: {binding.get('source')} is not valid XML: {e}")
+            pset = _xml(ssv, f"{where}: parameter binding source {binding.get('source')}")
         else:
             pset = binding.find(f"{q('ssd:ParameterValues')}/{q('ssv:ParameterSet')}")
         if pset is not None:
             values.update({prefix + k: v for k, v in _parameter_set(pset, where).items()})
     return values
+
+
+def _xml(path, what, place=""):
+    """The root element of an XML file of the archive, or an SSPError saying what is wrong."""
+    if not path.exists():
+        raise SSPError(f"{what}: not found{' ' + place if place else ''}")
+    try:
+        return ET.parse(path).getroot()
+    except ET.ParseError as e:
+        raise SSPError(f"{what}: not valid XML: {e}")
 
 
 def _number(text, what, kind=float):
