@@ -8,9 +8,10 @@ validation harness and campaigns all read runs through here).
 Files: ``results.csv`` (the FMI cross-check layout), ``results.mat`` (asked for),
 ``metrics.json``, ``scenario.resolved.yaml`` (the scenario after extends and --set, with
 provenance), ``plots/*.png`` (as asked: none; summary, the tracking errors; all, with the
-command and the path). Each file is written under a temporary name in the folder and
-renamed when complete, so a file there is always whole; the figures come last, after the
-results are safe. The default folder of a run is ``results/<name>`` under the current
+command and the path). The files are written under temporary names in the folder and
+renamed together once all are complete, so the folder holds one run's files or, if one
+cannot be written (a full disk), what it held before; the figures are drawn apart
+(plots.Painter), each renamed into place when complete. The default folder of a run is ``results/<name>`` under the current
 directory (``DEFAULT_ROOT``), for every command.
 """
 import hashlib
@@ -24,7 +25,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from .errors import BadInput
+from .errors import BadInput, RunFailure
 from .metrics import tracking_errors
 from .observer import write_csv, write_mat
 
@@ -36,18 +37,28 @@ def default_folder(name):
     return DEFAULT_ROOT / name
 
 
-def _atomic(path, write):
-    """write(temporary path), then rename it to path."""
-    tmp = path.with_name(f".{path.name}.partial")
-    try:
+class _Staged:
+    """Files written under temporary names, renamed into place together once all are
+    complete; if one cannot be written (a full disk), none is, and the folder is as it was."""
+
+    def __init__(self, folder):
+        self.folder, self.files = folder, []
+
+    def write(self, name, write):
+        tmp = self.folder / f".{name}.partial"
+        self.files.append((tmp, self.folder / name))
         write(tmp)
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
 
+    def text(self, name, text):
+        self.write(name, lambda p: p.write_text(text))
 
-def _write_text(path, text):
-    _atomic(path, lambda p: p.write_text(text))
+    def discard(self):
+        for tmp, _ in self.files:
+            tmp.unlink(missing_ok=True)
+
+    def commit(self):
+        for tmp, final in self.files:
+            os.replace(tmp, final)
 
 
 @dataclass
@@ -133,11 +144,18 @@ class RunFolder:
             (out / "plots").mkdir(exist_ok=True)
         if painter:
             painter.draw(jobs)
-        _atomic(out / "results.csv", lambda p: write_csv(p, result.series))
-        if mat:
-            _atomic(out / "results.mat", lambda p: write_mat(p, result.series))
-        _write_text(out / "metrics.json", json.dumps(result.metrics, indent=2) + "\n")
-        _write_text(out / "scenario.resolved.yaml", resolved_yaml(resolved, result.wall_time))
+        staged = _Staged(out)
+        try:
+            staged.write("results.csv", lambda p: write_csv(p, result.series))
+            if mat:
+                staged.write("results.mat", lambda p: write_mat(p, result.series))
+            staged.text("metrics.json", json.dumps(result.metrics, indent=2) + "\n")
+            staged.text("scenario.resolved.yaml", resolved_yaml(resolved, result.wall_time))
+        except OSError as e:
+            staged.discard()
+            raise RunFailure(f"{out}: cannot write the run's files: {e.strerror or e}; nothing of this run was "
+                             f"written, and what the folder held is as it was")
+        staged.commit()
         if painter:
             return painter.wait()
         from . import plots as fig

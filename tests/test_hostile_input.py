@@ -229,3 +229,28 @@ def test_ctrl_c_on_a_campaign_keeps_what_finished_and_marks_the_rest(fmus, tmp_p
     assert len(finished) >= 2 and rest, rows
     assert all(r["error"].startswith(("not run", "interrupted")) for r in rest), rest
     assert all(r["position_error_max_m"] for r in finished)
+
+
+def test_a_full_disk_is_one_line_and_leaves_the_earlier_result(fmus, tmp_path, capsys, monkeypatch):
+    """The disk fills up while metrics.json is written: exit 1, one line, no partial file,
+    and the complete earlier result (results.csv and metrics.json) as it was."""
+    import errno
+    from orchestration import runfolder
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "results.csv").write_text("the earlier run\n")
+    (out / "metrics.json").write_text("{}\n")
+    real = runfolder._Staged.text
+
+    def full(self, name, text):
+        if name == "metrics.json":
+            raise OSError(errno.ENOSPC, "No space left on device")
+        real(self, name, text)
+
+    monkeypatch.setattr(runfolder._Staged, "text", full)
+    p = tmp_path / "s.yaml"
+    p.write_text(f"extends: {BASE}\nstop_time: 0.2\n")
+    err = one_line_error(capsys, [str(p), "--out", str(out)], code=1)
+    assert "No space left on device" in err and "as it was" in err
+    assert sorted(f.name for f in out.iterdir()) == ["metrics.json", "results.csv"]
+    assert (out / "results.csv").read_text() == "the earlier run\n" and (out / "metrics.json").read_text() == "{}\n"
