@@ -125,7 +125,6 @@ class Execution:
         self.start_time, self.step, self.n_steps = start_time, step, n_steps
         self.algorithm = algorithm
         self.components = {}
-        self.connections = []
         self.observers = []
         self.stops = []  # (component, time) of FMUs that asked to end the simulation
 
@@ -139,7 +138,6 @@ class Execution:
 
     def connect(self, src, src_var, dst, dst_var, factor=1.0, offset=0.0):
         self.components[dst].add_link(self.components[src], src_var, dst_var, factor, offset)
-        self.connections.append((src, src_var, dst, dst_var, factor, offset))
 
     def add_observer(self, observer):
         self.observers.append(observer)
