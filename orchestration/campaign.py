@@ -96,9 +96,13 @@ def run_many(paths, out_root, jobs=None, overrides=(), quiet=False, scheduler=No
 
 def _ignore_sigint():
     """A worker between runs ignores Ctrl-C (its run in progress ends cleanly on it, run.py),
-    so that the pool stays whole while the parent stops the campaign."""
+    so that the pool stays whole while the parent stops the campaign. It leaves, when the
+    pool ends it, as fmi.exit_process does."""
+    import atexit
     import signal
+    from .fmi import leave_now
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    atexit.register(leave_now, 0)
 
 
 def unique_folders(paths, overrides=()):

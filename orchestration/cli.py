@@ -257,4 +257,5 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    from .fmi import exit_process
+    exit_process(main())

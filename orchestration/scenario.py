@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from . import archive
 from .errors import BadInput
 from .fmi import arrays
 
@@ -491,6 +492,10 @@ def _components(comps, n, where):
         path = Path(str(comp["fmu"]))
         if not path.exists():
             raise ScenarioError(f"{w}: components.{cname}.fmu: no FMU file {path}")
+        try:
+            archive.check(path, "FMU")
+        except BadInput as e:
+            raise ScenarioError(f"{w}: components.{cname}.fmu: {e}")
         try:
             md = read_model_description(str(path))
         except Exception as e:

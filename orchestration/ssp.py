@@ -20,6 +20,7 @@ import zipfile
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
+from . import archive
 from .errors import BadInput
 
 NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
@@ -140,11 +141,9 @@ def load(path, overrides=()):
     workdir = None
     try:
         if path.suffix == ".ssp":
-            if not zipfile.is_zipfile(path):
-                raise SSPError(f"{path}: not an SSP archive (a zip file)")
             from .fmi import work_folder
             workdir = tempfile.mkdtemp(prefix="ssp_", dir=work_folder())
-            _unpack(path, workdir)
+            archive.unpack(path, workdir, "SSP archive")
             ssd = Path(workdir) / "SystemStructure.ssd"
         else:
             ssd = path
@@ -251,19 +250,6 @@ def _inside(base, relative, what):
     return target
 
 
-def _unpack(path, folder):
-    """The archive into ``folder``, refusing what would flood the disk (a zip bomb)."""
-    with zipfile.ZipFile(path) as z:
-        members = z.infolist()
-        if len(members) > MAX_MEMBERS:
-            raise SSPError(f"{path}: {len(members)} files; an SSP archive holds at most {MAX_MEMBERS}")
-        size = sum(m.file_size for m in members)
-        if size > MAX_UNPACKED:
-            raise SSPError(f"{path}: unpacks to {size} bytes; at most {MAX_UNPACKED} ({MAX_UNPACKED >> 30} GiB)")
-        z.extractall(folder)
-
-
-MAX_MEMBERS, MAX_UNPACKED = 10_000, 1 << 30
 
 
 def _experiment(root, data, path):

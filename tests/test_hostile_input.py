@@ -112,9 +112,8 @@ def test_a_hostile_ssp_is_one_clear_line_and_leaves_nothing_behind(fmus, tmp_pat
 
 
 def test_an_ssp_that_unpacks_too_large_is_refused(fmus, tmp_path, capsys, monkeypatch):
-    from orchestration import ssp as ssp_module
-    monkeypatch.setattr(ssp_module, "MAX_UNPACKED", 10_000)
     ssp = _ssp(tmp_path, fmus, lambda t: t)
+    monkeypatch.setenv("TDC_COSIM_MAX_UNPACKED_BYTES", "10000")
     capsys.readouterr()
     assert "unpacks to" in one_line_error(capsys, [str(ssp), "--out", str(tmp_path / "out")])
 
@@ -254,3 +253,73 @@ def test_a_full_disk_is_one_line_and_leaves_the_earlier_result(fmus, tmp_path, c
     assert "No space left on device" in err and "as it was" in err
     assert sorted(f.name for f in out.iterdir()) == ["metrics.json", "results.csv"]
     assert (out / "results.csv").read_text() == "the earlier run\n" and (out / "metrics.json").read_text() == "{}\n"
+
+
+def _hostile_fmu(tmp_path, good, name, data=b"x", mode=None):
+    """A copy of the FMU ``good`` with one more member ``name`` (a symbolic link when
+    ``mode`` says so), as a hostile or broken exporter would write it."""
+    import zipfile
+    out = tmp_path / "Hostile.fmu"
+    with zipfile.ZipFile(good) as src, zipfile.ZipFile(out, "w") as dst:
+        for info in src.infolist():
+            dst.writestr(info, src.read(info))
+        info = zipfile.ZipInfo(name)
+        if mode is not None:
+            info.external_attr = mode << 16
+        dst.writestr(info, data)
+    return out
+
+
+@pytest.mark.parametrize("member, mode, words", [
+    ("/tmp/owned.txt", None, "member '/tmp/owned.txt' is an absolute path"),
+    ("resources/../../owned.txt", None, "climbing out of the archive"),
+    ("resources/etc", 0o120777, "member 'resources/etc' is a symbolic link"),
+    ("C:/x.txt", None, "drive letter"),
+])
+def test_an_fmu_with_a_hostile_member_is_one_clear_line(fmus, tmp_path, capsys, member, mode, words):
+    bad = _hostile_fmu(tmp_path, fmus["TDCController"], member, b"/etc", mode)
+    (tmp_path / "s.yaml").write_text(f"extends: {BASE}\ncomponents:\n  controller: {{fmu: {bad}}}\n")
+    err = one_line_error(capsys, [str(tmp_path / "s.yaml"), "--out", str(tmp_path / "out")])
+    assert words in err and "Hostile.fmu" in err and "components.controller.fmu" in err, err
+    assert not Path("/tmp/owned.txt").exists()
+
+
+def test_an_fmu_that_unpacks_too_large_is_refused_before_and_while_unpacking(fmus, tmp_path, monkeypatch):
+    """Declared sizes are checked before anything is written; a member whose header lies
+    about its size is stopped by the byte budget while unpacking."""
+    import zipfile
+    from orchestration import archive
+    from orchestration.errors import BadInput
+    bomb = _hostile_fmu(tmp_path, fmus["TDCController"], "resources/zeros.bin", bytes(3 << 20))
+    monkeypatch.setenv("TDC_COSIM_MAX_UNPACKED_BYTES", str(2 << 20))
+    with pytest.raises(BadInput, match=r"Hostile.fmu: unpacks to \d+ bytes; an FMU may unpack to at most 2097152"):
+        archive.check(bomb, "FMU")
+    # the same bytes under a header that claims 10 bytes: only the running count can tell
+    liar = tmp_path / "Liar.fmu"
+    with zipfile.ZipFile(liar, "w", zipfile.ZIP_STORED) as z:
+        z.writestr("big.bin", bytes(3 << 20))
+    raw = bytearray(liar.read_bytes())
+    size = (3 << 20).to_bytes(4, "little")
+    for at in (i for i in range(len(raw) - 3) if raw[i:i + 4] == size):  # local and central headers
+        raw[at:at + 4] = (10).to_bytes(4, "little")
+    liar.write_bytes(bytes(raw))
+    monkeypatch.setenv("TDC_COSIM_MAX_UNPACKED_BYTES", str(1 << 20))
+    with pytest.raises(BadInput, match="damaged|more bytes than its headers say"):
+        archive.unpack(liar, tmp_path / "into", "FMU")
+    monkeypatch.setenv("TDC_COSIM_MAX_MEMBERS", "3")
+    with pytest.raises(BadInput, match="files; an FMU may hold at most 3"):
+        archive.check(bomb, "FMU")
+
+
+def test_a_complete_run_exits_0_after_its_fmus_are_unloaded(fmus, tmp_path):
+    """pythonfmu's binaries read freed memory in their exit handler (glibc then aborts:
+    'corrupted double-linked list', exit 134, seen on every 2 s helix run): the master
+    leaves without the C libraries' exit handlers, after its own."""
+    import subprocess
+    import sys
+    for _ in range(3):
+        done = subprocess.run([sys.executable, str(ROOT / "orchestrate.py"), str(ROOT / "scenarios" / "paper" /
+                               "helix_lambda0.01.yaml"), "--quiet", "--plots", "none", "--set", "stop_time=2",
+                               "--out", str(tmp_path / "out")], capture_output=True, text=True, timeout=120)
+        assert done.returncode == 0 and not done.stderr, done.stderr
+    assert (tmp_path / "out" / "results.csv").read_text().count("\n") == 202  # header and t = 0 .. 2 s

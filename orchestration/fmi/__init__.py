@@ -19,8 +19,9 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-from fmpy import extract, read_model_description
+from fmpy import read_model_description
 
+from .. import archive
 from ..errors import BadInput, RunFailure
 from . import arrays
 
@@ -150,7 +151,11 @@ class BaseSlave:
         self.log = collections.deque(maxlen=200)
         self.on_log = on_log
         self._dir = tempfile.mkdtemp(prefix=f"fmu_{name}_", dir=work_folder())
-        self.unzipdir = extract(str(path), unzipdir=self._dir)
+        try:
+            self.unzipdir = str(archive.unpack(path, self._dir, "FMU"))
+        except BaseException:
+            shutil.rmtree(self._dir, ignore_errors=True)
+            raise
         self.time = None
         self.stop_time = None  # set when the FMU asks to stop: its last successful time
         self.errors_logged = 0  # messages of status error or fatal the FMU logged
@@ -225,6 +230,29 @@ def work_folder():
         mine.mkdir(exist_ok=True)
         atexit.register(shutil.rmtree, mine, True)
     return mine
+
+
+def exit_process(code=0):
+    """End the process as sys.exit would, but without the C libraries' exit handlers.
+    pythonfmu's binaries finalize at exit reading memory the C++ runtime has already freed
+    (seen: 'corrupted double-linked list', exit 134, after a complete run with the paper's
+    FMUs loaded; valgrind names finalizePythonInterpreter). Python's atexit handlers run and
+    the streams are flushed first, so nothing of ours is skipped."""
+    atexit._run_exitfuncs()
+    leave_now(code)
+
+
+def leave_now(code=0):
+    """The end of exit_process, without the atexit handlers: a campaign worker registers it
+    when it starts, so that the handlers registered later (its work folder's removal) run
+    first and the C libraries' do not run at all."""
+    import sys
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):
+            pass
+    os._exit(code if isinstance(code, int) else 1)
 
 
 def load(path, name, on_log=None, interface="co-simulation", solver=None, shapes=None, model_description=None):

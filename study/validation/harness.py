@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from fmus import build
-from orchestration import plots
+from orchestration import archive, plots
 from orchestration.errors import BadInput
 from orchestration.runfolder import DEFAULT_ROOT, RunFolder
 
@@ -32,6 +32,7 @@ def validate(fmu, map_path=None, suite_path=None, sample_period=None, out=None, 
     build.build()  # the reference plants, the suite's other FMUs and ours, before anything reads them
     if not fmu.exists():
         raise BadInput(f"{fmu}: no such FMU file")
+    archive.check(fmu, "FMU")  # before anything unpacks or parses it
     spec = controller_spec(fmu, map_path)
     suite = load_suite(suite_path or DEFAULT_SUITE)
     sp = float(sample_period) if sample_period is not None else default_sample_period(fmu)

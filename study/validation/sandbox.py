@@ -84,8 +84,10 @@ def child(spec_file):
 
 
 if __name__ == "__main__":
+    from orchestration.fmi import exit_process
     try:
         child(sys.argv[1])
     except Exception as e:  # bad scenario or harness bug: say it, exit non-zero
         print(f"{type(e).__name__}: {e}", file=sys.stderr)
-        sys.exit(3)
+        exit_process(3)
+    exit_process(0)
