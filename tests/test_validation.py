@@ -113,6 +113,36 @@ def test_a_misbehaving_controller_fails_with_the_reason_and_the_suite_completes(
     assert ran_again == (mode != 3)  # a case that hung is not run a second time
 
 
+@pytest.mark.parametrize("mode", [5, 6, 7, 8])
+def test_a_hostile_controller_is_contained_and_reported(fmus, third_party, tmp_path, mode):
+    """Issue 12, findings 14-16: a controller that starts a setsid daemon and a forked child
+    (5), floods stdout with 1.5 GiB (6), kills its parent and everything it can see (7), or
+    ends the process (8). The suite completes with a report, each failure says why, and no
+    process of the controller's outlives its case (their command lines carry the case's
+    temporary folder, under tmp_path)."""
+    import resource
+    from test_sandbox import _alive_with
+    suite = tmp_path / "suite.yaml"
+    suite.write_text(MISBEHAVING_SUITE.replace("VALIDATION", str(VALIDATION)))
+    (tmp_path / "map.yaml").write_text(f"parameters: {{mode: {mode}}}\n")
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    report, code = validate(third_party["Misbehaving"], tmp_path / "map.yaml", suite, out=tmp_path / "out", jobs=2,
+                            log=lambda *a: None)
+    assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - rss < 200_000  # kB: the flood stayed on disk
+    assert not _alive_with(str(tmp_path))
+    helix, step = report["cases"]
+    assert step["passed"], step["reason"]
+    assert (tmp_path / "out" / "report.md").exists()
+    finished = {c["name"]: c["passed"] for c in helix["criteria"]}["finished"]
+    if mode in (5, 7):  # contained: the case runs to its end, and not into the timeout
+        assert finished and "timed out" not in (helix["reason"] or ""), helix["reason"]
+    elif mode == 6:
+        assert "the FMU wrote more than the 256 MiB a file may hold to stdout.log" in helix["reason"], helix["reason"]
+        assert (tmp_path / "out" / "cases" / "helix_short" / "run1" / "stdout.log").stat().st_size == 256 << 20
+    else:
+        assert "ended (exit code 0) before the case did" in helix["reason"], helix["reason"]
+
+
 def test_the_timeout_is_a_multiple_of_what_the_reference_needs_with_a_floor(tmp_path):
     from study.validation.suite import load_suite
     for ref, expected in ((1.0, 60.0), (5.0, 100.0)):

@@ -1,19 +1,17 @@
-"""One case in its own process: a controller that crashes (a segfault in its binary),
-hangs or leaks takes down only that process. The parent keeps a timeout and a memory
-limit on it and reads what it left: case.json, results.csv, fmu.log (written line by
-line, so a crash leaves the FMU's last words).
+"""One case in its own sandbox (orchestration/sandbox.py): a controller that crashes (a
+segfault in its binary), hangs, leaks, floods its output, forks daemons or ends the process
+takes down only its sandbox. The parent reads what the case left: case.json, results.csv,
+fmu.log (written line by line, so a crash leaves the FMU's last words), stderr.log.
 
     python -m study.validation.sandbox SPEC.json     (the child's side)
 """
 import json
-import os
-import signal
-import subprocess
 import sys
-import time
 from pathlib import Path
 
-MEMORY_LIMIT = 8 * 2 ** 30  # bytes of address space for one case
+from orchestration.sandbox import Sandbox
+
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def run_in_sandbox(spec, out_dir, timeout):
@@ -23,40 +21,34 @@ def run_in_sandbox(spec, out_dir, timeout):
     (out_dir / "spec.json").write_text(json.dumps(spec, indent=1))
     for f in ("case.json", "results.csv", "metrics.json", "fmu.log"):
         (out_dir / f).unlink(missing_ok=True)
-
-    def limit():
-        import resource
-        resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT, MEMORY_LIMIT))
-
-    t0 = time.perf_counter()
-    proc = subprocess.Popen([sys.executable, "-m", "study.validation.sandbox", str(out_dir / "spec.json")],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True,
-                            preexec_fn=limit if os.name == "posix" else None,
-                            cwd=str(Path(__file__).resolve().parents[2]))
-    try:
-        _, err = proc.communicate(timeout=timeout)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.communicate()
-        return {"wall_time_s": time.perf_counter() - t0}, f"timed out after {timeout:g} s (the FMU hangs?){_log_tail(out_dir)}"
-    wall = time.perf_counter() - t0
-    status = json.loads((out_dir / "case.json").read_text()) if (out_dir / "case.json").exists() else {}
-    status.setdefault("wall_time_s", wall)
-    if proc.returncode < 0:
-        name = signal.Signals(-proc.returncode).name
-        return status, f"the case process crashed: killed by signal {name} ({-proc.returncode}){_log_tail(out_dir)}"
-    if proc.returncode != 0 and not status.get("error"):
-        tail = " | ".join(err.decode(errors="replace").strip().splitlines()[-3:])
-        return status, f"the case process failed (exit code {proc.returncode}): {tail}{_log_tail(out_dir)}"
-    return status, status.get("error")
+    outcome = Sandbox(out_dir).run([sys.executable, "-m", "study.validation.sandbox", str(out_dir / "spec.json")],
+                                   timeout=timeout, cwd=ROOT)
+    case = out_dir / "case.json"
+    status = json.loads(case.read_text()) if case.exists() else {}
+    status.setdefault("wall_time_s", outcome.wall_time_s)
+    reason = _reason(outcome, status, case.exists())
+    full = outcome.full_logs()
+    if full:  # an output flood: say so, whatever else happened
+        flood = f"the FMU wrote more than the {outcome.limits.file_bytes >> 20} MiB a file may hold to {', '.join(full)}"
+        reason = f"{reason}; {flood}" if reason else flood
+    return status, reason
 
 
-def _log_tail(out_dir, n=5):
-    log = Path(out_dir) / "fmu.log"
-    if not log.exists():
-        return ""
-    lines = [l for l in log.read_text(errors="replace").splitlines() if l.strip()]
-    return ("; the FMU logged: " + " | ".join(lines[-n:])) if lines else ""
+def _reason(outcome, status, finished):
+    if outcome.timed_out:
+        return f"{outcome.reason()} (the FMU hangs?){_logged(outcome)}"
+    if outcome.returncode < 0:
+        return f"the case process crashed: {outcome.reason()}{_logged(outcome)}"
+    if outcome.returncode != 0 and not status.get("error"):
+        return f"the case process failed ({outcome.reason()}): {outcome.tail()}{_logged(outcome)}"
+    if not finished:
+        return f"the case process ended (exit code 0) before the case did: the FMU ended the process?{_logged(outcome)}"
+    return status.get("error")
+
+
+def _logged(outcome):
+    tail = outcome.tail("fmu.log", 5)
+    return f"; the FMU logged: {tail}" if tail else ""
 
 
 def child(spec_file):
