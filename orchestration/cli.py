@@ -53,9 +53,10 @@ class Progress:
 class Cli:
     """The generic commands, plus ``commands`` ({name: (function(cli, argv), usage, help)})."""
 
-    def __init__(self, commands=None, prepare=None):
+    def __init__(self, commands=None, prepare=None, entry=None):
         self.extra = dict(commands or {})
         self.prepare = prepare or (lambda scenario: None)
+        self.entry = entry or [sys.executable, "-m", "orchestration.cli"]  # this CLI in a new process
         self.commands = {"run": cmd_run, "describe": cmd_describe, "campaign": cmd_campaign,
                          "export-ssp": cmd_export_ssp, **{k: v[0] for k, v in self.extra.items()}}
 
@@ -63,11 +64,13 @@ class Cli:
         return USAGE.format(extra_usage="".join(f"       {u}\n" for _, u, _ in self.extra.values()),
                             extra_help="".join(f"  {name:<14}  {h}\n" for name, (_, _, h) in self.extra.items()))
 
-    def load(self, path, overrides=()):
-        """A scenario (YAML, or an SSP archive), prepared, resolved: (Scenario, Resolved)."""
+    def load(self, path, overrides=(), outside_sources=False):
+        """A scenario (YAML, or an SSP archive), prepared, resolved: (Scenario, Resolved);
+        ``outside_sources``: an SSP may name files outside itself."""
         from . import ssp
         from .scenario import load, resolve
-        scenario = ssp.load(path, overrides) if Path(path).suffix in (".ssp", ".ssd") else load(path, overrides)
+        scenario = ssp.load(path, overrides, outside_sources) if Path(path).suffix in (".ssp", ".ssd") \
+            else load(path, overrides)
         try:
             self.prepare(scenario)
             return scenario, resolve(scenario)
@@ -107,15 +110,44 @@ def _run_parser():
                         "(also the command and the path)")
     p.add_argument("--no-plots", dest="plots", action="store_const", const="none", help="the same as --plots none")
     p.add_argument("--quiet", action="store_true", help="no progress bar, no summary table")
+    p.add_argument("--ssp-outside-sources", action="store_true",
+                   help="let an SSP name FMUs and parameter files outside itself (refused by default)")
+    p.add_argument("--isolate", action="store_true",
+                   help="run in a sandbox that may write only the run folder, with no network (docs/security.md)")
     p.add_argument("--debug", action="store_true", help="show tracebacks")
     return p
 
 
 def cmd_run(cli, argv):
     args = _run_parser().parse_args(argv)
-    scenario, resolved = cli.load(args.scenario, args.set)
+    scenario, resolved = cli.load(args.scenario, args.set, args.ssp_outside_sources)  # bad input: here, unsandboxed
     with scenario:
-        return execute(resolved, Path(args.out or default_folder(resolved.name)), args)
+        out = Path(args.out or default_folder(resolved.name))
+        if args.isolate:
+            return run_isolated(cli, [a for a in argv if a != "--isolate"], out)
+        return execute(resolved, out, args)
+
+
+def run_isolated(cli, argv, out):
+    """The same run in a new process in a sandbox (orchestration/sandbox.py) that may write
+    only the run folder; its output is shown when it ends, its exit code is ours."""
+    import tempfile
+    from .fmi import work_folder
+    from .sandbox import Sandbox
+    out = out.resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    box = Sandbox(tempfile.mkdtemp(prefix="isolate_", dir=work_folder()), writable=[out])
+    try:
+        outcome = box.run(cli.entry + ["run", *argv], cwd=Path.cwd())
+        for name, stream in (("stdout.log", sys.stdout), ("stderr.log", sys.stderr)):
+            stream.write((box.folder / name).read_text(errors="replace"))
+        if outcome.returncode < 0:
+            print(f"error: the sandboxed run was {outcome.reason()}", file=sys.stderr)
+            return 1
+        return outcome.returncode
+    finally:
+        import shutil
+        shutil.rmtree(box.folder, ignore_errors=True)
 
 
 def execute(resolved, out, args):

@@ -147,12 +147,13 @@ def _limit(limits, timeout, cgroup):
     return apply
 
 
-def _bwrap(folder, cwd):
+def _bwrap(writable, cwd):
+    binds = [a for w in writable for a in ("--bind", str(w), str(w))]
     return ["bwrap", "--unshare-all", "--die-with-parent", "--new-session", "--ro-bind", "/", "/",
-            "--dev", "/dev", "--proc", "/proc", "--bind", str(folder), str(folder), "--chdir", str(cwd), "--"]
+            "--dev", "/dev", "--proc", "/proc", *binds, "--chdir", str(cwd), "--"]
 
 
-def _unshare(folder, cwd):
+def _unshare(writable, cwd):
     user = [] if os.geteuid() == 0 else ["--map-root-user"]
     return ["unshare", *user, "--pid", "--fork", "--kill-child", "--net", "--mount-proc", "--", "setsid"]
 
@@ -169,7 +170,7 @@ def layer(wanted="auto"):
         if shutil.which(name) is None:
             continue
         try:
-            ok = subprocess.run(PREFIXES[name](probe, probe) + ["true"], capture_output=True, timeout=30).returncode == 0
+            ok = subprocess.run(PREFIXES[name]([probe], probe) + ["true"], capture_output=True, timeout=30).returncode == 0
         except (OSError, subprocess.SubprocessError):
             ok = False
         if ok:
@@ -178,10 +179,14 @@ def layer(wanted="auto"):
 
 
 class Sandbox:
-    def __init__(self, folder, limits=None, namespaces="auto"):
+    """``folder``: its logs, its temporary folder, and what it may write; ``writable``: more
+    folders it may write; ``namespaces``: 'auto', 'bwrap', 'unshare' or 'none'."""
+
+    def __init__(self, folder, limits=None, namespaces="auto", writable=()):
         self.folder = Path(folder).resolve()
         self.limits = limits or Limits()
         self.namespaces = namespaces
+        self.writable = [self.folder] + [Path(w).resolve() for w in writable]
 
     def run(self, argv, timeout=None, cwd=None, env=None):
         """Run ``argv`` in the sandbox until it ends or ``timeout`` s pass; its stdout and
@@ -192,7 +197,7 @@ class Sandbox:
         env = dict(os.environ if env is None else env, TMPDIR=str(tmp))
         cwd = Path(cwd or self.folder).resolve()
         name = layer(self.namespaces)
-        prefix = PREFIXES[name](self.folder, cwd) if name != "none" else []
+        prefix = PREFIXES[name](self.writable, cwd) if name != "none" else []
         cgroup = PidsCgroup.make(self.limits.processes)
         t0 = time.perf_counter()
         try:

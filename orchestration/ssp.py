@@ -133,7 +133,7 @@ def _parameter_set(pset, where):
     return {} if params is None else {p.get("name"): _ssv_value(p, where) for p in params.findall(q("ssv:Parameter"))}
 
 
-def load(path, overrides=()):
+def load(path, overrides=(), outside_sources=False):
     """An SSP archive (or an unpacked SystemStructure.ssd) as a scenario; an archive's
     FMUs are unpacked into the scenario's ``workdir`` (removed by its ``close()``)."""
     from .scenario import Scenario, Source, check_schema, apply_set
@@ -147,7 +147,7 @@ def load(path, overrides=()):
             ssd = Path(workdir) / "SystemStructure.ssd"
         else:
             ssd = path
-        data = _scenario_data(path, ssd)
+        data = _scenario_data(path, ssd, outside_sources)
         for item in overrides:
             apply_set(data, item)
         for key, what in (("step", "no step size (no osp:FixedStepAlgorithm annotation): give --set step=H"),
@@ -162,7 +162,7 @@ def load(path, overrides=()):
     return Scenario(data, Source(), path, workdir)
 
 
-def _scenario_data(path, ssd):
+def _scenario_data(path, ssd, outside=False):
     """The scenario form (scenario.py's data) of a SystemStructure.ssd."""
     root = _xml(ssd, f"{path}: SystemStructure.ssd", "at the archive's root")
     system = root.find(q("ssd:System"))
@@ -181,8 +181,8 @@ def _scenario_data(path, ssd):
             hint = ann.find(q("osp:StepSizeHint")) if ann.get("type") == OSP else None
             if hint is not None:
                 hints[name] = _number(hint.get("value"), f"{where}: osp:StepSizeHint value")
-        data["components"][name] = {"fmu": str(_inside(ssd.parent, source, f"{where}: source")),
-                                    "parameters": _bindings(comp, ssd, where)}
+        data["components"][name] = {"fmu": str(_inside(ssd.parent, source, f"{where}: source", outside)),
+                                    "parameters": _bindings(comp, ssd, where, outside)}
     for c in system.find(q("ssd:Connections")) or []:
         lt = c.find(q("ssc:LinearTransformation"))
         conn = {"from": f"{c.get('startElement')}.{c.get('startConnector')}",
@@ -204,7 +204,7 @@ def _scenario_data(path, ssd):
     return data
 
 
-def _bindings(comp, ssd, where):
+def _bindings(comp, ssd, where, outside):
     """A component's parameter bindings, inline or from a separate .ssv file."""
     values = {}
     for binding in comp.findall(f"{q('ssd:ParameterBindings')}/{q('ssd:ParameterBinding')}"):
@@ -212,7 +212,7 @@ def _bindings(comp, ssd, where):
             raise SSPError(f"{where}: ssd:ParameterMapping is not supported; bind the FMU's own names")
         prefix = binding.get("prefix", "")
         if binding.get("source"):
-            ssv = _inside(ssd.parent, binding.get("source"), f"{where}: parameter binding source")
+            ssv = _inside(ssd.parent, binding.get("source"), f"{where}: parameter binding source", outside)
             pset = _xml(ssv, f"{where}: parameter binding source {binding.get('source')}")
         else:
             pset = binding.find(f"{q('ssd:ParameterValues')}/{q('ssv:ParameterSet')}")
@@ -242,11 +242,13 @@ def _number(text, what, kind=float):
     return value
 
 
-def _inside(base, relative, what):
-    """``relative`` under the folder ``base``, or an SSPError: an SSP refers only to its own files."""
+def _inside(base, relative, what, outside=False):
+    """``relative`` under the folder ``base``, or an SSPError: an SSP refers only to its own
+    files, unless the user allowed others (``outside``, --ssp-outside-sources)."""
     target = (base / str(relative)).resolve()
-    if not target.is_relative_to(base.resolve()):
-        raise SSPError(f"{what} {relative!r} points outside the archive; an SSP's files are its own")
+    if not outside and not target.is_relative_to(base.resolve()):
+        raise SSPError(f"{what} {relative!r} points outside the archive; an SSP's files are its own "
+                       "(--ssp-outside-sources allows it)")
     return target
 
 

@@ -9,6 +9,8 @@ from pathlib import Path
 from orchestration.cli import Cli, parallel_options
 from orchestration.errors import BadInput
 
+ROOT = Path(__file__).resolve().parents[1]
+
 
 def prepare(scenario):
     """Our FMUs that the scenario names, built when missing or stale."""
@@ -76,7 +78,7 @@ COMMANDS = {
 
 
 def main(argv=None):
-    return Cli(COMMANDS, prepare).main(argv)
+    return Cli(COMMANDS, prepare, [sys.executable, str(ROOT / "orchestrate.py")]).main(argv)
 
 
 if __name__ == "__main__":

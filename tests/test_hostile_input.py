@@ -323,3 +323,15 @@ def test_a_complete_run_exits_0_after_its_fmus_are_unloaded(fmus, tmp_path):
                                "--out", str(tmp_path / "out")], capture_output=True, text=True, timeout=120)
         assert done.returncode == 0 and not done.stderr, done.stderr
     assert (tmp_path / "out" / "results.csv").read_text().count("\n") == 202  # header and t = 0 .. 2 s
+
+
+def test_an_ssp_names_outside_files_only_when_the_user_allows_it(fmus, tmp_path, capsys):
+    """source="/abs/X.fmu" runs an FMU from outside the archive: refused, unless the user
+    says --ssp-outside-sources; then it runs that very file."""
+    build = fmus["TDCController"].parent
+    ssp = _ssp(tmp_path, fmus, lambda t: t.replace('source="resources/', f'source="{build}/'))
+    capsys.readouterr()
+    assert "(--ssp-outside-sources allows it)" in one_line_error(capsys, [str(ssp), "--out", str(tmp_path / "a")])
+    assert cli.main([str(ssp), "--ssp-outside-sources", "--out", str(tmp_path / "b"), "--quiet", "--plots", "none"]) == 0
+    resolved = (tmp_path / "b" / "scenario.resolved.yaml").read_text()
+    assert f"{build}/TDCController.fmu" in resolved

@@ -148,3 +148,23 @@ def test_inside_a_namespace_the_caller_cannot_be_signalled(tmp_path, ns):
         assert out.returncode == 0 and "alive" in (tmp_path / "box" / "stdout.log").read_text()
     finally:
         sleeper.kill()
+
+
+def test_an_isolated_run_writes_only_its_run_folder(fmus, third_party, tmp_path):
+    """``--isolate``: the same run, its results in the run folder, while the FMU's attempt to
+    write into the current folder fails; without --isolate the same FMU writes there."""
+    import json
+    from pathlib import Path
+    root = Path(__file__).resolve().parent.parent
+    (tmp_path / "s.yaml").write_text(
+        f"extends: {root}/scenarios/paper/_base.yaml\nstop_time: 3.0\n"
+        f"components:\n  controller: {{fmu: {third_party['Misbehaving']}, parameters: {{mode: 9}}}}\n")
+    for isolate, escaped in ((True, False), (False, True)):
+        out = tmp_path / f"out-{isolate}"
+        done = subprocess.run([sys.executable, str(root / "orchestrate.py"), str(tmp_path / "s.yaml"), "--out", str(out),
+                               "--quiet", "--plots", "none"] + (["--isolate"] if isolate else []),
+                              cwd=tmp_path, capture_output=True, text=True, timeout=300)
+        assert done.returncode == 0, done.stderr
+        assert (tmp_path / "escaped.txt").exists() == escaped
+        assert "tracking" in json.loads((out / "metrics.json").read_text())
+        assert (out / "results.csv").read_text().count("\n") == 302
