@@ -116,6 +116,8 @@ class Painter:
 
 
 def _serve():
+    import signal
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is for the run, which decides what to draw
     figure((1, 1))  # matplotlib imported before the jobs arrive
     for name, args in pickle.load(sys.stdin.buffer):
         globals()[name](*args)

@@ -9,9 +9,11 @@ Files: ``results.csv`` (the FMI cross-check layout), ``results.mat`` (asked for)
 ``metrics.json``, ``scenario.resolved.yaml`` (the scenario after extends and --set, with
 provenance), ``plots/*.png`` (as asked: none; summary, the tracking errors; all, with the
 command and the path). The files are written under temporary names in the folder and
-renamed together once all are complete, so the folder holds one run's files or, if one
-cannot be written (a full disk), what it held before; the figures are drawn apart
-(plots.Painter), each renamed into place when complete. The default folder of a run is ``results/<name>`` under the current
+renamed together once all are complete (with SIGINT and SIGTERM held back), so the folder
+holds one run's files or, if one cannot be written (a full disk), what it held before. The
+figures are drawn apart (plots.Painter), under hidden names; an earlier run's are removed
+with the commit and the new ones renamed into place when drawn, so a figure in the folder is
+always of the results beside it. The default folder of a run is ``results/<name>`` under the current
 directory (``DEFAULT_ROOT``), for every command.
 """
 import hashlib
@@ -56,9 +58,19 @@ class _Staged:
         for tmp, _ in self.files:
             tmp.unlink(missing_ok=True)
 
-    def commit(self):
-        for tmp, final in self.files:
-            os.replace(tmp, final)
+    def commit(self, stale=()):
+        """Rename every file into place, and remove ``stale`` ones (an earlier run's figures),
+        with SIGINT and SIGTERM held back meanwhile: a signal cannot split one run's files."""
+        import signal
+        held = {signal.SIGINT, signal.SIGTERM}
+        old = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+        try:
+            for path in stale:
+                path.unlink(missing_ok=True)
+            for tmp, final in self.files:
+                os.replace(tmp, final)
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
 
 @dataclass
@@ -137,9 +149,10 @@ class RunFolder:
         figures are missing."""
         out = self.path
         out.mkdir(parents=True, exist_ok=True)
-        for old in (out / "plots").glob("*.png"):  # an earlier run's figures would not match
-            old.unlink()
+        stale = [p for p in (out / "plots").glob("*.png") if not p.name.startswith(".")]  # an earlier run's
         jobs = self.figures(result.series, resolved, plots) if plots != "none" and result.series.rows else []
+        drawn = [args[-1] for _, args in jobs]  # each figure is drawn to a hidden name, renamed after the commit
+        jobs = [(name, args[:-1] + (_hidden(args[-1]),)) for name, args in jobs]
         if jobs:
             (out / "plots").mkdir(exist_ok=True)
         if painter:
@@ -155,13 +168,18 @@ class RunFolder:
             staged.discard()
             raise RunFailure(f"{out}: cannot write the run's files: {e.strerror or e}; nothing of this run was "
                              f"written, and what the folder held is as it was")
-        staged.commit()
+        staged.commit(stale)
         if painter:
-            return painter.wait()
-        from . import plots as fig
-        for name, args in jobs:
-            getattr(fig, name)(*args)
-        return None
+            error = painter.wait()
+        else:
+            from . import plots as fig
+            for name, args in jobs:
+                getattr(fig, name)(*args)
+            error = None
+        for final in drawn:
+            if _hidden(final).exists():
+                os.replace(_hidden(final), final)
+        return error
 
     def figures(self, series, resolved, plots):
         """[(plots function, args)] for the figures ``plots`` asks for (summary, all)."""
@@ -183,6 +201,10 @@ class RunFolder:
         metrics = json.loads((self.path / "metrics.json").read_text())
         scenario = yaml.safe_load((self.path / "scenario.resolved.yaml").read_text())
         return RunData(self.path, t, columns, metrics, scenario)
+
+
+def _hidden(path):
+    return path.with_name(f".{path.stem}.partial{path.suffix}")  # the suffix tells matplotlib the format
 
 
 def sha256(path):

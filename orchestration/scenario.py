@@ -88,8 +88,10 @@ def _parse(text, where):
         node = yaml.compose(text, Loader=_Loader)
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
+        problem = getattr(e, "problem", None) or getattr(e, "reason", None) or str(e)  # ReaderError: reason
+        at = f" at character {e.position}" if isinstance(e, yaml.reader.ReaderError) else ""
         raise ScenarioError(f"{where}{f':{mark.line + 1}' if mark else ''}: YAML syntax error: "
-                            f"{getattr(e, 'problem', e)}")
+                            f"{' '.join(str(problem).split())}{at}")
     except RecursionError:
         raise ScenarioError(f"{where}: nested too deeply (at most {MAX_DEPTH} levels)")
     lines, count = {}, [0]
@@ -116,7 +118,12 @@ def _parse(text, where):
             raise ScenarioError(f"{where}:{line}: an integer of {len(n.value)} digits (at most {MAX_DIGITS})")
     if node is not None:
         walk(node, ())
-    return yaml.load(text, Loader=_Loader), lines
+    try:
+        return yaml.load(text, Loader=_Loader), lines
+    except yaml.YAMLError as e:  # a tag it has no constructor for (!!python/object:...), say
+        mark = getattr(e, "problem_mark", None)
+        raise ScenarioError(f"{where}{f':{mark.line + 1}' if mark else ''}: YAML: "
+                            f"{' '.join(str(getattr(e, 'problem', None) or e).split())}")
 
 
 def _load_yaml(path):

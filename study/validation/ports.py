@@ -70,7 +70,10 @@ def load_map(path):
         near = difflib.get_close_matches(k, keys, 1)
         raise BadInput(f"{path}: unknown key '{k}'" + (f" (did you mean '{near[0]}'?)" if near else ""))
     ports = {}
+    if not isinstance(data.get("ports") or {}, dict):
+        raise BadInput(f"{path}: ports: expected a mapping of standard port names to the FMU's names")
     for key, spec in (data.get("ports") or {}).items():
+        key = str(key)
         base = key.split("[")[0]
         if base not in STANDARD:
             near = difflib.get_close_matches(base, list(STANDARD), 1)
@@ -81,10 +84,17 @@ def load_map(path):
             if spec is None:
                 ports[std] = Port(std, None)
                 continue
+            if not isinstance(spec, (str, dict)):
+                raise BadInput(f"{path}: ports.{key} = {spec!r}: expected the FMU's variable name, a mapping with "
+                               "'variable' (and 'factor', 'offset'), or null")
             s = {"variable": spec} if isinstance(spec, str) else dict(spec)
             var = s.get("variable")
-            if var is None:
+            if not isinstance(var, str) or not var:
                 raise BadInput(f"{path}: ports.{key}: give 'variable' (the FMU's name), or null for a port the FMU does not use")
+            for k in ("factor", "offset"):
+                if isinstance(s.get(k), list) and len(s[k]) != len(targets):
+                    raise BadInput(f"{path}: ports.{key}.{k}: {len(s[k])} values; expected {len(targets)} (one per "
+                                   "element) or one number")
             if len(targets) > 1:  # vector shorthand: eta -> y means eta[i] -> y[i]
                 var = f"{var}[{n}]"
             pick = lambda v: v[n - 1] if isinstance(v, list) else v

@@ -54,12 +54,16 @@ def load_suite(path):
     data = parse_yaml(read_text(path, "suite"), path)
     if not isinstance(data, dict) or not isinstance(data.get("cases"), dict) or not data["cases"]:
         raise BadInput(f"{path}: a suite has 'cases', a mapping of case names to {{scenario, criteria}}")
-    defaults = data.get("defaults") or {}
+    defaults = _mapping(data.get("defaults"), f"{path}: defaults")
     cases = []
     for name, c in data["cases"].items():
-        if not isinstance(c, dict) or "scenario" not in c:
+        if not isinstance(c, dict) or not isinstance(c.get("scenario"), str):
             raise BadInput(f"{path}: cases.{name}: give 'scenario', a scenario file relative to the suite")
-        criteria = {**(defaults.get("criteria") or {}), **(c.get("criteria") or {})}
+        sets = c.get("set") or []
+        if not isinstance(sets, list) or not all(isinstance(x, str) for x in sets):
+            raise BadInput(f"{path}: cases.{name}.set: expected a list of KEY=VALUE texts")
+        criteria = {**_mapping(defaults.get("criteria"), f"{path}: defaults.criteria"),
+                    **_mapping(c.get("criteria"), f"{path}: cases.{name}.criteria")}
         for k, v in criteria.items():
             if k not in CRITERIA:
                 near = difflib.get_close_matches(k, list(CRITERIA), 1)
@@ -73,9 +77,17 @@ def load_suite(path):
         timeout = c.get("timeout_s", defaults.get("timeout_s", _derived_timeout(defaults, path)))
         if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not 0 < timeout < math.inf:
             raise BadInput(f"{path}: cases.{name}.timeout_s = {timeout!r}: expected a positive number of seconds")
-        cases.append(Case(name, scenario, list(c.get("set") or []), criteria, c.get("description", ""),
+        cases.append(Case(str(name), scenario, sets, criteria, str(c.get("description", "")),
                           float(timeout), _plant_step(scenario)))
-    return Suite(path, data.get("description", ""), cases)
+    return Suite(path, str(data.get("description", "")), cases)
+
+
+def _mapping(x, where):
+    if x is None:
+        return {}
+    if not isinstance(x, dict):
+        raise BadInput(f"{where} = {x!r}: expected a mapping")
+    return x
 
 
 TIMEOUT_MULTIPLE, TIMEOUT_FLOOR = 20, 60.0  # s: a case is killed after 20 times what the reference needs, 60 s at least
