@@ -163,11 +163,13 @@ def summary_table(results, out):
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     keys = ["position_error_max_m", "position_error_rms_m", "attitude_error_max_rad", "attitude_error_rms_rad"]
-    with open(out / "campaign.csv", "w", newline="") as f:
+    with open(out / ".campaign.csv.partial", "w", newline="") as f:  # renamed when complete
         w = csv.writer(f)
         w.writerow(["name", "file", "error"] + keys)
         for r in results:
             tr = r.metrics.get("tracking", {})
             w.writerow([r.name, r.file, r.error or ""] + [repr(tr[k]) if k in tr else "" for k in keys])
-    (out / "campaign.json").write_text(json.dumps([asdict(r) for r in results], indent=1) + "\n")
+    (out / ".campaign.json.partial").write_text(json.dumps([asdict(r) for r in results], indent=1) + "\n")
+    for name in ("campaign.csv", "campaign.json"):
+        os.replace(out / f".{name}.partial", out / name)
     return out / "campaign.csv"

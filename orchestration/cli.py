@@ -206,11 +206,12 @@ def summary(resolved, result):
 
 def cmd_describe(cli, argv):
     from .describe import markdown
+    from .scenario import missing
     if not argv or argv[0] in ("-h", "--help"):
         print("usage: orchestrate.py describe FMU ...")
         return 0 if argv else 2
     for p in argv:
-        if not Path(p).exists():
+        if missing(p):
             raise BadInput(f"{p}: no such FMU file")
         print(markdown(p))
     return 0
@@ -226,11 +227,12 @@ def parallel_options(p):
 def scenario_paths(items):
     """Scenario files, and the runnable scenarios of folders (campaign.scenario_files)."""
     from .campaign import scenario_files
+    from .scenario import missing
     paths = []
     for item in items:
-        if Path(item).is_dir():
+        if not missing(item) and Path(item).is_dir():
             paths += scenario_files(item)
-        elif Path(item).exists():
+        elif not missing(item):
             paths.append(Path(item))
         else:
             raise BadInput(f"{item}: no such scenario file or folder")

@@ -168,6 +168,9 @@ class RunFolder:
             staged.discard()
             raise RunFailure(f"{out}: cannot write the run's files: {e.strerror or e}; nothing of this run was "
                              f"written, and what the folder held is as it was")
+        except BaseException:  # Ctrl-C, SIGTERM: the folder as it was
+            staged.discard()
+            raise
         staged.commit(stale)
         if painter:
             error = painter.wait()

@@ -78,6 +78,15 @@ def read_text(path, what="scenario"):
         raise ScenarioError(f"{path}: not UTF-8 text (byte {e.start} is 0x{e.object[e.start]:02x})")
 
 
+def missing(path):
+    """No file at ``path`` (a name too long for the file system is none either: exists()
+    raises there)."""
+    try:
+        return not Path(path).exists()
+    except OSError:
+        return True
+
+
 def parse_yaml(text, where):
     """YAML text as plain data, refusing what would hang or explode a reader."""
     return _parse(text, where)[0]
@@ -207,7 +216,7 @@ def _load_merged(path, seen, cache):
     merged, source = {}, Source()
     for i, parent in enumerate(parents):
         ppath = (path.parent / str(parent)).resolve()
-        if not ppath.exists():
+        if missing(ppath):
             line = lines.get(("extends", i), lines.get(("extends",), "?"))
             raise ScenarioError(f"{path}:{line}: extends: no file {ppath}")
         base, psource = _load_merged(ppath, seen + [path], cache)
@@ -497,7 +506,7 @@ def _components(comps, n, where):
     for cname, comp in comps.items():
         w = where("components", cname, "fmu")
         path = Path(str(comp["fmu"]))
-        if not path.exists():
+        if missing(path):
             raise ScenarioError(f"{w}: components.{cname}.fmu: no FMU file {path}")
         try:
             archive.check(path, "FMU")

@@ -223,7 +223,8 @@ def _bindings(comp, ssd, where, outside):
 
 def _xml(path, what, place=""):
     """The root element of an XML file of the archive, or an SSPError saying what is wrong."""
-    if not path.exists():
+    from .scenario import missing
+    if missing(path):
         raise SSPError(f"{what}: not found{' ' + place if place else ''}")
     try:
         return ET.parse(path).getroot()

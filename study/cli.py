@@ -82,4 +82,5 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    from orchestration.fmi import exit_process
+    exit_process(main())

@@ -33,14 +33,19 @@ def one_sequence(fmu, md, rng, calls):
     t = 0.0
     statuses = []
 
-    def vr_array():
-        pool = rng.choice([vrs, by_type["Real"] or vrs, [10 ** 6, 2 ** 32 - 1]])
+    def vr_array(kind):
+        """Mostly variables of the call's type; now and then any variable, or none at all."""
+        r = rng.random()
+        pool = [10 ** 6, 2 ** 32 - 1] if r < 0.03 else vrs if r < 0.08 else (by_type[kind] or vrs)
         n = rng.randint(1, 8)
         return n, (ctypes.c_uint * n)(*[rng.choice(pool) for _ in range(n)])
 
     error = False
+    kinds = {op: op[3:] for op in ANY if op[3:] in by_type}
     for _ in range(calls):
         op = rng.choice(AFTER_ERROR if error else ANY)
+        while op in kinds and not by_type[kinds[op]] and rng.random() < 0.9:  # a type it has not: now and then
+            op = rng.choice(AFTER_ERROR if error else ANY)
         if op == "setup":
             s = dll.fmi2SetupExperiment(c, rng.randint(0, 1), rng.choice(VALUES), rng.choice([0.0, -1.0, math.nan]),
                                         rng.randint(0, 1), rng.choice([1.0, 1e9, -1.0, math.inf]))
@@ -49,15 +54,15 @@ def one_sequence(fmu, md, rng, calls):
         elif op == "exit":
             s = dll.fmi2ExitInitializationMode(c)
         elif op in ("setReal", "getReal"):
-            n, vr = vr_array()
+            n, vr = vr_array("Real")
             buf = (ctypes.c_double * n)(*[rng.choice(VALUES) for _ in range(n)])
             s = getattr(dll, "fmi2" + op[0].upper() + op[1:])(c, vr, n, buf)
         elif op in ("setInteger", "getInteger"):
-            n, vr = vr_array()
+            n, vr = vr_array("Integer")
             buf = (ctypes.c_int * n)(*[rng.choice([0, 1, -1, 2 ** 31 - 1, -2 ** 31]) for _ in range(n)])
             s = getattr(dll, "fmi2" + op[0].upper() + op[1:])(c, vr, n, buf)
         elif op in ("setBoolean", "getBoolean"):
-            n, vr = vr_array()
+            n, vr = vr_array("Boolean")
             buf = (ctypes.c_int * n)(*[rng.choice([0, 1, 2, -1]) for _ in range(n)])
             s = getattr(dll, "fmi2" + op[0].upper() + op[1:])(c, vr, n, buf)
         elif op == "doStep":

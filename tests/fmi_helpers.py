@@ -9,6 +9,7 @@ class SingleFMU:
     def __init__(self, path, unzipdir, name="fmu", parameters=None, initialize=True):
         self.md = read_model_description(str(path))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.type = {v.name: v.type for v in self.md.modelVariables}
         self.log = []
         cb = fmi2CallbackFunctions()
         self._logger = fmi2CallbackLoggerTYPE(
@@ -30,7 +31,13 @@ class SingleFMU:
         self.slave.exitInitializationMode()
 
     def set(self, values):
-        self.slave.setReal([self.vr[k] for k in values], list(values.values()))
+        """Real values, and Integer ones by their declared type."""
+        ints = {k: v for k, v in values.items() if self.type[k] == "Integer"}
+        reals = {k: v for k, v in values.items() if k not in ints}
+        if ints:
+            self.slave.setInteger([self.vr[k] for k in ints], list(ints.values()))
+        if reals:
+            self.slave.setReal([self.vr[k] for k in reals], list(reals.values()))
 
     def get(self, names):
         return self.slave.getReal([self.vr[n] for n in names])

@@ -179,6 +179,16 @@ def test_nan_input_is_an_error(fmus, unzipped, name):
     assert "eta_dot[4] = nan is not finite" in f.messages()
 
 
+@pytest.mark.parametrize("d", [0, 2 ** 31 - 1])
+def test_tdc_delay_samples_out_of_range_is_an_error(fmus, unzipped, d):
+    """Found by tests/test_fmi_fuzz.py: d = 2^31 - 1 made the history of d commands take
+    all 24 GiB of the machine; now 1 <= d <= 100000, said in one message."""
+    f = SingleFMU(fmus["TDCController"], unzipped(fmus["TDCController"]), "c", initialize=False)
+    with pytest.raises(FMICallException):
+        f.initialize({"delay_samples": d})
+    assert f"delay_samples = {d} must be from 1 to 100000" in f.messages()
+
+
 def test_tdc_with_lambda_of_d_samples_pairs_the_command_of_d_samples_ago():
     """delay_samples = d: tau_k = tau_{k-d} + M_bar J^-1 (u_k - a_k), eq. (33) with lambda = d samples."""
     law = TimeDelayControl(M_RB, [1.0] * 6, [0.0] * 6, 0.01, [0.0] * 6, [0.0] * 6, delay_samples=2)

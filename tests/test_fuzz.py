@@ -96,6 +96,13 @@ def scenario_texts(draw):
     return text
 
 
+def _tally(kind, outcome):
+    """TDC_FUZZ_LOG=FILE: one line per case (kind, outcome), for docs/reliability.md's counts."""
+    if os.environ.get("TDC_FUZZ_LOG"):
+        with open(os.environ["TDC_FUZZ_LOG"], "a") as f:
+            f.write(f"{kind} {outcome}\n")
+
+
 def one_run(tmp_path, args, capsys):
     """cli.main on ``args`` in tmp_path: (exit code, stderr); asserts the shared properties."""
     before = {p for p in tmp_path.rglob("*")}
@@ -112,6 +119,7 @@ def one_run(tmp_path, args, capsys):
     new = {p for p in tmp_path.rglob("*")} - before
     outside = [p for p in new if not p.is_relative_to(tmp_path / "out")]
     assert not outside, outside
+    _tally(Path(args[0]).suffix.lstrip("."), f"exit{code}")
     return code, err
 
 
@@ -214,5 +222,7 @@ def test_mutated_maps_and_suites(fmus, third_party, tmp_path_factory, capsys, ca
                 controller_spec(third_party["VendorController"], tmp / "f.yaml")
             else:
                 load_suite(tmp / "f.yaml")
+            _tally(kind, "read")
         except BadInput as e:
             assert str(e).count("\n") == 0 and str(e), str(e)
+            _tally(kind, "refused")

@@ -3,6 +3,8 @@ from fmus.common.control import TimeDelayControl
 from fmus.common.controller_slave import ControllerSlave
 from fmus.common.slavebase import BODY_NAMES, WRENCH_UNITS, SlaveError, check_finite
 
+MAX_DELAY_SAMPLES = 100_000  # d; more would be a delay no loop has, and memory a fuzzer could exhaust
+
 
 class TDCController(ControllerSlave):
     author = "tdc-cosim"
@@ -25,8 +27,8 @@ class TDCController(ControllerSlave):
         M_bar = self.checked_inertia_estimate()
         if self.acceleration_source not in (0, 1):
             raise SlaveError(f"acceleration_source = {self.acceleration_source} must be 0 or 1")
-        if self.delay_samples < 1:
-            raise SlaveError(f"delay_samples = {self.delay_samples} must be at least 1")
+        if not 1 <= self.delay_samples <= MAX_DELAY_SAMPLES:  # the history holds d commands
+            raise SlaveError(f"delay_samples = {self.delay_samples} must be from 1 to {MAX_DELAY_SAMPLES}")
         check_finite("tau_initial", self.tau_initial)
         return TimeDelayControl(M_bar, self.Kp, self.Kd, self.sample_period, self.tau_max,
                                 self.tau_initial, self.acceleration_source, self.delay_samples)

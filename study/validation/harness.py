@@ -12,6 +12,7 @@ from fmus import build
 from orchestration import archive, plots
 from orchestration.errors import BadInput
 from orchestration.runfolder import DEFAULT_ROOT, RunFolder
+from orchestration.scenario import missing
 
 from .. import condition26
 from .ports import controller_spec, default_sample_period, inertia_estimate, static_checks
@@ -30,7 +31,7 @@ def validate(fmu, map_path=None, suite_path=None, sample_period=None, out=None, 
     """Returns (report dict, exit code). Bad input raises BadInput (exit code 2)."""
     fmu = Path(fmu)
     build.build()  # the reference plants, the suite's other FMUs and ours, before anything reads them
-    if not fmu.exists():
+    if missing(fmu):
         raise BadInput(f"{fmu}: no such FMU file")
     archive.check(fmu, "FMU")  # before anything unpacks or parses it
     spec = controller_spec(fmu, map_path)

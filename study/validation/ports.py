@@ -7,7 +7,7 @@ from pathlib import Path
 
 
 from orchestration.errors import BadInput
-from orchestration.scenario import ScenarioError, connectable, parse_yaml, read_text, typed
+from orchestration.scenario import ScenarioError, connectable, missing, parse_yaml, read_text, typed
 
 INPUTS = {"eta": ("m", "rad"), "eta_dot": ("m/s", "rad/s"), "eta_ddot": ("m/s2", "rad/s2"),
           "eta_ref": ("m", "rad"), "eta_ref_dot": ("m/s", "rad/s"), "eta_ref_ddot": ("m/s2", "rad/s2")}
@@ -137,7 +137,7 @@ def static_checks(spec, sample_period, plant_steps):
     from fmpy.validation import validate_fmu
     out = []
     where = spec.map_file or "the FMU (no --map: standard names expected)"
-    if not spec.fmu.exists():
+    if missing(spec.fmu):
         return [Finding("file", False, f"{spec.fmu}: no such FMU file", True)]
     try:
         md = read_model_description(str(spec.fmu))

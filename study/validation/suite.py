@@ -49,7 +49,7 @@ class Suite:
 
 
 def load_suite(path):
-    from orchestration.scenario import parse_yaml, read_text
+    from orchestration.scenario import missing, parse_yaml, read_text
     path = Path(path)
     data = parse_yaml(read_text(path, "suite"), path)
     if not isinstance(data, dict) or not isinstance(data.get("cases"), dict) or not data["cases"]:
@@ -72,7 +72,7 @@ def load_suite(path):
             if not isinstance(v, (int, float)) or isinstance(v, bool) or math.isnan(v):
                 raise BadInput(f"{path}: cases.{name}.criteria.{k} = {v!r}: expected a number")
         scenario = (path.parent / c["scenario"]).resolve()
-        if not scenario.exists():
+        if missing(scenario):
             raise BadInput(f"{path}: cases.{name}.scenario: no file {scenario}")
         timeout = c.get("timeout_s", defaults.get("timeout_s", _derived_timeout(defaults, path)))
         if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not 0 < timeout < math.inf:
