@@ -126,10 +126,10 @@ def test_a_controller_that_fails_in_initialization_is_reported_with_its_log(fmus
     report, code = validate(fmus["TDCController"], m, out=tmp_path / "out", jobs=2, log=lambda *a: None)
     assert code == 1
     for case in report["cases"]:
-        assert "delay_samples = 0 must be at least 1" in case["reason"], case["reason"]
+        assert "delay_samples = 0 must be from 1 to 100000" in case["reason"], case["reason"]
         assert "AttributeError" not in case["reason"]
     log = (tmp_path / "out" / "cases" / "helix_nominal" / "run1" / "fmu.log").read_text()
-    assert "delay_samples = 0 must be at least 1" in log
+    assert "delay_samples = 0 must be from 1 to 100000" in log
 
 
 FEEDTHROUGH_VALUES = {"real_param": 1.5, "int_param": 3, "bool_param": True, "string_param": "hello",

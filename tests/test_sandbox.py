@@ -64,13 +64,25 @@ def test_network(tmp_path, ns, stopped):
     server = socket.socket()
     server.bind(("127.0.0.1", 0))
     server.listen()
-    server.settimeout(10)
-    accepted = []
-    threading.Thread(target=lambda: accepted.append(server.accept()), daemon=True).start()
+    server.settimeout(0.1)
+    accepted, done = [], threading.Event()
+
+    def accept():
+        while not done.is_set():
+            try:
+                accepted.append(server.accept())
+            except socket.timeout:
+                pass
+    listener = threading.Thread(target=accept)
+    listener.start()
     port = server.getsockname()[1]
     out = _run(tmp_path, ns, f"import socket; socket.create_connection(('127.0.0.1', {port}), timeout=5)")
     time.sleep(0.2)
+    done.set()
+    listener.join()
     server.close()
+    for conn, _ in accepted:
+        conn.close()
     assert bool(accepted) != stopped and (out.returncode != 0) == stopped, out.tail()
 
 

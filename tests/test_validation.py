@@ -143,6 +143,17 @@ def test_a_hostile_controller_is_contained_and_reported(fmus, third_party, tmp_p
         assert "ended (exit code 0) before the case did" in helix["reason"], helix["reason"]
 
 
+def test_a_relative_out_folder_works(fmus, tmp_path, monkeypatch):
+    """Issue 12, finding 13: with a relative --out every case failed (FileNotFoundError on
+    spec.json), even for our TDC."""
+    suite = tmp_path / "suite.yaml"
+    suite.write_text(MISBEHAVING_SUITE.replace("VALIDATION", str(VALIDATION)))
+    monkeypatch.chdir(tmp_path)
+    code = cli.main(["validate", str(fmus["TDCController"]), "--suite", str(suite), "--out", "rel/out", "--quiet"])
+    assert code == 0
+    assert json.loads((tmp_path / "rel" / "out" / "report.json").read_text())["passed"] is True
+
+
 def test_the_timeout_is_a_multiple_of_what_the_reference_needs_with_a_floor(tmp_path):
     from study.validation.suite import load_suite
     for ref, expected in ((1.0, 60.0), (5.0, 100.0)):
