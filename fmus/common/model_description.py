@@ -20,12 +20,14 @@ UNITS = {
 SAMPLED_TOOL = "org.tdc-cosim"  # <VendorAnnotations><Tool name=...><Sampled/></Tool>: the master reads it
 
 
-def complete(root, units, initial_dependencies, sampled=False):
+def complete(root, units, initial_dependencies, sampled=False, starts=None):
     """``root`` (pythonfmu's <fmiModelDescription>) completed; ``units`` maps variable names
     to unit names of UNITS; ``initial_dependencies`` maps output vectors to the variables
     their initial value depends on (None: every parameter). ``sampled``: the outputs after
     doStep(t, H) are the component's sample of t (docs/interfaces.md), said in a vendor
-    annotation, as FMI has no attribute for it."""
+    annotation, as FMI has no attribute for it. ``starts``: variable name -> its exact start
+    value, written as Python's repr (pythonfmu writes 16 significant digits, which do not
+    always read back as the value the FMU starts from)."""
     used = sorted(set(units.values()))
     if used:
         defs = Element("UnitDefinitions")
@@ -36,6 +38,9 @@ def complete(root, units, initial_dependencies, sampled=False):
         unit = units.get(sv.get("name"))
         if unit and sv.find("Real") is not None:
             sv.find("Real").set("unit", unit)
+        real = sv.find("Real")
+        if real is not None and real.get("start") is not None and sv.get("name") in (starts or {}):
+            real.set("start", repr(float(starts[sv.get("name")])))
     structure = root.find("ModelStructure")
     outputs = structure.find("Outputs")
     if outputs is not None:

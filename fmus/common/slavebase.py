@@ -181,5 +181,7 @@ class Slave(Fmi2Slave):
     def to_xml(self, model_options=dict()):
         """pythonfmu's modelDescription with units, no direct feedthrough and truthful
         InitialUnknowns (model_description.py)."""
-        return model_description.complete(super().to_xml(model_options), self._units, self.initial_dependencies,
-                                          sampled=self.discrete_outputs)
+        root = super().to_xml(model_options)  # sets each variable's start from its getter
+        starts = {v.name: v.start for v in self.vars.values() if v.start is not None}
+        return model_description.complete(root, self._units, self.initial_dependencies,
+                                          sampled=self.discrete_outputs, starts=starts)

@@ -1,0 +1,59 @@
+/* The computed-torque baseline (fmus/common/control.py: ComputedTorqueControl), inverse
+ * dynamics with a nominal model and no knowledge of the current:
+ *   tau = M J^-1 (u - J' nu) + C(nu) nu + D(nu) nu + g(eta),  nu = J^-1 eta'. */
+#include "ComputedTorqueController_vars.h"
+#include "maths.h"
+
+typedef struct {
+    Vehicle vehicle;
+    double Kp[6], Kd[6], tau_max[6];
+} State;
+
+#include "instance.h"
+#include "controller.h"
+
+static void release(Instance *in) { (void)in; }
+
+static int make_law(Instance *in)
+{
+    State *s = &in->s;
+    VehicleParameters p;
+    p.m = *R(in, m);
+    memcpy(p.I, R(in, I), sizeof p.I);
+    memcpy(p.r_g, R(in, r_g), sizeof p.r_g);
+    memcpy(p.r_b, R(in, r_b), sizeof p.r_b);
+    p.W = *R(in, W);
+    p.B = *R(in, B);
+    memcpy(p.added_mass, R(in, added_mass), sizeof p.added_mass);
+    memcpy(p.D_lin, R(in, D_lin), sizeof p.D_lin);
+    memcpy(p.D_quad, R(in, D_quad), sizeof p.D_quad);
+    if (vehicle_init(&s->vehicle, &p, in->msg, sizeof in->msg))
+        return -1;
+    memcpy(s->Kp, R(in, Kp), sizeof s->Kp);
+    memcpy(s->Kd, R(in, Kd), sizeof s->Kd);
+    memcpy(s->tau_max, R(in, tau_max), sizeof s->tau_max);
+    return 0;
+}
+
+static void initial_output(const Instance *in, double tau[6])
+{
+    (void)in;
+    memset(tau, 0, 6 * sizeof(double));  /* zero until the first sample */
+}
+
+static void update(Instance *in, const double *const sig[6], double tau[6])
+{
+    const State *s = &in->s;
+    const double *eta = sig[0];
+    double u[6], e[6], nu[6], jd[6], w[6], nu_dot[6], raw[6];
+    tracking_acceleration(eta, sig[1], sig[3], sig[4], sig[5], s->Kp, s->Kd, u, e);
+    Jinv_times(eta, sig[1], nu);
+    Jdot_times(eta, nu, nu, jd);
+    for (int k = 0; k < 6; k++)
+        w[k] = u[k] - jd[k];
+    Jinv_times(eta, w, nu_dot);
+    vehicle_inverse_dynamics(&s->vehicle, eta, nu, nu_dot, raw);
+    saturate(raw, s->tau_max, tau);
+}
+
+#include "fmi2_shell.c"

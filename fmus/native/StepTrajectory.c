@@ -1,0 +1,47 @@
+/* A step reference for validation (fmus/reference/StepTrajectory.py): eta_ref = initial
+ * before t_step, initial + amplitude from t_step on; rates zero. */
+#include <string.h>
+
+#include "StepTrajectory_vars.h"
+#include "maths.h"
+
+typedef struct {
+    int unused;
+} State;
+
+#include "instance.h"
+
+static void sample(Instance *in, double t)
+{
+    int on = t >= *R(in, t_step) - 1e-12;
+    for (int k = 0; k < 6; k++) {
+        R(in, eta_ref)[k] = R(in, initial)[k] + (on ? R(in, amplitude)[k] : 0.0);
+        R(in, eta_ref_dot)[k] = 0.0;
+        R(in, eta_ref_ddot)[k] = 0.0;
+    }
+}
+
+static int setup(Instance *in)
+{
+    if (check_input(in, "initial", R(in, initial), 6) || check_input(in, "amplitude", R(in, amplitude), 6))
+        return -1;
+    sample(in, in->start_time);
+    return 0;
+}
+
+static int before_first_step(Instance *in)
+{
+    (void)in;
+    return 0;
+}
+
+static int step(Instance *in, double t, double H)
+{
+    (void)H;
+    sample(in, t);
+    return 0;
+}
+
+static void release(Instance *in) { (void)in; }
+
+#include "fmi2_shell.c"

@@ -1,0 +1,71 @@
+/* The 6-DOF underwater vehicle (fmus/plant/UnderwaterVehicle.py, docs/plant.md): the
+ * maths of vehicle.c behind the FMI variables of its pythonfmu twin. */
+#include "UnderwaterVehicle_vars.h"
+#include "maths.h"
+
+typedef struct {
+    VehicleSimulation sim;
+} State;
+
+#include "instance.h"
+
+#include <string.h>
+
+static void copy(double *to, const double *from, int n) { memcpy(to, from, (size_t)n * sizeof(double)); }
+
+static void publish(Instance *in)
+{
+    const VehicleSimulation *s = &in->s.sim;
+    copy(R(in, eta), s->eta, 6);
+    copy(R(in, nu), s->nu, 6);
+    copy(R(in, eta_dot), s->eta_dot, 6);
+    copy(R(in, nu_dot), s->nu_dot, 6);
+    copy(R(in, eta_ddot), s->eta_ddot, 6);
+}
+
+static int setup(Instance *in)
+{
+    VehicleParameters p;
+    p.m = *R(in, m);
+    copy(p.I, R(in, I), 3);
+    copy(p.r_g, R(in, r_g), 3);
+    copy(p.r_b, R(in, r_b), 3);
+    p.W = *R(in, W);
+    p.B = *R(in, B);
+    copy(p.added_mass, R(in, added_mass), 6);
+    copy(p.D_lin, R(in, D_lin), 6);
+    copy(p.D_quad, R(in, D_quad), 6);
+    VehicleSimulation *s = &in->s.sim;
+    if (vehicle_init(&s->vehicle, &p, in->msg, sizeof in->msg) ||
+        simulation_init(s, R(in, eta0), R(in, nu0), *R(in, h), in->msg, sizeof in->msg) ||
+        simulation_set_inputs(s, R(in, tau), R(in, current), in->msg, sizeof in->msg))
+        return -1;
+    simulation_update_outputs(s);  /* the initial outputs see the initial inputs */
+    publish(in);
+    return 0;
+}
+
+static int before_first_step(Instance *in)
+{
+    VehicleSimulation *s = &in->s.sim;
+    if (simulation_set_inputs(s, R(in, tau), R(in, current), in->msg, sizeof in->msg))
+        return -1;
+    simulation_update_outputs(s);  /* nu_dot, eta_ddot see the initial command */
+    publish(in);
+    return 0;
+}
+
+static int step(Instance *in, double t, double H)
+{
+    (void)t;
+    VehicleSimulation *s = &in->s.sim;
+    if (simulation_set_inputs(s, R(in, tau), R(in, current), in->msg, sizeof in->msg) ||
+        simulation_step(s, H, in->msg, sizeof in->msg))
+        return -1;
+    publish(in);
+    return 0;
+}
+
+static void release(Instance *in) { (void)in; }
+
+#include "fmi2_shell.c"
