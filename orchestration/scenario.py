@@ -13,6 +13,7 @@ import csv
 import difflib
 import json
 import math
+import os
 import re
 import shutil
 import stat
@@ -76,6 +77,25 @@ def read_text(path, what="scenario"):
         raise ScenarioError(f"{path}: cannot read the {what}: {e.strerror}")
     except UnicodeDecodeError as e:
         raise ScenarioError(f"{path}: not UTF-8 text (byte {e.start} is 0x{e.object[e.start]:02x})")
+
+
+FMU_MAP = "TDC_COSIM_FMU_MAP"
+
+
+def fmu_map():
+    """FMU files swapped for others wherever a scenario names them: the environment variable
+    TDC_COSIM_FMU_MAP, a JSON object of absolute paths {"/a/X.fmu": "/b/X.fmu"}. A tool sets
+    it for a whole command, its worker processes included (orchestrate.py --native does)."""
+    text = os.environ.get(FMU_MAP)
+    if not text:
+        return {}
+    try:
+        swap = json.loads(text)
+    except ValueError as e:
+        raise ScenarioError(f"environment variable {FMU_MAP}: not JSON: {e}")
+    if not isinstance(swap, dict) or not all(isinstance(k, str) and isinstance(v, str) for k, v in swap.items()):
+        raise ScenarioError(f"environment variable {FMU_MAP}: expected a JSON object of FMU paths")
+    return swap
 
 
 def missing(path):
@@ -205,10 +225,13 @@ def _load_merged(path, seen, cache):
         return copy.deepcopy(data), source
     data, lines = _load_yaml(path)
     comps = data.get("components")
+    swap = fmu_map()
     for cname, comp in (comps.items() if isinstance(comps, dict) else []):
         for key in ("fmu", "input_file"):  # paths are relative to the file that gives them
             if isinstance(comp, dict) and key in comp:
                 comp[key] = str((path.parent / str(comp[key])).resolve())
+        if isinstance(comp, dict) and comp.get("fmu") in swap:
+            comp["fmu"] = swap[comp["fmu"]]
     parents = data.pop("extends", [])
     parents = [parents] if isinstance(parents, str) else parents
     if not isinstance(parents, list):

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from orchestration.cli import Cli, parallel_options
-from orchestration.errors import BadInput
+from orchestration.errors import BadInput, RunFailure
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -19,8 +19,24 @@ def prepare(scenario):
 
 
 def cmd_build(cli, argv):
+    if "--native" in argv:
+        from fmus.native import build as native
+        return native.main([a for a in argv if a != "--native"])
     from fmus import build
     return build.main(argv)
+
+
+def use_native():
+    """--native: every build/fmus/<id>.fmu a scenario names is swapped for its native twin
+    in build/fmus-native/ (built first), for this command and its worker processes
+    (orchestration.scenario.fmu_map)."""
+    import json
+    import os
+    from fmus import build
+    from fmus.native import build as native
+    paths = native.build()
+    os.environ["TDC_COSIM_FMU_MAP"] = json.dumps({str(build.fmu_path(n).resolve()): str(p)
+                                                  for n, p in paths.items()})
 
 
 def cmd_report(cli, argv):
@@ -66,8 +82,10 @@ def cmd_validate(cli, argv):
 
 
 COMMANDS = {
-    "build": (cmd_build, "orchestrate.py build [--force] [NAME ...]",
-              "build this project's FMUs that are missing or stale into build/fmus/ (python -m fmus.build)"),
+    "build": (cmd_build, "orchestrate.py build [--native] [--force] [NAME ...]",
+              "build this project's FMUs that are missing or stale into build/fmus/ (python -m fmus.build);\n"
+              "                  --native: their C twins into build/fmus-native/ (python -m fmus.native.build)\n"
+              "  --native        (with any command) run our FMUs' native twins instead of the pythonfmu ones"),
     "report": (cmd_report, "orchestrate.py report FOLDER --out DIR [--jobs N | --scheduler tcp://HOST:PORT]",
                "run every scenario of a folder in parallel processes and write its report\n"
                "                  (the folder's _report.yaml: the paper's figures and claims, robustness)"),
@@ -78,7 +96,16 @@ COMMANDS = {
 
 
 def main(argv=None):
-    return Cli(COMMANDS, prepare, [sys.executable, str(ROOT / "orchestrate.py")]).main(argv)
+    argv = list(sys.argv[1:] if argv is None else argv)
+    cli = Cli(COMMANDS, prepare, [sys.executable, str(ROOT / "orchestrate.py")])
+    if "--native" in argv and argv[:1] != ["build"]:
+        argv.remove("--native")
+        try:
+            use_native()
+        except (BadInput, RunFailure) as e:
+            print(f"error: {e}", file=sys.stderr)
+            return e.exit_code
+    return cli.main(argv)
 
 
 if __name__ == "__main__":

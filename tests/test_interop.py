@@ -232,15 +232,10 @@ def libpython():
     return lib if lib.exists() else None
 
 
-def test_a_c_host_runs_plant_and_tdc_like_the_python_master(fmus, unzipped, tmp_path):
-    """gcc compiles tests/c_host/fmi2_host.c; it dlopens the FMUs with a preloaded shared
-    libpython, runs the lambda = 0.01 s loop through the FMI C functions, prints the final
-    state and exits cleanly; the state equals the Python master's."""
-    lib = libpython()
-    assert lib is not None, "this Python has no shared libpython (built without --enable-shared)"
-    host = tmp_path / "fmi2_host"
-    subprocess.run(["gcc", "-O1", "-Wall", "-Werror", "-o", str(host), str(ROOT / "tests" / "c_host" / "fmi2_host.c"),
-                    "-ldl"], check=True)
+def plan_for_c_host(tmp_path, fmus, folders):
+    """The paper loop (lambda = 0.01 s, 32 s; reference, TDC, plant) as a plan for
+    tests/c_host/fmi2_host.c with the FMUs unzipped in ``folders``, and the final eta and
+    nu the Python master gives for it: (plan file, array of 12)."""
     text = f"""name: c_host_loop
 step: 0.01
 stop_time: 32.0
@@ -259,8 +254,7 @@ connections:
   - controller.tau -> plant.tau
 """
     (tmp_path / "loop.yaml").write_text(text)
-    loaded = load(tmp_path / "loop.yaml")
-    r = resolve(loaded)
+    r = resolve(load(tmp_path / "loop.yaml"))
     series, error = simulate(r)
     assert error is None
     state = [f"plant.{n}[{i}]" for n in ("eta", "nu") for i in range(1, 7)]
@@ -268,7 +262,7 @@ connections:
     plan = []
     for name, path in r.fmus.items():
         md = r.model_descriptions[name]
-        plan.append(f"load {name} {unzipped(path)} {md.coSimulation.modelIdentifier} {md.guid}")
+        plan.append(f"load {name} {folders[Path(path).stem]} {md.coSimulation.modelIdentifier} {md.guid}")
     vr = {n: {v.name: v.valueReference for v in md.modelVariables} for n, md in r.model_descriptions.items()}
     for name, values in r.values.items():
         plan += [f"real {name} {vr[name][k]} {v!r}" for k, v in values.items()]
@@ -276,11 +270,24 @@ connections:
     plan += ["order reference controller plant", "step 0.01 3200",
              "print plant " + " ".join(str(vr["plant"][s.split(".")[1]]) for s in state)]
     (tmp_path / "plan.txt").write_text("\n".join(plan) + "\n")
+    return tmp_path / "plan.txt", python_final
+
+
+def test_a_c_host_runs_plant_and_tdc_like_the_python_master(fmus, unzipped, tmp_path):
+    """gcc compiles tests/c_host/fmi2_host.c; it dlopens the FMUs with a preloaded shared
+    libpython, runs the lambda = 0.01 s loop through the FMI C functions, prints the final
+    state and exits cleanly; the state equals the Python master's."""
+    lib = libpython()
+    assert lib is not None, "this Python has no shared libpython (built without --enable-shared)"
+    host = tmp_path / "fmi2_host"
+    subprocess.run(["gcc", "-O1", "-Wall", "-Werror", "-o", str(host), str(ROOT / "tests" / "c_host" / "fmi2_host.c"),
+                    "-ldl"], check=True)
+    loop = {n: fmus[n] for n in ("HelixTrajectory", "TDCController", "UnderwaterVehicle")}
+    plan, python_final = plan_for_c_host(tmp_path, loop, {n: unzipped(p) for n, p in loop.items()})
     # a bare host environment: the shared libpython preloaded, PYTHONHOME where its standard
     # library is (a Python outside /usr is not found from the host's own path), nothing else
     env = {"LD_PRELOAD": str(lib), "PYTHONHOME": sys.base_prefix, "PATH": "/usr/bin:/bin", "HOME": str(tmp_path)}
-    run = subprocess.run([str(host), str(tmp_path / "plan.txt")], capture_output=True, text=True, env=env,
-                         timeout=300)
+    run = subprocess.run([str(host), str(plan)], capture_output=True, text=True, env=env, timeout=300)
     assert run.returncode == 0, f"exit {run.returncode}: {run.stderr[-2000:]}"  # a clean exit, no abort
     c_final = np.array([float(x) for x in run.stdout.split()])
     assert np.max(np.abs(c_final - python_final)) < 1e-9

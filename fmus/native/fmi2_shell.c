@@ -17,9 +17,17 @@ static void log_status(const Instance *in, fmi2Status status, const char *fmt, .
     va_start(ap, fmt);
     vsnprintf(text, sizeof text, fmt, ap);
     va_end(ap);
+    char message[2 * sizeof text];  /* FMI: the message is a format string; a '%' in it is "%%" */
+    size_t k = 0;
+    for (const char *p = text; *p && k + 2 < sizeof message; p++) {
+        if (*p == '%')
+            message[k++] = '%';
+        message[k++] = *p;
+    }
+    message[k] = '\0';
     if (in->cb.logger)
         in->cb.logger(in->cb.componentEnvironment, in->name, status,
-                      status >= fmi2Error ? "logStatusError" : "logAll", "%s", text);
+                      status >= fmi2Error ? "logStatusError" : "logAll", message);
 }
 
 static void log_failure(const Instance *in, const char *where)

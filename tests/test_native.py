@@ -1,0 +1,313 @@
+"""The native FMUs (fmus/native, issue 11) against their pythonfmu twins and against hosts
+that have no Python: the same bits in every paper scenario, the same outputs alone over
+random inputs and parameters, the same messages and statuses for bad parameters; a C host
+with nothing but PATH; the FMU's sources/ alone compiled, also under AddressSanitizer and
+UndefinedBehaviorSanitizer; two instances in one process; libcosim."""
+import json
+import os
+import random
+import shutil
+import subprocess
+import sys
+import zipfile
+import zlib
+from pathlib import Path
+from xml.etree import ElementTree as ET
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, defaultCallbacks
+
+from fmus.native import build as native
+from orchestration.run import simulate
+from orchestration.scenario import load, resolve
+
+ROOT = Path(__file__).resolve().parent.parent
+PAPER = sorted(p for p in (ROOT / "scenarios" / "paper").glob("*.yaml") if not p.name.startswith("_"))
+NAMES = ["UnderwaterVehicle", "TDCController", "ComputedTorqueController", "PDController", "HelixTrajectory",
+         "StepTrajectory", "NavigationSensors"]
+
+
+@pytest.fixture(scope="session")
+def twins(fmus):
+    """name -> (pythonfmu FMU, native FMU)."""
+    built = native.build()
+    assert sorted(built) == sorted(NAMES)
+    return {n: (fmus[n], built[n]) for n in NAMES}
+
+
+@pytest.fixture
+def swap_to_native(twins, monkeypatch):
+    monkeypatch.setenv("TDC_COSIM_FMU_MAP", json.dumps({str(p.resolve()): str(n) for p, n in twins.values()}))
+
+
+def _run(path):
+    series, error = simulate(resolve(load(path)))
+    assert error is None, error
+    return series
+
+
+@pytest.mark.parametrize("scenario", PAPER, ids=lambda p: p.stem)
+def test_each_paper_scenario_is_the_same_bit_for_bit(twins, monkeypatch, scenario):
+    python = _run(scenario)
+    monkeypatch.setenv("TDC_COSIM_FMU_MAP", json.dumps({str(p.resolve()): str(n) for p, n in twins.values()}))
+    c = _run(scenario)
+    assert c.names == python.names and c.rows == python.rows
+    assert np.array_equal(c.data[:c.rows], python.data[:python.rows])  # every recorded signal, every row
+
+
+# -- one FMU alone ------------------------------------------------------------------------
+
+class Alone:
+    """One FMU through fmpy's FMI 2.0 calls, its log kept."""
+
+    def __init__(self, path, tmp):
+        self.md = read_model_description(str(path))
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        self.log = []
+        cb = fmi2CallbackFunctions()
+        self._logger = fmi2CallbackLoggerTYPE(lambda env, inst, status, cat, msg: self.log.append((status, msg.decode())))
+        cb.logger, cb.allocateMemory, cb.freeMemory = self._logger, defaultCallbacks.allocateMemory, defaultCallbacks.freeMemory
+        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=extract(str(path), unzipdir=tmp),
+                             modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName="alone")
+        self.fmu.instantiate(callbacks=cb, loggingOn=True)
+        self.dll, self.c = self.fmu.dll, self.fmu.component
+
+    def set(self, values):
+        import ctypes
+        for name, v in values.items():
+            var = self.vars[name]
+            vr = (ctypes.c_uint * 1)(var.valueReference)
+            if var.type == "Integer":
+                assert self.dll.fmi2SetInteger(self.c, vr, 1, (ctypes.c_int * 1)(v)) == 0
+            else:
+                assert self.dll.fmi2SetReal(self.c, vr, 1, (ctypes.c_double * 1)(v)) == 0
+
+    def initialize(self, values, start=0.0):
+        self.dll.fmi2SetupExperiment(self.c, 0, 0.0, start, 0, 0.0)
+        self.dll.fmi2EnterInitializationMode(self.c)
+        self.set(values)
+        return self.dll.fmi2ExitInitializationMode(self.c)
+
+    def outputs(self):
+        names = [n for n, v in self.vars.items() if v.causality == "output"]
+        return np.array(self.fmu.getReal([self.vars[n].valueReference for n in names]))
+
+    def step(self, t, h):
+        return self.dll.fmi2DoStep(self.c, t, h, 1)
+
+
+SCALE = {"m": 5.0, "rad": 0.5, "m/s": 1.0, "rad/s": 0.3, "m/s2": 0.5, "rad/s2": 0.2, "N": 100.0, "N.m": 20.0}
+
+
+def random_parameters(name, md, rng):
+    """Parameters drawn around the defaults, inside what each component accepts."""
+    out = {}
+    for v in md.modelVariables:
+        if v.causality != "parameter":
+            continue
+        start = float(v.start)
+        if v.type == "Integer":
+            out[v.name] = {"seed": rng.randrange(-2 ** 31, 2 ** 31), "delay_samples": rng.randint(1, 4),
+                           "acceleration_source": rng.randint(0, 1)}[v.name]
+        elif v.name == "sample_period" or v.name == "h":
+            continue  # the step size is the test's
+        elif v.name.startswith("tau_max"):
+            out[v.name] = rng.choice([0.0, rng.uniform(20.0, 200.0)])
+        elif v.name.startswith(("center", "initial", "amplitude", "eta0", "nu0", "tau_initial")):
+            out[v.name] = start + rng.uniform(-0.1, 0.1)  # signed
+        elif v.name.startswith("sigma_"):
+            out[v.name] = rng.uniform(0.0, 0.05)
+        elif start == 0.0:
+            continue  # r_g, r_b, a zero added mass or gain: kept
+        elif v.name == "b":
+            out[v.name] = rng.uniform(-0.5, 0.5)
+        else:
+            out[v.name] = start * rng.uniform(0.8, 1.2)
+    return out
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_each_fmu_alone_equals_its_twin_over_random_inputs_and_parameters(twins, tmp_path, name):
+    rng = random.Random(zlib.crc32(name.encode()))
+    py, c = (Alone(p, tmp_path / k) for k, p in zip(("py", "c"), twins[name]))
+    for trial in range(3):
+        if trial:
+            for f in (py, c):
+                assert f.dll.fmi2Reset(f.c) == 0
+        params = random_parameters(name, py.md, rng)
+        assert py.initialize(params) == c.initialize(params) == 0
+        assert np.array_equal(py.outputs(), c.outputs())
+        inputs = [n for n, v in py.vars.items() if v.causality == "input"]
+        t, h = 0.0, 0.01
+        for k in range(40):
+            values = {n: rng.uniform(-1, 1) * SCALE.get(py.vars[n].unit, 0.5) for n in inputs}
+            for f in (py, c):
+                f.set(values)
+            assert py.step(t, h) == c.step(t, h) == 0
+            t += h
+            assert np.array_equal(py.outputs(), c.outputs()), f"trial {trial}, step {k}"
+
+
+BAD = [
+    ("UnderwaterVehicle", {"h": 0.0}, "h = 0.0 s: the RK4 step must be at least 1e-06 s"),
+    ("UnderwaterVehicle", {"m": -1.0}, "m = -1.0 must be positive"),
+    ("UnderwaterVehicle", {"D_lin[2]": -3.5}, "D_lin[2] = -3.5 must not be negative"),
+    ("UnderwaterVehicle", {"eta0[5]": float("nan")}, "eta0[5] = nan is not finite"),
+    ("UnderwaterVehicle", {"I[1]": -1.0}, "I[1] = -1.0 must be positive"),
+    ("TDCController", {"delay_samples": 0}, "delay_samples = 0 must be from 1 to 100000"),
+    ("TDCController", {"sample_period": 0.0}, "sample_period = 0.0 s must be positive"),
+    ("TDCController", {"M_bar[3]": 0.0}, "must be positive"),
+    ("TDCController", {"Kd[1]": -1.0}, "Kd = [-1.0, 3.0, 3.0, 3.0, 3.0, 3.0] must not be negative"),
+    ("PDController", {"Ki[4]": float("inf")}, "input Ki[4] = inf is not finite"),
+    ("ComputedTorqueController", {"I[2]": 0.0}, "I[2] = 0.0 must be positive"),
+    ("HelixTrajectory", {"b": 1.0}, "b = 1.0 must satisfy |b| < 1"),
+    ("HelixTrajectory", {"r": -2.0}, "r = -2.0 m must be positive"),
+    ("NavigationSensors", {"sigma_eta_dot[6]": -0.01}, "sigma_eta_dot[6] = -0.01 must not be negative"),
+    ("StepTrajectory", {"amplitude[1]": float("nan")}, "input amplitude[1] = nan is not finite"),
+]
+
+
+@pytest.mark.parametrize("name, values, words", BAD, ids=[f"{n}-{list(v)[0]}" for n, v, _ in BAD])
+def test_bad_parameters_give_the_twins_message_and_status(twins, tmp_path, name, values, words):
+    py, c = (Alone(p, tmp_path / k) for k, p in zip(("py", "c"), twins[name]))
+    statuses = [f.initialize(values) for f in (py, c)]
+    assert statuses[0] == statuses[1] == 4  # fmi2Fatal: as pythonfmu ends an instance whose setup raised
+    first = [next(m for s, m in f.log if s >= 3) for f in (py, c)]
+    assert first[0] == first[1] and words in first[1], first
+
+
+def test_a_failing_step_gives_the_twins_message_and_discard(twins, tmp_path):
+    py, c = (Alone(p, tmp_path / k) for k, p in zip(("py", "c"), twins["TDCController"]))
+    for f in (py, c):
+        assert f.initialize({}) == 0
+        f.set({"eta_dot[4]": float("nan")})
+    assert py.step(0.0, 0.01) == c.step(0.0, 0.01) == 2
+    assert py.step(0.01, 0.05) == c.step(0.01, 0.05) == 2
+    assert [m for s, m in py.log if s >= 3][:2] == [m for s, m in c.log if s >= 3][:2]
+
+
+def test_two_instances_in_one_process_do_not_disturb_each_other(twins, tmp_path):
+    """canBeInstantiatedOnlyOncePerProcess="false", and true to it: no global state."""
+    path = twins["UnderwaterVehicle"][1]
+    alone, a, b = (Alone(path, tmp_path / k) for k in ("alone", "a", "b"))
+    for f in (alone, a, b):
+        assert f.initialize({}) == 0
+    for k in range(100):
+        tau = {f"tau[{i}]": 10.0 * i for i in range(1, 7)}
+        for f in (alone, a):
+            f.set(tau)
+        b.set({f"tau[{i}]": -50.0 for i in range(1, 7)})
+        for f in (a, b, alone):
+            assert f.step(0.01 * k, 0.01) == 0
+    assert np.array_equal(a.outputs(), alone.outputs()) and not np.array_equal(a.outputs(), b.outputs())
+
+
+# -- the FMUs as a tool without Python sees them -----------------------------------------
+
+def test_the_native_fmus_describe_their_twins_and_pass_fmpy_validate(twins):
+    from fmpy.validation import validate_fmu
+    for name, (py, c) in twins.items():
+        mp, mc = read_model_description(str(py)), read_model_description(str(c))
+        assert mc.coSimulation.needsExecutionTool is False and mp.coSimulation.needsExecutionTool is True
+        assert not mc.coSimulation.canBeInstantiatedOnlyOncePerProcess
+        strip = lambda v: (v.name, v.valueReference, v.type, v.causality, v.variability, v.initial, v.unit,
+                           v.description, v.start)
+        assert [strip(v) for v in mc.modelVariables] == [strip(v) for v in mp.modelVariables]
+        assert [(u.variable.name, [d.name for d in u.dependencies or []]) for u in mc.initialUnknowns] == \
+            [(u.variable.name, [d.name for d in u.dependencies or []]) for u in mp.initialUnknowns]
+        assert validate_fmu(str(c)) == [], name
+        with zipfile.ZipFile(c) as z:
+            assert f"binaries/linux64/{name}.so" in z.namelist()
+        ldd = _ldd(c, name)
+        assert "python" not in ldd.lower() and "libm" in ldd, ldd
+
+
+def _unzip(path, to=None):
+    import tempfile
+    to = Path(to or tempfile.mkdtemp(prefix="native_"))
+    with zipfile.ZipFile(path) as z:
+        z.extractall(to)
+    return to
+
+
+def _ldd(fmu, name):
+    folder = _unzip(fmu)
+    try:
+        return subprocess.run(["ldd", str(folder / "binaries" / "linux64" / f"{name}.so")], capture_output=True,
+                              text=True, check=True).stdout
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+LOOP = ["HelixTrajectory", "TDCController", "UnderwaterVehicle"]
+
+
+def _c_host_plan(twins, tmp_path, folders):
+    """The paper loop (lambda = 0.01 s, 32 s) for tests/c_host/fmi2_host.c, and what the
+    Python master gives for it: (plan file, final eta and nu)."""
+    from test_interop import plan_for_c_host
+    return plan_for_c_host(tmp_path, {n: twins[n][1] for n in LOOP}, folders)
+
+
+def _host(tmp_path, flags=()):
+    host = tmp_path / "fmi2_host"
+    subprocess.run(["gcc", "-O1", "-Wall", "-Werror", *flags, "-o", str(host),
+                    str(ROOT / "tests" / "c_host" / "fmi2_host.c"), "-ldl"], check=True)
+    return host
+
+
+def test_a_c_host_with_only_path_runs_the_paper_loop(twins, tmp_path):
+    """No LD_PRELOAD, no PYTHONHOME, no PYTHONPATH: the environment holds PATH alone."""
+    folders = {n: _unzip(twins[n][1], tmp_path / n) for n in LOOP}
+    plan, python_final = _c_host_plan(twins, tmp_path, folders)
+    run = subprocess.run([str(_host(tmp_path)), str(plan)], capture_output=True, text=True,
+                         env={"PATH": "/usr/bin:/bin"}, timeout=120)
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert np.array_equal(np.array([float(x) for x in run.stdout.split()]), python_final)
+
+
+@pytest.mark.parametrize("sanitize", [False, True], ids=["plain", "asan-ubsan"])
+def test_the_sources_alone_compile_into_the_same_fmu(twins, tmp_path, sanitize):
+    """gcc of exactly the files <SourceFiles> lists, from the FMU's sources/; with
+    -fsanitize=address,undefined (and the host built so too) the loop reports nothing."""
+    flags = ["-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-g"] if sanitize else []
+    folders = {}
+    for name in LOOP:
+        folder = folders[name] = _unzip(twins[name][1], tmp_path / name)
+        units = [f.get("name") for f in ET.parse(folder / "modelDescription.xml").getroot().iter("File")]
+        assert units == [f"{name}.c", *native.MATHS]
+        so = folder / "binaries" / "linux64" / f"{name}.so"
+        so.unlink()
+        subprocess.run(["gcc", "-std=c99", "-O2", "-ffp-contract=off", "-Wall", "-Wextra", "-Werror", "-fPIC",
+                        "-shared", *flags, *[str(folder / "sources" / u) for u in units], "-o", str(so), "-lm"],
+                       check=True, cwd=folder / "sources")
+    plan, python_final = _c_host_plan(twins, tmp_path, folders)
+    env = {"PATH": "/usr/bin:/bin", "ASAN_OPTIONS": "detect_leaks=1:abort_on_error=0",
+           "UBSAN_OPTIONS": "print_stacktrace=1"}
+    run = subprocess.run([str(_host(tmp_path, flags)), str(plan)], capture_output=True, text=True, env=env, timeout=300)
+    assert run.returncode == 0 and "ERROR" not in run.stderr and "runtime error" not in run.stderr, run.stderr[-3000:]
+    assert np.array_equal(np.array([float(x) for x in run.stdout.split()]), python_final)
+
+
+def test_libcosim_runs_the_exported_ssp_of_a_native_scenario(swap_to_native, tmp_path):
+    from orchestration import libcosim, ssp
+    from test_interop import ETA, JACOBI, resolved
+    r = resolved(sets=JACOBI + ["record=[plant.eta]"])
+    assert all("fmus-native" in str(p) for p in r.fmus.values())
+    series, error = simulate(r)
+    assert error is None
+    ours = np.column_stack([series.column(f"plant.{v}") for _, v in ETA])
+    times, theirs = libcosim.run_ssp(ssp.export(r, tmp_path / "native.ssp"), ETA, r.n_steps)
+    assert len(times) == 3200 and np.max(np.abs(theirs - ours[1:])) < 1e-9
+
+
+def test_orchestrate_native_runs_the_native_twins_and_says_so(twins, tmp_path):
+    done = subprocess.run([sys.executable, str(ROOT / "orchestrate.py"), str(PAPER[0]), "--native", "--out",
+                           str(tmp_path / "out"), "--plots", "none"], capture_output=True, text=True, timeout=300,
+                          env={k: v for k, v in os.environ.items() if k != "TDC_COSIM_FMU_MAP"})
+    assert done.returncode == 0, done.stderr
+    assert "needsExecutionTool" not in done.stderr  # no component needs Python
+    resolved_text = (tmp_path / "out" / "scenario.resolved.yaml").read_text()
+    assert resolved_text.count("build/fmus-native/") == 2 * 4 and "build/fmus/" not in resolved_text  # fmu, provenance
