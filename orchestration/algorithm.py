@@ -79,14 +79,14 @@ class GaussSeidel:
         ex = self.execution
         t, H = ex.time(k), ex.step
         for c in self.order:
-            if c.due(k):
+            if c.step_multiple == 1 or c.due(k):
                 c.gather(k)
                 if c.sampled:
                     c.advance(t, H)
                 elif c.feedthrough:
                     c.outputs.read()  # its outputs of t_k follow its inputs of t_k
         for c in self.after:
-            if c.due(k):
+            if c.step_multiple == 1 or c.due(k):
                 c.advance(t, H)
 
     def finish(self, k):

@@ -10,14 +10,9 @@ nothing about vehicles.
 """
 import numpy as np
 
+from .observer import as_slice as _as_slice
+
 from .fmi import STOP
-
-
-def _as_slice(indices):
-    """A run of consecutive indices as a slice (cheaper than fancy indexing in the step loop)."""
-    if indices == list(range(indices[0], indices[0] + len(indices))):
-        return slice(indices[0], indices[0] + len(indices))
-    return np.array(indices)
 
 
 class Component:
@@ -63,6 +58,21 @@ class Component:
         for port in self.inputs.partial:  # an array input written whole keeps its other elements
             port.read()
         self.row = np.zeros(self.outputs.row_size)
+        self.row_is_buffer = False
+
+    def settle_row(self):
+        """Once the algorithm has said when it is recorded: a component recorded after its
+        step whose numeric outputs are one Real port records from that port's buffer, the
+        row being the buffer (no copy in the step loop)."""
+        numeric = self.outputs.numeric
+        if (self.record_after_step and len(numeric) == 1 and numeric[0][0].dtype == np.float64
+                and numeric[0][1] == slice(0, self.outputs.row_size)):
+            self.row, self.row_is_buffer = numeric[0][0], True
+
+    def to_row(self):
+        """The numeric outputs as they are now into ``row``."""
+        if not self.row_is_buffer:
+            self.outputs.to_row(self.row)
 
     def take_inputs_from(self, names, rows):
         """Inputs ``names`` from ``rows[k]`` at tick k (an input file, resampled by resolve())."""
@@ -113,7 +123,7 @@ class Component:
         if self.slave.do_step(t, self.step_multiple * H) is STOP:
             self.stops.append((self.name, self.slave.stop_time))
         self.outputs.read()
-        if self.record_after_step:
+        if self.record_after_step and not self.row_is_buffer:
             self.outputs.to_row(self.row)
 
     def due(self, k):
@@ -159,6 +169,8 @@ class Execution:
         for c in self.components.values():
             c.bind_links()
         self.algorithm.attach(self)
+        for c in self.components.values():
+            c.settle_row()
         for c in self.algorithm.order:
             c.gather(0)
             c.outputs.read()
@@ -176,7 +188,7 @@ class Execution:
             step(k)
             for c in lagging:  # between its steps a component holds its outputs
                 if not c.due(k):
-                    c.outputs.to_row(c.row)
+                    c.to_row()
             t = self.time(k)
             for o in observers:
                 o.step_complete(k, t)
@@ -187,7 +199,7 @@ class Execution:
                 break
         self.algorithm.finish(last)
         for c in self.components.values():  # the last time: what each component holds there
-            c.outputs.to_row(c.row)
+            c.to_row()
         for o in observers:
             o.step_complete(last, self.time(last))
         return last

@@ -6,6 +6,14 @@ per communication point, in a preallocated array; writers turn it into files."""
 import numpy as np
 
 
+def as_slice(indices):
+    """A run of consecutive indices as a slice (cheaper than fancy indexing in the step loop)."""
+    indices = list(indices)
+    if indices == list(range(indices[0], indices[0] + len(indices))):
+        return slice(indices[0], indices[0] + len(indices))
+    return np.array(indices)
+
+
 class TimeSeries:
     """Signals ``component.variable`` (outputs, or connected inputs), rows at t_0 .. t_N.
     At each row the values are those the loop used at that time (see algorithm.py)."""
@@ -32,7 +40,7 @@ class TimeSeries:
                 array = port.values
             g = groups.setdefault(id(array), (array, [], []))
             g[1].append(idx), g[2].append(col)
-        self._plan = [(array, np.array(idx), np.array(cols)) for array, idx, cols in groups.values()]
+        self._plan = [(array, as_slice(idx), as_slice(cols)) for array, idx, cols in groups.values()]
 
     def step_complete(self, k, t):
         row = self.data[k]

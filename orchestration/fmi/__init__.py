@@ -13,6 +13,7 @@ the lines the FMU logged. The wrappers know nothing about scenarios or vehicles.
 """
 import atexit
 import collections
+import ctypes
 import os
 import shutil
 import tempfile
@@ -48,11 +49,18 @@ class Kind:
         self.name, self.ctype, self.get, self.set, self.sized, self.text = name, ctype, get, set, sized, text
 
 
+def raw(fn):
+    """A ctypes function of the FMU's library as a prototype without argtypes: called with
+    ctypes objects only (never plain ints or floats, which it would pass as C ints), it
+    skips the per-argument conversion, half the cost of a call (benchmarks/native.py)."""
+    return ctypes.CFUNCTYPE(fn.restype or ctypes.c_int)(ctypes.cast(fn, ctypes.c_void_p).value)
+
+
 class Port:
     """Variables of one FMI type read or written with one FMI call into a preallocated
     buffer; ``values`` is a numpy view onto it (for strings, an object array of str). The
-    calls are the version's ctypes functions as fmpy declared them on the FMU's library,
-    called without fmpy's per-call wrapper (the step loop's hot path)."""
+    calls are the version's C functions on the FMU's library, called with arguments built
+    once, without fmpy's per-call wrapper (the step loop's hot path)."""
 
     def __init__(self, slave, names, kind):
         self.slave, self.kind = slave, kind
@@ -66,12 +74,12 @@ class Port:
         self.values = np.empty(n, dtype=object) if kind.text else np.ctypeslib.as_array(self._buf)
         if kind.text:
             self.values[:] = ""
-        self._get, self._set = getattr(slave.fmu.dll, kind.get), getattr(slave.fmu.dll, kind.set)
-        self._extra = (n,) if kind.sized else ()  # FMI 3.0: the number of elements
-        self._c = slave.fmu.component
+        self._get, self._set = raw(getattr(slave.fmu.dll, kind.get)), raw(getattr(slave.fmu.dll, kind.set))
+        extra = (ctypes.c_size_t(n),) if kind.sized else ()  # FMI 3.0: the number of elements
+        self._args = (ctypes.c_void_p(slave.fmu.component), self._vr, ctypes.c_size_t(self.nvr), self._buf, *extra)
 
     def read(self):
-        status = self._get(self._c, self._vr, self.nvr, self._buf, *self._extra)
+        status = self._get(*self._args)
         if status:
             self.slave.check(self.kind.get, status, self.slave.time)
         if self.kind.text:
@@ -81,7 +89,7 @@ class Port:
         self.slave.inputs_changed = True  # a model-exchange slave takes it as an event
         if self.kind.text:
             self._buf[:] = [str(s).encode("utf-8") for s in self.values]
-        status = self._set(self._c, self._vr, self.nvr, self._buf, *self._extra)
+        status = self._set(*self._args)
         if status:
             self.slave.check(self.kind.set, status, self.slave.time)
 
@@ -106,6 +114,8 @@ class Ports:
                 self.row_index.update({n: at + i for i, n in enumerate(p.names)})
                 at += p.n
         self.row_size = at
+        if len(self.ports) == 1:  # the usual case: one call, no loop (the step loop's hot path)
+            self.read, self.write = self.ports[0].read, self.ports[0].write
 
     def read(self):
         for p in self.ports:

@@ -1,10 +1,11 @@
 """FMI 2.0 co-simulation slave over fmpy's FMU2Slave, every type through typed ports."""
+import ctypes
 from ctypes import byref
 
 from fmpy.fmi2 import (FMU2Slave, defaultCallbacks, fmi2Boolean, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE,
                        fmi2Integer, fmi2LastSuccessfulTime, fmi2Real, fmi2String, fmi2Terminated, fmi2ValueReference)
 
-from . import STOP, BaseSlave, Kind
+from . import STOP, BaseSlave, Kind, raw
 from .me import ModelExchange
 
 
@@ -35,7 +36,9 @@ class Fmi2Slave(BaseSlave):
     def instantiate(self):
         self._call("fmi2Instantiate", self.fmu.instantiate, False, self._callbacks, True)
         self.state = "instantiated"
-        self._do_step = self.fmu.dll.fmi2DoStep  # without fmpy's wrapper: the step loop's hot path
+        # the step loop's hot path: the C function, its arguments built once (fmi.raw)
+        self._do_step = raw(self.fmu.dll.fmi2DoStep)
+        self._step_args = (ctypes.c_void_p(self.fmu.component), ctypes.c_double(), ctypes.c_double(), ctypes.c_int(1))
 
     def enter_initialization(self, start_time, stop_time=None):
         self.time = start_time
@@ -67,7 +70,9 @@ class Fmi2Slave(BaseSlave):
     def do_step(self, t, H):
         self.time = t
         logged = self.errors_logged
-        status = self._do_step(self.fmu.component, t, H, 1)
+        args = self._step_args
+        args[1].value, args[2].value = t, H
+        status = self._do_step(*args)
         if status:
             if status == 2 and self.errors_logged == logged and self._asks_to_stop():
                 return STOP
