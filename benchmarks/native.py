@@ -10,8 +10,10 @@ TDC, vehicle). Four ways, each timed from loading the FMUs to the last step, bes
   TDC with delay_samples = 3 and our master's Jacobi run as its comparison);
 - the native FMUs from a C host (tests/c_host/fmi2_host.c): FMI calls with no Python and no
   master, the floor of the FMI route (reference, TDC and vehicle: three FMUs).
-Prints wall times, real-time factors and ratios to the baseline, and the master's own
-cost per macro step with native FMUs: (master - C host) / steps.
+Prints wall times, real-time factors and ratios to the baseline; then, for our master, the
+stepping alone (the 3200 macro steps, without reading the scenario, loading and
+initializing the FMUs), and the master's own cost per macro step with native FMUs: its
+stepping time less the C work, taken as the C host's whole run (an upper bound of it).
 """
 import argparse
 import json
@@ -46,6 +48,23 @@ def best(f, repeat):
     return min(times)
 
 
+def stepping(repeat):
+    """Best wall time of the macro steps alone (Execution.run), and the number of steps."""
+    from orchestration.observer import TimeSeries
+    from orchestration.run import build_execution
+    r = resolve(load(SCENARIO))
+    times = []
+    for _ in range(repeat):
+        ex = build_execution(r)
+        ex.add_observer(TimeSeries(r.record))
+        ex.initialize(r.values)
+        t0 = time.perf_counter()
+        ex.run()
+        times.append(time.perf_counter() - t0)
+        ex.close()
+    return min(times)
+
+
 def master(sets=()):
     def run():
         _, error = simulate(resolve(load(SCENARIO, list(sets))))
@@ -66,9 +85,11 @@ def main():
     os.environ.pop("TDC_COSIM_FMU_MAP", None)
     master()()  # warm-up: imports, file cache
     rows.append(("pythonfmu FMUs, our master", best(master(), args.repeat)))
+    steps_python = stepping(args.repeat)
     os.environ["TDC_COSIM_FMU_MAP"] = swap
     master()()
     rows.append(("native FMUs, our master", best(master(), args.repeat)))
+    steps_native = stepping(args.repeat)
     jacobi = ["algorithm=jacobi", "controller.delay_samples=3"]
     rows.append(("native FMUs, our master, Jacobi", best(master(jacobi), args.repeat)))
     with tempfile.TemporaryDirectory() as tmp:
@@ -83,8 +104,10 @@ def main():
     print(f"{'loop':<36}{'wall time (s)':>14}{'real-time factor':>18}{'speed-up':>10}")
     for name, t in rows:
         print(f"{name:<36}{t:>14.4f}{simulated / t:>18.1f}{base / t:>10.1f}")
-    print(f"master's own cost with native FMUs: {1e6 * (rows[1][1] - rows[4][1]) / steps:.1f} us per macro step "
-          f"(master minus C host, the C host running one FMU fewer)")
+    print(f"our master, the macro steps alone: pythonfmu {steps_python:.4f} s, native {steps_native:.4f} s, "
+          f"speed-up {steps_python / steps_native:.1f}")
+    print(f"master's own cost with native FMUs: {1e6 * (steps_native - rows[4][1]) / steps:.1f} us per macro step "
+          f"(its stepping less the C host's whole run)")
 
 
 def c_host(tmp, twins):

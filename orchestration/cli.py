@@ -276,12 +276,28 @@ def cmd_export_ssp(cli, argv):
     p.add_argument("scenario")
     p.add_argument("-o", "--output", required=True, help="the .ssp archive to write")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    p.add_argument("--for", dest="master", choices=("jacobi", "as-is"), default="jacobi",
+                   help="jacobi (default): for an SSP master that steps Jacobi-like, as libcosim does, with the "
+                        "scenario's for_jacobi overrides; as-is: the scenario as it runs here")
     p.add_argument("--debug", action="store_true")
     args = p.parse_args(argv)
     from . import ssp
     scenario, resolved = cli.load(args.scenario, args.set)
+    note = None
+    if args.master == "jacobi" and resolved.algorithm != "jacobi":
+        extra = list(resolved.data.get("for_jacobi") or [])
+        if extra:
+            scenario.close()
+            scenario, resolved = cli.load(args.scenario, [*args.set, *extra])
+            note = (f"exported for a Jacobi master (SSP masters such as libcosim step that way) with the scenario's "
+                    f"for_jacobi: {', '.join(extra)}; --for as-is exports it as it runs here")
+        else:
+            note = (f"this scenario runs {resolved.algorithm} here, and an SSP master such as libcosim steps it "
+                    "Jacobi-like, with the delays that adds; give the scenario for_jacobi overrides if it needs any")
     with scenario:
         print(f"wrote {ssp.export(resolved, args.output)}")
+    if note:
+        print(f"note: {note}", file=sys.stderr)
     return 0
 
 

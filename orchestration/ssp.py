@@ -26,7 +26,8 @@ from .errors import BadInput
 NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
       "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
       "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
-      "osp": "https://opensimulationplatform.com/xsd/OspSystemStructure"}
+      "osp": "https://opensimulationplatform.com/xsd/OspSystemStructure",
+      "tdc": "https://tdc-cosim.org/ssp/scenario"}  # our annotation's element (SSP wants elements there)
 for _p, _u in NS.items():
     ET.register_namespace(_p, _u)
 OSP = "com.opensimulationplatform"
@@ -96,7 +97,7 @@ def export(resolved, path):
             "record": [f"{c}.{v}" for c, v in resolved.record],
             "metrics": {k: sigs[0][0] + "." + sigs[0][1].split("[")[0] for k, sigs in resolved.metrics.items()},
             "seed": resolved.seed, "labels": resolved.data.get("labels")}
-    ET.SubElement(anns, q("ssc:Annotation"), {"type": OURS}).text = json.dumps(ours)
+    ET.SubElement(ET.SubElement(anns, q("ssc:Annotation"), {"type": OURS}), q("tdc:Scenario")).text = json.dumps(ours)
     ET.indent(root)
     tmp = path.with_suffix(".ssp.partial")
     with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
@@ -268,9 +269,11 @@ def _experiment(root, data, path):
                 fs = ann.find(f"{q('osp:Algorithm')}/{q('osp:FixedStepAlgorithm')}")
                 if fs is not None:
                     base_step = _number(fs.get("baseStepSize"), f"{path}: osp:FixedStepAlgorithm baseStepSize")
-            elif ann.get("type") == OURS and ann.text:
+            elif ann.get("type") == OURS:
+                element = ann.find(q("tdc:Scenario"))
+                text = element.text if element is not None else ann.text  # the text alone: archives before 2026-12
                 try:
-                    ours = json.loads(ann.text)
+                    ours = json.loads(text or "{}")
                 except ValueError as e:
                     raise SSPError(f"{path}: the {OURS} annotation is not JSON: {e}")
     return base_step, ours

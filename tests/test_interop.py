@@ -109,7 +109,7 @@ def test_exported_ssp_has_the_structure_other_tools_read(fmus, tmp_path):
 def test_scenario_to_ssp_to_run_equals_the_scenario_run(fmus, tmp_path):
     scenario = str(PAPER / "helix_lambda0.01_current_noise.yaml")
     sets = ["--set", "stop_time=4.0"]
-    assert cli.main(["export-ssp", scenario, "-o", str(tmp_path / "s.ssp")] + sets) == 0
+    assert cli.main(["export-ssp", scenario, "-o", str(tmp_path / "s.ssp"), "--for", "as-is"] + sets) == 0
     assert cli.main([scenario, "--out", str(tmp_path / "yaml"), "--quiet", "--no-plots"] + sets) == 0
     assert cli.main([str(tmp_path / "s.ssp"), "--out", str(tmp_path / "ssp"), "--quiet", "--no-plots"]) == 0
     assert (tmp_path / "yaml" / "results.csv").read_bytes() == (tmp_path / "ssp" / "results.csv").read_bytes()
@@ -292,3 +292,30 @@ def test_a_c_host_runs_plant_and_tdc_like_the_python_master(fmus, unzipped, tmp_
     c_final = np.array([float(x) for x in run.stdout.split()])
     assert np.max(np.abs(c_final - python_final)) < 1e-9
     assert abs(c_final[0] - 10.0) > 1.0  # it travelled along the helix
+
+
+def test_every_exported_ssp_passes_fmpy_read_ssd_with_validation(fmus, tmp_path):
+    """fmpy validates SystemStructure.ssd against the SSP schema: an annotation holds XML
+    elements, not text (ours is a tdc:Scenario element holding the JSON)."""
+    from fmpy.ssp.ssd import read_ssd
+    for scenario in (ROOT / "scenarios" / "paper" / "helix_lambda0.1_current.yaml",
+                     ROOT / "scenarios" / "robustness" / "pd_hydro1.5_lambda0.1.yaml"):
+        out = tmp_path / f"{scenario.stem}.ssp"
+        assert cli.main(["export-ssp", str(scenario), "-o", str(out)]) == 0
+        read_ssd(str(out), validate=True)  # raises on a schema error
+
+
+def test_the_default_export_is_right_in_a_jacobi_master_and_says_what_it_set(jacobi_run, tmp_path, capsys):
+    """An SSP master such as libcosim steps Jacobi-like: export-ssp applies the scenario's
+    for_jacobi overrides (the TDC's delay_samples = 3), says so, and libcosim then runs the
+    paper's 32 s as our Jacobi master does; --for as-is keeps the scenario as it runs here."""
+    r, ours = jacobi_run
+    scenario = ROOT / "scenarios" / "paper" / "helix_lambda0.01.yaml"
+    assert cli.main(["export-ssp", str(scenario), "-o", str(tmp_path / "j.ssp"), "--set", "record=[plant.eta]"]) == 0
+    err = capsys.readouterr().err
+    assert "for_jacobi: algorithm=jacobi, controller.delay_samples=3" in err
+    times, theirs = libcosim.run_ssp(tmp_path / "j.ssp", ETA, r.n_steps)
+    assert np.max(np.abs(theirs - ours[1:])) < 1e-9
+    assert cli.main(["export-ssp", str(scenario), "-o", str(tmp_path / "g.ssp"), "--for", "as-is"]) == 0
+    assert "note" not in capsys.readouterr().err
+    assert ssp.load(tmp_path / "g.ssp").data["algorithm"] == "gauss-seidel"

@@ -9,6 +9,9 @@ start_time: 0.0
 stop_time: 32.0
 step: 0.01            # lambda: the macro step, and so the controller sample period (set by the master)
 algorithm: gauss-seidel
+# a Jacobi master (libcosim, any SSP master) delays the acceleration by three samples on its
+# way through the sensors: the TDC then pairs it with the command of three samples ago
+for_jacobi: [algorithm=jacobi, controller.delay_samples=3]
 order: [reference, sensors, controller, plant]
 seed: 1
 components:
