@@ -463,13 +463,15 @@ SAMPLED_TOOL = "org.tdc-cosim"  # the vendor annotation by which this project's 
 
 def declares_sampled(path):
     """Whether the FMU's model description says, in a <VendorAnnotations><Tool name=
-    "org.tdc-cosim"><Sampled/> element, that its outputs after doStep(t, H) are its sample
-    of t (docs/interfaces.md). FMI has no attribute for it; other FMUs follow FMI."""
+    "org.tdc-cosim"><Sampled/> element (FMI 3.0: <Annotations><Annotation type=...>), that
+    its outputs after doStep(t, H) are its sample of t (docs/interfaces.md). FMI has no
+    attribute for it; other FMUs follow FMI."""
     import zipfile
     from xml.etree import ElementTree as ET
     with zipfile.ZipFile(path) as z:
         root = ET.fromstring(z.read("modelDescription.xml"))
-    return root.find(f"VendorAnnotations/Tool[@name='{SAMPLED_TOOL}']/Sampled") is not None
+    return (root.find(f"VendorAnnotations/Tool[@name='{SAMPLED_TOOL}']/Sampled") is not None
+            or root.find(f"Annotations/Annotation[@type='{SAMPLED_TOOL}']/Sampled") is not None)
 
 
 def direct_inputs(md):

@@ -311,3 +311,33 @@ def test_orchestrate_native_runs_the_native_twins_and_says_so(twins, tmp_path):
     assert "needsExecutionTool" not in done.stderr  # no component needs Python
     resolved_text = (tmp_path / "out" / "scenario.resolved.yaml").read_text()
     assert resolved_text.count("build/fmus-native/") == 2 * 4 and "build/fmus/" not in resolved_text  # fmu, provenance
+
+
+# -- the FMI 3.0 variants ----------------------------------------------------------------
+
+@pytest.fixture(scope="session")
+def fmi3(twins):
+    return {n: native.fmu_path(n, native.BUILD_DIR / "fmi3") for n in NAMES}
+
+
+def test_the_fmi3_variants_have_the_same_ports_and_pass_fmpy_validate(twins, fmi3):
+    from fmpy.validation import validate_fmu
+    for name, path in fmi3.items():
+        md2, md3 = read_model_description(str(twins[name][0])), read_model_description(str(path))
+        assert md3.fmiVersion == "3.0" and md3.instantiationToken == md2.guid
+        ports = lambda md: [(v.name, v.valueReference, v.causality, v.unit, v.start) for v in md.modelVariables
+                            if v.causality != "independent"]
+        assert ports(md3) == ports(md2)
+        assert validate_fmu(str(path)) == [], name
+        with zipfile.ZipFile(path) as z:
+            assert f"binaries/x86_64-linux/{name}.so" in z.namelist() and "sources/buildDescription.xml" in z.namelist()
+
+
+@pytest.mark.parametrize("scenario", [PAPER[0], PAPER[2], PAPER[6]], ids=lambda p: p.stem)
+def test_a_paper_scenario_with_fmi3_variants_is_the_same_bit_for_bit(twins, fmi3, monkeypatch, scenario):
+    python = _run(scenario)
+    monkeypatch.setenv("TDC_COSIM_FMU_MAP", json.dumps({str(twins[n][0].resolve()): str(p) for n, p in fmi3.items()}))
+    r = resolve(load(scenario))
+    assert {md.fmiVersion for md in r.model_descriptions.values()} == {"3.0"}
+    series, error = simulate(r)
+    assert error is None and np.array_equal(series.data[:series.rows], python.data[:python.rows])

@@ -48,4 +48,4 @@ static void update(Instance *in, const double *const sig[6], double tau[6])
     saturate(raw, s->tau_max, tau);
 }
 
-#include "fmi2_shell.c"
+#include "shell.h"

@@ -44,4 +44,4 @@ static int step(Instance *in, double t, double H)
 
 static void release(Instance *in) { (void)in; }
 
-#include "fmi2_shell.c"
+#include "shell.h"

@@ -82,4 +82,4 @@ static void update(Instance *in, const double *const sig[6], double tau[6])
     memcpy(tau, s->tau, sizeof s->tau);
 }
 
-#include "fmi2_shell.c"
+#include "shell.h"

@@ -8,8 +8,11 @@ references, units, defaults and model structure; built first if needed), with
 ``needsExecutionTool="false"`` and the C sources listed in ``<SourceFiles>``. It holds
 ``binaries/linux64/<id>.so``, ``binaries/win64/<id>.dll`` where the MinGW-w64 cross
 compiler is installed, and ``sources/``: the component's C file, the shared maths, the
-FMI shell and ``<id>_vars.h``, the value references generated from the model description.
-The binaries are compiled from exactly that ``sources/`` folder. Only gcc is needed.
+FMI shells and ``<id>_vars.h``, the value references generated from the model description.
+Its FMI 3.0 variant, ``build/fmus-native/fmi3/<id>.fmu``, has the same scalar ports as
+Float64 and Int32 variables, ``sources/buildDescription.xml`` and binaries compiled with
+-DFMI3 (``binaries/x86_64-linux/``). The binaries are compiled from exactly that
+``sources/`` folder. Only gcc is needed.
 """
 import argparse
 import hashlib
@@ -29,10 +32,11 @@ from .. import build as python_build
 NATIVE = Path(__file__).resolve().parent
 BUILD_DIR = python_build.ROOT / "build" / "fmus-native"
 MATHS = ["linalg.c", "kinematics.c", "kinetics.c", "vehicle.c", "control.c", "trajectory.c", "noise.c", "pyrepr.c"]
-HEADERS = ["maths.h", "fmi2.h", "instance.h", "controller.h", "fmi2_shell.c"]
+HEADERS = ["maths.h", "instance.h", "controller.h", "shell.h", "fmi2.h", "fmi2_shell.c", "fmi3.h", "fmi3_shell.c"]
 CFLAGS = ["-std=c99", "-O2", "-ffp-contract=off", "-Wall", "-Wextra", "-Werror"]  # no FMA: the twins' bits
 PLATFORMS = {"linux64": ("gcc", ".so", ["-fPIC", "-fvisibility=hidden"]),
              "win64": ("x86_64-w64-mingw32-gcc", ".dll", [])}
+PLATFORMS_FMI3 = {"linux64": "x86_64-linux", "win64": "x86_64-windows"}  # FMI 3.0's platform tuples
 GENERATION_TOOL = "tdc-cosim native (C99)"
 
 
@@ -105,6 +109,65 @@ def model_description(xml, sources):
             f"{tail}")
 
 
+def model_description_fmi3(xml):
+    """The FMI 3.0 model description of the same component: the same scalar variables
+    (Real as Float64, Integer as Int32) with the same names, value references, units and
+    defaults; the instantiation token is the twin's GUID; dependencies by value reference."""
+    root = ET.fromstring(xml)
+    co = root.find("CoSimulation")
+    out = ET.Element("fmiModelDescription", {
+        "fmiVersion": "3.0", "modelName": root.get("modelName"), "instantiationToken": root.get("guid"),
+        "description": root.get("description", ""), "author": root.get("author", ""),
+        "generationTool": f"{GENERATION_TOOL}, from {root.get('generationTool')}",
+        "generationDateAndTime": root.get("generationDateAndTime", ""), "variableNamingConvention": "structured"})
+    ET.SubElement(out, "CoSimulation", {
+        "modelIdentifier": co.get("modelIdentifier"), "needsExecutionTool": "false",
+        "canBeInstantiatedOnlyOncePerProcess": "false", "canHandleVariableCommunicationStepSize": "true",
+        "canGetAndSetFMUState": "false", "canSerializeFMUState": "false", "providesIntermediateUpdate": "false",
+        "hasEventMode": "false", "canReturnEarlyAfterIntermediateUpdate": "false"})
+    units = root.find("UnitDefinitions")
+    if units is not None:
+        out.append(units)
+    de = root.find("DefaultExperiment")
+    if de is not None:
+        out.append(de)
+    variables, vr_of_index = ET.SubElement(out, "ModelVariables"), {}
+    nv = max(int(sv.get("valueReference")) for sv in root.find("ModelVariables")) + 1
+    ET.SubElement(variables, "Float64", {"name": "time", "valueReference": str(nv), "causality": "independent",
+                                         "variability": "continuous",
+                                         "description": "simulation time, s"})  # FMI 3.0 wants one; NV in the shell
+    for index, sv in enumerate(root.find("ModelVariables"), 1):
+        kind = next(iter(sv))
+        attrs = {k: sv.get(k) for k in ("name", "valueReference", "description", "causality", "variability",
+                                        "initial") if sv.get(k) is not None}
+        attrs.update({k: v for k, v in kind.attrib.items() if k in ("start", "unit")})
+        ET.SubElement(variables, {"Real": "Float64", "Integer": "Int32"}[kind.tag], attrs)
+        vr_of_index[str(index)] = sv.get("valueReference")
+    structure = ET.SubElement(out, "ModelStructure")
+    for tag, new in (("Outputs", "Output"), ("InitialUnknowns", "InitialUnknown")):
+        for unknown in root.findall(f"ModelStructure/{tag}/Unknown"):
+            deps = " ".join(vr_of_index[d] for d in (unknown.get("dependencies") or "").split())
+            attrs = {"valueReference": vr_of_index[unknown.get("index")]}
+            if unknown.get("dependencies") is not None:
+                attrs["dependencies"] = deps
+            ET.SubElement(structure, new, attrs)
+    tool = root.find("VendorAnnotations/Tool")
+    if tool is not None:  # the Sampled annotation (docs/interfaces.md), last as FMI 3.0 orders it
+        ET.SubElement(ET.SubElement(out, "Annotations"), "Annotation", {"type": tool.get("name")}).extend(list(tool))
+    ET.indent(out, "\t")
+    return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(out, encoding="unicode") + "\n"
+
+
+def build_description(name, units):
+    """sources/buildDescription.xml of FMI 3.0: what a tool compiles, with which macros."""
+    files = "".join(f'\n\t\t\t<SourceFile name="{u}"/>' for u in units)
+    return (f'<?xml version="1.0" encoding="UTF-8"?>\n<fmiBuildDescription fmiVersion="3.0">\n'
+            f'\t<BuildConfiguration modelIdentifier="{name}" description="C99, -ffp-contract=off for the twins\' bits">'
+            f'\n\t\t<SourceFileSet language="C99" compiler="gcc" compilerOptions="-ffp-contract=off">{files}'
+            f'\n\t\t\t<PreprocessorDefinition name="FMI3"/>\n\t\t</SourceFileSet>\n\t\t<Library name="m"/>'
+            f'\n\t</BuildConfiguration>\n</fmiBuildDescription>\n')
+
+
 def source_files(name):
     """Compilation units (what <SourceFiles> lists), then the headers and included files."""
     return [f"{name}.c", *MATHS], [f"{name}_vars.h", *HEADERS]
@@ -138,7 +201,8 @@ def build_one(name, build_dir=BUILD_DIR, force=False):
     targets = platforms()
     stamp, path = build_dir / f".{name}.sha256", fmu_path(name, build_dir)
     d = digest(name, xml, targets)
-    if not force and path.exists() and stamp.exists() and stamp.read_text().strip() == d:
+    if not force and path.exists() and fmu_path(name, build_dir / "fmi3").exists() and stamp.exists() \
+            and stamp.read_text().strip() == d:
         return path, targets
     units, headers = source_files(name)
     with tempfile.TemporaryDirectory(prefix=f"native_{name}_") as tmp:
@@ -153,14 +217,27 @@ def build_one(name, build_dir=BUILD_DIR, force=False):
             out = Path(tmp, platform + ext)
             compile_binary(src, name, platform, out)
             binaries[f"binaries/{platform}/{name}{ext}"] = out
-        staged = Path(tmp, f"{name}.fmu")
-        with zipfile.ZipFile(staged, "w", zipfile.ZIP_DEFLATED) as z:
-            z.writestr("modelDescription.xml", model_description(xml, units))
-            for member, f in binaries.items():
-                z.write(f, member)
-            for f in units + headers:
-                z.write(src / f, f"sources/{f}")
-        os.replace(staged, path)  # never a half-written FMU
+        binaries3 = {}
+        for platform in targets:
+            ext = PLATFORMS[platform][1]
+            out = Path(tmp, platform + "-fmi3" + ext)
+            compile_binary(src, name, platform, out, ["-DFMI3"])
+            binaries3[f"binaries/{PLATFORMS_FMI3[platform]}/{name}{ext}"] = out
+        for fmu, description, bins, extra in (
+                (path, model_description(xml, units), binaries, {}),
+                (fmu_path(name, build_dir / "fmi3"), model_description_fmi3(xml), binaries3,
+                 {"sources/buildDescription.xml": build_description(name, units)})):
+            fmu.parent.mkdir(parents=True, exist_ok=True)
+            staged = Path(tmp, "staged.fmu")
+            with zipfile.ZipFile(staged, "w", zipfile.ZIP_DEFLATED) as z:
+                z.writestr("modelDescription.xml", description)
+                for member, f in bins.items():
+                    z.write(f, member)
+                for f in units + headers:
+                    z.write(src / f, f"sources/{f}")
+                for member, text in extra.items():
+                    z.writestr(member, text)
+            os.replace(staged, fmu)  # never a half-written FMU
     stamp.write_text(d + "\n")
     return path, targets
 

@@ -10,6 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fmi2.h"
+
 static void log_status(const Instance *in, fmi2Status status, const char *fmt, ...)
 {
     char text[1400];
@@ -25,9 +27,9 @@ static void log_status(const Instance *in, fmi2Status status, const char *fmt, .
         message[k++] = *p;
     }
     message[k] = '\0';
-    if (in->cb.logger)
-        in->cb.logger(in->cb.componentEnvironment, in->name, status,
-                      status >= fmi2Error ? "logStatusError" : "logAll", message);
+    fmi2CallbackLogger logger = (fmi2CallbackLogger)in->logger;
+    if (logger)
+        logger(in->env, in->name, status, status >= fmi2Error ? "logStatusError" : "logAll", message);
 }
 
 static void log_failure(const Instance *in, const char *where)
@@ -53,8 +55,10 @@ FMI2_EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2St
     (void)resources, (void)visible, (void)loggingOn;
     Instance tmp;
     memset(&tmp, 0, sizeof tmp);
-    if (functions)
-        tmp.cb = *functions;
+    if (functions) {
+        tmp.env = functions->componentEnvironment;
+        tmp.logger = (void (*)(void))functions->logger;
+    }
     snprintf(tmp.name, sizeof tmp.name, "%s", name ? name : "");
     if (type != fmi2CoSimulation) {
         log_status(&tmp, fmi2Error, "%s is a co-simulation FMU; it has no model-exchange interface", MODEL_NAME);
@@ -67,7 +71,8 @@ FMI2_EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2St
     Instance *in = calloc(1, sizeof(Instance));
     if (!in)
         return NULL;
-    in->cb = tmp.cb;
+    in->env = tmp.env;
+    in->logger = tmp.logger;
     memcpy(in->name, tmp.name, sizeof in->name);
     start_values(in);
     in->mode = ST_INSTANTIATED;

@@ -3,13 +3,12 @@
  * what the FMI shell needs. A component file includes, in this order: its generated
  * <Id>_vars.h (NV, VTYPE, the start values, V_<name> the first value reference of each
  * variable), maths.h, its `typedef struct {...} State;`, this file, its hooks, and last
- * the shell (fmi2_shell.c). No global state: everything lives here. */
+ * shell.h, which takes the FMI 2.0 shell (fmi2_shell.c) or, compiled with -DFMI3, the FMI
+ * 3.0 one (fmi3_shell.c). No global state: everything lives here. */
 #ifndef TDC_INSTANCE_H
 #define TDC_INSTANCE_H
 
 #include <stdio.h>
-
-#include "fmi2.h"
 
 typedef enum { ST_INSTANTIATED, ST_INITIALIZATION, ST_RUNNING, ST_TERMINATED, ST_FAILED } Mode;
 
@@ -19,8 +18,9 @@ typedef struct {
     State s;              /* the component's own state */
     Mode mode;
     int initialized, stepped;
-    double start_time;
-    fmi2CallbackFunctions cb;
+    double start_time, time;
+    void *env;                  /* the host's environment and logger, as its FMI version has them */
+    void (*logger)(void);
     char name[256];
     char msg[1024];       /* the reason of a failing hook, as the twin words it */
 } Instance;
