@@ -341,3 +341,34 @@ def test_a_paper_scenario_with_fmi3_variants_is_the_same_bit_for_bit(twins, fmi3
     assert {md.fmiVersion for md in r.model_descriptions.values()} == {"3.0"}
     series, error = simulate(r)
     assert error is None and np.array_equal(series.data[:series.rows], python.data[:python.rows])
+
+
+# -- Windows: the win64 DLLs, cross-compiled, run by a Windows host under wine ------------
+
+def test_the_windows_tools_are_on_this_machine():
+    """Not a skip: .ci/run installs them (apt-get install gcc-mingw-w64-x86-64 wine64)."""
+    assert shutil.which("x86_64-w64-mingw32-gcc") and shutil.which("wine"), \
+        "install gcc-mingw-w64-x86-64 and wine64 for the win64 build and its test"
+    assert "win64" in native.platforms()
+
+
+def test_a_windows_host_under_wine_runs_the_paper_loop_on_the_win64_dlls(twins, tmp_path):
+    """tests/c_host/fmi2_host.c cross-compiled for Windows loads binaries/win64/<id>.dll,
+    which import nothing but KERNEL32.dll and msvcrt.dll; under wine it runs the 32 s loop
+    to the Python master's final state within 1e-9 (another C library's sin and cos: not
+    the same bits)."""
+    folders = {n: _unzip(twins[n][1], tmp_path / n) for n in LOOP}
+    for name in LOOP:
+        dll = folders[name] / "binaries" / "win64" / f"{name}.dll"
+        imports = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", str(dll)], capture_output=True, text=True,
+                                 check=True).stdout
+        assert sorted(l.split()[-1] for l in imports.splitlines() if "DLL Name" in l) == ["KERNEL32.dll", "msvcrt.dll"]
+    plan, python_final = _c_host_plan(twins, tmp_path, folders)
+    host = tmp_path / "fmi2_host.exe"
+    subprocess.run(["x86_64-w64-mingw32-gcc", "-O1", "-Wall", "-Werror", "-o", str(host),
+                    str(ROOT / "tests" / "c_host" / "fmi2_host.c")], check=True)
+    env = {"PATH": "/usr/bin:/bin", "HOME": str(tmp_path), "WINEPREFIX": str(tmp_path / "wine"), "WINEDEBUG": "-all"}
+    run = subprocess.run(["wine", str(host), str(plan)], capture_output=True, text=True, env=env, timeout=600)
+    assert run.returncode == 0, run.stderr[-2000:]
+    c_final = np.array([float(x) for x in run.stdout.split()])
+    assert np.max(np.abs(c_final - python_final)) < 1e-9 and abs(c_final[0] - 10.0) > 1.0

@@ -13,9 +13,32 @@
  * every output, one propagation pass in order, then in every step, in order: set the
  * component's inputs from the latest outputs, doStep, read its outputs.
  * Build: gcc -O1 -o fmi2_host fmi2_host.c -ldl
- * Run:   LD_PRELOAD=/path/to/libpython3.X.so.1.0 ./fmi2_host plan.txt
+ * Run:   LD_PRELOAD=/path/to/libpython3.X.so.1.0 ./fmi2_host plan.txt   (pythonfmu FMUs)
+ *        ./fmi2_host plan.txt                                           (native FMUs)
+ * Windows: x86_64-w64-mingw32-gcc -O1 -o fmi2_host.exe fmi2_host.c; it loads
+ * binaries/win64/<id>.dll, and a path of the plan that starts with / is taken on drive Z:
+ * (wine's view of the Unix file system).
  */
+#include <stdio.h>
+#ifdef _WIN32
+#include <windows.h>
+static void *lib_open(const char *path) {
+    char win[2056];
+    snprintf(win, sizeof win, "%s%s", path[0] == '/' ? "Z:" : "", path);
+    return (void *)LoadLibraryA(win);
+}
+static void *lib_sym(void *lib, const char *s) { return (void *)GetProcAddress((HMODULE)lib, s); }
+static void lib_close(void *lib) { FreeLibrary((HMODULE)lib); }
+static const char *lib_error(void) { return "LoadLibrary or GetProcAddress failed"; }
+#define BINARY "%s/binaries/win64/%s.dll"
+#else
 #include <dlfcn.h>
+static void *lib_open(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
+static void *lib_sym(void *lib, const char *s) { return dlsym(lib, s); }
+static void lib_close(void *lib) { dlclose(lib); }
+static const char *lib_error(void) { return dlerror(); }
+#define BINARY "%s/binaries/linux64/%s.so"
+#endif
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -78,8 +101,8 @@ static int find(const char *name) {
 }
 
 static void *sym(Fmu *f, const char *s) {
-    void *p = dlsym(f->lib, s);
-    if (!p) die(dlerror(), s);
+    void *p = lib_sym(f->lib, s);
+    if (!p) die(lib_error(), s);
     return p;
 }
 
@@ -112,10 +135,10 @@ int main(int argc, char **argv) {
             Fmu *f = &fmus[n_fmus++];
             strcpy(f->name, a);
             char path[2048], resources[2048];
-            snprintf(path, sizeof path, "%s/binaries/linux64/%s.so", b, c);
+            snprintf(path, sizeof path, BINARY, b, c);
             snprintf(resources, sizeof resources, "file://%s/resources", b);
-            f->lib = dlopen(path, RTLD_NOW | RTLD_LOCAL);
-            if (!f->lib) die(dlerror(), path);
+            f->lib = lib_open(path);
+            if (!f->lib) die(lib_error(), path);
             f->instantiate = (Instantiate)sym(f, "fmi2Instantiate");
             f->setup = (Setup)sym(f, "fmi2SetupExperiment");
             f->enter = (Mode)sym(f, "fmi2EnterInitializationMode");
@@ -181,6 +204,6 @@ int main(int argc, char **argv) {
         check(fmus[i].terminate(fmus[i].c), "fmi2Terminate", fmus[i].name);
         fmus[i].free_instance(fmus[i].c);
     }
-    for (int i = n_fmus - 1; i >= 0; i--) dlclose(fmus[i].lib);
+    for (int i = n_fmus - 1; i >= 0; i--) lib_close(fmus[i].lib);
     return 0;
 }
