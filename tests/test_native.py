@@ -372,3 +372,18 @@ def test_a_windows_host_under_wine_runs_the_paper_loop_on_the_win64_dlls(twins, 
     assert run.returncode == 0, run.stderr[-2000:]
     c_final = np.array([float(x) for x in run.stdout.split()])
     assert np.max(np.abs(c_final - python_final)) < 1e-9 and abs(c_final[0] - 10.0) > 1.0
+
+
+def test_validate_native_runs_the_reference_plants_native(twins, tmp_path):
+    """validate --native: the suite's plants, references and sensors are the native twins in
+    every case (the sandboxed case processes inherit the swap); our TDC passes."""
+    from test_validation import MISBEHAVING_SUITE, VALIDATION
+    (tmp_path / "suite.yaml").write_text(MISBEHAVING_SUITE.replace("VALIDATION", str(VALIDATION)))
+    done = subprocess.run([sys.executable, str(ROOT / "orchestrate.py"), "validate", str(twins["TDCController"][0]),
+                           "--suite", str(tmp_path / "suite.yaml"), "--out", str(tmp_path / "out"), "--native",
+                           "--quiet"], capture_output=True, text=True, timeout=600,
+                          env={k: v for k, v in os.environ.items() if k != "TDC_COSIM_FMU_MAP"})
+    assert done.returncode == 0, done.stdout + done.stderr
+    for case in ("helix_short", "step_x_short"):
+        resolved = (tmp_path / "out" / "cases" / case / "run1" / "scenario.resolved.yaml").read_text()
+        assert "fmus-native/UnderwaterVehicle.fmu" in resolved and "build/fmus/TDCController.fmu" in resolved
