@@ -71,11 +71,14 @@ def check(path, what="archive"):
     return members
 
 
-def unpack(path, folder, what="archive"):
-    """``path`` into the existing ``folder``; returns ``folder``. What it wrote stays for the
-    caller to remove (it owns the folder) when this raises."""
+def unpack(path, folder, what="archive", wanted=None):
+    """``path`` into the existing ``folder``; returns ``folder``. ``wanted(name)``: unpack only
+    the members it accepts (all are checked). What it wrote stays for the caller to remove
+    (it owns the folder) when this raises."""
     folder = Path(folder)
     members = check(path, what)
+    if wanted is not None:
+        members = [m for m in members if wanted(m.filename)]
     budget = limits()[1]
     try:
         with zipfile.ZipFile(path) as z:

@@ -162,7 +162,7 @@ class BaseSlave:
         self.on_log = on_log
         self._dir = tempfile.mkdtemp(prefix=f"fmu_{name}_", dir=work_folder())
         try:
-            self.unzipdir = str(archive.unpack(path, self._dir, "FMU"))
+            self.unzipdir = str(archive.unpack(path, self._dir, "FMU", _needed_here))
         except BaseException:
             shutil.rmtree(self._dir, ignore_errors=True)
             raise
@@ -214,6 +214,16 @@ class BaseSlave:
             self.terminate_and_free()
         finally:
             shutil.rmtree(self._dir, ignore_errors=True)
+
+
+def _needed_here(member):
+    """What a slave on this machine reads of an FMU: not the binaries of other platforms, not
+    the sources or the documentation."""
+    import fmpy
+    top = member.split("/", 1)[0]
+    if top == "binaries":
+        return member.startswith((f"binaries/{fmpy.platform}/", f"binaries/{fmpy.platform_tuple}/"))
+    return top not in ("sources", "documentation")
 
 
 def _alive(pid):
