@@ -20,6 +20,7 @@ It also says, once per component, which of its outputs belong to a communication
 (``Component.record_after_step``); recording them is the observers' business.
 """
 from .errors import BadInput
+from .fmi import STOP
 
 
 class OrderError(BadInput):
@@ -63,9 +64,11 @@ class GaussSeidel:
 
     def __init__(self, order=None):
         self.given_order = order
+        self.plain = None
 
     def attach(self, execution):
         self.execution = execution
+        self.plain = None
         comps = execution.components
         self.order = [comps[n] for n in (self.given_order or list(comps))]
         self.after = [c for c in self.order if not c.sampled]  # step from t_k once all have their inputs
@@ -76,6 +79,10 @@ class GaussSeidel:
             c.record_after_step = c.sampled
 
     def step(self, k):
+        if self.plain is None:  # decided at the first step, once the rows are settled
+            self.plain = self._plain_plan()
+        if self.plain:
+            return self._plain_step(k)
         ex = self.execution
         t, H = ex.time(k), ex.step
         for c in self.order:
@@ -88,6 +95,38 @@ class GaussSeidel:
         for c in self.after:
             if c.step_multiple == 1 or c.due(k):
                 c.advance(t, H)
+
+    def _plain_plan(self):
+        """The usual loop (every component steps every tick, no input file, no direct
+        feedthrough) as tuples of what the step calls, for _plain_step; () where the
+        general step is needed."""
+        if not all(c.step_multiple == 1 and not c.table_links and not c.feedthrough for c in self.order):
+            return ()
+        first = [(c.links, c.inputs.write, c.sampled, c.slave.do_step, c.outputs.read, c) for c in self.order]
+        then = [(c.outputs.to_row, c.row, c.slave.do_step, c.outputs.read, c) for c in self.after]
+        return first, then
+
+    def _plain_step(self, k):
+        """step() specialized for the usual loop: the same calls in the same order, looked up
+        once (about a tenth of the step loop's time with native FMUs, docs/performance.md)."""
+        ex = self.execution
+        t, H = ex.start_time + k * ex.step, ex.step
+        first, then = self.plain
+        for links, write, sampled, do_step, read, c in first:  # inputs in order; a sampled one steps at once
+            for src, si, dst, di, transform in links:
+                dst[di] = src[si] if transform is None else src[si] * transform[0] + transform[1]
+            write()
+            if sampled:
+                if do_step(t, H) is STOP:
+                    c.stops.append((c.name, c.slave.stop_time))
+                read()
+                if not c.row_is_buffer:
+                    c.outputs.to_row(c.row)
+        for to_row, row, do_step, read, c in then:  # the others, from t_k once all have their inputs
+            to_row(row)
+            if do_step(t, H) is STOP:
+                c.stops.append((c.name, c.slave.stop_time))
+            read()
 
     def finish(self, k):
         """At the last communication point k, where nothing steps: feedthrough outputs follow
