@@ -306,3 +306,24 @@ record:
     x, y = series.column("plant.eta[1]"), series.column("gain.y")
     assert x[0] == 0.0 and x[-1] > 0.5
     assert list(y[:-1]) == [3.0 * v for v in x[:-1]] and y[-1] == y[-2]
+
+
+def test_the_specialized_gauss_seidel_step_equals_the_general_one(fmus):
+    """GaussSeidel._plain_step is step() with its calls looked up once: the paper's noisy
+    loop in a current gives the same bits through either."""
+    from orchestration.observer import TimeSeries
+    from orchestration.run import build_execution
+    r = resolve(load(ROOT / "scenarios" / "paper" / "helix_lambda0.1_current_noise.yaml"))
+    runs = []
+    for plain in (True, False):
+        ex = build_execution(r)
+        series = TimeSeries(r.record)
+        ex.add_observer(series)
+        ex.initialize(r.values)
+        if not plain:
+            ex.algorithm.plain = ()  # the general step
+        ex.run()
+        ex.close()
+        runs.append((series.data[:series.rows], bool(ex.algorithm.plain)))
+    assert runs[0][1] and not runs[1][1]  # the paper loop takes the specialized step; forced off, the other
+    assert np.array_equal(runs[0][0], runs[1][0])
