@@ -8,6 +8,7 @@ import json
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from orchestration.metrics import tracking_errors
@@ -136,3 +137,34 @@ def test_a_unit_factor_the_wrong_way_round_fails_the_vendor_controller(fmus, thi
                                 out=tmp_path / f"out-{passes}", jobs=2, log=lambda *a: None)
         step = report["cases"][1]
         assert step["passed"] == passes, step["reason"]
+
+
+# -- the paper report's verdict on claim 2 ----------------------------------------------------
+
+class SyntheticRun:
+    """What study/claims.py reads of a run (study/report.Run), from made-up errors: a
+    tracking error of ``bump`` on every axis in the window [a, b] s, 0.001 elsewhere."""
+
+    def __init__(self, name, lam, a, b, bump):
+        from study.report import Run
+        self.name, self.lam = name, lam
+        self.t = np.arange(0.0, 32.0 + 1e-9, 0.1)
+        level = np.where((self.t >= a) & (self.t <= b), bump, 0.001)
+        self.e = np.column_stack([level] * 6)
+        self.window, self.norms = Run.window.__get__(self), Run.norms.__get__(self)
+        from orchestration.metrics import summarize
+        self.summary = summarize(self.e)
+
+
+@pytest.mark.parametrize("a, b, verdict", [(1.0, 3.0, "agrees"), (28.0, 31.0, "agrees"), (12.0, 14.0, "differs")])
+def test_the_claim_2_verdict_follows_where_the_largest_error_is(a, b, verdict):
+    """The paper: "the error is higher during the acceleration and deceleration". A peak
+    while accelerating (1-3 s) or decelerating (28-31 s) agrees; a peak mid-cruise (12-14 s)
+    differs, however large."""
+    import yaml
+    from study.claims import paper_claims
+    spec = yaml.safe_load((ROOT / "scenarios" / "paper" / "_report.yaml").read_text())
+    runs = {n: SyntheticRun(n, lam, a, b, 0.5) for n, lam in (("helix_lambda0.01", 0.01), ("helix_lambda0.1", 0.1))}
+    text = paper_claims(runs, spec)
+    claim2 = text.split("### 2.")[1].split("###")[0]
+    assert f"**Verdict: {verdict}.**" in claim2, claim2[-400:]
