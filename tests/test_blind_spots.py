@@ -168,3 +168,30 @@ def test_the_claim_2_verdict_follows_where_the_largest_error_is(a, b, verdict):
     text = paper_claims(runs, spec)
     claim2 = text.split("### 2.")[1].split("###")[0]
     assert f"**Verdict: {verdict}.**" in claim2, claim2[-400:]
+
+
+def test_the_harness_judges_two_runs_that_differ_in_one_digit_not_deterministic(fmus, tmp_path):
+    """The determinism criterion on its own: the same case folder twice, then the second
+    run's results.csv changed in one digit of one value: passed, then not, with the reason."""
+    import shutil
+    from study.validation.harness import _judge
+    from study.validation.suite import load_suite
+    from test_validation import MISBEHAVING_SUITE, VALIDATION
+    (tmp_path / "suite.yaml").write_text(MISBEHAVING_SUITE.replace("VALIDATION", str(VALIDATION)))
+    case = load_suite(tmp_path / "suite.yaml").cases[1]  # the step
+    run1 = tmp_path / "case" / "run1"
+    assert cli.main([str(case.scenario), *sum((["--set", s] for s in case.set), []), "--out", str(run1),
+                     "--quiet", "--plots", "none"]) == 0
+    shutil.copytree(run1, tmp_path / "case" / "run2")
+    status = {"rows": 301, "wall_time_s": 0.1}
+    judged = lambda: {c["name"]: c["passed"] for c in _judge(case, tmp_path / "case", status, None, status, None,
+                                                             0.01)["criteria"]}
+    assert judged()["deterministic"]
+    csv = tmp_path / "case" / "run2" / "results.csv"
+    lines = csv.read_text().splitlines()
+    last = lines[-1].split(",")
+    last[1] = repr(float(last[1]) + 1e-9)  # one value, in its last digits
+    csv.write_text("\n".join(lines[:-1] + [",".join(last)]) + "\n")
+    result = _judge(case, tmp_path / "case", status, None, status, None, 0.01)
+    assert not {c["name"]: c["passed"] for c in result["criteria"]}["deterministic"] and not result["passed"]
+    assert "the second run gave other results than the first" in result["reason"]
