@@ -89,7 +89,8 @@ def wrap(angle):
 
 def paper_loop(params, lam, stop=32.0, v_c=(0.0, 0.0, 0.0), Kp=2.25, Kd=3.0):
     """Rows (t, eta, eta_ref) of the paper's loop with the TDC of eq. (33) at sample period
-    lam, M_bar = M_RB (the paper's: only the rigid-body inertia)."""
+    lam, M_bar = M_RB (the paper's: only the rigid-body inertia). The last row, at the stop
+    time, holds the reference's sample of the step before, as the master records it."""
     eta_ref0, _, _ = helix(0.0)
     plant = Plant(params, eta_ref0, v_c)
     M_RB = plant.m.MRB
@@ -99,10 +100,11 @@ def paper_loop(params, lam, stop=32.0, v_c=(0.0, 0.0, 0.0), Kp=2.25, Kd=3.0):
     for k in range(n + 1):
         t = k * lam
         eta, eta_dot, eta_ddot = plant.outputs()
+        if k == n:  # the stop time: nothing samples there; the reference holds its sample of t_{n-1}
+            times.append(t), actual.append(eta), reference.append(ref)  # (docs/scenarios.md, results.csv)
+            break
         ref, ref_dot, ref_ddot = helix(t)
         times.append(t), actual.append(eta), reference.append(ref)
-        if k == n:
-            break
         e = ref - eta
         e[5] = wrap(e[5])
         u = ref_ddot + Kd * (ref_dot - eta_dot) + Kp * e
@@ -110,6 +112,19 @@ def paper_loop(params, lam, stop=32.0, v_c=(0.0, 0.0, 0.0), Kp=2.25, Kd=3.0):
         plant.tau = tau
         plant.step(lam)
     return np.array(times), np.array(actual), np.array(reference)
+
+
+_RUNS = {}
+
+
+def reference_metrics(params, lam, v_c=(0.0, 0.0, 0.0), stop=32.0):
+    """metrics() of paper_loop(), computed once per (parameters, lambda, current, stop time)
+    in a test session (a 32 s loop takes 10 to 20 s)."""
+    key = (repr(sorted(params.items())), lam, tuple(v_c), stop)
+    if key not in _RUNS:
+        _, actual, reference = paper_loop(params, lam, stop=stop, v_c=v_c)
+        _RUNS[key] = metrics(actual, reference)
+    return _RUNS[key]
 
 
 def metrics(actual, reference):

@@ -25,9 +25,20 @@ def local(fmus, tmp_path_factory):
 
 
 def test_campaign_writes_every_run_and_a_summary(local):
+    """Each row's metrics are its run's: the two runs without noise equal the independent
+    loop of tests/reference_loop.py over the same 2 s within 0.1 %; the noisy one differs."""
+    from fmpy import read_model_description
+    from reference_loop import reference_metrics
+    from test_reference_loop import vehicle_parameters
     rows = list(csv.DictReader(open(local / "campaign.csv")))
     assert [r["name"] for r in rows] == [c.stem for c in CASES]
-    assert all(not r["error"] and float(r["position_error_max_m"]) > 0 for r in rows)
+    assert not any(r["error"] for r in rows)
+    params = vehicle_parameters(read_model_description(str(ROOT / "build" / "fmus" / "UnderwaterVehicle.fmu")))
+    for row, lam in zip(rows[:2], (0.01, 0.1)):
+        ref = reference_metrics(params, lam, stop=2.0)
+        for key in ("position_error_max_m", "position_error_rms_m", "attitude_error_max_rad", "attitude_error_rms_rad"):
+            assert float(row[key]) == pytest.approx(ref[key], rel=1e-3), (row["name"], key)
+    assert float(rows[2]["position_error_rms_m"]) != pytest.approx(float(rows[1]["position_error_rms_m"]), rel=1e-3)
     assert all((local / c.stem / "results.csv").exists() for c in CASES)
     assert len(json.loads((local / "campaign.json").read_text())) == 3
 

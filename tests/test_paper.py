@@ -6,6 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fmpy import read_model_description
+
 from study import cli
 from study.report import generate
 
@@ -40,27 +42,32 @@ def test_every_paper_scenario_runs_to_32_s_with_finite_errors(paper):
         assert r.t[-1] == pytest.approx(32.0) and np.all(np.isfinite(r.e)), name
 
 
-def test_errors_stay_bounded(paper):
-    """No initial error: the vehicle starts on the reference and the errors stay of the order of
-    the approximation error (centimetres, hundredths of a radian). With the initial error, a
-    critically damped error dynamics never exceeds where it started by much."""
+def test_an_initial_error_never_grows_much_beyond_where_it_started(paper):
+    """With the initial error (0.6, 0.5, 0.4) m and (10, 15, 20) deg, a critically damped
+    error dynamics never exceeds where it started by much. (The runs without one are compared
+    with the independent loop of tests/reference_loop.py, in test_reference_loop.py.)"""
     _, runs = paper
-    for name, r in runs.items():
-        p, a = maxima(r)
-        if "initial_error" in name:
-            assert p < 1.1 * math.dist((0, 0, 0), (0.6, 0.5, 0.4))
-            assert a < 1.1 * math.radians(math.hypot(10, 15, 20))
-        else:
-            assert p < 0.05 and a < 0.1, name
+    p, a = maxima(runs["helix_lambda0.1_initial_error"])
+    start = math.dist((0, 0, 0), (0.6, 0.5, 0.4))
+    assert start * (1 - 1e-12) <= p < 1.1 * start  # it starts there
+    assert a < 1.1 * math.radians(math.hypot(10, 15, 20))
 
 
-@pytest.mark.parametrize("case", ["", "_current", "_current_noise"])
-def test_lambda_0_1_errors_are_several_times_those_of_lambda_0_01(paper, case):
+@pytest.mark.parametrize("case", ["", "_current"])
+def test_the_lambda_ratio_of_the_errors_is_the_independent_loops(paper, case):
+    """The errors at lambda = 0.1 s over those at 0.01 s (about 10 here, the paper's claim 1
+    says five), the same within 0.5 % as the ratio of the independent loop of
+    tests/reference_loop.py, which shares no code with the FMUs."""
+    from reference_loop import reference_metrics
+    from test_reference_loop import vehicle_parameters
     _, runs = paper
     fast, slow = runs[f"helix_lambda0.01{case}"], runs[f"helix_lambda0.1{case}"]
-    pf, af = maxima(fast)
-    ps, as_ = maxima(slow)
-    assert ps > 3 * pf and as_ > 3 * af
+    params = vehicle_parameters(read_model_description(str(ROOT / "build" / "fmus" / "UnderwaterVehicle.fmu")))
+    v_c = (0.7071, 0.7071, 0.0) if case else (0.0, 0.0, 0.0)
+    ref = [reference_metrics(params, lam, v_c) for lam in (0.01, 0.1)]
+    for i, key in enumerate(("position_error_max_m", "attitude_error_max_rad")):
+        ours = maxima(slow)[i] / maxima(fast)[i]
+        assert ours == pytest.approx(ref[1][key] / ref[0][key], rel=5e-3) and ours > 3
 
 
 def test_initial_error_has_died_out_after_10_s(paper):

@@ -64,9 +64,11 @@ def test_free_rigid_body_conserves_energy_momentum_and_angular_momentum():
 
 
 def test_linear_surge_damping_decays_exponentially():
-    d, a = 10.0, 21.885
-    veh = vehicle(D_lin=[d, 0, 0, 0, 0, 0], D_quad=[0.0] * 6)
-    m = veh.M[0][0] - a
+    """(m + X_u') u' = -d u: u = u0 exp(-d t / (m + X_u')), with m = 200 kg and an added mass
+    of 20 kg given here, so that the inertia is not the code's own (issue 17)."""
+    d, m, a = 10.0, 200.0, 20.0
+    veh = vehicle(m=m, W=m * 9.81, B=m * 9.81, added_mass=[a, 0, 0, 0, 0, 0], D_lin=[d, 0, 0, 0, 0, 0],
+                  D_quad=[0.0] * 6)
     sim = VehicleSimulation(veh, [0.0] * 6, [1.5, 0, 0, 0, 0, 0])
     for k in range(1, 101):
         sim.step(0.1)

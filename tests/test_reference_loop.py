@@ -11,7 +11,7 @@ import pytest
 from orchestration.metrics import compute
 from orchestration.run import simulate
 from orchestration.scenario import load, resolve
-from reference_loop import metrics, paper_loop
+from reference_loop import reference_metrics
 
 ROOT = Path(__file__).resolve().parent.parent
 PAPER = ROOT / "scenarios" / "paper"
@@ -33,7 +33,6 @@ def test_the_paper_scenarios_agree_with_the_independent_loop(fmus, name):
     assert error is None
     ours = compute(series, r.metrics, 1.0, 32.0)["tracking"]
     v_c = [r.values["plant"].get(f"current[{i}]", 0.0) for i in range(1, 4)]
-    _, actual, reference = paper_loop(vehicle_parameters(r.model_descriptions["plant"]), r.step, v_c=v_c)
-    theirs = metrics(actual, reference)
+    theirs = reference_metrics(vehicle_parameters(r.model_descriptions["plant"]), r.step, v_c)
     for key, value in theirs.items():
         assert ours[key] == pytest.approx(value, rel=1e-3), (key, ours[key], value)
