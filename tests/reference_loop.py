@@ -97,6 +97,7 @@ def paper_loop(params, lam, stop=32.0, v_c=(0.0, 0.0, 0.0), Kp=2.25, Kd=3.0):
     tau = np.zeros(6)
     n = int(round(stop / lam))
     times, actual, reference = [], [], []
+    ref = eta_ref0
     for k in range(n + 1):
         t = k * lam
         eta, eta_dot, eta_ddot = plant.outputs()
