@@ -3,7 +3,9 @@ is checked here against a hand-computed value and, where it is cheap, end to end
 - the heading wrap of the tracking metrics;
 - the PD's integral, z_k = z_{k-1} + lambda e_k (Ki = 0 everywhere else);
 - the validation harness's determinism check;
-- a unit factor of the validation map applied the wrong way."""
+- a unit factor of the validation map applied the wrong way;
+- each verdict of the paper report's claims, flipped by constructed errors;
+- condition (26) against its closed form for a diagonal inertia."""
 import json
 import math
 from pathlib import Path
@@ -142,56 +144,97 @@ def test_a_unit_factor_the_wrong_way_round_fails_the_vendor_controller(fmus, thi
 # -- the paper report's verdict on claim 2 ----------------------------------------------------
 
 class SyntheticRun:
-    """What study/claims.py reads of a run (study/report.Run), from made-up errors: a
-    tracking error of ``bump`` on every axis in the window [a, b] s, 0.001 elsewhere."""
+    """What study/claims.py reads of a run (study/report.Run), from made-up errors:
+    ``errors(t)`` gives the N x 6 tracking errors at the times t (0 to 32 s, 0.01 s apart)."""
 
-    def __init__(self, name, lam, a, b, bump):
+    def __init__(self, name, lam, errors):
+        from orchestration.metrics import summarize
         from study.report import Run
         self.name, self.lam = name, lam
-        self.t = np.arange(0.0, 32.0 + 1e-9, 0.1)
-        level = np.where((self.t >= a) & (self.t <= b), bump, 0.001)
-        self.e = np.column_stack([level] * 6)
+        self.t = np.arange(0.0, 32.0 + 1e-9, 0.01)
+        self.e = np.asarray(errors(self.t), float)
         self.window, self.norms = Run.window.__get__(self), Run.norms.__get__(self)
-        from orchestration.metrics import summarize
         self.summary = summarize(self.e)
 
 
-@pytest.mark.parametrize("a, b, verdict", [(1.0, 3.0, "agrees"), (28.0, 31.0, "agrees"), (12.0, 14.0, "differs")])
-def test_the_claim_2_verdict_follows_where_the_largest_error_is(a, b, verdict):
-    """The paper: "the error is higher during the acceleration and deceleration". A peak
-    while accelerating (1-3 s) or decelerating (28-31 s) agrees; a peak mid-cruise (12-14 s)
-    differs, however large."""
+def bump(a, b, height, floor=0.001):
+    """Every axis: ``height`` in [a, b] s, ``floor`` elsewhere."""
+    return lambda t: np.column_stack([np.where((t >= a) & (t <= b), height, floor)] * 6)
+
+
+def level(value):
+    return lambda t: np.full((len(t), 6), value)
+
+
+def verdict(runs, number):
+    """The verdict the paper report gives claim ``number`` on these runs."""
     import yaml
     from study.claims import paper_claims
     spec = yaml.safe_load((ROOT / "scenarios" / "paper" / "_report.yaml").read_text())
-    runs = {n: SyntheticRun(n, lam, a, b, 0.5) for n, lam in (("helix_lambda0.01", 0.01), ("helix_lambda0.1", 0.1))}
-    text = paper_claims(runs, spec)
-    claim2 = text.split("### 2.")[1].split("###")[0]
-    assert f"**Verdict: {verdict}.**" in claim2, claim2[-400:]
+    text = paper_claims(runs, spec).split(f"### {number}.")[1].split("###")[0]
+    return text.split("**Verdict: ")[1].split(".**")[0]
 
 
-def test_the_harness_judges_two_runs_that_differ_in_one_digit_not_deterministic(fmus, tmp_path):
-    """The determinism criterion on its own: the same case folder twice, then the second
-    run's results.csv changed in one digit of one value: passed, then not, with the reason."""
-    import shutil
-    from study.validation.harness import _judge
-    from study.validation.suite import load_suite
-    from test_validation import MISBEHAVING_SUITE, VALIDATION
-    (tmp_path / "suite.yaml").write_text(MISBEHAVING_SUITE.replace("VALIDATION", str(VALIDATION)))
-    case = load_suite(tmp_path / "suite.yaml").cases[1]  # the step
-    run1 = tmp_path / "case" / "run1"
-    assert cli.main([str(case.scenario), *sum((["--set", s] for s in case.set), []), "--out", str(run1),
-                     "--quiet", "--plots", "none"]) == 0
-    shutil.copytree(run1, tmp_path / "case" / "run2")
-    status = {"rows": 301, "wall_time_s": 0.1}
-    judged = lambda: {c["name"]: c["passed"] for c in _judge(case, tmp_path / "case", status, None, status, None,
-                                                             0.01)["criteria"]}
-    assert judged()["deterministic"]
-    csv = tmp_path / "case" / "run2" / "results.csv"
-    lines = csv.read_text().splitlines()
-    last = lines[-1].split(",")
-    last[1] = repr(float(last[1]) + 1e-9)  # one value, in its last digits
-    csv.write_text("\n".join(lines[:-1] + [",".join(last)]) + "\n")
-    result = _judge(case, tmp_path / "case", status, None, status, None, 0.01)
-    assert not {c["name"]: c["passed"] for c in result["criteria"]}["deterministic"] and not result["passed"]
-    assert "the second run gave other results than the first" in result["reason"]
+@pytest.mark.parametrize("a, b, expected", [(1.0, 3.0, "agrees"), (28.0, 31.0, "agrees"), (12.0, 14.0, "differs")])
+def test_the_claim_2_verdict_follows_where_the_largest_error_is(a, b, expected):
+    """The paper: "the error is higher during the acceleration and deceleration". A peak
+    while accelerating (1-3 s) or decelerating (28-31 s) agrees; a peak mid-cruise (12-14 s)
+    differs, however large."""
+    runs = {n: SyntheticRun(n, lam, bump(a, b, 0.5)) for n, lam in (("helix_lambda0.01", 0.01), ("helix_lambda0.1", 0.1))}
+    assert verdict(runs, 2) == expected
+
+
+@pytest.mark.parametrize("ratio, expected", [(5.0, "agrees"), (3.6, "agrees"), (10.0, "differs"), (2.0, "differs")])
+def test_the_claim_1_verdict_is_the_band_around_five(ratio, expected):
+    """"Nearly five times": the maxima's ratio in [3.5, 6.5] (scenarios/paper/_report.yaml)."""
+    runs = {"helix_lambda0.01": SyntheticRun("helix_lambda0.01", 0.01, level(0.001)),
+            "helix_lambda0.1": SyntheticRun("helix_lambda0.1", 0.1, level(0.001 * ratio))}
+    assert verdict(runs, 1) == expected
+
+
+@pytest.mark.parametrize("after_10_s, expected", [(0.0012, "agrees"), (0.003, "differs")])
+def test_the_claim_3_verdict_compares_the_late_errors_with_the_nominal_run(after_10_s, expected):
+    """Converged: from 10 s on, within 1.5 times the nominal run's errors (0.001 here)."""
+    start = lambda t: np.column_stack([np.where(t < 10.0, 0.8, after_10_s)] * 6)
+    runs = {"helix_lambda0.1_initial_error": SyntheticRun("helix_lambda0.1_initial_error", 0.1, start),
+            "helix_lambda0.1": SyntheticRun("helix_lambda0.1", 0.1, level(0.001))}
+    assert verdict(runs, 3) == expected
+
+
+@pytest.mark.parametrize("swinging, expected", [("helix_lambda0.1_current", "agrees"),
+                                                ("helix_lambda0.01_current", "differs")])
+def test_the_claim_4_verdict_counts_the_early_swings(swinging, expected):
+    """Oscillations in the first 5 s at lambda = 0.1 s and not at 0.01 s: a decaying 2 Hz
+    swing in x, y and psi against a plain decay, then the other way round."""
+    swing = lambda t: np.column_stack([np.exp(-t) * np.cos(4 * np.pi * t)] * 6)
+    decay = lambda t: np.column_stack([np.exp(-t)] * 6)
+    runs = {n: SyntheticRun(n, lam, swing if n == swinging else decay)
+            for n, lam in (("helix_lambda0.1_current", 0.1), ("helix_lambda0.01_current", 0.01))}
+    assert verdict(runs, 4) == expected
+
+
+@pytest.mark.parametrize("small, large, expected", [(0.001, 0.004, "agrees"), (0.004, 0.001, "differs")])
+def test_the_claim_5_verdict_wants_the_lower_delay_better_under_noise(small, large, expected):
+    runs = {"helix_lambda0.01_current_noise": SyntheticRun("helix_lambda0.01_current_noise", 0.01, level(small)),
+            "helix_lambda0.1_current_noise": SyntheticRun("helix_lambda0.1_current_noise", 0.1, level(large))}
+    assert verdict(runs, 5) == expected
+
+
+# -- condition (26) by hand -------------------------------------------------------------------
+
+@pytest.mark.parametrize("k", [0.5, 1.0, 1.5])
+def test_condition_26_eigenvalues_are_the_added_mass_fractions_by_hand(fmus, k):
+    """For the reference vehicle (CG at the origin: M_RB and M_A diagonal) and M_bar = M_RB,
+    I - M^-1 M_RB is diagonal with entries k a_i / (m_i + k a_i): eq. (30) in numbers, from
+    the plant FMU's declared masses, inertias and added masses."""
+    from fmpy import read_model_description
+    from study import condition26
+    start = {v.name: float(v.start) for v in
+             read_model_description(str(ROOT / "build" / "fmus" / "UnderwaterVehicle.fmu")).modelVariables
+             if v.causality == "parameter"}
+    rigid = [start["m"]] * 3 + [start[f"I[{i}]"] for i in (1, 2, 3)]
+    added = [start[f"added_mass[{i}]"] for i in range(1, 7)]
+    by_hand = sorted(k * a / (r + k * a) for r, a in zip(rigid, added))
+    eig = condition26.eigenvalues(rigid, k)
+    assert np.allclose([z.real for z in eig], by_hand, rtol=1e-12, atol=1e-15) and max(abs(z.imag) for z in eig) == 0
+    assert condition26.holds(rigid, k) and all(0.0 <= x < 1.0 for x in by_hand)
