@@ -10,9 +10,8 @@ nothing about vehicles.
 """
 import numpy as np
 
-from .observer import as_slice as _as_slice
-
 from .fmi import STOP
+from .observer import as_slice as _as_slice
 
 
 class Component:
