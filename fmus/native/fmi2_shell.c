@@ -7,12 +7,10 @@
  * values set so far; setting a Real between initialization and the first step runs
  * before_first_step(). */
 #include <stdarg.h>
-#include <stdlib.h>
-#include <string.h>
 
 #include "fmi2.h"
 
-static void log_status(const Instance *in, fmi2Status status, const char *fmt, ...)
+static void log_status(const Instance *in, int status, const char *fmt, ...)
 {
     char text[1400];
     va_list ap;
@@ -29,21 +27,10 @@ static void log_status(const Instance *in, fmi2Status status, const char *fmt, .
     message[k] = '\0';
     fmi2CallbackLogger logger = (fmi2CallbackLogger)in->logger;
     if (logger)
-        logger(in->env, in->name, status, status >= fmi2Error ? "logStatusError" : "logAll", message);
+        logger(in->env, in->name, (fmi2Status)status, status >= fmi2Error ? "logStatusError" : "logAll", message);
 }
 
-static void log_failure(const Instance *in, const char *where)
-{
-    log_status(in, fmi2Error, "%s '%s', %s: %s", MODEL_NAME, in->name, where, in->msg);
-}
-
-static void start_values(Instance *in)
-{
-    for (int k = 0; k < NV; k++) {
-        in->r[k] = START_R[k];
-        in->i[k] = START_I[k];
-    }
-}
+#include "shell_common.h"
 
 FMI2_EXPORT const char *fmi2GetTypesPlatform(void) { return "default"; }
 FMI2_EXPORT const char *fmi2GetVersion(void) { return "2.0"; }
@@ -64,29 +51,10 @@ FMI2_EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2St
         log_status(&tmp, fmi2Error, "%s is a co-simulation FMU; it has no model-exchange interface", MODEL_NAME);
         return NULL;
     }
-    if (!guid || strcmp(guid, GUID) != 0) {
-        log_status(&tmp, fmi2Error, "GUID %s does not match this binary's %s", guid ? guid : "(null)", GUID);
-        return NULL;
-    }
-    Instance *in = calloc(1, sizeof(Instance));
-    if (!in)
-        return NULL;
-    in->env = tmp.env;
-    in->logger = tmp.logger;
-    memcpy(in->name, tmp.name, sizeof in->name);
-    start_values(in);
-    in->mode = ST_INSTANTIATED;
-    return in;
+    return new_instance(&tmp, guid, "GUID");
 }
 
-FMI2_EXPORT void fmi2FreeInstance(fmi2Component c)
-{
-    Instance *in = c;
-    if (!in)
-        return;
-    release(in);
-    free(in);
-}
+FMI2_EXPORT void fmi2FreeInstance(fmi2Component c) { free_instance(c); }
 
 FMI2_EXPORT fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n, const fmi2String cat[])
 {
@@ -108,18 +76,7 @@ FMI2_EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component c)
     return fmi2OK;
 }
 
-FMI2_EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c)
-{
-    Instance *in = c;
-    if (setup(in)) {
-        log_failure(in, "exitInitializationMode");
-        in->mode = ST_FAILED;
-        return fmi2Fatal;
-    }
-    in->initialized = 1;
-    in->mode = ST_RUNNING;
-    return fmi2OK;
-}
+FMI2_EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c) { return (fmi2Status)exit_initialization(c); }
 
 FMI2_EXPORT fmi2Status fmi2Terminate(fmi2Component c)
 {
@@ -129,36 +86,19 @@ FMI2_EXPORT fmi2Status fmi2Terminate(fmi2Component c)
 
 FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component c)
 {
-    Instance *in = c;
-    release(in);
-    memset(&in->s, 0, sizeof in->s);
-    start_values(in);
-    in->initialized = in->stepped = 0;
-    in->mode = ST_INSTANTIATED;
+    reset_instance(c);
     return fmi2OK;
 }
 
-static int bad_vr(const Instance *in, fmi2ValueReference vr, char type)
-{
-    if (vr < (fmi2ValueReference)NV && VTYPE[vr] == type)
-        return 0;
-    log_status(in, fmi2Error, "%s '%s': value reference %u is not %s variable of %s", MODEL_NAME, in->name,
-               (unsigned)vr, type == 'R' ? "a Real" : type == 'I' ? "an Integer" : "a Boolean", MODEL_NAME);
-    return 1;
-}
-
-static void refresh_in_initialization(Instance *in)
-{
-    if (in->mode == ST_INITIALIZATION)
-        (void)setup(in);  /* a bad value is reported by exitInitializationMode, with its message */
-}
+#define REAL 'R', "a Real"
+#define INTEGER 'I', "an Integer"
 
 FMI2_EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real v[])
 {
     Instance *in = c;
     refresh_in_initialization(in);
     for (size_t k = 0; k < n; k++) {
-        if (bad_vr(in, vr[k], 'R'))
+        if (bad_vr(in, vr[k], REAL))
             return fmi2Error;
         v[k] = in->r[vr[k]];
     }
@@ -169,12 +109,11 @@ FMI2_EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[
 {
     Instance *in = c;
     for (size_t k = 0; k < n; k++) {
-        if (bad_vr(in, vr[k], 'R'))
+        if (bad_vr(in, vr[k], REAL))
             return fmi2Error;
         in->r[vr[k]] = v[k];
     }
-    if (in->initialized && !in->stepped && before_first_step(in))
-        log_failure(in, "setReal before the first step");
+    reals_set(in, "setReal");
     return fmi2OK;
 }
 
@@ -183,7 +122,7 @@ FMI2_EXPORT fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference 
     Instance *in = c;
     refresh_in_initialization(in);
     for (size_t k = 0; k < n; k++) {
-        if (bad_vr(in, vr[k], 'I'))
+        if (bad_vr(in, vr[k], INTEGER))
             return fmi2Error;
         v[k] = in->i[vr[k]];
     }
@@ -195,7 +134,7 @@ FMI2_EXPORT fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference 
 {
     Instance *in = c;
     for (size_t k = 0; k < n; k++) {
-        if (bad_vr(in, vr[k], 'I'))
+        if (bad_vr(in, vr[k], INTEGER))
             return fmi2Error;
         in->i[vr[k]] = v[k];
     }
@@ -205,44 +144,32 @@ FMI2_EXPORT fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference 
 FMI2_EXPORT fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Boolean v[])
 {
     (void)v;
-    return n && bad_vr(c, vr[0], 'B') ? fmi2Error : fmi2OK;
+    return n && bad_vr(c, vr[0], 'B', "a Boolean") ? fmi2Error : fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                       const fmi2Boolean v[])
 {
     (void)v;
-    return n && bad_vr(c, vr[0], 'B') ? fmi2Error : fmi2OK;
+    return n && bad_vr(c, vr[0], 'B', "a Boolean") ? fmi2Error : fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2String v[])
 {
     (void)v;
-    return n && bad_vr(c, vr[0], 'S') ? fmi2Error : fmi2OK;
+    return n && bad_vr(c, vr[0], 'S', "a String") ? fmi2Error : fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2String v[])
 {
     (void)v;
-    return n && bad_vr(c, vr[0], 'S') ? fmi2Error : fmi2OK;
+    return n && bad_vr(c, vr[0], 'S', "a String") ? fmi2Error : fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real H, fmi2Boolean noSetFMUStatePriorToCurrentPoint)
 {
     (void)noSetFMUStatePriorToCurrentPoint;
-    Instance *in = c;
-    if (!in->initialized || in->mode != ST_RUNNING) {
-        log_status(in, fmi2Error, "%s '%s': doStep before exitInitializationMode", MODEL_NAME, in->name);
-        return fmi2Error;
-    }
-    in->stepped = 1;
-    if (step(in, t, H)) {
-        char where[64];
-        snprintf(where, sizeof where, "doStep at t = %.6g s", t);
-        log_failure(in, where);
-        return fmi2Discard;
-    }
-    return fmi2OK;
+    return (fmi2Status)step_instance(c, t, H);
 }
 
 static fmi2Status unsupported(fmi2Component c, const char *what)

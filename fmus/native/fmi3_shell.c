@@ -11,7 +11,7 @@
 
 #include "fmi3.h"
 
-static void log_status(const Instance *in, fmi3Status status, const char *fmt, ...)
+static void log_status(const Instance *in, int status, const char *fmt, ...)
 {
     char text[1400];
     va_list ap;
@@ -20,21 +20,10 @@ static void log_status(const Instance *in, fmi3Status status, const char *fmt, .
     va_end(ap);
     fmi3LogMessageCallback logger = (fmi3LogMessageCallback)in->logger;
     if (logger)
-        logger(in->env, status, status >= fmi3Error ? "logStatusError" : "logAll", text);
+        logger(in->env, (fmi3Status)status, status >= fmi3Error ? "logStatusError" : "logAll", text);
 }
 
-static void log_failure(const Instance *in, const char *where)
-{
-    log_status(in, fmi3Error, "%s '%s', %s: %s", MODEL_NAME, in->name, where, in->msg);
-}
-
-static void start_values(Instance *in)
-{
-    for (int k = 0; k < NV; k++) {
-        in->r[k] = START_R[k];
-        in->i[k] = START_I[k];
-    }
-}
+#include "shell_common.h"
 
 FMI3_EXPORT const char *fmi3GetVersion(void) { return "3.0"; }
 
@@ -62,18 +51,7 @@ FMI3_EXPORT fmi3Instance fmi3InstantiateCoSimulation(fmi3String name, fmi3String
         log_status(&tmp, fmi3Error, "%s has no event mode", MODEL_NAME);
         return NULL;
     }
-    if (!token || strcmp(token, GUID) != 0) {
-        log_status(&tmp, fmi3Error, "instantiation token %s does not match this binary's %s", token ? token : "(null)",
-                   GUID);
-        return NULL;
-    }
-    Instance *in = calloc(1, sizeof(Instance));
-    if (!in)
-        return NULL;
-    *in = tmp;
-    start_values(in);
-    in->mode = ST_INSTANTIATED;
-    return in;
+    return new_instance(&tmp, token, "instantiation token");
 }
 
 FMI3_EXPORT fmi3Instance fmi3InstantiateModelExchange(fmi3String name, fmi3String token, fmi3String resources,
@@ -96,14 +74,7 @@ FMI3_EXPORT fmi3Instance fmi3InstantiateScheduledExecution(fmi3String name, fmi3
     return NULL;
 }
 
-FMI3_EXPORT void fmi3FreeInstance(fmi3Instance c)
-{
-    Instance *in = c;
-    if (!in)
-        return;
-    release(in);
-    free(in);
-}
+FMI3_EXPORT void fmi3FreeInstance(fmi3Instance c) { free_instance(c); }
 
 FMI3_EXPORT fmi3Status fmi3EnterInitializationMode(fmi3Instance c, fmi3Boolean tolDefined, fmi3Float64 tol,
                                                    fmi3Float64 start, fmi3Boolean stopDefined, fmi3Float64 stop)
@@ -115,18 +86,7 @@ FMI3_EXPORT fmi3Status fmi3EnterInitializationMode(fmi3Instance c, fmi3Boolean t
     return fmi3OK;
 }
 
-FMI3_EXPORT fmi3Status fmi3ExitInitializationMode(fmi3Instance c)
-{
-    Instance *in = c;
-    if (setup(in)) {
-        log_failure(in, "exitInitializationMode");
-        in->mode = ST_FAILED;
-        return fmi3Fatal;
-    }
-    in->initialized = 1;
-    in->mode = ST_RUNNING;
-    return fmi3OK;
-}
+FMI3_EXPORT fmi3Status fmi3ExitInitializationMode(fmi3Instance c) { return (fmi3Status)exit_initialization(c); }
 
 FMI3_EXPORT fmi3Status fmi3Terminate(fmi3Instance c)
 {
@@ -136,23 +96,12 @@ FMI3_EXPORT fmi3Status fmi3Terminate(fmi3Instance c)
 
 FMI3_EXPORT fmi3Status fmi3Reset(fmi3Instance c)
 {
-    Instance *in = c;
-    release(in);
-    memset(&in->s, 0, sizeof in->s);
-    start_values(in);
-    in->initialized = in->stepped = 0;
-    in->mode = ST_INSTANTIATED;
+    reset_instance(c);
     return fmi3OK;
 }
 
-static int bad_vr(const Instance *in, fmi3ValueReference vr, char type)
-{
-    if (vr < (fmi3ValueReference)NV && VTYPE[vr] == type)
-        return 0;
-    log_status(in, fmi3Error, "%s '%s': value reference %u is not %s variable of %s", MODEL_NAME, in->name,
-               (unsigned)vr, type == 'R' ? "a Float64" : "an Int32", MODEL_NAME);
-    return 1;
-}
+#define FLOAT64 'R', "a Float64"
+#define INT32 'I', "an Int32"
 
 static int bad_count(const Instance *in, size_t nvr, size_t nValues)
 {
@@ -168,14 +117,13 @@ FMI3_EXPORT fmi3Status fmi3GetFloat64(fmi3Instance c, const fmi3ValueReference v
     Instance *in = c;
     if (bad_count(in, nvr, nValues))
         return fmi3Error;
-    if (in->mode == ST_INITIALIZATION)
-        (void)setup(in);  /* a bad value is reported by exitInitializationMode, with its message */
+    refresh_in_initialization(in);
     for (size_t k = 0; k < nvr; k++) {
         if (vr[k] == NV) {  /* the independent variable, time */
             v[k] = in->time;
             continue;
         }
-        if (bad_vr(in, vr[k], 'R'))
+        if (bad_vr(in, vr[k], FLOAT64))
             return fmi3Error;
         v[k] = in->r[vr[k]];
     }
@@ -189,12 +137,11 @@ FMI3_EXPORT fmi3Status fmi3SetFloat64(fmi3Instance c, const fmi3ValueReference v
     if (bad_count(in, nvr, nValues))
         return fmi3Error;
     for (size_t k = 0; k < nvr; k++) {
-        if (bad_vr(in, vr[k], 'R'))
+        if (bad_vr(in, vr[k], FLOAT64))
             return fmi3Error;
         in->r[vr[k]] = v[k];
     }
-    if (in->initialized && !in->stepped && before_first_step(in))
-        log_failure(in, "setFloat64 before the first step");
+    reals_set(in, "setFloat64");
     return fmi3OK;
 }
 
@@ -205,7 +152,7 @@ FMI3_EXPORT fmi3Status fmi3GetInt32(fmi3Instance c, const fmi3ValueReference vr[
     if (bad_count(in, nvr, nValues))
         return fmi3Error;
     for (size_t k = 0; k < nvr; k++) {
-        if (bad_vr(in, vr[k], 'I'))
+        if (bad_vr(in, vr[k], INT32))
             return fmi3Error;
         v[k] = in->i[vr[k]];
     }
@@ -219,7 +166,7 @@ FMI3_EXPORT fmi3Status fmi3SetInt32(fmi3Instance c, const fmi3ValueReference vr[
     if (bad_count(in, nvr, nValues))
         return fmi3Error;
     for (size_t k = 0; k < nvr; k++) {
-        if (bad_vr(in, vr[k], 'I'))
+        if (bad_vr(in, vr[k], INT32))
             return fmi3Error;
         in->i[vr[k]] = v[k];
     }
@@ -236,19 +183,10 @@ FMI3_EXPORT fmi3Status fmi3DoStep(fmi3Instance c, fmi3Float64 t, fmi3Float64 H, 
     *terminateSimulation = false;
     *earlyReturn = false;
     *lastSuccessfulTime = t;
-    if (!in->initialized || in->mode != ST_RUNNING) {
-        log_status(in, fmi3Error, "%s '%s': doStep before exitInitializationMode", MODEL_NAME, in->name);
-        return fmi3Error;
-    }
-    in->stepped = 1;
-    if (step(in, t, H)) {
-        char where[64];
-        snprintf(where, sizeof where, "doStep at t = %.6g s", t);
-        log_failure(in, where);
-        return fmi3Discard;
-    }
-    *lastSuccessfulTime = in->time = t + H;
-    return fmi3OK;
+    int status = step_instance(in, t, H);
+    if (status == S_OK)
+        *lastSuccessfulTime = in->time = t + H;
+    return (fmi3Status)status;
 }
 
 static fmi3Status unsupported(fmi3Instance c, const char *what)
