@@ -28,7 +28,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
+sys.path.insert(0, str(ROOT / "benchmarks"))
 
+from master_overhead import best  # noqa: E402
 from fmus import build  # noqa: E402
 from fmus.native import build as native  # noqa: E402
 from orchestration import libcosim, ssp  # noqa: E402
@@ -37,15 +39,6 @@ from orchestration.scenario import load, resolve  # noqa: E402
 
 SCENARIO = ROOT / "scenarios" / "paper" / "helix_lambda0.01.yaml"
 ETA = [("plant", f"eta[{i}]") for i in range(1, 7)]
-
-
-def best(f, repeat):
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        f()
-        times.append(time.perf_counter() - t0)
-    return min(times)
 
 
 def stepping(repeat):

@@ -131,6 +131,7 @@ def cmd_run(cli, argv):
 def run_isolated(cli, argv, out):
     """The same run in a new process in a sandbox (orchestration/sandbox.py) that may write
     only the run folder; its output is shown when it ends, its exit code is ours."""
+    import shutil
     import tempfile
     from .fmi import work_folder
     from .sandbox import Sandbox
@@ -146,7 +147,6 @@ def run_isolated(cli, argv, out):
             return 1
         return outcome.returncode
     finally:
-        import shutil
         shutil.rmtree(box.folder, ignore_errors=True)
 
 

@@ -20,6 +20,7 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
+import fmpy
 from fmpy import read_model_description
 
 from .. import archive
@@ -219,7 +220,6 @@ class BaseSlave:
 def _needed_here(member):
     """What a slave on this machine reads of an FMU: not the binaries of other platforms, not
     the sources or the documentation."""
-    import fmpy
     top = member.split("/", 1)[0]
     if top == "binaries":
         return member.startswith((f"binaries/{fmpy.platform}/", f"binaries/{fmpy.platform_tuple}/"))
