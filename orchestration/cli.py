@@ -17,6 +17,8 @@ USAGE = """orchestrate.py SCENARIO.yaml [--set KEY=VALUE ...] [--out DIR] [--mat
        orchestrate.py SYSTEM.ssp [--set KEY=VALUE ...]
        orchestrate.py describe FMU ...
        orchestrate.py campaign SCENARIO_OR_FOLDER ... --out DIR [--jobs N | --scheduler tcp://HOST:PORT]
+       orchestrate.py campaign CAMPAIGN.yaml --out DIR [--workers N | --scheduler tcp://HOST:PORT]
+                              [--resume | --overwrite]
        orchestrate.py export-ssp SCENARIO.yaml -o SYSTEM.ssp
 {extra_usage}
 Co-simulate FMI co-simulation FMUs as a scenario describes (docs/scenarios.md).
@@ -26,8 +28,9 @@ commands:
   SCENARIO.yaml   run a scenario (the default command; also 'run SCENARIO.yaml');
                   an SSP archive (.ssp) runs the same way, its parameter bindings applied
   describe        print the port tables of FMUs as Markdown
-  campaign        run many scenarios (files, or folders of them) in local processes or on a
-                  Dask cluster; each run's results and a campaign.csv summary in --out
+  campaign        run many scenarios (files, or folders of them), or the runs of a campaign file
+                  (a grid and Monte Carlo draws over one scenario), in local processes or on a
+                  Dask cluster; runs.csv and summary.md (or campaign.csv) in --out
   export-ssp      write a scenario as an SSP 1.0 archive (SystemStructure.ssd and the FMUs),
                   which libcosim and other SSP tools run (docs/interop.md)
 {extra_help}"""
@@ -257,8 +260,16 @@ def cmd_campaign(cli, argv):
     p.add_argument("--out", required=True, help="each run's results in OUT/<name>/, the summary in OUT/campaign.csv")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override in every run")
     parallel_options(p)
+    p.add_argument("--workers", type=int, dest="jobs", help="the same as --jobs")
+    p.add_argument("--resume", action="store_true", help="a campaign file: run only the runs OUT lacks")
+    p.add_argument("--overwrite", action="store_true", help="a campaign file: discard the results OUT holds first")
     args = p.parse_args(argv)
+    from . import campaign
     from .campaign import INTERRUPTED, NOT_RUN, run_many, summary_table
+    if len(args.scenarios) == 1 and campaign.is_campaign_file(args.scenarios[0]):
+        return campaign_file(cli, args, argv)
+    if args.resume or args.overwrite:
+        raise BadInput("--resume, --overwrite: for a campaign file only (a list of scenarios runs whole)")
     paths = scenario_paths(args.scenarios)
     prepare_all(cli, paths, args.set)
     results = run_many(paths, args.out, args.jobs, args.set, args.quiet, args.scheduler)
@@ -269,6 +280,22 @@ def cmd_campaign(cli, argv):
     if any(r.error == NOT_RUN or r.error.startswith(INTERRUPTED) for r in failed):
         return 130
     return 1 if failed else 0
+
+
+def campaign_file(cli, args, argv):
+    """``campaign FILE``: the runs of a campaign file (docs/campaigns.md)."""
+    from . import campaign
+    plan = campaign.read(args.scenarios[0], args.set)
+    pool = campaign.DaskPool(args.scheduler) if args.scheduler else campaign.LocalPool(args.jobs)
+    report = campaign.run_campaign(plan, args.out, pool, args.resume, args.quiet,
+                                   ["python orchestrate.py campaign", *argv], cli.prepare, args.overwrite)
+    print(f"{report.recorded} of {report.total} runs recorded ({report.new} new, {report.failed} did not finish); "
+          f"{report.out / 'runs.csv'}, {report.out / 'summary.md'}")
+    if report.interrupted:
+        print(f"interrupted: --resume with the same --out runs the {report.total - report.recorded} left",
+              file=sys.stderr)
+        return 130
+    return 0  # every run recorded: one that failed is a result of the campaign (runs.csv says why)
 
 
 def cmd_export_ssp(cli, argv):

@@ -9,7 +9,7 @@ from collections import OrderedDict
 
 from fmpy import read_model_description
 
-_INDEXED = re.compile(r"^(.*)\[(\d+)\]$")
+INDEXED = re.compile(r"^(.*)\[(\d+)\]$")
 
 
 def port_groups(path):
@@ -17,7 +17,7 @@ def port_groups(path):
     md = read_model_description(str(path))
     groups = OrderedDict()
     for v in md.modelVariables:
-        m = _INDEXED.match(v.name)
+        m = INDEXED.match(v.name)
         base = m.group(1) if m else v.name
         g = groups.setdefault((base, v.causality), {"n": 0, "units": [], "starts": [], "descs": [],
                                                     "indexed": bool(m), "type": v.type})

@@ -2,6 +2,7 @@
 
     result = run(resolved, out_dir)     # -> RunResult (error is None on success)
     series, error = simulate(resolved)  # the same without writing anything
+    series, error, stopped = step_through(resolved, loader=fmi.Reuse().load)  # and why it ended early
 """
 import math
 import signal
@@ -31,12 +32,14 @@ class RunResult:
     interrupted: str = None    # the signal that ended the run early (SIGINT, SIGTERM), if one did
 
 
-def build_execution(resolved, on_log=None):
+def build_execution(resolved, on_log=None, loader=None):
+    """``loader``: fmi.load's signature; fmi.Reuse().load keeps the FMUs loaded between runs."""
+    loader = loader or fmi.load
     algorithm = ALGORITHMS[resolved.algorithm](resolved.order)
     ex = Execution(resolved.start_time, resolved.step, resolved.n_steps, algorithm)
     try:
         for cname, path in resolved.fmus.items():
-            slave = fmi.load(path, cname, on_log, resolved.interfaces[cname], resolved.solvers[cname],
+            slave = loader(path, cname, on_log, resolved.interfaces[cname], resolved.solvers[cname],
                              resolved.shapes[cname], resolved.model_descriptions[cname])
             ex.add_component(cname, slave, resolved.step_multiples[cname],
                              resolved.sampled[cname], bool(resolved.feedthrough[cname]))
@@ -54,9 +57,9 @@ def build_execution(resolved, on_log=None):
     return ex
 
 
-def simulate(resolved, progress=None, on_log=None):
+def simulate(resolved, progress=None, on_log=None, loader=None):
     """(series, error message or None): on an FMU failure, what was recorded until then."""
-    series, error, _ = _simulate(resolved, progress, on_log)
+    series, error, _ = step_through(resolved, progress, on_log, loader=loader)
     return series, error
 
 
@@ -85,9 +88,9 @@ class Interrupt:
             signal.signal(sig, old)
 
 
-def _simulate(resolved, progress, on_log, interrupt=None):
-    """(series, error or None, why it stopped early or None)."""
-    ex = build_execution(resolved, on_log)
+def step_through(resolved, progress=None, on_log=None, interrupt=None, loader=None):
+    """(series, error or None, why the run stopped early or None)."""
+    ex = build_execution(resolved, on_log, loader)
     series = TimeSeries(resolved.record)
     ex.add_observer(series)
     if interrupt:
@@ -121,7 +124,8 @@ def _non_finite_outputs(ex):
     return f"; NaN or inf in the outputs {', '.join(bad[:6])}{' ...' if len(bad) > 6 else ''}" if bad else ""
 
 
-def run(resolved, out_dir, mat=False, plots="summary", progress=None, on_log=None, keep_interrupted=True):
+def run(resolved, out_dir, mat=False, plots="summary", progress=None, on_log=None, keep_interrupted=True,
+        loader=None):
     """Run and write the run folder. An interrupted run (Ctrl-C, SIGTERM) is written, marked
     ``interrupted`` in metrics.json, only if ``keep_interrupted`` (the user named the folder);
     else the folder, and any complete earlier result in it, is left as it was."""
@@ -130,7 +134,7 @@ def run(resolved, out_dir, mat=False, plots="summary", progress=None, on_log=Non
     try:
         t0 = time.perf_counter()
         with Interrupt() as interrupt:
-            series, error, stopped = _simulate(resolved, progress, on_log, interrupt)
+            series, error, stopped = step_through(resolved, progress, on_log, interrupt, loader)
         wall = time.perf_counter() - t0
         simulated = series.time[series.rows - 1] - resolved.start_time if series.rows else 0.0
         metrics = compute(series, resolved.metrics, wall, simulated)

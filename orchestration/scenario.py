@@ -30,7 +30,7 @@ from .fmi import arrays
 SCHEMA = json.loads((Path(__file__).with_name("scenario_schema.json")).read_text())
 TOP_KEYS = list(SCHEMA["properties"])
 COMPONENT_KEYS = list(SCHEMA["properties"]["components"]["additionalProperties"]["properties"])
-_INDEXED = re.compile(r"^(.*)\[(\d+)\]$")
+INDEXED = re.compile(r"^(.*)\[(\d+)\]$")
 
 
 class ScenarioError(BadInput):
@@ -155,7 +155,7 @@ def _parse(text, where):
                             f"{' '.join(str(getattr(e, 'problem', None) or e).split())}")
 
 
-def _load_yaml(path):
+def load_yaml(path):
     """(data, lines): plain Python data and {key path tuple: line number}."""
     data, lines = _parse(read_text(path), path)
     if not isinstance(data, dict):
@@ -223,7 +223,7 @@ def _load_merged(path, seen, cache):
     if path in cache:
         data, source = cache[path]
         return copy.deepcopy(data), source
-    data, lines = _load_yaml(path)
+    data, lines = load_yaml(path)
     comps = data.get("components")
     swap = fmu_map()
     for cname, comp in (comps.items() if isinstance(comps, dict) else []):
@@ -314,7 +314,11 @@ def apply_set(data, item):
     if "=" not in item:
         raise ScenarioError(f"--set {item}: expected KEY=VALUE")
     key, text = item.split("=", 1)
-    value = parse_yaml(text, f"--set {key}")
+    apply_value(data, key, parse_yaml(text, f"--set {key}"))
+
+
+def apply_value(data, key, value, what="--set"):
+    """``apply_set`` with the value given as data (a campaign's runs set theirs so)."""
     head, _, rest = key.partition(".")
     comps = data.get("components") or {}
     if head in comps and rest:
@@ -329,7 +333,8 @@ def apply_set(data, item):
             target = target.setdefault(p, {})
         target[parts[-1]] = value
     else:
-        raise ScenarioError(f"--set {key}: neither a scenario key nor a component{close(head, TOP_KEYS + list(comps))}")
+        raise ScenarioError(f"{what} {key}: neither a scenario key nor a component"
+                            f"{close(head, TOP_KEYS + list(comps))}")
 
 
 # -- resolution against the FMUs ---------------------------------------------------
@@ -396,7 +401,7 @@ class _Names:
                 self.arrays[v.name] = arrays.element_names(v.name, self.shape_of[v.name])
         self.vectors = {}
         for v in md.modelVariables:
-            m = _INDEXED.match(v.name)
+            m = INDEXED.match(v.name)
             if m:
                 self.vectors.setdefault(m.group(1), []).append(int(m.group(2)))
 

@@ -167,6 +167,13 @@ class BaseSlave:
         except BaseException:
             shutil.rmtree(self._dir, ignore_errors=True)
             raise
+        self.keeper = None  # Reuse: where close() gives the slave back, its library loaded
+        self.kept_instance = False  # an instance terminated, not freed: reset for the next run
+        self._fresh()
+
+    def _fresh(self):
+        """What one instance's life sets: cleared for the next instance of a reused slave."""
+        self.log.clear()
         self.time = None
         self.stop_time = None  # set when the FMU asks to stop: its last successful time
         self.errors_logged = 0  # messages of status error or fatal the FMU logged
@@ -211,10 +218,71 @@ class BaseSlave:
             self.fmu.freeInstance()
 
     def close(self):
+        if self.keeper and self.worst < 3:  # kept for the next run, its instance reset then (Reuse)
+            self._keep()
+            return
         try:
             self.terminate_and_free()
         finally:
             shutil.rmtree(self._dir, ignore_errors=True)
+
+    def _keep(self):
+        """Terminate, but do not free: pythonfmu's library does not survive the freeing of its
+        last instance and a new instantiation (seen: a segfault in fmi2Instantiate), while
+        fmi2Reset / fmi3Reset gives a fresh instance, as FMI defines it."""
+        try:
+            if self.state == "initialized":
+                self.fmu.terminate()
+            self.kept_instance = self.state != "none"
+        except Exception:
+            self.worst = 3
+            self.keeper = None
+            self.close()
+            return
+        self.state = "none"
+        self.keeper(self)
+
+    def reset_or_instantiate(self, instantiate):
+        """``instantiate()`` for a new slave; fmi2Reset / fmi3Reset for one kept by Reuse."""
+        if self.kept_instance:
+            self.kept_instance = False
+            self._call("Reset", self.fmu.reset)
+        else:
+            instantiate()
+
+
+class Reuse:
+    """Co-simulation slaves kept loaded between runs in one process (a campaign's worker):
+    ``load`` takes an idle slave of the same FMU and component name if there is one, and
+    its next run resets its instance (FMI's Reset: the state after instantiation), without
+    unpacking the FMU, loading its library or instantiating again. A slave whose instance
+    failed is not kept. Model exchange loads each time."""
+
+    def __init__(self):
+        self.idle = {}
+
+    def load(self, path, name, on_log=None, interface="co-simulation", *args):
+        st = os.stat(path)
+        shapes = args[1] if len(args) > 1 else None  # FMI 3.0 array sizes: part of what was loaded
+        key = (str(Path(path).resolve()), st.st_size, st.st_mtime_ns, name, repr(shapes))
+        if interface != "co-simulation":
+            return load(path, name, on_log, interface, *args)
+        if self.idle.get(key):
+            slave = self.idle[key].pop()
+            slave._fresh()
+            slave.on_log = on_log
+            return slave
+        slave = load(path, name, on_log, interface, *args)
+        slave.keeper = self.idle.setdefault(key, []).append
+        return slave
+
+    def close(self):
+        for slaves in self.idle.values():
+            for s in slaves:
+                s.keeper = None
+                s.state = "instantiated" if s.kept_instance else "none"
+                s.close()
+        self.idle.clear()
 
 
 def _needed_here(member):

@@ -34,7 +34,8 @@ class Fmi2Slave(BaseSlave):
         return callbacks
 
     def instantiate(self):
-        self._call("fmi2Instantiate", self.fmu.instantiate, False, self._callbacks, True)
+        self.reset_or_instantiate(lambda: self._call("fmi2Instantiate", self.fmu.instantiate, False,
+                                                     self._callbacks, True))
         self.state = "instantiated"
         # the step loop's hot path: the C function, its arguments built once (fmi.raw)
         self._do_step = raw(self.fmu.dll.fmi2DoStep)
@@ -103,7 +104,8 @@ class Fmi2ModelExchangeSlave(ModelExchange, Fmi2Slave):
         ModelExchange.__init__(self, tolerance, max_step)
 
     def instantiate(self):
-        self._call("fmi2Instantiate", self.fmu.instantiate, False, self._callbacks, True)
+        self.reset_or_instantiate(lambda: self._call("fmi2Instantiate", self.fmu.instantiate, False,
+                                                     self._callbacks, True))
         self.state = "instantiated"
 
     def _new_discrete_states(self):

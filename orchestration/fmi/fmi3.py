@@ -24,7 +24,8 @@ class Fmi3Slave(BaseSlave):
 
     def instantiate(self):
         log = lambda env, status, category, message: self._logged(status, category, message)
-        self._call("fmi3InstantiateCoSimulation", self.fmu.instantiate, False, True, False, False, log)
+        self.reset_or_instantiate(lambda: self._call("fmi3InstantiateCoSimulation", self.fmu.instantiate, False,
+                                                     True, False, False, log))
         self.state = "instantiated"
 
     def enter_initialization(self, start_time, stop_time=None):

@@ -19,7 +19,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .errors import BadInput
+from ..errors import BadInput
 
 
 @dataclass
@@ -39,8 +39,8 @@ def scenario_files(folder):
 
 def run_case(path, out_root, overrides=(), folder=None):
     """One run into out_root/<folder> (default: its name)."""
-    from .run import run
-    from .scenario import load, resolve
+    from ..run import run
+    from ..scenario import load, resolve
     try:
         resolved = resolve(load(path, overrides))
     except BadInput as e:
@@ -100,7 +100,7 @@ def _ignore_sigint():
     pool ends it, as fmi.exit_process does."""
     import atexit
     import signal
-    from .fmi import leave_now
+    from ..fmi import leave_now
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     atexit.register(leave_now, 0)
 
@@ -108,7 +108,7 @@ def _ignore_sigint():
 def unique_folders(paths, overrides=()):
     """Each run's folder: its scenario's name, made unique (name-2, name-3, ...) where two
     scenarios share one, so that no run writes into another's folder."""
-    from .scenario import load
+    from ..scenario import load
     folders, seen = [], {}
     for p in paths:
         try:

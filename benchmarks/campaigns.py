@@ -1,0 +1,128 @@
+"""Campaign throughput: runs per minute on 1 and 2 local workers and through Dask with 2
+workers, and what a worker saves by keeping its FMUs loaded between runs.
+
+    python benchmarks/campaigns.py [--runs N] [--stop S] [--rounds R]
+
+The campaign: N variations (Monte Carlo over added mass, damping and current) of the
+paper's lambda = 0.01 s helix, S s each. Each configuration runs R times, interleaved
+(1 worker, 2 workers, Dask, 1 worker, ...), and the median is reported; the scaling
+efficiency is (runs/min with 2) / (2 x runs/min with 1), measured in the same run. The
+Dask scheduler and workers are started here on 127.0.0.1 (2 processes, 1 thread each).
+"""
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from orchestration import campaign, fmi  # noqa: E402
+from orchestration.run import step_through  # noqa: E402
+from orchestration.scenario import load, resolve  # noqa: E402
+from fmus.build import build  # noqa: E402
+
+CAMPAIGN = """\
+base: {base}
+set: [stop_time={stop}]
+seed: 1
+monte_carlo:
+  samples: {runs}
+  draws:
+    a: {{uniform: [0.5, 1.5]}}
+    d: {{uniform: [0.5, 1.5]}}
+    V: {{uniform: [0.0, 1.0]}}
+derive:
+  plant.added_mass: a * nominal('plant.added_mass')
+  plant.D_lin: d * nominal('plant.D_lin')
+  plant.D_quad: d * nominal('plant.D_quad')
+  plant.current: [V, 0, 0]
+"""
+
+
+def dask_cluster(folder):
+    sched = Path(folder) / "scheduler.json"
+    procs = [subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
+                               "--port", "0", "--no-dashboard", "--scheduler-file", str(sched)],
+                              cwd=folder, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    while not (sched.exists() and sched.stat().st_size):
+        time.sleep(0.1)
+    address = json.loads(sched.read_text())["address"]
+    procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address, "--nworkers", "2",
+                                   "--nthreads", "1", "--host", "127.0.0.1", "--no-dashboard"], cwd=folder,
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+    from distributed import Client
+    with Client(address, timeout="60s") as c:
+        c.wait_for_workers(2, timeout=120)
+    return address, procs
+
+
+def one_campaign(plan, pool, folder):
+    t0 = time.perf_counter()
+    report = campaign.run_campaign(plan, folder, pool, quiet=True)
+    wall = time.perf_counter() - t0
+    assert report.failed == 0 and report.recorded == len(plan.runs), report
+    return 60.0 * len(plan.runs) / wall
+
+
+def loading_saved(stop):
+    """One process, one short run: its wall time loading the FMUs anew against resetting
+    FMUs kept loaded (fmi.Reuse), best of 5 each."""
+    r = resolve(load(ROOT / "scenarios" / "paper" / "helix_lambda0.01.yaml", [f"stop_time={stop}"]))
+    reuse = fmi.Reuse()
+    step_through(r, loader=reuse.load)
+    fresh, kept = [], []
+    for _ in range(5):
+        for loader, times in ((None, fresh), (reuse.load, kept)):
+            t0 = time.perf_counter()
+            _, error, _ = step_through(r, loader=loader)
+            times.append(time.perf_counter() - t0)
+            assert error is None
+    reuse.close()
+    return min(fresh), min(kept)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--runs", type=int, default=24)
+    p.add_argument("--stop", type=float, default=4.0, help="simulated seconds per run")
+    p.add_argument("--rounds", type=int, default=3)
+    args = p.parse_args()
+    build()
+    with tempfile.TemporaryDirectory() as d:
+        f = Path(d) / "campaign.yaml"
+        f.write_text(CAMPAIGN.format(base=ROOT / "scenarios" / "paper" / "helix_lambda0.01.yaml", stop=args.stop,
+                                     runs=args.runs))
+        plan = campaign.read(f)
+        address, procs = dask_cluster(d)
+        try:
+            configs = {"local, 1 worker": lambda: campaign.LocalPool(1),
+                       "local, 2 workers": lambda: campaign.LocalPool(2),
+                       "Dask, 2 workers (1 thread each)": lambda: campaign.DaskPool(address)}
+            rates = {k: [] for k in configs}
+            for r in range(args.rounds):
+                for name, pool in configs.items():
+                    rates[name].append(one_campaign(plan, pool(), Path(d) / f"out-{r}-{len(rates[name])}-{id(pool)}"))
+        finally:
+            for proc in reversed(procs):
+                proc.terminate()
+                proc.wait(timeout=30)
+    one = statistics.median(rates["local, 1 worker"])
+    print(f"{args.runs} runs of {args.stop:g} s (lambda = 0.01 s), median of {args.rounds} interleaved rounds\n")
+    print("| configuration | runs/min (median) | spread (min-max) | scaling efficiency |\n|---|---|---|---|")
+    for name, rs in rates.items():
+        m = statistics.median(rs)
+        eff = f"{m / (2 * one):.2f}" if "2 workers" in name else "-"
+        print(f"| {name} | {m:.0f} | {min(rs):.0f}-{max(rs):.0f} | {eff} |")
+    fresh, kept = loading_saved(0.5)
+    print(f"\none 0.5 s run in one process: {1000 * fresh:.0f} ms loading its 4 FMUs anew, {1000 * kept:.0f} ms with "
+          f"them kept loaded and reset (fmi.Reuse): {fresh / kept:.1f} times")
+    fmi.exit_process(0)
+
+
+if __name__ == "__main__":
+    main()

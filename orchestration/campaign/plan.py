@@ -1,0 +1,303 @@
+"""A campaign file (docs/campaigns.md) made into its runs: a grid over values, Monte Carlo
+draws, values derived from both, all applied to one base scenario.
+
+    campaign = read(path, overrides)     # checked: one-line errors naming file:line and key
+    for run in campaign.runs: run.index, run.id, run.values, run.scenario()
+
+Run i's draws come from its own generator, seeded by (seed, sample number): a run's
+parameters depend on the master seed and on nothing else, not on the number of runs or on
+where the others ran. Every grid point takes the same N draws (common random numbers),
+so differences between grid points are not differences of noise.
+"""
+import copy
+import hashlib
+import itertools
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import BadInput
+from ..scenario import (COMPONENT_KEYS, INDEXED, TOP_KEYS, Scenario, apply_value, check_schema, load, load_yaml,
+                        missing)
+from . import expressions
+from .lists import CampaignError
+
+KEYS = {"description": "what the campaign shows", "base": "the base scenario file, relative to this file",
+        "set": "KEY=VALUE overrides of the base, in every run", "seed": "the master seed (an integer)",
+        "grid": "KEY: [values], every combination", "monte_carlo": "samples: N and draws: {NAME: distribution}",
+        "derive": "KEY: expression over the grid axes and draws", "pass": "METRIC: the largest value that passes",
+        "timeout": "seconds of wall time a run may take", "keep_runs": "true: write each run's results folder",
+        "rank_by": "the metric by which summary.md ranks the worst runs"}
+DISTRIBUTIONS = {"uniform": "[low, high]", "normal": "[mean, standard deviation]",
+                 "integers": "[low, high] (both included)"}
+MAX_RUNS = 1_000_000
+DEFAULT_TIMEOUT = 3600.0
+
+
+@dataclass
+class Run:
+    index: int
+    id: str
+    values: dict             # {key or name: value}: grid axes, draws, derived keys
+    overrides: dict          # {scenario key: value}
+    base: "Campaign" = field(repr=False, default=None)
+
+    def scenario(self):
+        """The base scenario with this run's values applied, checked against the schema."""
+        b = self.base
+        data = copy.deepcopy(b.base_data)
+        for key, v in self.overrides.items():
+            apply_value(data, key, v, what=f"{b.file}: run {self.id}:")
+        data["name"] = self.id
+        check_schema(data, b.base_file, b.base_source)
+        return Scenario(data, b.base_source, b.base_file)
+
+
+@dataclass
+class Campaign:
+    file: Path
+    data: dict
+    base_file: Path
+    base_data: dict
+    base_source: object
+    seed: int
+    grid: dict               # {key: [values]}
+    samples: int             # Monte Carlo samples per grid point (1 without draws)
+    draws: dict              # {name: (distribution, [a, b])}
+    derive: dict             # {key: expression or [expressions]}
+    passes: dict             # {metric: bound}
+    timeout: float
+    keep_runs: bool
+    rank_by: str
+    runs: list = field(default_factory=list)
+
+    @property
+    def axes(self):
+        """The parameter columns, in order: grid axes, draws, derived keys."""
+        return list(self.grid) + list(self.draws) + list(self.derive)
+
+    def plan_hash(self):
+        """What identifies the runs (their ids and values): a resumed campaign must match it."""
+        text = json.dumps([[r.id, r.values] for r in self.runs], sort_keys=True, default=repr)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+
+def is_campaign_file(path):
+    """A campaign file is a YAML mapping with a ``base`` key (scenarios have none)."""
+    try:
+        data, _ = load_yaml(Path(path))
+    except (BadInput, OSError):
+        return False
+    return "base" in data
+
+
+def read(path, overrides=()):
+    path = Path(path).resolve()
+    data, lines = load_yaml(path)
+
+    def where(*keys):
+        while keys and keys not in lines:
+            keys = keys[:-1]
+        return f"{path}:{lines[keys]}" if keys in lines else str(path)
+
+    def fail(keys, message):
+        raise CampaignError(f"{where(*keys)}: {'.'.join(map(str, keys))}: {message}")
+
+    for k in data:
+        if k not in KEYS:
+            from ..scenario import close
+            fail((k,), f"not a campaign key{close(str(k), KEYS)} (the keys: {', '.join(KEYS)})")
+    if not isinstance(data.get("base"), str):
+        fail(("base",), "expected the base scenario's file name")
+    base_file = (path.parent / data["base"]).resolve()
+    if missing(base_file):
+        fail(("base",), f"no file {base_file}")
+    sets = data.get("set") or []
+    if not isinstance(sets, list) or not all(isinstance(s, str) for s in sets):
+        fail(("set",), "expected a list of KEY=VALUE strings, as --set takes")
+    base = load(base_file, [*sets, *overrides])
+    seed = data.get("seed", 0)
+    if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
+        fail(("seed",), f"expected an integer >= 0, not {seed!r}")
+
+    grid = data.get("grid") or {}
+    if not isinstance(grid, dict):
+        fail(("grid",), "expected a mapping KEY: [values]")
+    for k, v in grid.items():
+        if not isinstance(v, list) or not v:
+            fail(("grid", k), f"expected a non-empty list of values, not {v!r}")
+
+    mc = data.get("monte_carlo") or {}
+    if not isinstance(mc, dict) or set(mc) - {"samples", "draws"}:
+        fail(("monte_carlo",), "expected samples: N and draws: {NAME: {uniform: [low, high]}, ...}")
+    samples = mc.get("samples", 1 if not mc else None)
+    if not isinstance(samples, int) or isinstance(samples, bool) or samples < 1:
+        fail(("monte_carlo", "samples"), f"expected an integer >= 1, not {samples!r}")
+    draws = {}
+    for name, d in (mc.get("draws") or {}).items():
+        if not (isinstance(d, dict) and len(d) == 1 and next(iter(d)) in DISTRIBUTIONS):
+            fail(("monte_carlo", "draws", name), "expected one of " +
+                 ", ".join(f"{{{k}: {v}}}" for k, v in DISTRIBUTIONS.items()))
+        (kind, args), = d.items()
+        if isinstance(args, list) and kind != "integers":  # a bound may be an expression: -pi
+            try:
+                args = [expressions.value(a, {}) if isinstance(a, str) else a for a in args]
+            except expressions.ExpressionError as err:
+                fail(("monte_carlo", "draws", name, kind), str(err))
+        if not (isinstance(args, list) and len(args) == 2 and all(_is_number(a) for a in args)):
+            fail(("monte_carlo", "draws", name, kind), f"expected {DISTRIBUTIONS[kind]}, not {args!r}")
+        if kind == "integers" and not all(isinstance(a, int) for a in args):
+            fail(("monte_carlo", "draws", name, kind), f"expected integers, not {args!r}")
+        if (kind == "normal" and args[1] < 0) or (kind != "normal" and args[1] < args[0]):
+            fail(("monte_carlo", "draws", name, kind), f"{args!r}: the second number may not be below the "
+                 f"{'zero' if kind == 'normal' else 'first'}")
+        if name in grid:
+            fail(("monte_carlo", "draws", name), "is a grid axis too")
+        draws[name] = (kind, args)
+
+    derive = data.get("derive") or {}
+    if not isinstance(derive, dict):
+        fail(("derive",), "expected a mapping KEY: expression")
+    variables = set(grid) | set(draws)
+    used = set()
+    for key, ex in derive.items():
+        if not _is_scenario_key(key, base.data):
+            fail(("derive", key), "expected a scenario key (a top-level key or component.parameter)")
+        if key in variables:
+            fail(("derive", key), "is a grid axis or a draw too")
+        for e in (ex if isinstance(ex, list) else [ex]):
+            if not isinstance(e, (str, int, float)) or isinstance(e, bool):
+                fail(("derive", key), f"expected an expression or a list of them, not {e!r}")
+            try:
+                names = expressions.names_in(e)
+            except expressions.ExpressionError as err:
+                fail(("derive", key), str(err))
+            if names - variables:
+                fail(("derive", key), f"{e!r} reads {', '.join(sorted(names - variables))}, which is neither a "
+                     f"grid axis nor a draw (they are: {', '.join(sorted(variables)) or 'none'})")
+            used |= names
+    for name in variables:  # a name that is not a scenario key is a variable: it must be used
+        if not _is_scenario_key(name, base.data) and name not in used:
+            section = ("grid",) if name in grid else ("monte_carlo", "draws")
+            fail((*section, name), "is neither a scenario key (a top-level key or component.parameter) nor "
+                 "read by any derive expression")
+
+    passes = data.get("pass") or {}
+    if not isinstance(passes, dict) or not all(_is_number(v) for v in passes.values()):
+        fail(("pass",), "expected a mapping METRIC: the largest value that passes")
+    timeout = data.get("timeout", DEFAULT_TIMEOUT)
+    if not _is_number(timeout) or timeout <= 0:
+        fail(("timeout",), f"expected seconds > 0, not {timeout!r}")
+    keep = data.get("keep_runs", False)
+    if not isinstance(keep, bool):
+        fail(("keep_runs",), f"expected true or false, not {keep!r}")
+    rank_by = data.get("rank_by", "position_error_max_m")
+
+    n_grid = int(np.prod([len(v) for v in grid.values()])) if grid else 1
+    if n_grid * samples > MAX_RUNS:
+        fail(("grid",) if grid else ("monte_carlo", "samples"), f"{n_grid * samples} runs (at most {MAX_RUNS})")
+    c = Campaign(path, data, base_file, base.data, base.source, seed, grid, samples, draws, derive, passes,
+                 float(timeout), keep, str(rank_by))
+    c.runs = _runs(c, _nominal(base), fail)
+    return c
+
+
+def _is_number(x):
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and np.isfinite(x)
+
+
+def _is_scenario_key(key, data):
+    head, _, rest = str(key).partition(".")
+    return (head in TOP_KEYS and head != "components") or (head in (data.get("components") or {}) and bool(rest))
+
+
+def draw(kind, args, rng):
+    if kind == "uniform":
+        return float(rng.uniform(args[0], args[1]))
+    if kind == "normal":
+        return float(rng.normal(args[0], args[1]))
+    return int(rng.integers(args[0], args[1], endpoint=True))
+
+
+def sample(campaign, j):
+    """The draws of Monte Carlo sample j: its own generator, seeded by (seed, j)."""
+    rng = np.random.default_rng(np.random.SeedSequence([campaign.seed, j]))
+    return {name: draw(kind, args, rng) for name, (kind, args) in campaign.draws.items()}
+
+
+def _runs(c, nominal, fail):
+    points = list(itertools.product(*c.grid.values())) if c.grid else [()]
+    samples = [sample(c, j) for j in range(c.samples)]
+    width = len(str(len(points) * c.samples - 1))
+    runs = []
+    for g, point in enumerate(points):
+        for j, drawn in enumerate(samples):
+            variables = {**dict(zip(c.grid, point)), **drawn}
+            values = dict(variables)
+            for key, ex in c.derive.items():
+                try:
+                    values[key] = ([_derived(e, variables, nominal) for e in ex] if isinstance(ex, list)
+                                   else _derived(ex, variables, nominal))
+                except expressions.ExpressionError as e:
+                    fail(("derive", key), str(e))
+            overrides = {k: v for k, v in values.items() if _is_scenario_key(k, c.base_data)}
+            i = g * c.samples + j
+            runs.append(Run(i, f"run{i:0{width}d}", values, overrides, c))
+    return runs
+
+
+def _derived(ex, variables, nominal):
+    if isinstance(ex, (int, float)):
+        return ex
+    v = expressions.value(ex, variables, nominal)
+    return v[0] if isinstance(v, list) and len(v) == 1 else v
+
+
+def _nominal(base):
+    """nominal('component.parameter'): what the base scenario sets it to, else the FMU's
+    start values (all elements of an array, as a list); nominal('step'): a top-level key."""
+    cache = {}
+
+    def nominal(key):
+        if key in cache:
+            return cache[key]
+        head, _, rest = key.partition(".")
+        comps = base.data.get("components") or {}
+        if not rest:
+            if head not in base.data or head not in TOP_KEYS:
+                raise expressions.ExpressionError(f"nominal({key!r}): the base scenario has no key {head!r}")
+            value = base.data[head]
+        elif head in comps and rest not in COMPONENT_KEYS:
+            params = comps[head].get("parameters") or {}
+            value = params.get(rest)
+            element = INDEXED.match(rest)
+            if value is None and element and isinstance(params.get(element[1]), list):  # eta0[1] of eta0: [..]
+                whole, i = params[element[1]], int(element[2])
+                value = whole[i - 1] if 1 <= i <= len(whole) else None
+            if value is None:
+                value = _start_values(comps[head].get("fmu"), rest, params)
+        else:
+            raise expressions.ExpressionError(f"nominal({key!r}): expected a top-level key or component.parameter "
+                                              f"of the base scenario (its components: {', '.join(comps)})")
+        cache[key] = value
+        return value
+    return nominal
+
+
+def _start_values(fmu, name, params):
+    """The start values of ``name`` or of its elements name[1..n], the base's element
+    settings applied over them."""
+    from fmpy import read_model_description
+    md = read_model_description(str(fmu))
+    by_name = {v.name: v for v in md.modelVariables}
+    if name in by_name and by_name[name].start is not None:
+        return float(by_name[name].start)
+    elements = []
+    while f"{name}[{len(elements) + 1}]" in by_name:
+        k = f"{name}[{len(elements) + 1}]"
+        elements.append(float(params.get(k, by_name[k].start)))
+    if not elements:
+        raise expressions.ExpressionError(f"nominal({name!r}): {fmu} has no variable {name} with a start value")
+    return elements

@@ -1,0 +1,178 @@
+"""One run of a campaign, where a worker runs it: a local process or a Dask worker.
+
+    outcome = execute(task)              # -> Outcome: status, reason, metrics, wall time
+    outcome = execute(task, blobs)       # no shared disk: the FMU and input files as bytes
+
+A worker keeps its FMUs loaded between runs (fmi.Reuse, one per thread) and instantiates
+them anew for each. The outcome is all the client writes: a worker writes nothing that
+the client must read, so a cluster needs no shared disk.
+"""
+import hashlib
+import math
+import os
+import shutil
+import tempfile
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .. import fmi
+from ..errors import BadInput
+from ..metrics import AXES, compute
+
+OK, FAILED, TIMEOUT, DIVERGED, STOPPED, BAD_INPUT = "ok", "failed", "timeout", "diverged", "stopped early", "bad input"
+TRACKING = ["position_error_max_m", "position_error_rms_m", "attitude_error_max_rad", "attitude_error_rms_rad"]
+
+
+@dataclass
+class Task:
+    index: int
+    id: str
+    scenario: object          # a scenario.Scenario, this run's values applied
+    timeout: float
+    keep: bool = False        # return the run's results folder too
+    files: dict = None        # {path on the client: sha256}: files the worker gets as blobs
+
+
+@dataclass
+class Outcome:
+    index: int
+    id: str
+    status: str
+    reason: str = ""
+    metrics: dict = field(default_factory=dict)   # flat: metric_names()
+    wall_s: float = 0.0
+    folder: dict = None       # {file name: bytes} of the run's folder, when kept
+
+
+def metric_names(n_command=6):
+    """runs.csv's metric columns: the tracking metrics, per axis, and the command's."""
+    per_axis = [f"{a}_error_{s}" for a in AXES for s in ("max", "rms")]
+    command = [f"tau_{s}[{i}]" for s in ("rms", "max_abs") for i in range(1, n_command + 1)]
+    return TRACKING + per_axis + command
+
+
+def flatten(metrics):
+    tr, out = metrics.get("tracking", {}), {}
+    out.update({k: tr[k] for k in TRACKING if k in tr})
+    for a, v in tr.get("per_axis", {}).items():
+        out[f"{a}_error_max"], out[f"{a}_error_rms"] = v["max"], v["rms"]
+    for s in ("rms", "max_abs"):
+        for i, x in enumerate(metrics.get("control", {}).get(f"tau_{s}", []), 1):
+            out[f"tau_{s}[{i}]"] = x
+    return out
+
+
+class RunTimeout(Exception):
+    pass
+
+
+_local = threading.local()
+
+
+def _reuse():
+    if not hasattr(_local, "reuse"):
+        _local.reuse = fmi.Reuse()
+    return _local.reuse
+
+
+def execute(task, blobs=None):
+    """Run ``task`` here; every failure becomes an Outcome, nothing raises."""
+    from ..run import run, step_through
+    from ..scenario import resolve
+    t0 = time.perf_counter()
+    try:
+        scenario = localize(task.scenario, task.files, blobs) if task.files else task.scenario
+        resolved = resolve(scenario)
+    except BadInput as e:
+        return Outcome(task.index, task.id, BAD_INPUT, str(e), wall_s=time.perf_counter() - t0)
+    deadline = t0 + task.timeout
+
+    def progress(k):
+        if time.perf_counter() > deadline:
+            raise RunTimeout()
+
+    folder = None
+    try:
+        if task.keep:
+            with tempfile.TemporaryDirectory(prefix="tdc-cosim-run-") as d:
+                r = run(resolved, Path(d) / task.id, plots="none", progress=progress, loader=_reuse().load)
+                series, error, stopped = r.series, r.error, r.stopped
+                folder = {p.name: p.read_bytes() for p in (Path(d) / task.id).iterdir() if p.is_file()}
+        else:
+            series, error, stopped = step_through(resolved, progress, loader=_reuse().load)
+    except RunTimeout:
+        return Outcome(task.index, task.id, TIMEOUT, f"longer than timeout = {task.timeout:g} s of wall time",
+                       wall_s=time.perf_counter() - t0)
+    except BadInput as e:
+        return Outcome(task.index, task.id, BAD_INPUT, str(e), wall_s=time.perf_counter() - t0)
+    except Exception as e:  # anything else a run raises is this run's failure, not the campaign's
+        return Outcome(task.index, task.id, FAILED, f"{type(e).__name__}: {e}", wall_s=time.perf_counter() - t0)
+    wall = time.perf_counter() - t0
+    metrics = flatten(compute(series, resolved.metrics, wall, 0.0)) if series.rows else {}
+    status, reason = OK, ""
+    if error:
+        status, reason = FAILED, error
+    elif stopped:
+        status, reason = STOPPED, stopped
+    elif not all(math.isfinite(v) for v in metrics.values()):
+        status, reason = DIVERGED, "NaN or inf in the metrics: " + ", ".join(
+            k for k, v in metrics.items() if not math.isfinite(v))[:300]
+    return Outcome(task.index, task.id, status, reason, metrics, wall, folder)
+
+
+# -- files without a shared disk ------------------------------------------------------
+
+def digest(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def files_of(scenario):
+    """{path: sha256} of the files a scenario's runs read: its FMUs and input tables."""
+    out = {}
+    for comp in scenario.data.get("components", {}).values():
+        for key in ("fmu", "input_file"):
+            if isinstance(comp, dict) and comp.get(key) and Path(comp[key]).is_file():
+                out.setdefault(comp[key], None)
+    return {p: digest(p) for p in out}
+
+
+def localize(scenario, files, blobs):
+    """The scenario with its files' paths swapped for copies in this machine's cache,
+    written from ``blobs`` ({sha256: bytes}) once per file and machine."""
+    from ..scenario import Scenario
+    cache = Path(tempfile.gettempdir()) / "tdc-cosim-campaign-files"
+    local = {}
+    for path, sha in files.items():
+        target = cache / sha / Path(path).name
+        if not target.exists():
+            data = blobs[sha]
+            if hashlib.sha256(data).hexdigest() != sha:
+                raise BadInput(f"{path}: the copy the client sent is damaged (sha256 differs)")
+            target.parent.mkdir(parents=True, exist_ok=True)
+            part = target.with_name(f".{target.name}.{os.getpid()}.{threading.get_ident()}")
+            part.write_bytes(data)
+            os.replace(part, target)  # whole or not at all, when two workers write it at once
+        local[path] = str(target)
+    data = _swap_paths(scenario.data, local)
+    return Scenario(data, scenario.source, scenario.file)
+
+
+def _swap_paths(data, local):
+    import copy
+    data = copy.deepcopy(data)
+    for comp in data.get("components", {}).values():
+        for key in ("fmu", "input_file"):
+            if isinstance(comp, dict) and comp.get(key) in local:
+                comp[key] = local[comp[key]]
+    return data
+
+
+def forget_cache():
+    """Remove this machine's copies of sent files (a test's clean-up)."""
+    shutil.rmtree(Path(tempfile.gettempdir()) / "tdc-cosim-campaign-files", ignore_errors=True)
