@@ -292,7 +292,7 @@ def campaign_file(cli, args, argv):
     print(f"{report.recorded} of {report.total} runs recorded ({report.new} new, {report.failed} did not finish); "
           f"{report.out / 'runs.csv'}, {report.out / 'summary.md'}")
     if report.interrupted:
-        print(f"interrupted: --resume with the same --out runs the {report.total - report.recorded} left",
+        print(f"{report.interrupted}: --resume with the same --out runs the {report.total - report.recorded} left",
               file=sys.stderr)
         return 130
     return 0  # every run recorded: one that failed is a result of the campaign (runs.csv says why)

@@ -355,3 +355,57 @@ def test_nominal_is_the_bases_value_else_the_fmus_start(fmus, tmp_path):
     assert run.values["plant.eta0[1]"] == 11.0
     assert run.values["plant.D_lin"] == [2 * start[f"D_lin[{i}]"] for i in range(1, 7)]
     assert run.scenario().data["components"]["plant"]["parameters"]["eta0[1]"] == 11.0
+
+
+def test_a_lost_scheduler_keeps_the_finished_rows_and_resume_completes(twenty, tmp_path):
+    """The scheduler killed once 5 rows are in: exit 130 naming the lost cluster, no row for
+    the runs in flight (none 'failed'); --resume on local workers completes the 20, equal to
+    the local campaign's rows."""
+    d, out = twenty
+    sched_file = tmp_path / "scheduler.json"
+    sched = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1", "--port",
+                              "0", "--no-dashboard", "--scheduler-file", str(sched_file)], cwd=tmp_path,
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    while not (sched_file.exists() and sched_file.stat().st_size):
+        time.sleep(0.1)
+    address = json.loads(sched_file.read_text())["address"]
+    worker = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address, "--nworkers", "1",
+                               "--nthreads", "1", "--host", "127.0.0.1", "--no-dashboard"], cwd=tmp_path,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    target = tmp_path / "out"
+    cmd = [sys.executable, str(ROOT / "orchestrate.py"), "campaign", str(d / "twenty.yaml"), "--out", str(target),
+           "--quiet"]
+    try:
+        child = subprocess.Popen(cmd + ["--scheduler", address], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                 text=True)
+        runs = target / "runs.csv"
+        deadline = time.monotonic() + 180
+        while time.monotonic() < deadline and not (runs.exists() and len(runs.read_text().splitlines()) > 5):
+            time.sleep(0.02)
+        sched.kill()
+        _, err = child.communicate(timeout=120)
+    finally:
+        for p in (worker, sched):
+            p.kill()
+            p.wait()
+    assert child.returncode == 130, err
+    assert f"the Dask cluster at {address} was lost" in err
+    first = rows_of(target)
+    assert 5 <= len(first) < 20 and all(r["status"] == "ok" for r in first)
+    r = subprocess.run(cmd + ["--resume", "--workers", "2"], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert without_wall(rows_of(target)) == without_wall(rows_of(out))
+
+
+def test_keep_runs_writes_each_runs_folder_through_the_client(fmus, tmp_path):
+    """keep_runs: the worker returns its run's files and the client writes OUT/runs/<id>/;
+    each metrics.json agrees with its row, and results.csv has a row per macro step."""
+    f = tmp_path / "keep.yaml"
+    f.write_text(f"base: {PAPER / 'helix_lambda0.01.yaml'}\nset: [stop_time=0.5]\nkeep_runs: true\n"
+                 "grid:\n  step: [0.05, 0.1]\n")
+    assert cli.main(["campaign", str(f), "--out", str(tmp_path / "out"), "--workers", "2", "--quiet"]) == 0
+    for row in rows_of(tmp_path / "out"):
+        folder = tmp_path / "out" / "runs" / row["run"]
+        m = json.loads((folder / "metrics.json").read_text())
+        assert m["tracking"]["position_error_max_m"] == float(row["position_error_max_m"])
+        assert len((folder / "results.csv").read_text().splitlines()) == 1 + round(0.5 / float(row["step"])) + 1

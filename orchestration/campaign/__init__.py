@@ -17,7 +17,7 @@ from pathlib import Path
 from ..errors import BadInput
 from .lists import INTERRUPTED, NOT_RUN, CampaignError, CaseResult, run_many, scenario_files, summary_table  # noqa
 from .plan import is_campaign_file, read  # noqa: F401
-from .pool import DaskPool, LocalPool, PoolError  # noqa: F401
+from .pool import DaskPool, LocalPool, Lost, PoolError  # noqa: F401
 from .store import LEADING, RunsTable, StoreError, check_resumable, provenance, write_atomically
 from .summary import passes, write_summary
 from .worker import OK, Task, files_of, metric_names
@@ -29,7 +29,7 @@ class Report:
     recorded: int
     failed: int
     new: int
-    interrupted: bool
+    interrupted: str    # why the campaign ended before its last run, or None
     out: Path
 
 
@@ -40,82 +40,103 @@ def run_campaign(campaign, out, pool, resume=False, quiet=False, argv=(), prepar
     """Run the campaign's runs that ``out`` does not hold yet; -> Report. ``prepare``: the
     CLI's hook, called with each grid point's first scenario (it builds our FMUs);
     ``overwrite``: first remove what an earlier campaign wrote into ``out`` (OWN)."""
-    from ..scenario import resolve
-    import yaml
     out = Path(out).resolve()
     out.mkdir(parents=True, exist_ok=True)
     lock = _lock(out)
     try:
-        scenarios = {}
-        for run in campaign.runs[::campaign.samples]:  # each grid point's first run, checked before any runs
-            s = scenarios[run.index] = run.scenario()
-            if prepare:
-                prepare(s)
-            try:
-                resolved = resolve(s)
-            except BadInput as e:
-                raise CampaignError(f"{campaign.file}: run {run.id} ({_values_text(run.values)}): {e}") from None
-        command = resolved.metrics.get("command") or []
-        metrics = metric_names(len(command)) if command else metric_names(0)
-        columns = LEADING + campaign.axes + metrics
-        table = RunsTable(out / "runs.csv", columns)
-        remote = isinstance(pool, DaskPool)
+        scenarios, metrics = _check_first_runs(campaign, prepare)
+        table = RunsTable(out / "runs.csv", LEADING + campaign.axes + metrics)
         files = {}
         for s in scenarios.values():
             files.update(files_of(s))
-        prov = provenance(campaign, files, argv)
-        if overwrite:
-            import shutil
-            for name in OWN:
-                shutil.rmtree(out / name, ignore_errors=True) if (out / name).is_dir() else \
-                    (out / name).unlink(missing_ok=True)
-        if resume:
-            check_resumable(out, prov)
-        elif table.path.exists() and table.path.stat().st_size:
-            raise StoreError(f"{table.path} exists: --resume completes that campaign, --overwrite starts it anew, "
-                             f"or another --out")
-        done = table.finished()
-        if not resume:
-            write_atomically(out / "campaign.resolved.yaml", yaml.safe_dump(prov, sort_keys=False, width=100))
-        table.start()
-        todo = [r for r in campaign.runs if r.id not in done]
+        done = _open(out, table, provenance(campaign, files, argv), resume, overwrite)
+        remote = isinstance(pool, DaskPool)
         blobs = {sha: Path(p).read_bytes() for p, sha in files.items()} if remote else None
-        tasks = (Task(r.index, r.id, scenarios.get(r.index) or r.scenario(), campaign.timeout, campaign.keep_runs,
-                      files if remote else None) for r in todo)
-        bar = _bar(len(campaign.runs), len(done), quiet)
-        counts = {"new": 0, "failed": sum(1 for r in done.values() if r["status"] != OK)}
-
-        def finished(o):
-            run = campaign.runs[o.index]
-            table.append({"run": o.id, "status": o.status, "pass": passes(campaign, o.status, o.metrics),
-                          "reason": " ".join(o.reason.split()), "wall_s": round(o.wall_s, 3), **run.values,
-                          **o.metrics})
-            if o.folder:
-                _write_folder(out / "runs" / o.id, o.folder)
-            counts["new"] += 1
-            counts["failed"] += o.status != OK
-            if bar:
-                bar.set_postfix(failed=counts["failed"], refresh=False)
-                bar.update(1)
-
-        interrupted = False
+        tasks = [Task(r.index, r.id, scenarios.get(r.index) or r.scenario(), campaign.timeout, campaign.keep_runs,
+                      files if remote else None) for r in campaign.runs if r.id not in done]
+        recorder = _Recorder(campaign, out, table, done, quiet)
+        interrupted = None
         old_term = signal.signal(signal.SIGTERM, _as_interrupt) if _main_thread() else None
         try:
-            pool.run(list(tasks), finished, blobs)
+            pool.run(tasks, recorder, blobs)
         except KeyboardInterrupt:
-            interrupted = True
+            interrupted = "interrupted"
+        except Lost as e:
+            interrupted = str(e)
         finally:
             if old_term is not None:
                 signal.signal(signal.SIGTERM, old_term)
-            if bar:
-                bar.close()
+            recorder.close()
         rows = list(table.finished().values())
         write_summary(campaign, out, rows, metrics, " ".join(argv) or "run_campaign")
         _parquet(table.path)
-        return Report(len(campaign.runs), len(rows), sum(r["status"] != OK for r in rows), counts["new"],
+        return Report(len(campaign.runs), len(rows), sum(r["status"] != OK for r in rows), recorder.new,
                       interrupted, out)
     finally:
         lock.close()
+
+
+def _check_first_runs(campaign, prepare):
+    """({index: Scenario} of each grid point's first run, resolved here before any run
+    starts so that a bad key is one error, not N failed rows; runs.csv's metric columns)."""
+    from ..scenario import resolve
+    scenarios = {}
+    for run in campaign.runs[::campaign.samples]:
+        s = scenarios[run.index] = run.scenario()
+        if prepare:
+            prepare(s)
+        try:
+            resolved = resolve(s)
+        except BadInput as e:
+            raise CampaignError(f"{campaign.file}: run {run.id} ({_values_text(run.values)}): {e}") from None
+    return scenarios, metric_names(len(resolved.metrics.get("command") or []))
+
+
+def _open(out, table, prov, resume, overwrite):
+    """The runs ``out`` holds already ({id: row}), after the checks that make resuming safe."""
+    import shutil
+    import yaml
+    if overwrite:
+        for name in OWN:
+            shutil.rmtree(out / name, ignore_errors=True) if (out / name).is_dir() else \
+                (out / name).unlink(missing_ok=True)
+    if resume:
+        check_resumable(out, prov)
+    elif table.path.exists() and table.path.stat().st_size:
+        raise StoreError(f"{table.path} exists: --resume completes that campaign, --overwrite starts it anew, "
+                         f"or another --out")
+    done = table.finished()
+    if not resume:
+        write_atomically(out / "campaign.resolved.yaml", yaml.safe_dump(prov, sort_keys=False, width=100))
+    table.start()
+    return done
+
+
+class _Recorder:
+    """What happens as each run finishes: its row appended, its folder written (keep_runs),
+    the progress bar moved (runs done, failed, time left)."""
+
+    def __init__(self, campaign, out, table, done, quiet):
+        self.campaign, self.out, self.table = campaign, out, table
+        self.new, self.failed = 0, sum(1 for r in done.values() if r["status"] != OK)
+        self.bar = _bar(len(campaign.runs), len(done), quiet)
+
+    def __call__(self, o):
+        run = self.campaign.runs[o.index]
+        self.table.append({"run": o.id, "status": o.status, "pass": passes(self.campaign, o.status, o.metrics),
+                           "reason": " ".join(o.reason.split()), "wall_s": round(o.wall_s, 3), **run.values,
+                           **o.metrics})
+        if o.folder:
+            _write_folder(self.out / "runs" / o.id, o.folder)
+        self.new += 1
+        self.failed += o.status != OK
+        if self.bar:
+            self.bar.set_postfix(failed=self.failed, refresh=False)
+            self.bar.update(1)
+
+    def close(self):
+        if self.bar:
+            self.bar.close()
 
 
 def _values_text(values):

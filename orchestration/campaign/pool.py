@@ -23,6 +23,11 @@ class PoolError(CampaignError):
     pass
 
 
+class Lost(Exception):
+    """The cluster went away during the campaign (the scheduler stopped, the network): the
+    runs in flight are not results, and are left to --resume."""
+
+
 def _serve(conn):
     """A worker process: runs tasks until told to stop. Ctrl-C is the parent's to handle
     (the worker is in the terminal's process group); it leaves as fmi.exit_process does."""
@@ -135,7 +140,7 @@ class DaskPool:
 
     def run(self, tasks, done, blobs=None):
         try:
-            from distributed import Client, as_completed
+            from distributed import Client, KilledWorker, as_completed
         except ImportError:
             raise PoolError("--scheduler needs Dask: pip install -e '.[dask]'")
         try:
@@ -150,9 +155,12 @@ class DaskPool:
                 for f in as_completed(futures):
                     t = futures[f]
                     try:
-                        outcome = f.result()
-                    except Exception as e:  # a worker lost more than Dask's retries allow
-                        outcome = Outcome(t.index, t.id, FAILED, f"the Dask cluster could not run it: {e!r}")
+                        outcome = f.result()  # execute() returns every failure of a run as an Outcome
+                    except KilledWorker as e:  # the run took down each worker that tried it
+                        outcome = Outcome(t.index, t.id, FAILED, f"it killed the Dask workers that ran it ({e})")
+                    except Exception as e:
+                        raise Lost(f"the Dask cluster at {self.scheduler} was lost ({type(e).__name__}: "
+                                   f"{' '.join(str(e).split())[:200]})") from None
                     done(outcome)
             except KeyboardInterrupt:
                 client.cancel(list(futures))

@@ -1,5 +1,5 @@
 campaign: /work/main/scenarios/campaigns/sample_period_vs_gain.yaml
-campaign_sha256: 92064878abe7663639cc02477a1fb774b6972c0a5f70cb2b6fad79244a5212b0
+campaign_sha256: bba1424e5af48707f60014b60135ca3f31d0c79f80d71a4e813a02d6b17d41cb
 base: /work/main/scenarios/paper/helix_lambda0.01.yaml
 base_sha256: a2bf2a1288885ad0d59a3d8d1f608cd9950f87e23e790c283e57048e071e237b
 definition:
@@ -40,9 +40,10 @@ files:
   /work/main/build/fmus/TDCController.fmu: 1f773c01d9320007644f1eadc7899d4708f940fceae251cd3428e09dff2866f0
   /work/main/build/fmus/UnderwaterVehicle.fmu: 1d9256b6f1a889ae8e7790d17fb0a03247d623e657d6122658805209c4045fda
 command: python orchestrate.py campaign scenarios/campaigns/sample_period_vs_gain.yaml --out docs/campaign-results/sample_period_vs_gain
+  --overwrite --quiet
 software:
   tdc-cosim: 0.1.0
-  commit: b150e6b2685a2f22d4cf19e8b58fe4f87ff14a99
+  commit: b11a97ca1698f785f5b3b36bfc8b3646da15b95b
   uncommitted_changes: true
   python: 3.11.7
   numpy: 2.4.6

@@ -1,5 +1,5 @@
 campaign: /work/main/scenarios/campaigns/tdc_monte_carlo.yaml
-campaign_sha256: 4ecc9c21ba230f82f0f6abba68f9cb687859faa24961b57d4baf2a21462a996c
+campaign_sha256: e345e49c37c2b4287021805c6daa68af86cdd3bd182a275510117ad37178994a
 base: /work/main/scenarios/paper/helix_lambda0.1_current_noise.yaml
 base_sha256: e81d4a1cc71eab72cbfc6a611dc443d2de7b67cccdc6eb4d25f21c173c660ac7
 definition:
@@ -58,9 +58,10 @@ files:
   /work/main/build/fmus/TDCController.fmu: 1f773c01d9320007644f1eadc7899d4708f940fceae251cd3428e09dff2866f0
   /work/main/build/fmus/UnderwaterVehicle.fmu: 1d9256b6f1a889ae8e7790d17fb0a03247d623e657d6122658805209c4045fda
 command: python orchestrate.py campaign scenarios/campaigns/tdc_monte_carlo.yaml --out docs/campaign-results/tdc_monte_carlo
+  --overwrite --quiet
 software:
   tdc-cosim: 0.1.0
-  commit: b150e6b2685a2f22d4cf19e8b58fe4f87ff14a99
+  commit: b11a97ca1698f785f5b3b36bfc8b3646da15b95b
   uncommitted_changes: true
   python: 3.11.7
   numpy: 2.4.6
