@@ -154,11 +154,13 @@ def test_a_short_campaign_is_the_same_on_one_worker(twenty, tmp_path):
 
 @pytest.fixture(scope="module")
 def isolated_dask(tmp_path_factory):
-    """A Dask scheduler and two single-thread worker processes on 127.0.0.1; the workers in a
-    bubblewrap whose /tmp is empty, so they cannot read the client's files under /tmp."""
+    """(address, client folder): a Dask scheduler and two single-thread worker processes on
+    127.0.0.1, the workers in a bubblewrap that mounts an empty tmpfs over the client
+    folder, so they cannot read what the client puts there."""
     if not shutil.which("bwrap"):
         pytest.fail("bubblewrap is needed (.ci/run installs it: apt-get install bubblewrap)")
     d = tmp_path_factory.mktemp("dask")
+    client = tmp_path_factory.mktemp("client")
     sched_file = d / "scheduler.json"
     procs = [subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
                                "--port", "0", "--no-dashboard", "--scheduler-file", str(sched_file)],
@@ -169,14 +171,15 @@ def isolated_dask(tmp_path_factory):
         time.sleep(0.1)
     address = json.loads(sched_file.read_text())["address"]
     procs.append(subprocess.Popen(
-        ["bwrap", "--dev-bind", "/", "/", "--tmpfs", "/tmp", "--chdir", "/tmp", "--die-with-parent",
+        ["bwrap", "--dev-bind", "/", "/", "--tmpfs", str(client), "--chdir", str(d), "--die-with-parent",
          sys.executable, "-m", "distributed.cli.dask_worker", address, "--nworkers", "2", "--nthreads", "1",
          "--host", "127.0.0.1", "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
     from distributed import Client
     with Client(address, timeout="60s") as c:
         c.wait_for_workers(2, timeout=120)
-        assert c.run(lambda: os.path.exists(str(d))) == {w: False for w in c.scheduler_info()["workers"]}
-    yield address
+        (client / "probe").write_text("the workers must not see this")
+        assert c.run(lambda: os.path.exists(str(client / "probe"))) == {w: False for w in c.scheduler_info()["workers"]}
+    yield address, client
     for p in reversed(procs):
         p.terminate()
     for p in procs:
@@ -186,10 +189,12 @@ def isolated_dask(tmp_path_factory):
             p.kill()
 
 
-def test_the_campaign_on_dask_without_a_shared_disk_gives_identical_rows(twenty, isolated_dask, tmp_path):
-    """The campaign's files copied under /tmp, which the workers do not see: the client
-    sends the FMUs; the rows (all but the wall time) equal the local pool's, bit for bit."""
+def test_the_campaign_on_dask_without_a_shared_disk_gives_identical_rows(twenty, isolated_dask):
+    """The campaign, its base scenario and its FMUs copied into a folder the workers do not
+    see: the client sends the FMUs; the rows (all but the wall time) equal the local
+    pool's, bit for bit."""
     src, out = twenty
+    address, tmp_path = isolated_dask
     fmu_dir = tmp_path / "fmus"
     fmu_dir.mkdir()
     scen = tmp_path / "scenario.yaml"
@@ -199,7 +204,7 @@ def test_the_campaign_on_dask_without_a_shared_disk_gives_identical_rows(twenty,
     scen.write_text(text)
     c = write_twenty(tmp_path, base=scen)
     remote = tmp_path / "out"
-    assert cli.main(["campaign", str(c), "--out", str(remote), "--scheduler", isolated_dask, "--quiet"]) == 0
+    assert cli.main(["campaign", str(c), "--out", str(remote), "--scheduler", address, "--quiet"]) == 0
     assert without_wall(rows_of(remote)) == without_wall(rows_of(out))
 
 

@@ -177,3 +177,20 @@ def test_euler_singularity_is_an_error():
     sim.set_inputs([0, 0, 0, 0, 400.0, 0], [0, 0, 0])
     with pytest.raises(ModelError, match="singularity"):
         run(sim, 30.0)
+
+
+def test_the_fused_state_derivative_is_the_equations_bit_for_bit():
+    """Vehicle.state_derivative (the RK4 hot path, written out for speed) equals kin.J_times
+    and Vehicle.nu_dot, the equations one function each, to the last bit: 2000 random
+    states, commands and currents, on the reference vehicle and on one with an offset CG,
+    buoyancy off the CG and different damping per axis."""
+    rng = np.random.default_rng(17)
+    vehicles = [vehicle(), vehicle(r_g=[0.05, -0.02, 0.1], r_b=[0.01, 0.02, -0.05], B=2700.0,
+                                   D_lin=[10.0, 40.0, 30.0, 2.0, 8.0, 9.0])]
+    for _ in range(1000):
+        x = list(rng.normal(0.0, [5, 5, 5, 0.5, 0.5, 3, 1, 1, 1, 0.5, 0.5, 0.5]))
+        tau, v_c = list(rng.normal(0.0, 300.0, 6)), list(rng.normal(0.0, 1.0, 3))
+        for veh in vehicles:
+            expected = kin.J_times(x[0:6], x[6:12]) + veh.nu_dot(x[0:6], x[6:12], tau, v_c)
+            got = veh.state_derivative(x, tau, v_c)
+            assert [float(a).hex() for a in got] == [float(b).hex() for b in expected]

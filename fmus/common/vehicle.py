@@ -9,7 +9,7 @@ import math
 
 from . import kinematics as kin
 from .integrators import integrate
-from .kinetics import MA_diag, MRB, coriolis_times, damping_times, gvect, gvect_cs, is_positive_definite, symmetric
+from .kinetics import MA_diag, MRB, coriolis_times, damping_times, gvect, is_positive_definite, symmetric
 from .linalg import all_finite, check_finite, inverse, matvec, matvec6
 
 STATE_LIMIT = 1e6  # |state| beyond this is a blow-up, not a vehicle
@@ -87,15 +87,54 @@ class Vehicle:
         return [a + b + e + f for a, b, e, f in zip(matvec(self.M, nu_dot), c, d, g)]
 
     def state_derivative(self, x, tau, v_c):
-        """[eta'; nu'] at x = [eta; nu] (eqs. 5 and 35): the hot path of RK4. One evaluation
-        takes the sines and cosines once and shares R(Theta) between J and the current; the
-        operations are those of J_times and nu_dot, so the bits are the same."""
-        phi, theta, nu = x[3], x[4], x[6:12]
+        """[eta'; nu'] at x = [eta; nu] (eqs. 5 and 35): J_times and nu_dot in one pass,
+        the hot path of RK4 (four evaluations per RK4 step).
+
+        Written out for speed: the sines and cosines taken once, R(Theta) shared by J and
+        the current, the matrices' elements in locals. It makes the floating-point
+        operations of kin.J_times and nu_dot in the same order, so the bits are theirs
+        (tests/test_plant_physics.py checks it on random states); read those for the maths.
+        """
+        u, v, w, p, q, r = x[6], x[7], x[8], x[9], x[10], x[11]
+        phi, theta, psi = x[3], x[4], x[5]
         cphi, sphi, cth, sth = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
-        R = kin.Rzyx_cs(cphi, sphi, cth, sth, math.cos(x[5]), math.sin(x[5]))
-        T = kin.Tzyx_cs(cphi, sphi, cth, math.tan(theta))
-        g = gvect_cs(self.W, self.B, sth, cth, sphi, cphi, self.r_g, self.r_b)
-        return kin.J_times_RT(R, T, nu) + self._nu_dot(R, g, nu, tau, v_c)
+        cpsi, spsi = math.cos(psi), math.sin(psi)
+        tth = math.tan(theta)
+        # R(Theta), kin.Rzyx_cs
+        R00, R01, R02 = cpsi * cth, -spsi * cphi + cpsi * sth * sphi, spsi * sphi + cpsi * cphi * sth
+        R10, R11, R12 = spsi * cth, cpsi * cphi + sphi * sth * spsi, -cpsi * sphi + sth * spsi * cphi
+        R20, R21, R22 = -sth, cth * sphi, cth * cphi
+        # eta' = J nu = [R nu1; T nu2] (eq. 5), T of kin.Tzyx_cs
+        eta_dot = [R00 * u + R01 * v + R02 * w, R10 * u + R11 * v + R12 * w, R20 * u + R21 * v + R22 * w,
+                   1.0 * p + sphi * tth * q + cphi * tth * r,
+                   0.0 * p + cphi * q + -sphi * r,
+                   0.0 * p + sphi / cth * q + cphi / cth * r]
+        # the current in body axes, R^T v_c, and nu_r = nu - [R^T v_c; 0] (eq. 34)
+        c0, c1, c2 = v_c
+        b0, b1, b2 = R00 * c0 + R10 * c1 + R20 * c2, R01 * c0 + R11 * c1 + R21 * c2, R02 * c0 + R12 * c1 + R22 * c2
+        ur, vr, wr = u - b0, v - b1, w - b2
+        # C(nu_r) nu_r (kinetics.coriolis_times), d = M_sym nu_r
+        d0, d1, d2, d3, d4, d5 = [m[0] * ur + m[1] * vr + m[2] * wr + m[3] * p + m[4] * q + m[5] * r
+                                  for m in self.M_sym]
+        C = (-(d1 * r - d2 * q), -(d2 * p - d0 * r), -(d0 * q - d1 * p),
+             -(d1 * wr - d2 * vr) - (d4 * r - d5 * q), -(d2 * ur - d0 * wr) - (d5 * p - d3 * r),
+             -(d0 * vr - d1 * ur) - (d3 * q - d4 * p))
+        # D(nu_r) nu_r (eq. 4) and g(eta) (kinetics.gvect_cs)
+        Dl, Dq = self.D_lin, self.D_quad
+        D = (Dl[0] * ur + Dq[0] * abs(ur) * ur, Dl[1] * vr + Dq[1] * abs(vr) * vr, Dl[2] * wr + Dq[2] * abs(wr) * wr,
+             Dl[3] * p + Dq[3] * abs(p) * p, Dl[4] * q + Dq[4] * abs(q) * q, Dl[5] * r + Dq[5] * abs(r) * r)
+        W, B = self.W, self.B
+        (xg, yg, zg), (xb, yb, zb) = self.r_g, self.r_b
+        G = ((W - B) * sth, -(W - B) * cth * sphi, -(W - B) * cth * cphi,
+             -(yg * W - yb * B) * cth * cphi + (zg * W - zb * B) * cth * sphi,
+             (zg * W - zb * B) * sth + (xg * W - xb * B) * cth * cphi,
+             -(xg * W - xb * B) * cth * sphi - (yg * W - yb * B) * sth)
+        # nu_r' = M^-1 (tau - C - D - g) (eq. 35)
+        f0, f1, f2, f3, f4, f5 = [t - a - b - e for t, a, b, e in zip(tau, C, D, G)]
+        n0, n1, n2, n3, n4, n5 = [0.0 + m[0] * f0 + m[1] * f1 + m[2] * f2 + m[3] * f3 + m[4] * f4 + m[5] * f5
+                                  for m in self.M_inv]
+        # nu' = nu_r' + [-S(omega) R^T v_c; 0], -S(omega) b = b x omega
+        return eta_dot + [n0 + b1 * r - b2 * q, n1 + b2 * p - b0 * r, n2 + b0 * q - b1 * p, n3, n4, n5]
 
 
 class VehicleSimulation:
@@ -132,8 +171,8 @@ class VehicleSimulation:
         """eta, nu, eta' = J nu, nu' and eta'' = J' nu + J nu' at the current state."""
         eta, nu = self.x[0:6], self.x[6:12]
         self.eta, self.nu = eta, nu
-        self.eta_dot = kin.J_times(eta, nu)
-        self.nu_dot = self.vehicle.nu_dot(eta, nu, self.tau, self.v_c)
+        xdot = self.vehicle.state_derivative(self.x, self.tau, self.v_c)  # J_times and nu_dot, bit for bit
+        self.eta_dot, self.nu_dot = xdot[0:6], xdot[6:12]
         jd = kin.Jdot_times(eta, nu, nu)
         self.eta_ddot = [a + b for a, b in zip(jd, kin.J_times(eta, self.nu_dot))]
 
