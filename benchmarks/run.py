@@ -160,14 +160,10 @@ def libcosim_run(path, steps):
     return once
 
 
-def fmpy_ssp(path, lam, stop):
-    from fmpy.ssp.simulation import simulate_ssp
-
-    def once():
-        t0 = time.perf_counter()
-        simulate_ssp(str(path), stop_time=stop, step_size=lam)
-        return time.perf_counter() - t0, round(stop / lam), None
-    return once
+FMPY_SSP = ("not measured: `simulate_ssp` (fmpy 0.3) ignores an SSP's parameter bindings and starts every "
+            "connection at 0, not at the FMUs' initial outputs; given the scenario's values as its parameter_set "
+            "and the helix moved to start where the vehicle does, the loop still diverged within 0.12 s (the plant's "
+            "state blew up), so its time would not be that of the same loop")
 
 
 def vehicles(k, folder, stop):
@@ -178,8 +174,8 @@ def vehicles(k, folder, stop):
         for name, comp in base["components"].items():
             comps[f"{name}{i}"] = comp
         for c in base["connections"]:
-            src, dst = (s.strip() for s in c.split("->"))
-            conns.append(f"{src.split('.')[0]}{i}.{src.split('.', 1)[1]} -> {dst.split('.')[0]}{i}.{dst.split('.', 1)[1]}")
+            src, dst = (s.strip().split(".", 1) for s in c.split("->"))
+            conns.append(f"{src[0]}{i}.{src[1]} -> {dst[0]}{i}.{dst[1]}")
     data = {"name": f"vehicles{k}", "stop_time": stop, "step": 0.01, "seed": 1, "components": comps,
             "connections": conns, "record": [f"plant{i}.eta" for i in range(1, k + 1)]}
     path = Path(folder) / f"vehicles{k}.yaml"
@@ -249,10 +245,10 @@ def breakdown(stop):
         t0 = time.perf_counter()
         write_csv(Path(d) / "results.csv", series)
         phases["writing results.csv"] = time.perf_counter() - t0
-        walls = {}
-        for plots in ("none", "summary", "none", "summary"):
+        walls, d = {}, Path(d)
+        for k, plots in enumerate(("none", "summary", "none", "summary")):
             t0 = time.perf_counter()
-            run(r, Path(d) / f"run-{plots}-{len(walls)}", plots=plots)
+            run(r, d / f"run-{k}", plots=plots)
             walls.setdefault(plots, []).append(time.perf_counter() - t0)
         phases["plotting: what the summary figure adds to a run's wall time"] = min(walls["summary"]) - min(walls["none"])
     ex = build_execution(r)
@@ -321,13 +317,11 @@ def main():
                       Case(f"plain C program, lambda = {lam}", c_loop(cbin, lam, stop, params), f"loop{lam}")]
         for native_fmus in (False, True):
             with fmu_map(native_fmus):
-                path = ssp.export(resolve(load(BASE, sets + JACOBI)), tmp / f"paper{native_fmus}.ssp")
+                jacobi = resolve(load(BASE, sets + JACOBI))
+                path = ssp.export(jacobi, tmp / f"paper{native_fmus}.ssp")
             kind = "native" if native_fmus else "pythonfmu"
             cases.append(Case(f"libcosim (libcosimpy), {kind} FMUs, Jacobi (d = 3), lambda = 0.01",
                               libcosim_run(path, round(stop / 0.01)), "others"))
-            if not native_fmus and not quick:
-                cases.append(Case("fmpy simulate_ssp, pythonfmu FMUs, Jacobi (d = 3), lambda = 0.01",
-                                  fmpy_ssp(path, 0.01, stop), "others"))
         cofmupy_note = cofmupy(tmp, quick)
         for lam in (0.1, 0.01, 0.001):  # the plant's RK4 step set to lambda: one RK4 step per macro step
             if not (quick and lam == 0.001):
@@ -396,7 +390,7 @@ def report(cases, rounds, stop, quick, cofmupy_note, phases, groups):
         ours = gsn if "native" in c.name else gs
         lines.append(f"| {c.name.rsplit(', Jacobi', 1)[0]} | {median(c):.4f} | {min(c.times):.4f}-{max(c.times):.4f} | "
                      f"{median(c) / median(ours):.2f} |")
-    lines += [f"| CoFmuPy | - | - | {cofmupy_note} |", ""]
+    lines += [f"| fmpy `simulate_ssp` | - | - | {FMPY_SSP} |", f"| CoFmuPy | - | - | {cofmupy_note} |", ""]
     steps = [c for c in cases if c.group == "steps"]
     ks = [c for c in cases if c.group == "K"]
     lines += ["**How cost grows** (our master, Gauss-Seidel, pythonfmu FMUs; the macro steps alone, "

@@ -194,3 +194,13 @@ def test_the_fused_state_derivative_is_the_equations_bit_for_bit():
             expected = kin.J_times(x[0:6], x[6:12]) + veh.nu_dot(x[0:6], x[6:12], tau, v_c)
             got = veh.state_derivative(x, tau, v_c)
             assert [float(a).hex() for a in got] == [float(b).hex() for b in expected]
+
+
+def test_eta_ddot_is_jdot_and_j_bit_for_bit():
+    """kin.eta_ddot (the plant's output eta'', trigonometry shared) equals
+    Jdot_times(eta, nu, nu) + J_times(eta, nu') to the last bit on 2000 random states."""
+    rng = np.random.default_rng(23)
+    for _ in range(2000):
+        eta, nu, nu_dot = list(rng.normal(0, [5, 5, 5, 0.5, 0.5, 3])), list(rng.normal(0, 1, 6)), list(rng.normal(0, 1, 6))
+        expected = [a + b for a, b in zip(kin.Jdot_times(eta, nu, nu), kin.J_times(eta, nu_dot))]
+        assert [x.hex() for x in kin.eta_ddot(eta, nu, nu_dot)] == [float(x).hex() for x in expected]

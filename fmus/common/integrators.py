@@ -4,8 +4,9 @@
 def rk4_step(f, x, h):
     """x(t + h) from x(t) by the classical fourth-order Runge-Kutta step of x' = f(x)."""
     k1 = f(x)
-    k2 = f([a + 0.5 * h * b for a, b in zip(x, k1)])
-    k3 = f([a + 0.5 * h * b for a, b in zip(x, k2)])
+    hh = 0.5 * h  # the product 0.5 * h * b is (0.5 * h) * b: the same bits
+    k2 = f([a + hh * b for a, b in zip(x, k1)])
+    k3 = f([a + hh * b for a, b in zip(x, k2)])
     k4 = f([a + h * b for a, b in zip(x, k3)])
     h6 = h / 6.0
     return [a + h6 * (b1 + 2.0 * b2 + 2.0 * b3 + b4) for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4)]

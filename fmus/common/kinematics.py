@@ -82,6 +82,27 @@ def Jinv_times(eta, v):
     return mtv3(R, v[0:3]) + mv3(Tzyx_inv(eta[3], eta[4]), v[3:6])
 
 
+def eta_ddot(eta, nu, nu_dot):
+    """eta'' = J'(eta, nu) nu + J(eta) nu': Jdot_times(eta, nu, nu) and J_times(eta, nu_dot)
+    with the sines and cosines taken once, the same operations in the same order (the
+    plant's outputs, once per step; tests/test_plant_physics.py checks the bits)."""
+    phi, theta, psi = eta[3], eta[4], eta[5]
+    cphi, sphi, cth, sth = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta)
+    R = Rzyx_cs(cphi, sphi, cth, sth, math.cos(psi), math.sin(psi))
+    p, q, r = nu[3], nu[4], nu[5]
+    w_x_v = [q * nu[2] - r * nu[1], r * nu[0] - p * nu[2], p * nu[1] - q * nu[0]]
+    tth = sth / cth
+    phid = p + (sphi * q + cphi * r) * tth
+    thd = cphi * q - sphi * r
+    sec2 = 1.0 / (cth * cth)
+    Tdot = [[0.0, cphi * tth * phid + sphi * sec2 * thd, -sphi * tth * phid + cphi * sec2 * thd],
+            [0.0, -sphi * phid, -cphi * phid],
+            [0.0, (cphi * phid + sphi * tth * thd) / cth, (-sphi * phid + cphi * tth * thd) / cth]]
+    jd = mv3(R, w_x_v) + mv3(Tdot, nu[3:6])
+    j = mv3(R, nu_dot[0:3]) + mv3(Tzyx_cs(cphi, sphi, cth, math.tan(theta)), nu_dot[3:6])
+    return [a + b for a, b in zip(jd, j)]
+
+
 def Jdot_times(eta, nu, v):
     """J'(eta, nu) v, with J' = diag(R S(omega), dT/dt) and omega = nu[3:6]."""
     phi, theta = eta[3], eta[4]

@@ -173,8 +173,7 @@ class VehicleSimulation:
         self.eta, self.nu = eta, nu
         xdot = self.vehicle.state_derivative(self.x, self.tau, self.v_c)  # J_times and nu_dot, bit for bit
         self.eta_dot, self.nu_dot = xdot[0:6], xdot[6:12]
-        jd = kin.Jdot_times(eta, nu, nu)
-        self.eta_ddot = [a + b for a, b in zip(jd, kin.J_times(eta, self.nu_dot))]
+        self.eta_ddot = kin.eta_ddot(eta, nu, self.nu_dot)
 
     def _check_state(self):
         if not all_finite(self.x) or max(abs(v) for v in self.x) > STATE_LIMIT:
