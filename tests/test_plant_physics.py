@@ -186,7 +186,8 @@ def test_the_fused_state_derivative_is_the_equations_bit_for_bit():
     buoyancy off the CG and different damping per axis."""
     rng = np.random.default_rng(17)
     vehicles = [vehicle(), vehicle(r_g=[0.05, -0.02, 0.1], r_b=[0.01, 0.02, -0.05], B=2700.0,
-                                   D_lin=[10.0, 40.0, 30.0, 2.0, 8.0, 9.0])]
+                                   D_lin=[10.0, 40.0, 30.0, 2.0, 8.0, 9.0],
+                                   D_quad=[20.0, 400.0, 350.0, 1.0, 60.0, 70.0])]
     for _ in range(1000):
         x = list(rng.normal(0.0, [5, 5, 5, 0.5, 0.5, 3, 1, 1, 1, 0.5, 0.5, 0.5]))
         tau, v_c = list(rng.normal(0.0, 300.0, 6)), list(rng.normal(0.0, 1.0, 3))
