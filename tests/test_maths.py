@@ -386,3 +386,22 @@ def test_compute_gives_tracking_control_and_the_real_time_factor():
     assert m["wall_time_s"] == 2.0 and m["real_time_factor"] == 5.0
     assert metrics.compute(_Series(cols), spec, 0.0, 10.0)["real_time_factor"] == math.inf
     assert "tracking" not in metrics.compute(_Series(cols), {"command": spec["command"]}, 1.0, 1.0)
+
+
+def test_the_smallest_rk4_step_is_allowed_and_a_smaller_one_named():
+    from fmus.common.vehicle import MIN_STEP, VehicleSimulation
+    VehicleSimulation(Vehicle(**reference_vehicle()), [0.0] * 6, [0.0] * 6, MIN_STEP)
+    with pytest.raises(ModelError) as e:
+        VehicleSimulation(Vehicle(**reference_vehicle()), [0.0] * 6, [0.0] * 6, 5e-7)
+    assert str(e.value) == ("h = 5e-07 s: the RK4 step must be at least 1e-06 s (1000000 steps per simulated "
+                            "second); a smaller one would run for hours")
+
+
+def test_compute_reads_only_the_signals_it_is_given():
+    cols = {f"p.eta[{i}]": [0.0, 1.0] for i in range(1, 7)}
+    actual = [("p", f"eta[{i}]") for i in range(1, 7)]
+    m = metrics.compute(_Series(cols), {"actual": actual}, 0.5, 10.0)  # no reference, no command
+    assert "tracking" not in m and "control" not in m
+    assert m["real_time_factor"] == 20.0
+    both = metrics.compute(_Series(cols), {"actual": actual, "reference": actual}, 1.0, 1.0)
+    assert both["tracking"]["position_error_max_m"] == 0.0 and "control" not in both

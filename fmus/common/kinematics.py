@@ -125,8 +125,3 @@ def Jdot_times(eta, nu, v):
              (cphi * phid + sphi * tth * thd) / cth,
              (-sphi * phid + cphi * tth * thd) / cth]]
     return mv3(R, w_x_v) + mv3(Tdot, v[3:6])
-
-
-def rotate_to_body(eta, v_ned):
-    """R(Theta)^T v: an NED vector in body axes."""
-    return mtv3(Rzyx(eta[3], eta[4], eta[5]), v_ned)
