@@ -87,10 +87,14 @@ def wrap(angle):
     return (angle + np.pi) % (2 * np.pi) - np.pi
 
 
-def paper_loop(params, lam, stop=32.0, v_c=(0.0, 0.0, 0.0), Kp=2.25, Kd=3.0):
+def paper_loop(params, lam, stop=32.0, v_c=(0.0, 0.0, 0.0), Kp=2.25, Kd=3.0, noise=None, seed=0):
     """Rows (t, eta, eta_ref) of the paper's loop with the TDC of eq. (33) at sample period
     lam, M_bar = M_RB (the paper's: only the rigid-body inertia). The last row, at the stop
-    time, holds the reference's sample of the step before, as the master records it."""
+    time, holds the reference's sample of the step before, as the master records it.
+    ``noise`` = (sigma_eta, sigma_eta_dot, sigma_eta_ddot), 6 each: the sensors add
+    N(0, sigma^2) to what the controller measures (Table 1), drawn here with numpy's
+    generator from ``seed``: other numbers than the FMU's, the same statistics."""
+    rng = np.random.default_rng(seed)
     eta_ref0, _, _ = helix(0.0)
     plant = Plant(params, eta_ref0, v_c)
     M_RB = plant.m.MRB
@@ -106,6 +110,9 @@ def paper_loop(params, lam, stop=32.0, v_c=(0.0, 0.0, 0.0), Kp=2.25, Kd=3.0):
             break
         ref, ref_dot, ref_ddot = helix(t)
         times.append(t), actual.append(eta), reference.append(ref)
+        if noise is not None:  # what the controller sees: the truth plus the sensors' noise
+            eta, eta_dot, eta_ddot = (v + np.asarray(sg) * rng.standard_normal(6)
+                                      for v, sg in zip((eta, eta_dot, eta_ddot), noise))
         e = ref - eta
         e[5] = wrap(e[5])
         u = ref_ddot + Kd * (ref_dot - eta_dot) + Kp * e

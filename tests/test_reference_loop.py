@@ -36,3 +36,61 @@ def test_the_paper_scenarios_agree_with_the_independent_loop(fmus, name):
     theirs = reference_metrics(vehicle_parameters(r.model_descriptions["plant"]), r.step, v_c)
     for key, value in theirs.items():
         assert ours[key] == pytest.approx(value, rel=1e-3), (key, ours[key], value)
+
+
+def test_with_table_1_noise_the_error_statistics_agree_with_the_independent_loop(fmus):
+    """Fig. 14's run (lambda = 0.1 s, the current, Table 1's sensor noise), 8 s, six seeds
+    each: ours (the sensors FMU's generator, scenario seeds 1-6) against the independent
+    loop with numpy's generator (seeds 101-106): other noise numbers, the same statistics.
+    The mean RMS position and attitude errors agree within three standard errors of their
+    difference (seen on 2026-12-13: 1.2 and 0.6 standard errors), and the noise raises our
+    mean RMS position error above the independent noise-free value by more than two
+    standard errors (seen: 5). The seeds are fixed, so the test is deterministic."""
+    import numpy as np
+    from reference_loop import metrics, paper_loop
+    path, stop, n = PAPER / "helix_lambda0.1_current_noise.yaml", 8.0, 6
+    r = resolve(load(path, [f"stop_time={stop}"]))
+    sensors = r.values["sensors"]
+    sigmas = [[sensors[f"{name}[{i}]"] for i in range(1, 7)] for name in ("sigma_eta", "sigma_eta_dot", "sigma_eta_ddot")]
+    v_c = [r.values["plant"].get(f"current[{i}]", 0.0) for i in range(1, 4)]
+    params = vehicle_parameters(r.model_descriptions["plant"])
+    keys = ("position_error_rms_m", "attitude_error_rms_rad")
+    ours, theirs = [], []
+    for seed in range(1, n + 1):
+        run = resolve(load(path, [f"stop_time={stop}", f"seed={seed}"]))
+        series, error = simulate(run)
+        assert error is None
+        m = compute(series, run.metrics, 1.0, stop)["tracking"]
+        ours.append([m[k] for k in keys])
+        _, actual, reference = paper_loop(params, 0.1, stop, v_c, noise=sigmas, seed=100 + seed)
+        m = metrics(actual, reference)
+        theirs.append([m[k] for k in keys])
+    ours, theirs = np.array(ours), np.array(theirs)
+    se = np.sqrt(ours.var(axis=0, ddof=1) / n + theirs.var(axis=0, ddof=1) / n)
+    for j, key in enumerate(keys):
+        assert abs(ours[:, j].mean() - theirs[:, j].mean()) <= 3 * se[j], (key, ours[:, j], theirs[:, j])
+    _, actual, reference = paper_loop(params, 0.1, stop, v_c)
+    quiet = metrics(actual, reference)["position_error_rms_m"]
+    assert ours[:, 0].mean() - quiet > 2 * ours[:, 0].std(ddof=1) / np.sqrt(n)
+
+
+@pytest.mark.parametrize("name", ["tdc_hydro0.5_lambda0.01", "tdc_hydro1.5_lambda0.1", "tdc_hydro1.5_lambda0.01",
+                                  "tdc_current_lambda0.1"])
+def test_the_robustness_runs_agree_with_the_independent_loop(fmus, name):
+    """The robustness cases of the TDC (the plant's added mass and damping scaled, or the
+    current), 8 s each: the independent loop is given the plant's parameters as the
+    scenario sets them (read from the resolved values, not computed), and the controller
+    keeps the nominal M_bar in both. The tracking metrics agree to 0.1 %."""
+    stop = 8.0
+    r = resolve(load(ROOT / "scenarios" / "robustness" / f"{name}.yaml", [f"stop_time={stop}"]))
+    series, error = simulate(r)
+    assert error is None
+    ours = compute(series, r.metrics, 1.0, stop)["tracking"]
+    params = vehicle_parameters(r.model_descriptions["plant"])
+    plant = r.values["plant"]
+    for key in ("added_mass", "D_lin", "D_quad"):
+        params[key] = [plant.get(f"{key}[{i}]", params[key][i - 1]) for i in range(1, 7)]
+    v_c = [plant.get(f"current[{i}]", 0.0) for i in range(1, 4)]
+    theirs = reference_metrics(params, r.step, v_c, stop=stop)
+    for key, value in theirs.items():
+        assert ours[key] == pytest.approx(value, rel=1e-3), (key, ours[key], value)
