@@ -10,9 +10,7 @@ efficiency is (runs/min with 2) / (2 x runs/min with 1), measured in the same ru
 Dask scheduler and workers are started here on 127.0.0.1 (2 processes, 1 thread each).
 """
 import argparse
-import json
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
@@ -20,10 +18,12 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))
 
 from orchestration import campaign, fmi  # noqa: E402
 from orchestration.run import step_through  # noqa: E402
 from orchestration.scenario import load, resolve  # noqa: E402
+from dask_cluster import LocalCluster  # noqa: E402
 from fmus.build import build  # noqa: E402
 
 CAMPAIGN = """\
@@ -42,23 +42,6 @@ derive:
   plant.D_quad: d * nominal('plant.D_quad')
   plant.current: [V, 0, 0]
 """
-
-
-def dask_cluster(folder):
-    sched = Path(folder) / "scheduler.json"
-    procs = [subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
-                               "--port", "0", "--no-dashboard", "--scheduler-file", str(sched)],
-                              cwd=folder, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
-    while not (sched.exists() and sched.stat().st_size):
-        time.sleep(0.1)
-    address = json.loads(sched.read_text())["address"]
-    procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address, "--nworkers", "2",
-                                   "--nthreads", "1", "--host", "127.0.0.1", "--no-dashboard"], cwd=folder,
-                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-    from distributed import Client
-    with Client(address, timeout="60s") as c:
-        c.wait_for_workers(2, timeout=120)
-    return address, procs
 
 
 def one_campaign(plan, pool, folder):
@@ -98,19 +81,14 @@ def main():
         f.write_text(CAMPAIGN.format(base=ROOT / "scenarios" / "paper" / "helix_lambda0.01.yaml", stop=args.stop,
                                      runs=args.runs))
         plan = campaign.read(f)
-        address, procs = dask_cluster(d)
-        try:
+        with LocalCluster(Path(d), workers=2) as cluster:
             configs = {"local, 1 worker": lambda: campaign.LocalPool(1),
                        "local, 2 workers": lambda: campaign.LocalPool(2),
-                       "Dask, 2 workers (1 thread each)": lambda: campaign.DaskPool(address)}
+                       "Dask, 2 workers (1 thread each)": lambda: campaign.DaskPool(cluster.address)}
             rates = {k: [] for k in configs}
             for r in range(args.rounds):
                 for name, pool in configs.items():
                     rates[name].append(one_campaign(plan, pool(), Path(d) / f"out-{r}-{len(rates[name])}-{id(pool)}"))
-        finally:
-            for proc in reversed(procs):
-                proc.terminate()
-                proc.wait(timeout=30)
     one = statistics.median(rates["local, 1 worker"])
     print(f"{args.runs} runs of {args.stop:g} s (lambda = 0.01 s), median of {args.rounds} interleaved rounds\n")
     print("| configuration | runs/min (median) | spread (min-max) | scaling efficiency |\n|---|---|---|---|")

@@ -2,9 +2,6 @@
 the loopback address; the results do not depend on where a run ran."""
 import csv
 import json
-import subprocess
-import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -46,31 +43,9 @@ def test_campaign_writes_every_run_and_a_summary(local):
 @pytest.fixture(scope="module")
 def dask_scheduler(tmp_path_factory):
     """A real Dask scheduler and two worker processes on 127.0.0.1, stopped afterwards."""
-    d = tmp_path_factory.mktemp("dask")
-    sched_file = d / "scheduler.json"
-    procs = [subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
-                               "--port", "0", "--no-dashboard", "--scheduler-file", str(sched_file)],
-                              cwd=d, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
-    for _ in range(300):
-        if sched_file.exists() and sched_file.stat().st_size:
-            break
-        time.sleep(0.1)
-    address = json.loads(sched_file.read_text())["address"]
-    assert address.startswith("tcp://127.0.0.1:")
-    procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address, "--nworkers", "2",
-                                   "--nthreads", "1", "--host", "127.0.0.1", "--no-dashboard"],
-                                  cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-    from distributed import Client
-    with Client(address, timeout="60s") as c:
-        c.wait_for_workers(2, timeout=120)
-    yield address
-    for p in reversed(procs):
-        p.terminate()
-    for p in procs:
-        try:
-            p.wait(timeout=30)
-        except subprocess.TimeoutExpired:
-            p.kill()
+    from dask_cluster import LocalCluster
+    with LocalCluster(tmp_path_factory.mktemp("dask"), cwd=ROOT) as cluster:
+        yield cluster.address
 
 
 def test_the_same_campaign_on_a_dask_cluster_gives_the_same_results(local, dask_scheduler, tmp_path):

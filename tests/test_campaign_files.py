@@ -157,36 +157,18 @@ def isolated_dask(tmp_path_factory):
     """(address, client folder): a Dask scheduler and two single-thread worker processes on
     127.0.0.1, the workers in a bubblewrap that mounts an empty tmpfs over the client
     folder, so they cannot read what the client puts there."""
+    from dask_cluster import LocalCluster
     if not shutil.which("bwrap"):
         pytest.fail("bubblewrap is needed (.ci/run installs it: apt-get install bubblewrap)")
-    d = tmp_path_factory.mktemp("dask")
-    client = tmp_path_factory.mktemp("client")
-    sched_file = d / "scheduler.json"
-    procs = [subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
-                               "--port", "0", "--no-dashboard", "--scheduler-file", str(sched_file)],
-                              cwd=d, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
-    for _ in range(300):
-        if sched_file.exists() and sched_file.stat().st_size:
-            break
-        time.sleep(0.1)
-    address = json.loads(sched_file.read_text())["address"]
-    procs.append(subprocess.Popen(
-        ["bwrap", "--dev-bind", "/", "/", "--tmpfs", str(client), "--chdir", str(d), "--die-with-parent",
-         sys.executable, "-m", "distributed.cli.dask_worker", address, "--nworkers", "2", "--nthreads", "1",
-         "--host", "127.0.0.1", "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-    from distributed import Client
-    with Client(address, timeout="60s") as c:
-        c.wait_for_workers(2, timeout=120)
+    d, client = tmp_path_factory.mktemp("dask"), tmp_path_factory.mktemp("client")
+    wrap = ["bwrap", "--dev-bind", "/", "/", "--tmpfs", str(client), "--chdir", str(d), "--die-with-parent"]
+    with LocalCluster(d, wrap=wrap) as cluster:
+        from distributed import Client
         (client / "probe").write_text("the workers must not see this")
-        assert c.run(lambda: os.path.exists(str(client / "probe"))) == {w: False for w in c.scheduler_info()["workers"]}
-    yield address, client
-    for p in reversed(procs):
-        p.terminate()
-    for p in procs:
-        try:
-            p.wait(timeout=30)
-        except subprocess.TimeoutExpired:
-            p.kill()
+        with Client(cluster.address, timeout="60s") as c:
+            seen = c.run(lambda: os.path.exists(str(client / "probe")))
+        assert seen and not any(seen.values())
+        yield cluster.address, client
 
 
 def test_the_campaign_on_dask_without_a_shared_disk_gives_identical_rows(twenty, isolated_dask):
@@ -366,33 +348,21 @@ def test_a_lost_scheduler_keeps_the_finished_rows_and_resume_completes(twenty, t
     """The scheduler killed once 5 rows are in: exit 130 naming the lost cluster, no row for
     the runs in flight (none 'failed'); --resume on local workers completes the 20, equal to
     the local campaign's rows."""
+    from dask_cluster import LocalCluster
     d, out = twenty
-    sched_file = tmp_path / "scheduler.json"
-    sched = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1", "--port",
-                              "0", "--no-dashboard", "--scheduler-file", str(sched_file)], cwd=tmp_path,
-                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    while not (sched_file.exists() and sched_file.stat().st_size):
-        time.sleep(0.1)
-    address = json.loads(sched_file.read_text())["address"]
-    worker = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address, "--nworkers", "1",
-                               "--nthreads", "1", "--host", "127.0.0.1", "--no-dashboard"], cwd=tmp_path,
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     target = tmp_path / "out"
     cmd = [sys.executable, str(ROOT / "orchestrate.py"), "campaign", str(d / "twenty.yaml"), "--out", str(target),
            "--quiet"]
-    try:
+    with LocalCluster(tmp_path, workers=1) as cluster:
+        address = cluster.address
         child = subprocess.Popen(cmd + ["--scheduler", address], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                  text=True)
         runs = target / "runs.csv"
         deadline = time.monotonic() + 180
         while time.monotonic() < deadline and not (runs.exists() and len(runs.read_text().splitlines()) > 5):
             time.sleep(0.02)
-        sched.kill()
+        cluster.kill_scheduler()
         _, err = child.communicate(timeout=120)
-    finally:
-        for p in (worker, sched):
-            p.kill()
-            p.wait()
     assert child.returncode == 130, err
     assert f"the Dask cluster at {address} was lost" in err
     first = rows_of(target)
