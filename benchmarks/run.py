@@ -56,7 +56,7 @@ class Case:
 
     def __init__(self, name, once, group):
         self.name, self.once, self.group = name, once, group
-        self.times, self.steps, self.error = [], None, None
+        self.times, self.steps, self.first_error = [], None, None  # first_error: of the warm-up run
 
 
 # -- the ways of running the loop --------------------------------------------------------
@@ -118,10 +118,6 @@ def c_loop(binary, lam, stop, parameters):
         once.samples_only = float(out[2])  # the in-process loop records no row at the stop time
         return float(out[0]), round(stop / lam), float(out[1])
     return once
-
-
-def c_error(c_once, cases, group):
-    return next(x.first_error for x in cases if x.group == group and x.once is c_once)
 
 
 def build_c_loop(folder):
@@ -334,8 +330,8 @@ def main():
             wall, c.steps, c.first_error = c.once()
         for c in cases:
             if c.group.startswith("loop") and "Jacobi" not in c.name and "plain C" not in c.name:
-                cl = next(x for x in cases if x.group == c.group and "plain C" in x.name).once
-                expected = cl.samples_only if "in-process" in c.name else c_error(cl, cases, c.group)
+                cl = next(x for x in cases if x.group == c.group and "plain C" in x.name)
+                expected = cl.once.samples_only if "in-process" in c.name else cl.first_error
                 if not math.isclose(c.first_error, expected, rel_tol=1e-9):
                     raise SystemExit(f"{c.name}: largest position error {c.first_error!r} m, the C loop's "
                                      f"{expected!r} m: not the same loop")

@@ -10,7 +10,6 @@ the client must read, so a cluster needs no shared disk.
 import hashlib
 import math
 import os
-import shutil
 import tempfile
 import threading
 import time
@@ -172,7 +171,3 @@ def _swap_paths(data, local):
                 comp[key] = local[comp[key]]
     return data
 
-
-def forget_cache():
-    """Remove this machine's copies of sent files (a test's clean-up)."""
-    shutil.rmtree(Path(tempfile.gettempdir()) / "tdc-cosim-campaign-files", ignore_errors=True)
