@@ -56,10 +56,9 @@ class Progress:
 class Cli:
     """The generic commands, plus ``commands`` ({name: (function(cli, argv), usage, help)})."""
 
-    def __init__(self, commands=None, prepare=None, entry=None):
+    def __init__(self, commands=None, prepare=None):
         self.extra = dict(commands or {})
         self.prepare = prepare or (lambda scenario: None)
-        self.entry = entry or [sys.executable, "-m", "orchestration.cli"]  # this CLI in a new process
         self.commands = {"run": cmd_run, "describe": cmd_describe, "campaign": cmd_campaign,
                          "export-ssp": cmd_export_ssp, **{k: v[0] for k, v in self.extra.items()}}
 
@@ -116,7 +115,8 @@ def _run_parser():
     p.add_argument("--ssp-outside-sources", action="store_true",
                    help="let an SSP name FMUs and parameter files outside itself (refused by default)")
     p.add_argument("--isolate", action="store_true",
-                   help="run in a sandbox that may write only the run folder, with no network (docs/security.md)")
+                   help="run every FMU alone in a sandboxed process (bubblewrap: no network, no writable host "
+                        "folder), the master and the run folder in this one (docs/security.md)")
     p.add_argument("--debug", action="store_true", help="show tracebacks")
     return p
 
@@ -127,30 +127,10 @@ def cmd_run(cli, argv):
     with scenario:
         out = Path(args.out or default_folder(resolved.name))
         if args.isolate:
-            return run_isolated(cli, [a for a in argv if a != "--isolate"], out)
+            from .sandbox import layer
+            layer("bwrap")  # refused here, in one line, where bubblewrap cannot sandbox
+            resolved.runs_in = {c: "sandbox" for c in resolved.fmus}
         return execute(resolved, out, args)
-
-
-def run_isolated(cli, argv, out):
-    """The same run in a new process in a sandbox (orchestration/sandbox.py) that may write
-    only the run folder; its output is shown when it ends, its exit code is ours."""
-    import shutil
-    import tempfile
-    from .fmi import work_folder
-    from .sandbox import Sandbox
-    out = out.resolve()
-    out.mkdir(parents=True, exist_ok=True)
-    box = Sandbox(tempfile.mkdtemp(prefix="isolate_", dir=work_folder()), writable=[out])
-    try:
-        outcome = box.run(cli.entry + ["run", *argv], cwd=Path.cwd())
-        for name, stream in (("stdout.log", sys.stdout), ("stderr.log", sys.stderr)):
-            stream.write((box.folder / name).read_text(errors="replace"))
-        if outcome.returncode < 0:
-            print(f"error: the sandboxed run was {outcome.reason()}", file=sys.stderr)
-            return 1
-        return outcome.returncode
-    finally:
-        shutil.rmtree(box.folder, ignore_errors=True)
 
 
 def execute(resolved, out, args):

@@ -11,7 +11,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from . import fmi
+from . import fmi, remote
 from .algorithm import ALGORITHMS
 from .execution import Execution
 from .metrics import compute
@@ -32,15 +32,27 @@ class RunResult:
     interrupted: str = None    # the signal that ended the run early (SIGINT, SIGTERM), if one did
 
 
-def build_execution(resolved, on_log=None, loader=None):
-    """``loader``: fmi.load's signature; fmi.Reuse().load keeps the FMUs loaded between runs."""
-    loader = loader or fmi.load
+def hosts_for(hosts=None):
+    """Where components that do not run in the master run (orchestration/remote): by
+    ``runs_in``, a sandbox (bwrap, refused where it cannot be made) or a plain process."""
+    return {"sandbox": remote.Host(namespaces="bwrap"), "process": remote.Host(namespaces="none"), **(hosts or {})}
+
+
+def build_execution(resolved, on_log=None, loader=None, hosts=None):
+    """``loader``: fmi.load's signature, for the components that run in the master's process
+    (fmi.Reuse().load keeps the FMUs loaded between runs); ``hosts``: remote.Host by
+    ``runs_in`` for the others (hosts_for)."""
+    loaders = {"master": loader or fmi.load}
     algorithm = ALGORITHMS[resolved.algorithm](resolved.order)
     ex = Execution(resolved.start_time, resolved.step, resolved.n_steps, algorithm)
     try:
         for cname, path in resolved.fmus.items():
-            slave = loader(path, cname, on_log, resolved.interfaces[cname], resolved.solvers[cname],
-                             resolved.shapes[cname], resolved.model_descriptions[cname])
+            where = resolved.runs_in.get(cname, "master")
+            if where not in loaders:
+                hosts = hosts_for(hosts)
+                loaders[where] = remote.loader(hosts[where])
+            slave = loaders[where](path, cname, on_log, resolved.interfaces[cname], resolved.solvers[cname],
+                                   resolved.shapes[cname], resolved.model_descriptions[cname])
             ex.add_component(cname, slave, resolved.step_multiples[cname],
                              resolved.sampled[cname], bool(resolved.feedthrough[cname]))
     except Exception:
@@ -57,9 +69,9 @@ def build_execution(resolved, on_log=None, loader=None):
     return ex
 
 
-def simulate(resolved, progress=None, on_log=None, loader=None):
+def simulate(resolved, progress=None, on_log=None, loader=None, hosts=None):
     """(series, error message or None): on an FMU failure, what was recorded until then."""
-    series, error, _ = step_through(resolved, progress, on_log, loader=loader)
+    series, error, _ = step_through(resolved, progress, on_log, loader=loader, hosts=hosts)
     return series, error
 
 
@@ -88,9 +100,9 @@ class Interrupt:
             signal.signal(sig, old)
 
 
-def step_through(resolved, progress=None, on_log=None, interrupt=None, loader=None):
+def step_through(resolved, progress=None, on_log=None, interrupt=None, loader=None, hosts=None):
     """(series, error or None, why the run stopped early or None)."""
-    ex = build_execution(resolved, on_log, loader)
+    ex = build_execution(resolved, on_log, loader, hosts)
     series = TimeSeries(resolved.record)
     ex.add_observer(series)
     if interrupt:
@@ -126,7 +138,7 @@ def _non_finite_outputs(ex):
 
 
 def run(resolved, out_dir, mat=False, plots="summary", progress=None, on_log=None, keep_interrupted=True,
-        loader=None):
+        loader=None, hosts=None):
     """Run and write the run folder. An interrupted run (Ctrl-C, SIGTERM) is written, marked
     ``interrupted`` in metrics.json, only if ``keep_interrupted`` (the user named the folder);
     else the folder, and any complete earlier result in it, is left as it was."""
@@ -135,7 +147,7 @@ def run(resolved, out_dir, mat=False, plots="summary", progress=None, on_log=Non
     try:
         t0 = time.perf_counter()
         with Interrupt() as interrupt:
-            series, error, stopped = step_through(resolved, progress, on_log, interrupt, loader)
+            series, error, stopped = step_through(resolved, progress, on_log, interrupt, loader, hosts)
         wall = time.perf_counter() - t0
         simulated = series.time[series.rows - 1] - resolved.start_time if series.rows else 0.0
         metrics = compute(series, resolved.metrics, wall, simulated)

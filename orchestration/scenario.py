@@ -374,6 +374,7 @@ class Resolved:
     solvers: dict = field(default_factory=dict)      # component -> {tolerance, max_step} (model exchange)
     shapes: dict = field(default_factory=dict)       # component -> {FMI 3.0 array: shape}
     feedthrough: dict = field(default_factory=dict)  # component -> {output: [inputs it depends on directly]}
+    runs_in: dict = field(default_factory=dict)      # component -> master | sandbox | process (orchestration/remote)
 
 
 class Element:
@@ -460,7 +461,8 @@ def resolve(scenario):
                     record=record, metrics=metrics,
                     seed=data.get("seed"), model_descriptions=mds, sampled=sampled, feedthrough=feedthrough,
                     input_tables=tables, interfaces=interfaces, solvers=solvers,
-                    shapes={c: n.shape_of for c, n in names.items()})
+                    shapes={c: n.shape_of for c, n in names.items()},
+                    runs_in={c: comp.get("runs_in", "master") for c, comp in data["components"].items()})
 
 
 SAMPLED_TOOL = "org.tdc-cosim"  # the vendor annotation by which this project's FMUs say they are sampled
@@ -562,7 +564,7 @@ def _components(comps, n, where):
             raise ScenarioError(f"{w}: components.{cname}.step_multiple = {sm}: the run's {n} steps are not a "
                                 f"whole number of steps of this component")
         multiples[cname] = sm
-    _check_once_per_process(fmus, mds, interfaces, where)
+    _check_once_per_process(fmus, mds, interfaces, where, comps)
     return fmus, mds, names, multiples, interfaces, solvers
 
 
@@ -898,9 +900,11 @@ def _per_element(x, n, where, what):
     return [float(v) for v in values]
 
 
-def _check_once_per_process(fmus, mds, interfaces, where):
+def _check_once_per_process(fmus, mds, interfaces, where, components):
     seen = {}
     for cname, path in fmus.items():
+        if components[cname].get("runs_in", "master") != "master":
+            continue  # a process of its own
         if interface_element(mds[cname], interfaces[cname]).canBeInstantiatedOnlyOncePerProcess:
             key = path.resolve()
             if key in seen:

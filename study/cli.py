@@ -67,18 +67,31 @@ def cmd_validate(cli, argv):
     p.add_argument("--jobs", type=int, help="cases run in parallel (default 2)")
     p.add_argument("--vehicle", action="append", metavar="NAME",
                    help="run the suite's cases of this vehicle only (vehicles/NAME.yaml; repeatable; default: all)")
+    p.add_argument("--keep-going", action="store_true",
+                   help="run every case, also after one timed out (by default the cases not started yet are "
+                        "not run, so that a hanging controller is reported in minutes)")
+    p.add_argument("--sandbox", choices=("bwrap", "unshare", "none"), default="bwrap",
+                   help="the controller's sandbox (docs/security.md): bwrap (default; refused where bubblewrap "
+                        "cannot sandbox); unshare (PID and network namespaces only: it can write your files); none")
+    p.add_argument("--no-sandbox", dest="sandbox", action="store_const", const="none",
+                   help="run the controller unisolated, on purpose (the report says its verdict is not protected)")
     p.add_argument("--quiet", action="store_true")
     p.add_argument("--debug", action="store_true")
     args = p.parse_args(argv)
+    from orchestration.text import printable
     from .validation.harness import default_folder, validate
+    from .validation.reports import HEADLINE
     try:
         report, code = validate(args.fmu, args.map, args.suite, args.sample_period, args.out, args.jobs,
-                                log=(lambda *a: None) if args.quiet else print, vehicles=args.vehicle)
+                                log=(lambda *a: None) if args.quiet else lambda line: print(printable(line)),
+                                vehicles=args.vehicle, sandbox=args.sandbox, keep_going=args.keep_going)
     except BadInput as e:
-        raise BadInput(str(e).replace("\n", "; "))
+        raise BadInput(str(e).replace("\n", "; ")) from None
     n_pass = sum(c["passed"] for c in report["cases"])
-    print(f"{'PASS' if code == 0 else 'FAIL'}: {n_pass} of {len(report['cases'])} cases passed"
+    print(f"{HEADLINE[report['verdict']]}: {n_pass} of {len(report['cases'])} cases passed"
           + ("" if report["static_checks_passed"] else "; a static check failed")
+          + ("; interrupted" if report["interrupted"] else "")
+          + ("" if report["protected"] else f"; the controller was not sandboxed ({report['sandbox']})")
           + f"; report in {args.out or default_folder(args.fmu)}/report.md")
     return code
 
@@ -93,13 +106,13 @@ COMMANDS = {
                "                  (the folder's _report.yaml: the paper's figures and claims, robustness)"),
     "validate": (cmd_validate, "orchestrate.py validate CONTROLLER.fmu [--map MAP.yaml] [--suite SUITE.yaml] [--out DIR]",
                  "check a controller FMU and run it against the reference plants\n"
-                 "                  (docs/validation.md); exit 0 pass, 1 fail, 2 bad input"),
+                 "                  (docs/validation.md); exit 0 pass, 1 fail, 2 bad input, 3 not judged"),
 }
 
 
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
-    cli = Cli(COMMANDS, prepare, [sys.executable, str(ROOT / "orchestrate.py")])
+    cli = Cli(COMMANDS, prepare)
     if "--native" in argv and argv[:1] != ["build"]:
         argv.remove("--native")
         try:

@@ -64,20 +64,27 @@ class Port:
     once, without fmpy's per-call wrapper (the step loop's hot path)."""
 
     def __init__(self, slave, names, kind):
-        self.slave, self.kind = slave, kind
-        variables = list(dict.fromkeys(slave.elements[n][0] for n in names))  # an array is got whole
-        self.names = [e for v in variables for e in (arrays.element_names(v.name, slave.shape_of[v.name])
-                                                      if v.name in slave.shape_of else [v.name])]
-        self.n = n = len(self.names)  # elements
-        self.nvr = len(variables)
+        variables = self.lay_out(slave, names, kind)
+        n = self.n
         self._vr = (slave.vr_type * self.nvr)(*[v.valueReference for v in variables])
-        self._buf = (kind.ctype * n)()
-        self.values = np.empty(n, dtype=object) if kind.text else np.ctypeslib.as_array(self._buf)
-        if kind.text:
-            self.values[:] = ""
         self._get, self._set = raw(getattr(slave.fmu.dll, kind.get)), raw(getattr(slave.fmu.dll, kind.set))
         extra = (ctypes.c_size_t(n),) if kind.sized else ()  # FMI 3.0: the number of elements
         self._args = (ctypes.c_void_p(slave.fmu.component), self._vr, ctypes.c_size_t(self.nvr), self._buf, *extra)
+
+    def lay_out(self, slave, names, kind):
+        """Its variables (an array is got whole), element names and value buffer; the
+        variables. A remote slave's ports (orchestration/remote) are laid out alike."""
+        self.slave, self.kind = slave, kind
+        variables = list(dict.fromkeys(slave.elements[n][0] for n in names))
+        self.names = [e for v in variables for e in (arrays.element_names(v.name, slave.shape_of[v.name])
+                                                      if v.name in slave.shape_of else [v.name])]
+        self.n = len(self.names)  # elements
+        self.nvr = len(variables)
+        self._buf = (kind.ctype * self.n)()
+        self.values = np.empty(self.n, dtype=object) if kind.text else np.ctypeslib.as_array(self._buf)
+        if kind.text:
+            self.values[:] = ""
+        return variables
 
     def read(self):
         status = self._get(*self._args)
@@ -104,7 +111,7 @@ class Ports:
         groups = {}
         for name in names:
             groups.setdefault(slave.kind_of(name), []).append(name)
-        self.ports = [Port(slave, ns, kind) for kind, ns in groups.items()]
+        self.ports = [slave.port_class(slave, ns, kind) for kind, ns in groups.items()]
         # ports holding array elements nobody asked for: read them before a first write
         self.partial = [p for p, ns in zip(self.ports, groups.values()) if p.n > len(ns)]
         self.where = {n: (p, i) for p in self.ports for i, n in enumerate(p.names)}
@@ -138,6 +145,7 @@ class BaseSlave:
     (FMI type -> Kind), ``vr_type`` and ``set_values``."""
 
     KINDS, SAME_FUNCTIONS = {}, {}
+    port_class = Port
 
     def kind_of(self, name):
         """The Kind by which variable (or array element) ``name`` is got and set."""
@@ -343,25 +351,28 @@ def leave_now(code=0):
     os._exit(code if isinstance(code, int) else 1)
 
 
+def slave_class(md, interface="co-simulation", path=""):
+    """The slave class for an FMU's FMI version and interface, or BadInput saying why none."""
+    if interface == "model-exchange":
+        if md.modelExchange is None:
+            raise BadInput(f"{path}: no <ModelExchange> interface")
+    elif md.coSimulation is None:
+        raise BadInput(f"{path}: not a co-simulation FMU (no <CoSimulation> element)")
+    if md.fmiVersion.startswith("2."):
+        from . import fmi2
+        return fmi2.Fmi2ModelExchangeSlave if interface == "model-exchange" else fmi2.Fmi2Slave
+    if md.fmiVersion.startswith("3."):
+        from . import fmi3
+        return fmi3.Fmi3ModelExchangeSlave if interface == "model-exchange" else fmi3.Fmi3Slave
+    raise BadInput(f"{path}: FMI version {md.fmiVersion} is not supported (2.0 and 3.0 are)")
+
+
 def load(path, name, on_log=None, interface="co-simulation", solver=None, shapes=None, model_description=None):
     """A slave for the FMU at ``path``: its co-simulation interface, or its model-exchange
     one integrated by the master (``solver``: tolerance, max_step); ``shapes``: the sizes
     of FMI 3.0 arrays (fmi/arrays.py); ``model_description``: fmpy's, if already read."""
     md = model_description or read_model_description(str(path))
-    if interface == "model-exchange":
-        if md.modelExchange is None:
-            raise BadInput(f"{path}: no <ModelExchange> interface")
-        if md.fmiVersion.startswith("3."):
-            from .fmi3 import Fmi3ModelExchangeSlave
-            return Fmi3ModelExchangeSlave(path, name, md, on_log, shapes, **(solver or {}))
-        from .fmi2 import Fmi2ModelExchangeSlave
-        return Fmi2ModelExchangeSlave(path, name, md, on_log, **(solver or {}))
-    if md.coSimulation is None:
-        raise BadInput(f"{path}: not a co-simulation FMU (no <CoSimulation> element)")
-    if md.fmiVersion.startswith("2."):
-        from .fmi2 import Fmi2Slave
-        return Fmi2Slave(path, name, md, on_log)
-    if md.fmiVersion.startswith("3."):
-        from .fmi3 import Fmi3Slave
-        return Fmi3Slave(path, name, md, on_log, shapes)
-    raise BadInput(f"{path}: FMI version {md.fmiVersion} is not supported (2.0 and 3.0 are)")
+    cls = slave_class(md, interface, path)
+    args = (shapes,) if md.fmiVersion.startswith("3.") else ()
+    options = (solver or {}) if interface == "model-exchange" else {}
+    return cls(path, name, md, on_log, *args, **options)

@@ -3,7 +3,7 @@
 # Every case is a scenario of this folder, run with the controller under test in place of
 # the 'controller' component, at the sample period given to the harness (the plant's RK4
 # step is the one its scenario sets); every case runs
-# twice (the results must be the same bit for bit), in its own process.
+# twice (the results must be the same bit for bit), the controller alone in its sandbox.
 #
 # Thresholds are set from what this project's TDCController achieves at lambda = 0.01 s
 # (measured with this suite on 2026-12-12; the values are in the comments), with a margin
@@ -15,10 +15,11 @@ description: >-
   Reference plants (nominal, added mass and damping x0.5 and x1.5, current, sensor noise,
   initial error) on the paper's helix, and a step in each axis from rest.
 defaults:
-  reference_wall_time_s: 1.0   # what our TDC needs per case here (0.4-1.0 s): a case still running
-                               # after 20 times that, and 60 s at least, is killed (it hangs)
+  reference_cpu_time_s: 1.0    # about what our TDC's process needs per case (measured: docs/validation.md):
+                               # a controller that uses 20 times that of CPU, or spends as long asleep or
+                               # blocked in its calls, and 60 s at least, is stopped (it hangs)
   criteria:
-    wall_time_max_s: 30        # TDC: 0.4-1.0 s per case here; 30 s leaves room for slow machines
+    cpu_time_max_s: 30         # the controller's process, as the kernel counts it: the load does not change it
     tau_force_max_N: 2000      # TDC needs at most 1020 N (y and z steps of 1 m); 2000 N: a thruster budget
     tau_moment_max_Nm: 1000    # TDC needs at most 450 N.m (the current case)
 

@@ -17,7 +17,9 @@ CRITERIA = {  # name: (unit, what)
     "tau_moment_max_Nm": ("N.m", "largest |tau| of the moments K, M, N"),
     "settling_time_max_s": ("s", "time from the step until the stepped axis stays within 2 % of the step"),
     "overshoot_max": ("", "overshoot of the stepped axis, as a fraction of the step"),
-    "wall_time_max_s": ("s", "wall time of the run (FMU loading included)"),
+    "cpu_time_max_s": ("s", "CPU time of the controller's process (the FMU and its proxy server, as the kernel "
+                            "counts it: the machine's load does not change it)"),
+    "wall_time_max_s": ("s", "wall time of the run (FMU loading included; it grows with the machine's load)"),
 }
 ALWAYS = ("finished", "finite", "deterministic")
 
@@ -38,7 +40,7 @@ def _step_response(t, actual, reference):
     return float(settling), float(max(0.0, np.max(y[after]) - 1.0))
 
 
-def measure(t, actual, reference, tau, wall_time, step_response=False):
+def measure(t, actual, reference, tau, wall_time, step_response=False, cpu_time=None):
     e = tracking_errors(actual, reference)
     s = summarize(e)
     m = {k: s[k] for k in ("position_error_max_m", "position_error_rms_m", "attitude_error_max_rad",
@@ -48,6 +50,7 @@ def measure(t, actual, reference, tau, wall_time, step_response=False):
     m["tau_force_max_N"] = float(np.max(np.abs(tau[:, :3])))
     m["tau_moment_max_Nm"] = float(np.max(np.abs(tau[:, 3:])))
     m["wall_time_max_s"] = wall_time
+    m["cpu_time_max_s"] = math.nan if cpu_time is None else float(cpu_time)
     if step_response:
         m["settling_time_max_s"], m["overshoot_max"] = _step_response(t, actual, reference)
     return m

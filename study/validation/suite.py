@@ -137,15 +137,21 @@ def mapping(x, where):
     return x
 
 
-TIMEOUT_MULTIPLE, TIMEOUT_FLOOR = 20, 60.0  # s: a case is killed after 20 times what the reference needs, 60 s at least
+TIMEOUT_MULTIPLE, TIMEOUT_FLOOR = 20, 60.0  # a case's budget: 20 times what the reference needs, 60 s at least
 
 
 def _derived_timeout(defaults, path):
-    """The timeout of a case: TIMEOUT_MULTIPLE times the wall time the reference controller
-    needs (the suite's ``reference_wall_time_s``), at least TIMEOUT_FLOOR."""
-    ref = defaults.get("reference_wall_time_s", 0.0)
+    """The budget of a case (``timeout_s``): TIMEOUT_MULTIPLE times the CPU time the
+    reference controller's process needs (the suite's ``reference_cpu_time_s``), at least
+    TIMEOUT_FLOOR. It caps both the controller's CPU seconds and its seconds asleep or
+    blocked in calls, as the kernel counts them (harness.py): the machine's load changes
+    neither."""
+    if "reference_wall_time_s" in defaults:
+        raise BadInput(f"{path}: defaults.reference_wall_time_s: renamed reference_cpu_time_s (a case's budget is "
+                       f"on the controller's CPU time now, which the machine's load does not change)")
+    ref = defaults.get("reference_cpu_time_s", 0.0)
     if isinstance(ref, bool) or not isinstance(ref, (int, float)) or not 0 <= ref < math.inf:
-        raise BadInput(f"{path}: defaults.reference_wall_time_s = {ref!r}: expected a number of seconds")
+        raise BadInput(f"{path}: defaults.reference_cpu_time_s = {ref!r}: expected a number of seconds")
     return max(TIMEOUT_FLOOR, TIMEOUT_MULTIPLE * ref)
 
 
