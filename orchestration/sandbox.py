@@ -297,10 +297,11 @@ def _readable_binds(extra: Iterable[Path]) -> list[str]:
 
 def _bwrap(box: Sandbox, cwd: Path) -> list[str]:
     writable = [a for w in box.writable for a in ("--bind", str(w), str(w))]
+    # the private /tmp first: what is bound later may lie under the host's /tmp (a virtual environment, an FMU)
     return ["bwrap", "--unshare-all", "--unshare-user", "--cap-drop", "ALL", "--die-with-parent", "--new-session",
-            *_readable_binds(box.readable), "--dev", "/dev", "--size", str(box.limits.shm_bytes), "--tmpfs", "/dev/shm",
-            "--proc", "/proc", "--size", str(box.limits.scratch_bytes), "--tmpfs", "/tmp", *writable,
-            "--chdir", str(cwd), "--"]
+            "--size", str(box.limits.scratch_bytes), "--tmpfs", "/tmp", *_readable_binds(box.readable),
+            "--dev", "/dev", "--size", str(box.limits.shm_bytes), "--tmpfs", "/dev/shm", "--proc", "/proc",
+            *writable, "--chdir", str(cwd), "--"]
 
 
 def _unshare(box: Sandbox, cwd: Path) -> list[str]:
@@ -310,14 +311,14 @@ def _unshare(box: Sandbox, cwd: Path) -> list[str]:
 
 
 PREFIXES = {"bwrap": _bwrap, "unshare": _unshare}
-PACKAGES = {"bwrap": "bubblewrap", "unshare": "util-linux", "setpriv": "util-linux"}
+PACKAGES = {"bwrap": "bubblewrap", "unshare": "util-linux", "setpriv": "util-linux", "setsid": "util-linux"}
 LAYERS = ("auto", "bwrap", "unshare", "none")
 
 
 @lru_cache(maxsize=None)
 def _probe(name: str, path: str) -> str | None:
     """None if layer ``name`` works here, else why not (``path``: the PATH it was looked up on)."""
-    needed = ["bwrap"] if name == "bwrap" else ["unshare", "setpriv"]
+    needed = ["bwrap"] if name == "bwrap" else ["unshare", "setpriv", "setsid"]
     for tool in needed:
         if shutil.which(tool, path=path) is None:
             return f"{tool} is not on the PATH (Debian package {PACKAGES[tool]})"

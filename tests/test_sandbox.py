@@ -1,21 +1,31 @@
 """What each layer of orchestration/sandbox.py stops, measured with small hostile programs
-(docs/security.md quotes this table). ``bwrap`` needs the Debian package bubblewrap, which
-.ci/run installs; ``unshare`` is util-linux; ``none`` is rlimits, a session and, where this
-process may make one, a pids control group."""
+(docs/security.md quotes this table), and that a layer that cannot be made is refused.
+``bwrap`` needs the Debian package bubblewrap (scripts/setup.sh installs it); ``unshare``
+is util-linux; ``none`` is rlimits, a session and, where this process may make one, a pids
+control group.
+
+Every test that signals or kills processes outside its own first proves that it is
+confined: the hostile code checks that its PID namespace is not the test's before it
+kills (tests/confined.py for the tests that signal groups)."""
 import os
+import resource
 import signal
 import socket
 import subprocess
 import sys
 import threading
 import time
+from pathlib import Path
 
 import pytest
 
-from orchestration.sandbox import Limits, PidsCgroup, Sandbox, layer
+import confined
+from orchestration.errors import BadInput
+from orchestration.sandbox import Limits, PidsCgroup, Sandbox, SandboxUnavailable, layer, read_regular
 
+ROOT = Path(__file__).resolve().parent.parent
 LAYERS = ["bwrap", "unshare", "none"]
-SMALL = Limits(memory_bytes=1 << 30, file_bytes=1 << 20, processes=16)
+SMALL = Limits(memory_bytes=1 << 30, file_bytes=1 << 20, processes=16, scratch_bytes=64 << 20, shm_bytes=16 << 20)
 
 
 def _cgroup_available():
@@ -25,38 +35,129 @@ def _cgroup_available():
     return cg is not None
 
 
-def _run(tmp_path, ns, code, timeout=30, limits=SMALL):
-    box = Sandbox(tmp_path / "box", limits, namespaces=ns)
+def _run(tmp_path, ns, code, timeout=30, limits=SMALL, **kw):
+    box = Sandbox(tmp_path / "box", limits, namespaces=ns, **kw)
     return box.run([sys.executable, "-c", code], timeout=timeout)
+
+
+def _stdout(tmp_path):
+    return (tmp_path / "box" / "stdout.log").read_text()
 
 
 def _alive_with(token):
     """Processes whose command line holds ``token``."""
     found = []
-    for cmdline in os.listdir("/proc"):
-        if cmdline.isdigit():
+    for pid in os.listdir("/proc"):
+        if pid.isdigit():
             try:
-                with open(f"/proc/{cmdline}/cmdline", "rb") as f:
+                with open(f"/proc/{pid}/cmdline", "rb") as f:
                     if token.encode() in f.read():
-                        found.append(int(cmdline))
+                        found.append(int(pid))
             except OSError:
                 pass
     return found
 
 
 def test_the_namespace_layers_are_on_this_machine():
-    """Not a skip: without them the measurements below mean nothing (apt-get install bubblewrap)."""
+    """Not a skip: without them the measurements below mean nothing, and each of them fails
+    with SandboxUnavailable rather than run with less (scripts/setup.sh installs bubblewrap)."""
     assert layer("bwrap") == "bwrap" and layer("unshare") == "unshare" and layer() == "bwrap"
 
 
-@pytest.mark.parametrize("ns, stopped", [("bwrap", True), ("unshare", False), ("none", False)])
-def test_files_outside_the_folder(tmp_path, ns, stopped):
+HIDDEN = """
+import json, os, sys
+from orchestration.sandbox import Sandbox, SandboxUnavailable
+out = {}
+for ns in ("bwrap", "auto"):
+    try:
+        box = Sandbox("box-" + ns, namespaces=ns)
+    except SandboxUnavailable as e:
+        out[ns] = "refused: " + str(e)
+        continue
+    out[ns] = "chose " + box.layer
+    # only reached if a layer was made: kill(-1) inside a namespace is harmless; the code
+    # refuses to kill where its PID namespace is ours (it would be: the sandbox failed)
+    box.run([sys.executable, "-c", "import os, signal\\n"
+             "if os.readlink('/proc/self/ns/pid') != %r:\\n    os.kill(-1, signal.SIGKILL)"
+             % os.readlink("/proc/self/ns/pid")], timeout=30)
+print(json.dumps(out))
+"""
+
+
+@pytest.mark.parametrize("path, expected", [
+    ("nothing", {"bwrap": "refused: the sandbox layer 'bwrap' is not available: bwrap is not on the PATH (Debian "
+                          "package bubblewrap)",
+                 "auto": "refused: no sandbox layer works on this machine: bwrap is not on the PATH"}),
+    ("unshare only", {"bwrap": "refused: the sandbox layer 'bwrap' is not available: bwrap is not on the PATH",
+                      "auto": "chose unshare"}),
+])
+def test_a_layer_that_cannot_be_made_is_refused_never_run_with_less(tmp_path, path, expected):
+    """Issue 26, 1: without bwrap on the PATH, Sandbox(namespaces='bwrap') refused in one line
+    naming the package, 'auto' chooses what it can and says so, and with nothing it refuses
+    too. Run in a PID namespace this test makes (confined.popen), so that even a sandbox that
+    ran with less could not reach this machine's processes."""
+    bin_dir = tmp_path / "bin"
+    bin_dir.mkdir()
+    if path == "unshare only":
+        for tool in ("unshare", "setpriv", "setsid", "true"):
+            (bin_dir / tool).symlink_to(f"/usr/bin/{tool}")
+    proc = confined.popen([sys.executable, "-c", HIDDEN], cwd=tmp_path, stdout=subprocess.PIPE, text=True,
+                          env={**os.environ, "PATH": str(bin_dir), "PYTHONPATH": str(ROOT)})
+    out, _ = proc.communicate(timeout=120)
+    import json
+    got = json.loads(out)
+    for ns, words in expected.items():
+        assert got[ns].startswith(words), got[ns]
+
+
+def test_validate_refuses_without_bubblewrap_naming_it_and_the_way_around(tmp_path):
+    """Issue 26, 1: validate on a machine where bwrap cannot sandbox: exit 2, one line naming
+    bubblewrap and --no-sandbox, nothing run. In a PID namespace of the test's own."""
+    bin_dir = tmp_path / "bin"
+    bin_dir.mkdir()
+    proc = confined.popen([sys.executable, str(ROOT / "orchestrate.py"), "validate",
+                           str(ROOT / "build" / "fmus" / "TDCController.fmu"), "--out", str(tmp_path / "out")],
+                          cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                          env={**os.environ, "PATH": str(bin_dir)})
+    out, err = proc.communicate(timeout=300)
+    assert proc.returncode == 2, err
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert len(lines) == 1 and "bubblewrap" in lines[0] and "--no-sandbox" in lines[0], err
+    assert not (tmp_path / "out" / "report.json").exists()
+
+
+def test_files_outside_the_sandbox_are_read_only_or_not_there(tmp_path):
+    """bwrap: this project (bound read-only) cannot be written, and a host folder that is not
+    bound (this test's, under the host's /tmp) is not there at all."""
+    token = f"escaped-{os.getpid()}.txt"
+    target = ROOT / token
+    try:
+        out = _run(tmp_path, "bwrap", f"open({str(target)!r}, 'w').write('escaped')")
+        assert not target.exists() and out.returncode == 1 and "Read-only file system" in out.tail()
+        out = _run(tmp_path, "bwrap", f"print(__import__('os').path.exists({str(tmp_path)!r}))")
+        assert out.returncode == 0 and _stdout(tmp_path).strip() == "False"
+    finally:
+        target.unlink(missing_ok=True)
+
+
+@pytest.mark.parametrize("ns", ["unshare", "none"])
+def test_without_bwrap_files_outside_are_written(tmp_path, ns):
+    """The layers without a file-system view stop no writes (docs/security.md says so)."""
     target = tmp_path / "outside.txt"
     out = _run(tmp_path, ns, f"open({str(target)!r}, 'w').write('escaped')")
-    assert target.exists() != stopped
-    assert (out.returncode != 0) == stopped
-    if stopped:
-        assert "Read-only file system" in out.tail()
+    assert target.exists() and out.returncode == 0
+
+
+@pytest.mark.parametrize("ns", ["bwrap", "unshare"])
+def test_root_inside_has_no_capabilities_and_cannot_remount_the_host(tmp_path, ns):
+    """Issue 26, found while fixing item 1: as root, bwrap kept every capability, and
+    `mount -o remount,bind,rw /` made the host's file system writable from inside. Now the
+    capability sets are empty, and the remount fails."""
+    code = ("import subprocess\nprint(open('/proc/self/status').read().split('CapEff:')[1].split()[0])\n"
+            "print(subprocess.run(['mount', '-o', 'remount,bind,rw', '/'], capture_output=True).returncode)\n")
+    out = _run(tmp_path, ns, code)
+    cap, remount = _stdout(tmp_path).split()
+    assert out.returncode == 0 and int(cap, 16) == 0 and remount != "0"
 
 
 @pytest.mark.parametrize("ns, stopped", [("bwrap", True), ("unshare", True), ("none", False)])
@@ -86,10 +187,45 @@ def test_network(tmp_path, ns, stopped):
     assert bool(accepted) != stopped and (out.returncode != 0) == stopped, out.tail()
 
 
+@pytest.mark.parametrize("ns, stopped", [("bwrap", True), ("none", False)])
+def test_host_unix_sockets_are_out_of_reach(tmp_path, ns, stopped, monkeypatch):
+    """Issue 26, 6.4: a path socket on the host (here under /tmp, where ssh-agent and X11 put
+    theirs; /run and /var are not bound either) accepted connect() from the sandbox, and its
+    path reached the sandbox in the environment. Now neither: the environment is an
+    allow-list, whatever the layer."""
+    path = tmp_path / "agent.sock"
+    server = socket.socket(socket.AF_UNIX)
+    server.bind(str(path))
+    server.listen()
+    monkeypatch.setenv("SSH_AUTH_SOCK", str(path))
+    code = ("import os, socket\nprint('SSH_AUTH_SOCK' in os.environ)\ns = socket.socket(socket.AF_UNIX)\n"
+            f"try:\n    s.connect({str(path)!r}); print('connected')\nexcept OSError as e:\n    print('refused')\n")
+    try:
+        out = _run(tmp_path, ns, code)
+    finally:
+        server.close()
+    env, connect = _stdout(tmp_path).split()
+    assert out.returncode == 0 and env == "False" and (connect == "refused") == stopped
+
+
+def test_dev_shm_and_tmp_are_size_limited_in_memory(tmp_path):
+    """Issue 26, 6.6: /dev/shm was a tmpfs of half the machine's memory, outside RLIMIT_AS.
+    Now /dev/shm and the private /tmp stop at their sizes (16 and 64 MiB here): writing 4
+    times as much fails with 'No space left on device'."""
+    code = ("import sys\nfor path, size in (('/dev/shm/x', 64 << 20), ('/tmp/x', 256 << 20)):\n"
+            "    try:\n        with open(path, 'wb') as f:\n            for _ in range(size >> 20): f.write(bytes(1 << 20))\n"
+            "        print('wrote')\n    except OSError as e:\n        print(e.errno)\n")
+    limits = Limits(memory_bytes=1 << 30, file_bytes=1 << 30, scratch_bytes=64 << 20, shm_bytes=16 << 20)
+    out = _run(tmp_path, "bwrap", code, limits=limits)
+    import errno
+    assert out.returncode == 0 and _stdout(tmp_path).split() == [str(errno.ENOSPC)] * 2, _stdout(tmp_path)
+
+
 @pytest.mark.parametrize("ns", LAYERS)
 def test_daemons_do_not_outlive_the_sandbox(tmp_path, ns):
     """A setsid daemon leaves the process group; a namespace's init, or the pids control
-    group, still ends it. Without either it would survive (then this test kills it)."""
+    group, still ends it. Without either it would survive (then this test kills it: it is
+    this test's own process, found by a token in its command line)."""
     token = f"tdc-daemon-{tmp_path.name}-{ns}"
     code = ("import subprocess, sys; subprocess.Popen([sys.executable, '-c', 'import time; time.sleep(300)', "
             f"{token!r}], start_new_session=True)")
@@ -122,7 +258,7 @@ def test_a_fork_bomb_is_capped(tmp_path, ns):
             "    except OSError:\n        break\n    if pid == 0:\n        time.sleep(30)\n        os._exit(0)\n"
             "    n += 1\nprint(n)\n")
     out = _run(tmp_path, ns, code)
-    forks = int((tmp_path / "box" / "stdout.log").read_text())
+    forks = int(_stdout(tmp_path))
     capped = _cgroup_available() or os.geteuid() != 0
     assert out.returncode == 0 and (forks < 16 if capped else forks == 1000)
 
@@ -138,45 +274,90 @@ def test_an_output_flood_ends_at_the_file_size_limit(tmp_path, ns):
     """1 GiB to stdout: the file stops at 1 MiB, and so does the writer (a C program dies of
     SIGXFSZ; Python ignores that signal and raises OSError 'File too large'); nothing grows
     in this process."""
-    import resource
     before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     out = _run(tmp_path, ns, "import sys\nfor _ in range(1024): sys.stdout.buffer.write(bytes(1 << 20))")
     assert "File too large" in out.tail() and out.reason() == "exit code 1"
     assert (tmp_path / "box" / "stdout.log").stat().st_size == 1 << 20
+    assert out.full_logs() == ["stdout.log"]
     assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before < 50_000  # kB
 
 
 @pytest.mark.parametrize("ns", ["bwrap", "unshare"])
 def test_inside_a_namespace_the_caller_cannot_be_signalled(tmp_path, ns):
     """kill(-1), kill of a pid outside and kill of the parent reach only the sandbox's own
-    processes (its init ignores them)."""
+    processes. The hostile code first proves it is confined: it kills only where its PID
+    namespace is not this test's (else it says so and the test fails, having killed nothing)."""
     sleeper = subprocess.Popen(["sleep", "30"])
     try:
-        code = "import os, signal\n" + "".join(
+        code = (f"import os, signal\nif os.readlink('/proc/self/ns/pid') == {confined.namespace()!r}:\n"
+                f"    print('not confined'); raise SystemExit(3)\n") + "".join(
             f"try:\n    os.kill({pid}, signal.SIGKILL)\nexcept OSError as e:\n    print(e)\n"
             for pid in ("-1", str(sleeper.pid), "os.getppid()")) + "print('alive')\n"
         out = _run(tmp_path, ns, code)
+        assert "not confined" not in _stdout(tmp_path)
         assert sleeper.poll() is None  # a process outside is untouched
-        assert out.returncode == 0 and "alive" in (tmp_path / "box" / "stdout.log").read_text()
+        assert out.returncode == 0 and "alive" in _stdout(tmp_path)
     finally:
         sleeper.kill()
 
 
+def test_limits_above_the_callers_are_lowered_and_said(tmp_path):
+    """Issue 26, 4: under a caller's hard limit of 6 GiB of address space the sandbox asked
+    for 8 GiB and failed in preexec_fn with a traceback. Now each limit is lowered to the
+    caller's and Sandbox.clamped says so; the sandboxed code runs under it."""
+    code = ("import resource, sys\nsys.path.insert(0, %r)\nresource.setrlimit(resource.RLIMIT_AS, (6 << 30, 6 << 30))\n"
+            "from orchestration.sandbox import Sandbox\nbox = Sandbox(%r, namespaces='bwrap')\nprint(box.clamped)\n"
+            "o = box.run([sys.executable, '-c', 'import resource; print(resource.getrlimit(resource.RLIMIT_AS)[1])'], "
+            "timeout=30)\nprint(o.returncode, open(%r).read().strip())\n") % (str(ROOT), str(tmp_path / "box"),
+                                                                            str(tmp_path / "box" / "stdout.log"))
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    clamped, result = done.stdout.splitlines()
+    assert "memory_bytes 8.58993e+09 lowered to the caller's hard limit 6.44245e+09" in clamped
+    assert result == f"0 {6 << 30}"
+
+
+def test_logs_are_never_written_through_a_link_and_read_only_if_regular(tmp_path):
+    """Issue 26, 6.2 and 6.3: a log replaced by a symbolic link was truncated and written
+    through it; a FIFO or a link to /dev/zero hung or grew the reader. Now a log is made anew
+    (the link removed, not followed) and only regular files are read, from their end."""
+    box = tmp_path / "box"
+    box.mkdir()
+    victim = tmp_path / "victim.txt"
+    victim.write_text("precious")
+    (box / "stdout.log").symlink_to(victim)
+    os.mkfifo(box / "stderr.log")
+    out = _run(tmp_path, "bwrap", "print('hello')")
+    assert out.returncode == 0 and victim.read_text() == "precious" and _stdout(tmp_path) == "hello\n"
+    assert not (box / "stdout.log").is_symlink()
+    os.mkfifo(tmp_path / "fifo")
+    (tmp_path / "zero").symlink_to("/dev/zero")
+    t0 = time.perf_counter()
+    assert read_regular(tmp_path / "fifo", 1 << 20) is None and read_regular(tmp_path / "zero", 1 << 20) is None
+    assert read_regular(Path("/dev/zero"), 1 << 20) is None and time.perf_counter() - t0 < 1
+    assert read_regular(victim, 3) == b"ous"
+
+
+def test_an_unknown_layer_is_one_line():
+    with pytest.raises(BadInput, match="sandbox layer 'docker': expected one of"):
+        layer("docker")
+
+
 def test_an_isolated_run_writes_only_its_run_folder(fmus, third_party, tmp_path):
-    """``--isolate``: the same run, its results in the run folder, while the FMU's attempt to
-    write into the current folder fails; without --isolate the same FMU writes there."""
+    """``--isolate``: every FMU alone in a sandbox, the master here: the same run, its results
+    in the run folder, while the FMU's attempt to write into the current folder lands in its
+    private /tmp; without --isolate the same FMU writes there."""
     import json
-    from pathlib import Path
-    root = Path(__file__).resolve().parent.parent
     (tmp_path / "s.yaml").write_text(
-        f"extends: {root}/scenarios/paper/_base.yaml\nstop_time: 3.0\n"
+        f"extends: {ROOT}/scenarios/paper/_base.yaml\nstop_time: 3.0\n"
         f"components:\n  controller: {{fmu: {third_party['Misbehaving']}, parameters: {{mode: 9}}}}\n")
     for isolate, escaped in ((True, False), (False, True)):
         out = tmp_path / f"out-{isolate}"
-        done = subprocess.run([sys.executable, str(root / "orchestrate.py"), str(tmp_path / "s.yaml"), "--out", str(out),
+        done = subprocess.run([sys.executable, str(ROOT / "orchestrate.py"), str(tmp_path / "s.yaml"), "--out", str(out),
                                "--quiet", "--plots", "none"] + (["--isolate"] if isolate else []),
                               cwd=tmp_path, capture_output=True, text=True, timeout=300)
         assert done.returncode == 0, done.stderr
         assert (tmp_path / "escaped.txt").exists() == escaped
         assert "tracking" in json.loads((out / "metrics.json").read_text())
         assert (out / "results.csv").read_text().count("\n") == 302
+    assert (tmp_path / "out-True" / "results.csv").read_bytes() == (tmp_path / "out-False" / "results.csv").read_bytes()

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+from orchestration.errors import BadInput
 from study import cli
 from study.validation.harness import validate
 
@@ -29,7 +30,7 @@ def test_our_tdc_passes_the_shipped_suite(tdc):
     for f in ("report.md", "report.html", "report.json", "junit.xml"):
         assert (out / f).exists()
     suite = ET.parse(out / "junit.xml").getroot()
-    assert suite.get("tests") == "13" and suite.get("failures") == "0"
+    assert suite.get("tests") == "14" and suite.get("failures") == "0"  # 12 cases, the static checks, the smoke case
     assert json.loads((out / "report.json").read_text())["passed"] is True
     assert all(p["in_unit_disc"] for p in report["condition_26"]["plants"])
     assert all((out / c["plot"]).exists() for c in report["cases"])
@@ -94,12 +95,12 @@ cases:
 
 
 @pytest.mark.parametrize("mode, reason", [
-    (1, "fatal"),                         # raises in doStep: pythonfmu reports fmi2Fatal
-    (2, "killed by signal SIGABRT"),      # os.abort() in the FMU
-    (3, "timed out after 8 s"),           # sleeps forever
-    (4, "NaN"),                           # outputs NaN
+    (1, "fatal"),                                     # raises in doStep: pythonfmu reports fmi2Fatal
+    (2, "its process ended (killed by signal SIGABRT"),  # os.abort() in the FMU
+    (4, "NaN"),                                       # outputs NaN
 ])
 def test_a_misbehaving_controller_fails_with_the_reason_and_the_suite_completes(fmus, third_party, tmp_path, mode, reason):
+    """(Its mode 3, a hang, is in test_validation_hostile.py.)"""
     suite = tmp_path / "suite.yaml"
     suite.write_text(MISBEHAVING_SUITE.replace("VALIDATION", str(VALIDATION)))
     m = tmp_path / "map.yaml"
@@ -109,17 +110,16 @@ def test_a_misbehaving_controller_fails_with_the_reason_and_the_suite_completes(
     helix, step = report["cases"]
     assert not helix["passed"] and reason in helix["reason"], helix["reason"]
     assert step["passed"], step["reason"]  # the other case ran to its end regardless
-    ran_again = (tmp_path / "out" / "cases" / helix["name"] / "run2").exists()
-    assert ran_again == (mode != 3)  # a case that hung is not run a second time
+    assert not (tmp_path / "out" / "cases" / helix["name"] / "run2").exists()  # a failed case is not run again
 
 
-@pytest.mark.parametrize("mode", [5, 6, 7, 8])
+@pytest.mark.parametrize("mode", [5, 6, 8])
 def test_a_hostile_controller_is_contained_and_reported(fmus, third_party, tmp_path, mode):
     """Issue 12, findings 14-16: a controller that starts a setsid daemon and a forked child
-    (5), floods stdout with 1.5 GiB (6), kills its parent and everything it can see (7), or
-    ends the process (8). The suite completes with a report, each failure says why, and no
-    process of the controller's outlives its case (their command lines carry the case's
-    temporary folder, under tmp_path)."""
+    (5), floods stdout with 1.5 GiB (6) or ends the process (8). The suite completes with a
+    report, each failure says why, and no process of the controller's outlives its case.
+    Its mode 7 (kill -1) is the
+    C controller's mode 6 in test_validation_hostile.py, which proves it is confined first."""
     import resource
     from test_sandbox import _alive_with
     suite = tmp_path / "suite.yaml"
@@ -129,18 +129,19 @@ def test_a_hostile_controller_is_contained_and_reported(fmus, third_party, tmp_p
     report, code = validate(third_party["Misbehaving"], tmp_path / "map.yaml", suite, out=tmp_path / "out", jobs=2,
                             log=lambda *a: None)
     assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - rss < 200_000  # kB: the flood stayed on disk
-    assert not _alive_with(str(tmp_path))
+    assert not _alive_with("import time; time.sleep(600)")
     helix, step = report["cases"]
     assert step["passed"], step["reason"]
     assert (tmp_path / "out" / "report.md").exists()
     finished = {c["name"]: c["passed"] for c in helix["criteria"]}["finished"]
-    if mode in (5, 7):  # contained: the case runs to its end, and not into the timeout
+    if mode == 5:  # contained: the case runs to its end, and not into the timeout
         assert finished and "timed out" not in (helix["reason"] or ""), helix["reason"]
     elif mode == 6:
-        assert "the FMU wrote more than the 256 MiB a file may hold to stdout.log" in helix["reason"], helix["reason"]
-        assert (tmp_path / "out" / "cases" / "helix_short" / "run1" / "stdout.log").stat().st_size == 256 << 20
+        assert "the FMU wrote more than a file may hold to stdout.log" in helix["reason"], helix["reason"]
+        log = tmp_path / "out" / "cases" / "helix_short" / "run1" / "controller" / "stdout.log"
+        assert log.stat().st_size == 256 << 20
     else:
-        assert "ended (exit code 0) before the case did" in helix["reason"], helix["reason"]
+        assert "its process ended (exit code 0, before the run's end)" in helix["reason"], helix["reason"]
 
 
 def test_a_relative_out_folder_works(fmus, tmp_path, monkeypatch):
@@ -154,12 +155,16 @@ def test_a_relative_out_folder_works(fmus, tmp_path, monkeypatch):
     assert json.loads((tmp_path / "rel" / "out" / "report.json").read_text())["passed"] is True
 
 
-def test_the_timeout_is_a_multiple_of_what_the_reference_needs_with_a_floor(tmp_path):
+def test_the_budget_is_a_multiple_of_what_the_reference_needs_with_a_floor(tmp_path):
     from study.validation.suite import load_suite
     for ref, expected in ((1.0, 60.0), (5.0, 100.0)):
-        (tmp_path / "s.yaml").write_text(f"defaults: {{reference_wall_time_s: {ref}}}\n"
+        (tmp_path / "s.yaml").write_text(f"defaults: {{reference_cpu_time_s: {ref}}}\n"
                                          f"cases:\n  a: {{scenario: {VALIDATION}/helix_nominal.yaml}}\n")
         assert load_suite(tmp_path / "s.yaml").cases[0].timeout_s == expected
+    (tmp_path / "s.yaml").write_text(f"defaults: {{reference_wall_time_s: 1}}\n"
+                                     f"cases:\n  a: {{scenario: {VALIDATION}/helix_nominal.yaml}}\n")
+    with pytest.raises(BadInput, match="renamed reference_cpu_time_s"):
+        load_suite(tmp_path / "s.yaml")
 
 
 

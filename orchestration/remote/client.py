@@ -257,12 +257,13 @@ class RemoteSlave:
                 running.proc.wait(timeout=2)
             except Exception:
                 pass
-        reason = running.outcome().reason() if running is not None and running.proc.poll() is not None else None
+        ended = running is not None and running.proc.poll() is not None
+        reason = (running.outcome().reason() or "exit code 0, before the run's end") if ended else None
         self._stop()
         if reason and "SIGXCPU" in reason:
             what, timed_out = f"it used up its CPU time ({self.host.budget.cpu_s:g} s), {reason}", True
         elif reason and not timed_out:
-            what = f"{what}: its process ended, {reason}"
+            what = f"{what}: its process ended ({reason})"
         stats = self.host.stats[self.name]
         stats.update(timed_out=timed_out, failure=what)
         err = stats["stderr"]

@@ -256,7 +256,9 @@ def _run_all(runner: Cases, suite: Any, out: Path, jobs: int, keep_going: bool, 
     log(f"{smoke['result'].upper():<10} smoke ({first_case.name}, its first {SMOKE_S:g} s)"
         + (f": {smoke['reason']}" if smoke["reason"] else ""))
     if smoke_run.timed_out and not keep_going:
-        why = f"not run: the smoke case timed out ({smoke_run.reason})"
+        why = "not run: the smoke case timed out (--keep-going runs every case)"
+        for c in suite.cases:
+            log(f"{NOT_RUN.upper():<10} {c.name}: {why}")
         return smoke, [_not_run(c, why) for c in suite.cases]
     stop = threading.Event()
     stopped_by: list[str] = []

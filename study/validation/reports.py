@@ -52,6 +52,9 @@ def markdown(r: dict) -> str:
              f"- FMU: `{_md(r['fmu'])}` (SHA-256 `{r['sha256'][:16]}...`)",
              f"- map: `{_md(r['map'] or 'none (standard names)')}`",
              f"- suite: `{_md(r['suite'])}`", f"- sample period: {r['sample_period_s']:g} s", _sandbox_line(r)]
+    lowered = sorted({n for c in r["cases"] for n in (c.get("controller") or {}).get("limits_lowered") or []})
+    if lowered:
+        lines.append(f"- the sandbox's limits, lowered to this machine's: {_md('; '.join(lowered))}")
     if r.get("interrupted"):
         lines.append("- **interrupted** (Ctrl-C): the cases not run are marked so")
     smoke = r.get("smoke")
