@@ -1,3 +1,4 @@
+import os
 import shutil
 import tempfile
 from pathlib import Path
@@ -5,6 +6,20 @@ from pathlib import Path
 import pytest
 
 from fmus import build
+
+
+def pytest_sessionstart(session):
+    """No test runs where the sandbox's layers are missing: many tests measure them, and
+    none may run hostile code with less (a sandbox refuses then, and those tests would fail
+    one by one, late). TDC_TESTS_WITHOUT_SANDBOX=1 runs the suite anyway, for the tests
+    that need no sandbox; the others fail with the sandbox's refusal."""
+    from orchestration.sandbox import SandboxUnavailable, layer
+    try:
+        layer("bwrap"), layer("unshare")
+    except SandboxUnavailable as e:
+        if os.environ.get("TDC_TESTS_WITHOUT_SANDBOX") != "1":
+            pytest.exit(f"{e}; scripts/setup.sh --dev installs it (or set TDC_TESTS_WITHOUT_SANDBOX=1 to run the "
+                        f"tests that need no sandbox)", returncode=3)
 
 
 @pytest.fixture(scope="session")

@@ -20,6 +20,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import confined
+
 from orchestration import campaign
 from orchestration.campaign import expressions, plan, store
 from orchestration.campaign.pool import LocalPool
@@ -210,12 +212,12 @@ def test_an_interrupted_campaign_resumed_has_every_row_once(twenty, tmp_path):
     target = tmp_path / "out"
     cmd = [sys.executable, str(ROOT / "orchestrate.py"), "campaign", str(d / "twenty.yaml"), "--out", str(target),
            "--workers", "2", "--quiet"]
-    child = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    child = confined.popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     runs = target / "runs.csv"
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and not (runs.exists() and len(runs.read_text().splitlines()) > 5):
         time.sleep(0.02)
-    os.killpg(child.pid, signal.SIGINT)
+    confined.signal_group(child, signal.SIGINT)
     _, err = child.communicate(timeout=60)
     assert child.returncode == 130, err
     assert "--resume" in err

@@ -14,6 +14,8 @@ from pathlib import Path
 
 import pytest
 
+import confined
+
 ROOT = Path(__file__).resolve().parent.parent
 HELIX = ROOT / "scenarios" / "paper" / "helix_lambda0.01.yaml"
 POINTS = 6 * (5 if os.environ.get("TDC_FUZZ") == "long" else 1)
@@ -81,10 +83,10 @@ def test_sigint_at_random_points_of_a_campaign_keeps_what_finished(fmus, tmp_pat
         (folder / f"s{i}.yaml").write_text(f"extends: {HELIX}\nname: s{i}\nstop_time: {2 + 2 * i}\n")
     for k in range(max(2, POINTS // 3)):
         out = tmp_path / f"campaign{k}"
-        child = subprocess.Popen(orchestrate("campaign", folder, "--out", out, "--jobs", "2", "--quiet")[0],
-                                 stderr=subprocess.PIPE, text=True, start_new_session=True)
+        child = confined.popen(orchestrate("campaign", folder, "--out", out, "--jobs", "2", "--quiet")[0],
+                               stderr=subprocess.PIPE, text=True)
         time.sleep(rng.uniform(1.0, 6.0))
-        os.killpg(child.pid, signal.SIGINT)
+        confined.signal_group(child, signal.SIGINT)
         _, err = child.communicate(timeout=180)
         assert "Traceback" not in err and child.returncode in (0, 130), (child.returncode, err)
         rows = list(csv.DictReader(open(out / "campaign.csv")))

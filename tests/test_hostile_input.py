@@ -205,19 +205,19 @@ def test_ctrl_c_on_a_campaign_keeps_what_finished_and_marks_the_rest(fmus, tmp_p
     """SIGINT to the campaign's process group, as a terminal sends it: the workers end their
     runs, the summary is written with every finished run and the rest marked, exit 130."""
     import csv
-    import os
     import signal
     import subprocess
     import sys
     import time
     out = tmp_path / "c"
-    child = subprocess.Popen([sys.executable, str(ROOT / "orchestrate.py"), "campaign",
-                              str(ROOT / "scenarios" / "robustness"), "--out", str(out), "--jobs", "2", "--quiet"],
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    import confined
+    child = confined.popen([sys.executable, str(ROOT / "orchestrate.py"), "campaign",
+                            str(ROOT / "scenarios" / "robustness"), "--out", str(out), "--jobs", "2", "--quiet"],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 120
     while time.time() < deadline and len(list(out.glob("*/metrics.json"))) < 3:
         time.sleep(0.2)
-    os.killpg(child.pid, signal.SIGINT)
+    confined.signal_group(child, signal.SIGINT)
     _, err = child.communicate(timeout=120)
     assert child.returncode == 130, err
     assert "Traceback" not in err, err

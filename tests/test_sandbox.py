@@ -21,7 +21,7 @@ import pytest
 
 import confined
 from orchestration.errors import BadInput
-from orchestration.sandbox import Limits, PidsCgroup, Sandbox, SandboxUnavailable, layer, read_regular
+from orchestration.sandbox import Limits, PidsCgroup, Sandbox, layer, read_regular
 
 ROOT = Path(__file__).resolve().parent.parent
 LAYERS = ["bwrap", "unshare", "none"]

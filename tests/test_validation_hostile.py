@@ -14,7 +14,6 @@ import time
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-import pytest
 
 import confined
 from study.validation.harness import validate
