@@ -50,6 +50,11 @@ def _member_problem(info):
 def check(path, what="archive"):
     """The zip file's members, or an ArchiveError naming the file and the member at fault."""
     path = Path(path)
+    try:  # a FIFO would hang the reader, a link to /dev/zero grow it: only a regular file is opened
+        if not stat.S_ISREG(os.stat(path).st_mode):
+            raise ArchiveError(f"{path}: not a regular file; an {what} is a zip file")
+    except OSError as e:
+        raise ArchiveError(f"{path}: cannot read the {what}: {e.strerror}")
     try:
         z = zipfile.ZipFile(path)
     except (zipfile.BadZipFile, OSError) as e:

@@ -11,6 +11,7 @@ where it is known, the key, and what was expected.
 import copy
 import csv
 import difflib
+import io
 import json
 import math
 import os
@@ -26,11 +27,13 @@ import yaml
 from . import archive
 from .errors import BadInput
 from .fmi import arrays
+from .text import printable
 
 SCHEMA = json.loads((Path(__file__).with_name("scenario_schema.json")).read_text())
 TOP_KEYS = list(SCHEMA["properties"])
 COMPONENT_KEYS = list(SCHEMA["properties"]["components"]["additionalProperties"]["properties"])
 INDEXED = re.compile(r"^(.*)\[(\d+)\]$")
+COMPONENT_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
 
 class ScenarioError(BadInput):
@@ -138,6 +141,9 @@ def _parse(text, where):
                 if not (isinstance(k, yaml.ScalarNode) and k.tag.endswith(":str")):
                     raise ScenarioError(f"{where}:{k.start_mark.line + 1}: the key {k.value!r} is not text (YAML reads "
                                         f"it as {k.tag.rsplit(':', 1)[-1]}); quote it")
+                if p + (k.value,) in lines:  # YAML keeps the last silently: a typo'd copy would win
+                    raise ScenarioError(f"{where}:{k.start_mark.line + 1}: the key {k.value!r} is given twice (first "
+                                        f"at line {lines[p + (k.value,)]})")
                 lines[p + (k.value,)] = k.start_mark.line + 1
                 walk(v, p + (k.value,))
         elif isinstance(n, yaml.SequenceNode):
@@ -229,7 +235,8 @@ def _load_merged(path, seen, cache):
     for cname, comp in (comps.items() if isinstance(comps, dict) else []):
         for key in ("fmu", "input_file"):  # paths are relative to the file that gives them
             if isinstance(comp, dict) and key in comp:
-                comp[key] = str((path.parent / str(comp[key])).resolve())
+                at = f"{path}:{lines.get(('components', cname, key), '?')}: components.{cname}.{key}"
+                comp[key] = str(_resolved(path.parent / str(comp[key]), at))
         if isinstance(comp, dict) and comp.get("fmu") in swap:
             comp["fmu"] = swap[comp["fmu"]]
     parents = data.pop("extends", [])
@@ -238,9 +245,9 @@ def _load_merged(path, seen, cache):
         raise ScenarioError(f"{path}:{lines.get(('extends',), '?')}: extends: expected a file or a list of files")
     merged, source = {}, Source()
     for i, parent in enumerate(parents):
-        ppath = (path.parent / str(parent)).resolve()
+        line = lines.get(("extends", i), lines.get(("extends",), "?"))
+        ppath = _resolved(path.parent / str(parent), f"{path}:{line}: extends")
         if missing(ppath):
-            line = lines.get(("extends", i), lines.get(("extends",), "?"))
             raise ScenarioError(f"{path}:{line}: extends: no file {ppath}")
         base, psource = _load_merged(ppath, seen + [path], cache)
         merged = _merge_scenarios(merged, base)
@@ -250,6 +257,14 @@ def _load_merged(path, seen, cache):
     source.add(path, lines)
     cache[path] = (copy.deepcopy(data), source)
     return data, source
+
+
+def _resolved(path, where):
+    """``path`` made absolute, its links followed; a loop of links is a one-line error."""
+    try:
+        return path.resolve()
+    except (OSError, RuntimeError) as e:  # Python 3.11 raises RuntimeError for a loop
+        raise ScenarioError(f"{where}: {path}: cannot be followed ({e}): a loop of symbolic links?")
 
 
 def _merge_scenarios(base, over):
@@ -536,6 +551,10 @@ def _components(comps, n, where):
     from fmpy import read_model_description
     fmus, mds, names, multiples, interfaces, solvers = {}, {}, {}, {}, {}, {}
     for cname, comp in comps.items():
+        if not COMPONENT_NAME.match(str(cname)):
+            raise ScenarioError(f"{where('components', cname)}: components.{printable(cname)}: a component name is "
+                                f"ASCII letters, digits and '_', not starting with a digit (it names the FMU "
+                                f"instance, its connections and its files)")
         w = where("components", cname, "fmu")
         path = Path(str(comp["fmu"]))
         if missing(path):
@@ -721,17 +740,23 @@ def _input_tables(data, names, driven, start, step, n, values, where):
         key, w = f"components.{cname}.input_file", where("components", cname, "input_file")
         path = Path(comp["input_file"])
         try:
-            with open(path, newline="") as f:
-                header = next(csv.reader(f), [])
-            rows = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-        except OSError as e:
-            raise ScenarioError(f"{w}: {key}: cannot read {path}: {e.strerror}")
+            text = read_text(path, "input")  # a regular file of a bounded size: never a FIFO or a device
+        except ScenarioError as e:
+            raise ScenarioError(f"{w}: {key}: {e}")
+        header = next(csv.reader(io.StringIO(text)), [])
+        try:
+            rows = np.loadtxt(io.StringIO(text), delimiter=",", skiprows=1, ndmin=2)
         except ValueError as e:
             raise ScenarioError(f"{w}: {key}: {path}: expected numbers under the header: {e}")
         header = [h.strip() for h in header]
         if not header or header[0] != "time" or rows.shape[1] != len(header) or not len(rows):
             raise ScenarioError(f"{w}: {key}: {path}: expected a header 'time' then input names, and rows of "
                                 f"as many numbers")
+        bad = np.argwhere(~np.isfinite(rows))
+        if len(bad):  # a NaN would reach the FMU as an input, and its failure be blamed on it
+            i, j = bad[0]
+            raise ScenarioError(f"{w}: {key}: {path}: row {i + 2}, column '{header[j]}': {rows[i, j]}: expected a "
+                                f"finite number")
         t = rows[:, 0]
         if np.any(np.diff(t) < 0):
             i = int(np.nonzero(np.diff(t) < 0)[0][0])

@@ -227,6 +227,8 @@ def _xml(path, what, place=""):
     from .scenario import missing
     if missing(path):
         raise SSPError(f"{what}: not found{' ' + place if place else ''}")
+    if not Path(path).is_file():  # a FIFO would hang the parser, a link to /dev/zero grow it
+        raise SSPError(f"{what}: not a regular file{' ' + place if place else ''}")
     try:
         return ET.parse(path).getroot()
     except ET.ParseError as e:

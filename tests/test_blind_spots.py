@@ -123,7 +123,7 @@ def test_a_controller_that_never_repeats_a_run_fails_the_determinism_check(fmus,
 def test_the_judge_compares_the_two_runs_byte_for_byte(fmus, tmp_path):
     """The harness's verdict on two real runs of the paper's noisy loop (1 s): the same seed
     twice is deterministic; seeds 1 and 2 are not, and the reason says so."""
-    from study.validation.harness import _judge
+    from study.validation.harness import CaseRun, _judge
     from study.validation.suite import Case
     noisy = ROOT / "scenarios" / "paper" / "helix_lambda0.1_current_noise.yaml"
     for seeds, same in (((1, 1), True), ((1, 2), False)):
@@ -132,7 +132,7 @@ def test_the_judge_compares_the_two_runs_byte_for_byte(fmus, tmp_path):
             assert cli.main([str(noisy), "--out", str(case_dir / f"run{k}"), "--quiet", "--plots", "none",
                              "--set", "stop_time=1.0", "--set", f"seed={seed}"]) == 0
         case = Case("noisy", noisy, criteria={})
-        res = _judge(case, case_dir, {"rows": 11, "wall_time_s": 1.0}, None, {"rows": 11}, None, 0.1)
+        res = _judge(case, case_dir, CaseRun({"rows": 11, "wall_time_s": 1.0}), CaseRun({"rows": 11}), None)
         criteria = {c["name"]: c["passed"] for c in res["criteria"]}
         assert criteria == {"finished": True, "finite": True, "deterministic": same} and res["passed"] is same
         assert (res["reason"] is None) if same else (res["reason"] == "the second run gave other results than the first")

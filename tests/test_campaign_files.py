@@ -329,6 +329,23 @@ def test_a_bad_campaign_file_is_one_line_naming_file_line_and_key(fmus, tmp_path
     assert not (tmp_path / "out" / "runs.csv").exists()
 
 
+@pytest.mark.parametrize("axes, values, runs", [(16, 16, "1.84e+19"), (19, 10, "1e+19")])
+def test_a_grid_too_large_to_count_in_64_bits_is_refused(fmus, tmp_path, capsys, axes, values, runs):
+    """Issue 26, 6.5: 16 axes of 16 values (2**64 points) wrapped numpy's product to 0 and
+    19 of 10 to a negative number, so the limit passed and itertools.product filled 3.8 GB.
+    Counted with Python integers, both are refused in one line, at once."""
+    keys = [f"plant.eta0[{i}]" for i in range(1, 7)] + [f"controller.Kp[{i}]" for i in range(1, 7)] + \
+        [f"controller.Kd[{i}]" for i in range(1, 7)] + ["plant.current[1]"]
+    grid = "".join(f"  {k}: {list(range(values))}\n" for k in keys[:axes])
+    f = tmp_path / "huge.yaml"
+    f.write_text(f"base: {PAPER / 'helix_lambda0.01.yaml'}\ngrid:\n{grid}")
+    t0 = time.perf_counter()
+    assert cli.main(["campaign", str(f), "--out", str(tmp_path / "out"), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and f"grid: {runs} runs (at most 1000000)" in err, err
+    assert time.perf_counter() - t0 < 30
+
+
 def test_nominal_is_the_bases_value_else_the_fmus_start(fmus, tmp_path):
     """nominal('plant.eta0[1]') is element 1 of the base's eta0 list (10 m, _base.yaml);
     nominal('plant.D_lin') the FMU's declared start values, read here from its model
@@ -386,3 +403,28 @@ def test_keep_runs_writes_each_runs_folder_through_the_client(fmus, tmp_path):
         m = json.loads((folder / "metrics.json").read_text())
         assert m["tracking"]["position_error_max_m"] == float(row["position_error_max_m"])
         assert len((folder / "results.csv").read_text().splitlines()) == 1 + round(0.5 / float(row["step"])) + 1
+
+
+def test_a_full_disk_while_recording_is_one_line_and_keeps_the_recorded_rows(fmus, tmp_path, capsys, monkeypatch):
+    """Issue 26, 6.10: ENOSPC in runs.csv's append was a traceback, exit 1, no summary. Now:
+    one line naming runs.csv and the run, exit 1, the rows written before kept and
+    summarized, and --resume (with room again) completes the campaign."""
+    import errno
+    from orchestration.campaign import store
+    real, calls = store.RunsTable._write, []
+
+    def full_after_four(self, fields):
+        calls.append(fields)
+        if len(calls) > 5:  # the header and four rows
+            raise OSError(errno.ENOSPC, "No space left on device")
+        real(self, fields)
+    monkeypatch.setattr(store.RunsTable, "_write", full_after_four)
+    f, out = write_twenty(tmp_path), tmp_path / "out"
+    assert cli.main(["campaign", str(f), "--out", str(out), "--workers", "2", "--quiet"]) == 1
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "runs.csv: No space left on device while recording run" in err, err
+    assert "the campaign stopped with 4 of 20 runs recorded; --resume" in err
+    assert len(rows_of(out)) == 4 and "4" in (out / "summary.md").read_text()
+    monkeypatch.setattr(store.RunsTable, "_write", real)
+    assert cli.main(["campaign", str(f), "--out", str(out), "--workers", "2", "--quiet", "--resume"]) == 0
+    assert sorted(r["run"] for r in rows_of(out)) == [f"run{i:02d}" for i in range(20)]

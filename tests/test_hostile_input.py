@@ -335,3 +335,78 @@ def test_an_ssp_names_outside_files_only_when_the_user_allows_it(fmus, tmp_path,
     assert cli.main([str(ssp), "--ssp-outside-sources", "--out", str(tmp_path / "b"), "--quiet", "--plots", "none"]) == 0
     resolved = (tmp_path / "b" / "scenario.resolved.yaml").read_text()
     assert f"{build}/TDCController.fmu" in resolved
+
+
+# -- issue 26, section 6: names, non-regular files, loops, duplicates, NaN inputs ---------------------
+
+@pytest.mark.parametrize("name", ["ctrl%s", "ctrlé", "a/b", "ctrl'", "1st", "a.b"])
+def test_a_component_name_that_is_not_an_identifier_is_one_line(fmus, tmp_path, capsys, name):
+    """6.7: a non-ASCII character, '%' or "'" in a component name made pythonfmu segfault
+    (it went into a temporary folder's name); '/' was a traceback. Now one line."""
+    import json
+    s = tmp_path / "s.yaml"
+    s.write_text(f"extends: {BASE}\nname: n\nstop_time: 0.1\ncomponents:\n  {json.dumps(name)}:\n"
+                 f"    fmu: {ROOT}/build/fmus/PDController.fmu\n")
+    err = one_line_error(capsys, [str(s)])
+    assert "a component name is ASCII letters, digits and '_'" in err
+
+
+def _fifo(path):
+    import os
+    os.mkfifo(path)
+    return path
+
+
+@pytest.mark.parametrize("kind", ["fifo", "zero", "urandom"])
+@pytest.mark.parametrize("where", ["fmu", "input_file", "ssp"])
+def test_a_named_file_that_is_not_regular_is_one_line_in_bounded_time(fmus, tmp_path, kind, where):
+    """6.8: an FMU, an SSP or an input_file that is a FIFO, or a link to /dev/zero or
+    /dev/urandom, hung the reader or grew its memory. Now each is refused in one line,
+    at once (in a subprocess, so that a hang would fail this test by its timeout)."""
+    import subprocess
+    import sys
+    target = tmp_path / f"target.{'ssp' if where == 'ssp' else 'fmu' if where == 'fmu' else 'csv'}"
+    if kind == "fifo":
+        _fifo(target)
+    else:
+        target.symlink_to(f"/dev/{kind}")
+    if where == "ssp":
+        args = [str(target)]
+    else:
+        s = tmp_path / "s.yaml"
+        comp = f"    fmu: {target}\n" if where == "fmu" else f"    input_file: {target}\n"
+        s.write_text(f"extends: {BASE}\nname: n\nstop_time: 0.1\ncomponents:\n  plant:\n{comp}")
+        args = [str(s)]
+    done = subprocess.run([sys.executable, str(ROOT / "orchestrate.py"), *args, "--quiet", "--out", str(tmp_path / "o")],
+                          capture_output=True, text=True, timeout=60)
+    err = done.stderr.strip()
+    assert done.returncode == 2 and err.count("\n") == 0 and "not a regular file" in err, err
+
+
+def test_an_extends_loop_of_links_is_one_line(fmus, tmp_path, capsys):
+    (tmp_path / "a.yaml").symlink_to(tmp_path / "b.yaml")
+    (tmp_path / "b.yaml").symlink_to(tmp_path / "a.yaml")
+    s = tmp_path / "s.yaml"
+    s.write_text(f"extends: {tmp_path / 'a.yaml'}\n")
+    assert "a loop of symbolic links?" in one_line_error(capsys, [str(s)])
+
+
+def test_a_key_given_twice_is_one_line_naming_both_lines(fmus, tmp_path, capsys):
+    """6.10: YAML keeps the last of two equal keys, silently: a typo'd copy won."""
+    s = tmp_path / "s.yaml"
+    s.write_text(f"extends: {BASE}\nstop_time: 1.0\nstep: 0.01\nstop_time: 2.0\n")
+    assert f"{s}:4: the key 'stop_time' is given twice (first at line 2)" in one_line_error(capsys, [str(s)])
+
+
+@pytest.mark.parametrize("csv_text, words", [
+    ("time,tau[1]\n0,1\n0.5,nan\n1,2\n", "row 3, column 'tau[1]': nan: expected a finite number"),
+    ("time,tau[1]\n0,1\nnan,2\n", "row 3, column 'time': nan: expected a finite number"),
+])
+def test_a_nan_in_an_input_file_is_the_files_error_not_the_fmus(fmus, tmp_path, capsys, csv_text, words):
+    """6.10: a NaN in an input_file reached the FMU (and poisoned the step before it, by the
+    interpolation), and the run's failure was blamed on the FMU; a NaN time was accepted."""
+    (tmp_path / "in.csv").write_text(csv_text)
+    s = tmp_path / "s.yaml"
+    s.write_text(f"extends: {BASE}\nname: n\nstop_time: 1.0\nconnections: []\n"
+                 f"components:\n  plant:\n    input_file: in.csv\n")
+    assert words in one_line_error(capsys, [str(s)])

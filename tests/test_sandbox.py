@@ -361,3 +361,19 @@ def test_an_isolated_run_writes_only_its_run_folder(fmus, third_party, tmp_path)
         assert "tracking" in json.loads((out / "metrics.json").read_text())
         assert (out / "results.csv").read_text().count("\n") == 302
     assert (tmp_path / "out-True" / "results.csv").read_bytes() == (tmp_path / "out-False" / "results.csv").read_bytes()
+
+
+def test_no_pids_group_is_left_behind(tmp_path):
+    """Issue 26, 6.10: pids control groups were left behind after Ctrl-C and after some
+    normal runs. Now a group is removed once its processes are reaped, and the groups of
+    processes that died before they could clean up are removed by the next sandbox."""
+    if not _cgroup_available():
+        pytest.fail("this machine lets this process make no pids control group: nothing to measure")
+    root = next(r for r in PidsCgroup.ROOTS if (r / "cgroup.procs").exists())
+    dead = subprocess.Popen(["true"])
+    dead.wait()
+    stale = root / f"tdc-cosim-{dead.pid}-0"
+    stale.mkdir()
+    _run(tmp_path, "bwrap", "import time; time.sleep(30)", timeout=0.5)
+    _run(tmp_path, "none", "import os; os.fork() or __import__('time').sleep(30)", timeout=0.5)
+    assert sorted(root.glob("tdc-cosim-*")) == []

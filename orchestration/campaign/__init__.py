@@ -14,7 +14,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import BadInput
+from ..errors import BadInput, RunFailure
 from .lists import INTERRUPTED, NOT_RUN, CampaignError, CaseResult, not_run, run_many, scenario_files, summary_table  # noqa
 from .plan import is_campaign_file, read  # noqa: F401
 from .pool import DaskPool, LocalPool, Lost, PoolError  # noqa: F401
@@ -36,6 +36,10 @@ class Report:
 OWN = ("runs.csv", "runs.parquet", "summary.md", "campaign.resolved.yaml", "figures", "runs")  # what a campaign writes
 
 
+class Unrecorded(Exception):
+    """A finished run that could not be written down (a full disk): the campaign stops."""
+
+
 def run_campaign(campaign, out, pool, resume=False, quiet=False, argv=(), prepare=None, overwrite=False):
     """Run the campaign's runs that ``out`` does not hold yet; -> Report. ``prepare``: the
     CLI's hook, called with each grid point's first scenario (it builds our FMUs);
@@ -55,7 +59,7 @@ def run_campaign(campaign, out, pool, resume=False, quiet=False, argv=(), prepar
         tasks = [Task(r.index, r.id, scenarios.get(r.index) or r.scenario(), campaign.timeout, campaign.keep_runs,
                       files if remote else None) for r in campaign.runs if r.id not in done]
         recorder = _Recorder(campaign, out, table, done, quiet)
-        interrupted = None
+        interrupted = unrecorded = None
         old_term = signal.signal(signal.SIGTERM, _as_interrupt) if _main_thread() else None
         try:
             pool.run(tasks, recorder, blobs)
@@ -63,13 +67,24 @@ def run_campaign(campaign, out, pool, resume=False, quiet=False, argv=(), prepar
             interrupted = "interrupted"
         except Lost as e:
             interrupted = str(e)
+        except Unrecorded as e:  # a full disk: the runs in flight are lost, the others stay recorded
+            unrecorded = e
         finally:
             if old_term is not None:
                 signal.signal(signal.SIGTERM, old_term)
             recorder.close()
         rows = list(table.finished().values())
-        write_summary(campaign, out, rows, metrics, " ".join(argv) or "run_campaign")
-        _parquet(table.path)
+        try:
+            write_summary(campaign, out, rows, metrics, " ".join(argv) or "run_campaign")
+            _parquet(table.path)
+        except OSError as e:
+            if unrecorded is None:
+                raise RunFailure(f"{out}: the summary could not be written: {e.strerror or e}; runs.csv holds "
+                                 f"{len(rows)} runs") from None
+            unrecorded.args = (f"{unrecorded}; nor could the summary be written",)
+        if unrecorded is not None:
+            raise RunFailure(f"{unrecorded}: the campaign stopped with {len(rows)} of {len(campaign.runs)} runs "
+                             f"recorded; --resume with the same --out runs the rest once there is room") from None
         return Report(len(campaign.runs), len(rows), sum(r["status"] != OK for r in rows), recorder.new,
                       interrupted, out)
     finally:
@@ -123,11 +138,14 @@ class _Recorder:
 
     def __call__(self, o):
         run = self.campaign.runs[o.index]
-        self.table.append({"run": o.id, "status": o.status, "pass": passes(self.campaign, o.status, o.metrics),
-                           "reason": " ".join(o.reason.split()), "wall_s": round(o.wall_s, 3), **run.values,
-                           **o.metrics})
-        if o.folder:
-            _write_folder(self.out / "runs" / o.id, o.folder)
+        try:
+            self.table.append({"run": o.id, "status": o.status, "pass": passes(self.campaign, o.status, o.metrics),
+                               "reason": " ".join(o.reason.split()), "wall_s": round(o.wall_s, 3), **run.values,
+                               **o.metrics})
+            if o.folder:
+                _write_folder(self.out / "runs" / o.id, o.folder)
+        except OSError as e:
+            raise Unrecorded(f"{self.table.path}: {e.strerror or e} while recording run {o.id}") from None
         self.new += 1
         self.failed += o.status != OK
         if self.bar:

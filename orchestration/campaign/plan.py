@@ -13,6 +13,7 @@ import copy
 import hashlib
 import itertools
 import json
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -195,9 +196,9 @@ def read(path, overrides=()):
         fail(("keep_runs",), f"expected true or false, not {keep!r}")
     rank_by = data.get("rank_by", "position_error_max_m")
 
-    n_grid = int(np.prod([len(v) for v in grid.values()])) if grid else 1
+    n_grid = math.prod(len(v) for v in grid.values())  # Python integers: numpy's product wraps at 2**63
     if n_grid * samples > MAX_RUNS:
-        fail(("grid",) if grid else ("monte_carlo", "samples"), f"{n_grid * samples} runs (at most {MAX_RUNS})")
+        fail(("grid",) if grid else ("monte_carlo", "samples"), f"{n_grid * samples:.3g} runs (at most {MAX_RUNS})")
     c = Campaign(path, data, base_file, base.data, base.source, seed, grid, samples, draws, derive, passes,
                  float(timeout), keep, str(rank_by))
     c.runs = _runs(c, _nominal(base), fail)

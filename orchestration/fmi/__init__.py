@@ -169,7 +169,8 @@ class BaseSlave:
         self.elements = arrays.elements(self.md, {})  # name -> (variable, flat index, size)
         self.log = collections.deque(maxlen=200)
         self.on_log = on_log
-        self._dir = tempfile.mkdtemp(prefix=f"fmu_{name}_", dir=work_folder())
+        safe = "".join(ch if ch.isascii() and (ch.isalnum() or ch in "_-") else "_" for ch in name)[:40]
+        self._dir = tempfile.mkdtemp(prefix=f"fmu_{safe}_", dir=work_folder())  # no user text in paths as is
         try:
             self.unzipdir = str(archive.unpack(path, self._dir, "FMU", _needed_here))
         except BaseException:
