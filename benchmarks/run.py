@@ -61,12 +61,14 @@ class Case:
 
 # -- the ways of running the loop --------------------------------------------------------
 
-def master(sets, native_fmus=False):
+def master(sets, native_fmus=False, remote=()):
     """Our master: resolve outside the timing; load, initialize and step inside; the
-    stepping alone is kept too (``stepping`` attribute of the returned function)."""
+    stepping alone is kept too (``stepping`` attribute of the returned function).
+    ``remote``: components run as remote slaves, each alone in a bwrap sandbox."""
     def once():
         with fmu_map(native_fmus):
             r = resolve(load(BASE, list(sets)))
+        r.runs_in.update({c: "sandbox" for c in remote})
         t0 = time.perf_counter()
         ex = build_execution(r)
         series = TimeSeries(r.record)
@@ -309,6 +311,10 @@ def main():
                       Case(f"our master, Jacobi (d = 3), pythonfmu FMUs, lambda = {lam}", master(s + JACOBI), f"loop{lam}"),
                       Case(f"our master, Gauss-Seidel, native FMUs, lambda = {lam}", master(s, True), f"loop{lam}"),
                       Case(f"our master, Jacobi (d = 3), native FMUs, lambda = {lam}", master(s + JACOBI, True), f"loop{lam}"),
+                      Case(f"our master, Gauss-Seidel, pythonfmu FMUs, the controller a remote slave (bwrap), "
+                           f"lambda = {lam}", master(s, False, ["controller"]), f"loop{lam}"),
+                      Case(f"our master, Gauss-Seidel, native FMUs, the controller a remote slave (bwrap), "
+                           f"lambda = {lam}", master(s, True, ["controller"]), f"loop{lam}"),
                       Case(f"in-process (no FMI), lambda = {lam}", in_process(lam, stop), f"loop{lam}"),
                       Case(f"plain C program, lambda = {lam}", c_loop(cbin, lam, stop, params), f"loop{lam}")]
         for native_fmus in (False, True):

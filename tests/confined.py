@@ -61,7 +61,8 @@ def prove(proc: subprocess.Popen) -> list[int]:
     """The processes a signal to ``proc``'s group reaches, each proven to be ``proc`` itself
     (this process's child) or inside a PID namespace other than this process's; an
     AssertionError naming the others otherwise."""
-    assert proc.poll() is None, "the confined process has already ended"
+    if proc.poll() is not None:
+        return []  # it has ended: there is nothing left to signal
     assert os.getpgid(proc.pid) == proc.pid, f"process {proc.pid} does not lead its own group: not started by popen()"
     ours = namespace()
     members = _group(proc.pid)
@@ -79,5 +80,6 @@ def prove(proc: subprocess.Popen) -> list[int]:
 
 
 def signal_group(proc: subprocess.Popen, sig: int = signals.SIGINT) -> None:
-    prove(proc)
-    os.killpg(proc.pid, sig)
+    """``sig`` to the group of ``proc`` (made by popen()), once proven confined; nothing if it has ended."""
+    if prove(proc):
+        os.killpg(proc.pid, sig)

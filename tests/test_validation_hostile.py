@@ -256,3 +256,25 @@ def test_a_new_validation_into_an_old_folder_leaves_nothing_of_the_old_verdict(c
     from study.validation import harness
     harness.clear_out(tmp_path / "out")
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["mine.txt"]
+
+
+def test_one_ctrl_c_ends_the_validation_at_once_with_its_report(c_fmus, tmp_path):
+    """6.10: one Ctrl-C waited silently for the running cases' timeouts. Now the running
+    cases are killed at once, the report is written with the rest not run, exit 130. (The
+    signal goes to the validate process alone, this test's own child.)"""
+    import signal
+    (tmp_path / "suite.yaml").write_text(SUITE)
+    (tmp_path / "map.yaml").write_text("parameters: {mode: 5}\n")
+    child = subprocess.Popen([sys.executable, str(ROOT / "orchestrate.py"), "validate", str(c_fmus["Hostile"]),
+                              "--map", str(tmp_path / "map.yaml"), "--suite", str(tmp_path / "suite.yaml"),
+                              "--out", str(tmp_path / "out"), "--keep-going"],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(12)  # the smoke case has timed out (8 s); the cases hang
+    t0 = time.perf_counter()
+    child.send_signal(signal.SIGINT)
+    out, err = child.communicate(timeout=60)
+    assert child.returncode == 130 and time.perf_counter() - t0 < 10, err
+    report = json.loads((tmp_path / "out" / "report.json").read_text())
+    assert report["interrupted"] and report["smoke"]["result"] == "fail"
+    assert [c["reason"] for c in report["cases"]] == ["interrupted (Ctrl-C)"] * 2
+    assert "; interrupted;" in out

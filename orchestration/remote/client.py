@@ -20,6 +20,7 @@ import math
 import os
 import shutil
 import socket
+import struct
 import sys
 import tempfile
 import time
@@ -48,12 +49,16 @@ class Host:
     """Where remote slaves' servers run: a sandbox layer ('none': a process of its own,
     not sandboxed), its limits and budget, and a folder for their logs (default: a
     temporary one each, removed when the slave closes). ``stats`` collects what each
-    remote slave measured, by component name, when it closes."""
+    remote slave measured, by component name, when it closes; ``server``: the command that
+    serves one FMU on the socket whose descriptor it is given last (wire.py), and ``readable``
+    more files it needs to read there (the FMU file always is)."""
     namespaces: str = "bwrap"
     limits: Limits = field(default_factory=Limits)
     budget: Budget = field(default_factory=Budget)
     folder: Path | None = None
     stats: dict = field(default_factory=dict)
+    server: list = field(default_factory=lambda: [sys.executable, "-m", "orchestration.remote.server"])
+    readable: list = field(default_factory=list)
 
 
 class RemoteFailure(fmi.FMIError):
@@ -207,12 +212,11 @@ class RemoteSlave:
     def _start(self) -> None:
         h = self.host
         limits = Limits(**{**h.limits.__dict__, "cpu_s": h.budget.cpu_s if h.budget.cpu_s else h.limits.cpu_s})
-        box = Sandbox(self.folder, limits, h.namespaces, readable=[self.path.resolve()])
+        box = Sandbox(self.folder, limits, h.namespaces, readable=[self.path.resolve(), *h.readable])
         self.layer, self.clamped = box.layer, box.clamped
         mine, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
         try:
-            self.running = box.start([sys.executable, "-m", "orchestration.remote.server", str(theirs.fileno())],
-                                     pass_fds=[theirs.fileno()])
+            self.running = box.start([*h.server, str(theirs.fileno())], pass_fds=[theirs.fileno()])
         finally:
             theirs.close()
         self.channel = wire.Channel(mine, slice_s=0.5)
@@ -223,6 +227,7 @@ class RemoteSlave:
             if time.perf_counter() > deadline:
                 raise TimeoutError(f"its process did not start within {h.budget.start_s:g} s")
         self._exchange("starting its process", b"", expect=wire.READY, wait=starting)
+        self.watch = Watch(self.watch.pid, h.budget)  # this project's start-up is not the FMU's time
 
     def _stop(self) -> None:
         """The server gone, whatever it was doing; what it measured kept in host.stats."""
@@ -284,13 +289,12 @@ class RemoteSlave:
                     self._logged(body)
                     continue
                 break
+            self.watch.end()
         except TimeoutError as e:
             raise self.broken(call, str(e), timed_out=True) from None
         except (EOFError, wire.WireError) as e:
             raise self.broken(call, f"the connection to its process broke ({e})" if isinstance(e, EOFError)
                               else f"its process sent a malformed message ({e})") from None
-        finally:
-            self.watch.end()
         if op == wire.FAILED:
             self._failed(call, body)
         if op != expect:
@@ -343,7 +347,9 @@ class RemoteSlave:
             at = wire.STEPPED_HEAD.size
             for p in ports:
                 at = p.take(body, at)
-        except (wire.WireError, ValueError) as e:
+            if at != len(body):
+                raise wire.WireError(f"{len(body) - at} bytes more than the values asked for")
+        except (wire.WireError, ValueError, struct.error) as e:
             raise self.broken(call, f"its process sent malformed values ({e})") from None
         return body
 

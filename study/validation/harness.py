@@ -219,12 +219,13 @@ def validate(fmu: Path | str, map_path: Path | str | None = None, suite_path: Pa
               "suite": str(suite.file), "sample_period_s": sp, "sandbox": chosen, "protected": chosen == "bwrap",
               "static_checks": [asdict(f) for f in findings], "static_checks_passed": all(f.ok for f in findings),
               "vehicles": suite.vehicles, "condition_26": condition_26(spec, suite), "interrupted": False}
+    report["smoke"] = None
     try:
-        report["smoke"], results = _run_all(runner, suite, out, max(1, jobs or 2), keep_going, log)
+        results = _run_all(runner, suite, out, max(1, jobs or 2), keep_going, log, report)
     except KeyboardInterrupt:
         runner.stop()
         report["interrupted"] = True
-        report["smoke"], results = None, [_not_run(c, "interrupted (Ctrl-C)") for c in suite.cases]
+        results = [_not_run(c, "interrupted (Ctrl-C)") for c in suite.cases]
     report["cases"] = results
     report["verdict"] = verdict(report)
     report["passed"] = report["verdict"] == PASS
@@ -243,9 +244,9 @@ def verdict(report: dict) -> str:
     return PASS
 
 
-def _run_all(runner: Cases, suite: Any, out: Path, jobs: int, keep_going: bool, log: Callable) -> tuple[dict, list]:
-    """The smoke case, then every case twice (determinism): after a case that timed out,
-    the cases not started yet are not run (unless ``keep_going``)."""
+def _run_all(runner: Cases, suite: Any, out: Path, jobs: int, keep_going: bool, log: Callable, report: dict) -> list:
+    """The smoke case (into report["smoke"]), then every case twice (determinism): after a
+    case that timed out, the cases not started yet are not run (unless ``keep_going``)."""
     first_case = suite.cases[0]
     smoke_case = replace(first_case, timeout_s=min(first_case.timeout_s, SMOKE_BUDGET_S))
     smoke_run = runner.run(smoke_case, out / "smoke", stop_time=_start_time(first_case) + SMOKE_S)
@@ -253,13 +254,14 @@ def _run_all(runner: Cases, suite: Any, out: Path, jobs: int, keep_going: bool, 
              "result": PASS if smoke_run.reason is None and smoke_run.verdict_blocked is None else
              (NOT_JUDGED if smoke_run.verdict_blocked else FAIL),
              "reason": smoke_run.verdict_blocked or smoke_run.reason}
+    report["smoke"] = smoke
     log(f"{smoke['result'].upper():<10} smoke ({first_case.name}, its first {SMOKE_S:g} s)"
         + (f": {smoke['reason']}" if smoke["reason"] else ""))
     if smoke_run.timed_out and not keep_going:
         why = "not run: the smoke case timed out (--keep-going runs every case)"
         for c in suite.cases:
             log(f"{NOT_RUN.upper():<10} {c.name}: {why}")
-        return smoke, [_not_run(c, why) for c in suite.cases]
+        return [_not_run(c, why) for c in suite.cases]
     stop = threading.Event()
     stopped_by: list[str] = []
 
@@ -292,7 +294,7 @@ def _run_all(runner: Cases, suite: Any, out: Path, jobs: int, keep_going: bool, 
                                   f"its second run (determinism) was {skipped}"))
         res = results[-1]
         log(f"{res['result'].upper():<10} {case.name}" + (f": {res['reason']}" if res["reason"] else ""))
-    return smoke, results
+    return results
 
 
 def _start_time(case: Case) -> float:
