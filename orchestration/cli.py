@@ -127,8 +127,12 @@ def cmd_run(cli, argv):
     with scenario:
         out = Path(args.out or default_folder(resolved.name))
         if args.isolate:
-            from .sandbox import layer
-            layer("bwrap")  # refused here, in one line, where bubblewrap cannot sandbox
+            from .sandbox import SandboxUnavailable, layer
+            try:
+                layer("bwrap")  # refused here, in one line, where bubblewrap cannot sandbox
+            except SandboxUnavailable as e:
+                raise SandboxUnavailable(f"--isolate: {e}; install bubblewrap (apt-get install bubblewrap), or run "
+                                         f"without --isolate to load the FMUs into this process") from None
             resolved.runs_in = {c: "sandbox" for c in resolved.fmus}
         return execute(resolved, out, args)
 

@@ -110,20 +110,25 @@ def test_a_layer_that_cannot_be_made_is_refused_never_run_with_less(tmp_path, pa
         assert got[ns].startswith(words), got[ns]
 
 
-def test_validate_refuses_without_bubblewrap_naming_it_and_the_way_around(tmp_path):
-    """Issue 26, 1: validate on a machine where bwrap cannot sandbox: exit 2, one line naming
-    bubblewrap and --no-sandbox, nothing run. In a PID namespace of the test's own."""
+@pytest.mark.parametrize("command, way_around", [
+    (["validate", str(ROOT / "build" / "fmus" / "TDCController.fmu")], "--no-sandbox"),
+    ([str(ROOT / "scenarios" / "paper" / "helix_lambda0.01.yaml"), "--isolate"], "run without --isolate"),
+])
+def test_validate_and_isolate_refuse_without_bubblewrap_naming_it_and_the_way_around(fmus, tmp_path, command,
+                                                                                   way_around):
+    """Issue 26, 1: validate, or a run with --isolate, on a machine where bwrap cannot
+    sandbox: exit 2, one line naming bubblewrap and the way to run without it, nothing run.
+    In a PID namespace of the test's own, bwrap hidden from the PATH."""
     bin_dir = tmp_path / "bin"
     bin_dir.mkdir()
-    proc = confined.popen([sys.executable, str(ROOT / "orchestrate.py"), "validate",
-                           str(ROOT / "build" / "fmus" / "TDCController.fmu"), "--out", str(tmp_path / "out")],
+    proc = confined.popen([sys.executable, str(ROOT / "orchestrate.py"), *command, "--out", str(tmp_path / "out")],
                           cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                           env={**os.environ, "PATH": str(bin_dir)})
     out, err = proc.communicate(timeout=300)
     assert proc.returncode == 2, err
     lines = [line for line in err.splitlines() if line.strip()]
-    assert len(lines) == 1 and "bubblewrap" in lines[0] and "--no-sandbox" in lines[0], err
-    assert not (tmp_path / "out" / "report.json").exists()
+    assert len(lines) == 1 and "bubblewrap" in lines[0] and way_around in lines[0], err
+    assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
 
 
 def test_files_outside_the_sandbox_are_read_only_or_not_there(tmp_path):
