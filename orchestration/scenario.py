@@ -498,17 +498,16 @@ def declares_sampled(path):
 
 def direct_inputs(md):
     """{output: [the inputs it depends on directly]} from ModelStructure (FMI 2 Outputs, FMI 3
-    Output); an output without 'dependencies' depends on every input (the standard's rule);
-    a dependency of kind 'fixed' or 'constant' is on start values only, not direct."""
+    Output). FMI 2.0.4 section 2.2.8 (fmi2VariableDependency.xsd; FMI 3.0's fmi3Unknown
+    alike): an output without a 'dependencies' attribute depends on every known, one with an
+    empty list on none; every listed input is a direct dependency. 'dependenciesKind' says only how (dependent: no
+    particular structure; constant, fixed, tunable, discrete: a factor c * u, p * u or d * u
+    whose factor is known at the named time), never whether: an output of any kind follows
+    its input at the same communication point."""
     inputs = [v.name for v in md.modelVariables if v.causality == "input"]
     out = {}
     for u in md.outputs:
-        if u.dependencies is None:
-            deps = inputs
-        else:
-            kinds = u.dependenciesKind or ["dependent"] * len(u.dependencies)
-            deps = [d.name for d, kind in zip(u.dependencies, kinds)
-                    if d.causality == "input" and kind not in ("fixed", "constant")]
+        deps = inputs if u.dependencies is None else [d.name for d in u.dependencies if d.causality == "input"]
         if deps:
             out[u.variable.name] = deps
     return out

@@ -443,3 +443,53 @@ def test_the_test_fmus_are_clean_under_address_and_undefined_behaviour_sanitizer
                          env=env, cwd=Path(__file__).parent.parent, timeout=300)
     assert out.returncode == 0 and "ran 8" in out.stdout, out.stderr[-3000:]
     assert "AddressSanitizer" not in out.stderr and "runtime error" not in out.stderr, out.stderr[-3000:]
+
+
+KINDS = ["dependent", "constant", "fixed", "tunable", "discrete"]
+
+
+def _with_kind(path, kind, folder):
+    """A copy of a test FMU whose every output dependency is of ``kind``."""
+    import zipfile
+    out = folder / f"{path.stem}_{kind}.fmu"
+    with zipfile.ZipFile(path) as src, zipfile.ZipFile(out, "w") as dst:
+        for item in src.infolist():
+            data = src.read(item)
+            if item.filename == "modelDescription.xml":
+                data = data.replace(b'dependenciesKind="dependent"', f'dependenciesKind="{kind}"'.encode())
+                assert f'dependenciesKind="{kind}"'.encode() in data
+            dst.writestr(item, data)
+    return out
+
+
+@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("model, inp, outp", [("Feedthrough", "real_in", "real_out"),
+                                              ("Feedthrough3", "float64_in", "float64_out")])
+def test_every_dependencies_kind_is_direct_feedthrough(c_fmus, tmp_path, kind, model, inp, outp):
+    """Issue 23: an output dependency of kind 'constant' or 'fixed' was read as "on start
+    values only", and such an output was recorded one step behind its input (1.0, the
+    Dahlquist state of t = 0, at t = 0.1). FMI 2.0.4 section 2.2.8: every listed dependency is
+    direct, its kind says only how. Under every kind, in both listing orders, the
+    feedthrough's output at t_k is the Dahlquist state x(t_k) = 0.9^k (forward Euler, k = 1,
+    h = 0.1: exact binary products, as the FMU computes them)."""
+    fmu = _with_kind(c_fmus[model], kind, tmp_path)
+    expected = [1.0]
+    for _ in range(10):
+        expected.append(expected[-1] + 0.1 * (-1.0 * expected[-1]))
+    for order in ("d, ft", "ft, d"):
+        comps = {"d": f"  d: {{fmu: {c_fmus['Dahlquist']}}}", "ft": f"  ft: {{fmu: {fmu}}}"}
+        listed = "\n".join(comps[c.strip()] for c in order.split(","))
+        rows = run(tmp_path, f"step: 0.1\nstop_time: 1.0\ncomponents:\n{listed}\n"
+                             f"connections: [d.x -> ft.{inp}]\nrecord: [d.x, ft.{outp}]\n")
+        assert list(rows[f"ft.{outp}"]) == expected == list(rows["d.x"]), (kind, order)
+
+
+@pytest.mark.parametrize("kind", ["constant", "fixed"])
+def test_a_feedthrough_of_any_kind_follows_its_input_file_at_each_tick(c_fmus, tmp_path, kind):
+    """Issue 23: fed from an input file with a slope of 2, a 'constant' feedthrough lagged the
+    interpolated input by one step (0.2). Now its output at each tick is the input there."""
+    fmu = _with_kind(c_fmus["Feedthrough"], kind, tmp_path)
+    (tmp_path / "in.csv").write_text("time,real_in\n0,0\n1,2\n")
+    rows = run(tmp_path, f"step: 0.1\nstop_time: 1.0\ncomponents:\n  ft: {{fmu: {fmu}, input_file: in.csv}}\n"
+                         f"record: [ft.real_out]\n")
+    assert np.allclose(rows["ft.real_out"], 2 * rows["time"], rtol=0, atol=1e-12)
