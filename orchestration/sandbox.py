@@ -267,12 +267,18 @@ def _limit(limits: Limits, cpu: float | None, cgroup: PidsCgroup | None) -> Call
     return apply
 
 
+NEVER_WHOLE = ("/", "/tmp", "/var", "/var/tmp", "/run", "/home", "/root", "/mnt", "/media", "/srv")
+
+
 def _python_paths() -> list[Path]:
-    """What a Python process of this installation reads: its prefixes and its import path."""
+    """What a Python process of this installation reads: its prefixes and its import path,
+    but never a whole host folder of other files (a script run from /tmp puts /tmp first on
+    the import path: bound, it would hide the private /tmp and show the host's)."""
     paths = [sys.prefix, sys.base_prefix, sys.exec_prefix, sys.base_exec_prefix,
              os.path.dirname(sys.executable), os.path.dirname(os.path.realpath(sys.executable)),
              *[p for p in sys.path if p and os.path.isabs(p)], str(PROJECT)]
-    return [Path(p) for p in dict.fromkeys(paths) if os.path.isdir(p)]
+    return [Path(p) for p in dict.fromkeys(paths)
+            if os.path.isdir(p) and os.path.realpath(p) not in NEVER_WHOLE]
 
 
 SYSTEM = ("/usr", "/bin", "/sbin", "/lib", "/lib32", "/lib64", "/libx32", "/etc", "/opt")

@@ -382,3 +382,20 @@ def test_no_pids_group_is_left_behind(tmp_path):
     _run(tmp_path, "bwrap", "import time; time.sleep(30)", timeout=0.5)
     _run(tmp_path, "none", "import os; os.fork() or __import__('time').sleep(30)", timeout=0.5)
     assert sorted(root.glob("tdc-cosim-*")) == []
+
+
+def test_a_master_run_from_a_script_in_tmp_still_gets_a_private_tmp(tmp_path):
+    """Seen while measuring: a master started as `python /tmp/x.py` has /tmp first on its
+    import path; binding that read-only hid the sandbox's private /tmp ('No usable temporary
+    directory'). A whole host folder such as /tmp is never bound."""
+    import tempfile
+    with tempfile.NamedTemporaryFile("w", suffix=".py", dir="/tmp", delete=False) as f:
+        f.write(f"import sys\nsys.path.insert(1, {str(ROOT)!r})\nfrom orchestration.sandbox import Sandbox\n"
+                f"o = Sandbox({str(tmp_path / 'box')!r}, namespaces='bwrap').run([sys.executable, '-c', "
+                f"\"open('/tmp/x', 'w').write('ok'); print(open('/tmp/x').read())\"], timeout=30)\n"
+                f"print(o.returncode, open({str(tmp_path / 'box' / 'stdout.log')!r}).read().strip())\n")
+    try:
+        done = subprocess.run([sys.executable, f.name], capture_output=True, text=True, timeout=60)
+    finally:
+        os.unlink(f.name)
+    assert done.stdout.split() == ["0", "ok"], done.stdout + done.stderr
