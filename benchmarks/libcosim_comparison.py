@@ -20,7 +20,8 @@ sys.path.insert(0, str(ROOT))
 
 from orchestration import libcosim, ssp  # noqa: E402
 from orchestration.run import simulate  # noqa: E402
-from orchestration.scenario import load, resolve  # noqa: E402
+from orchestration.resolve import resolve  # noqa: E402
+from orchestration.scenario import load  # noqa: E402
 
 SCENARIO = ROOT / "scenarios" / "paper" / "helix_lambda0.01.yaml"
 ETA = [("plant", f"eta[{i}]") for i in range(1, 7)]

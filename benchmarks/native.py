@@ -35,7 +35,8 @@ from fmus import build  # noqa: E402
 from fmus.native import build as native  # noqa: E402
 from orchestration import libcosim, ssp  # noqa: E402
 from orchestration.run import simulate  # noqa: E402
-from orchestration.scenario import load, resolve  # noqa: E402
+from orchestration.resolve import resolve  # noqa: E402
+from orchestration.scenario import load  # noqa: E402
 
 SCENARIO = ROOT / "scenarios" / "paper" / "helix_lambda0.01.yaml"
 ETA = [("plant", f"eta[{i}]") for i in range(1, 7)]
@@ -50,7 +51,7 @@ def stepping(repeat):
     for _ in range(repeat):
         ex = build_execution(r)
         ex.add_observer(TimeSeries(r.record))
-        ex.initialize(r.values)
+        ex.initialize()
         t0 = time.perf_counter()
         ex.run()
         times.append(time.perf_counter() - t0)

@@ -42,7 +42,8 @@ from orchestration import fmi, libcosim, ssp  # noqa: E402
 from orchestration.metrics import compute  # noqa: E402
 from orchestration.observer import TimeSeries  # noqa: E402
 from orchestration.run import build_execution  # noqa: E402
-from orchestration.scenario import load, resolve  # noqa: E402
+from orchestration.resolve import resolve  # noqa: E402
+from orchestration.scenario import load  # noqa: E402
 
 PAPER = ROOT / "scenarios" / "paper"
 BASE = PAPER / "helix_lambda0.01.yaml"
@@ -68,13 +69,14 @@ def master(sets, native_fmus=False, remote=()):
     def once():
         with fmu_map(native_fmus):
             r = resolve(load(BASE, list(sets)))
-        r.runs_in.update({c: "sandbox" for c in remote})
+        for c in remote:
+            r.components[c].runs_in = "sandbox"
         t0 = time.perf_counter()
         ex = build_execution(r)
         series = TimeSeries(r.record)
         ex.add_observer(series)
         try:
-            ex.initialize(r.values)
+            ex.initialize()
             t1 = time.perf_counter()
             ex.run()
             t2 = time.perf_counter()
@@ -140,7 +142,7 @@ def c_parameters():
         md = read_model_description(str(build.fmu_path(name)))
         start.update({v.name: v.start for v in md.modelVariables if v.start is not None})
     r = resolve(load(BASE))
-    given = {**r.values["plant"], **r.values["controller"]}
+    given = {**r.components["plant"].values, **r.components["controller"].values}
     vec = lambda n, k: [given.get(f"{n}[{i}]", start.get(f"{n}[{i}]")) for i in range(1, k + 1)]  # noqa: E731
     groups = [[start["m"]], vec("I", 3), vec("r_g", 3), vec("r_b", 3), [start["W"]], [start["B"]],
               vec("added_mass", 6), vec("D_lin", 6), vec("D_quad", 6), [given.get("h", start["h"])],
@@ -187,7 +189,7 @@ def scenario_run(path, sets=()):
         r = resolve(load(path, list(sets)))
         ex = build_execution(r)
         try:
-            ex.initialize(r.values)
+            ex.initialize()
             t0 = time.perf_counter()
             ex.run()
             wall = time.perf_counter() - t0
@@ -233,7 +235,7 @@ def breakdown(stop):
     ex = build_execution(r)
     series = TimeSeries(r.record)
     ex.add_observer(series)
-    ex.initialize(r.values)
+    ex.initialize()
     phases["loading and initializing the 4 FMUs"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     ex.run()
@@ -251,7 +253,7 @@ def breakdown(stop):
         phases["plotting: what the summary figure adds to a run's wall time"] = min(walls["summary"]) - min(walls["none"])
     ex = build_execution(r)
     ex.add_observer(TimeSeries(r.record))
-    ex.initialize(r.values)
+    ex.initialize()
     prof = cProfile.Profile()
     prof.enable()
     ex.run()

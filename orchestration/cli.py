@@ -67,10 +67,11 @@ class Cli:
                             extra_help="".join(f"  {name:<14}  {h}\n" for name, (_, _, h) in self.extra.items()))
 
     def load(self, path, overrides=(), outside_sources=False):
-        """A scenario (YAML, or an SSP archive), prepared, resolved: (Scenario, Resolved);
+        """A scenario (YAML, or an SSP archive), prepared, resolved: (Scenario, SystemStructure);
         ``outside_sources``: an SSP may name files outside itself."""
         from . import ssp
-        from .scenario import load, resolve
+        from .scenario import load
+        from .resolve import resolve
         scenario = ssp.load(path, overrides, outside_sources) if Path(path).suffix in (".ssp", ".ssd") \
             else load(path, overrides)
         try:
@@ -133,7 +134,8 @@ def cmd_run(cli, argv):
             except SandboxUnavailable as e:
                 raise SandboxUnavailable(f"--isolate: {e}; install bubblewrap (apt-get install bubblewrap), or run "
                                          f"without --isolate to load the FMUs into this process") from None
-            resolved.runs_in = {c: "sandbox" for c in resolved.fmus}
+            for c in resolved.components.values():
+                c.runs_in = "sandbox"
         return execute(resolved, out, args)
 
 
@@ -145,9 +147,7 @@ def execute(resolved, out, args):
             print(f"warning: component '{slave.name}': {message.strip()}", file=sys.stderr)
 
     progress = None if args.quiet or not sys.stderr.isatty() else Progress(resolved.n_steps, resolved.name)
-    from .scenario import interface_element
-    tool = [c for c, md in resolved.model_descriptions.items()
-            if interface_element(md, resolved.interfaces[c]).needsExecutionTool]
+    tool = [c.name for c in resolved.components.values() if c.interface_element.needsExecutionTool]
     if tool and not args.quiet:
         print(f"note: {', '.join(tool)} declare needsExecutionTool (pythonfmu FMUs need a Python runtime); "
               f"it is present here", file=sys.stderr)
@@ -193,7 +193,7 @@ def summary(resolved, result):
 
 def cmd_describe(cli, argv):
     from .describe import markdown
-    from .scenario import missing
+    from .yamlio import missing
     if not argv or argv[0] in ("-h", "--help"):
         print("usage: orchestrate.py describe FMU ...")
         return 0 if argv else 2
@@ -214,7 +214,7 @@ def parallel_options(p):
 def scenario_paths(items):
     """Scenario files, and the runnable scenarios of folders (campaign.scenario_files)."""
     from .campaign import scenario_files
-    from .scenario import missing
+    from .yamlio import missing
     paths = []
     for item in items:
         if not missing(item) and Path(item).is_dir():

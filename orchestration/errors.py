@@ -12,5 +12,10 @@ class BadInput(ValueError):
     exit_code = 2
 
 
+class ScenarioError(BadInput):
+    """A file the user gave (a scenario, a campaign, a map, ...) is wrong: the message names
+    the file, the line where it is known, the key, and what was expected."""
+
+
 class RunFailure(RuntimeError):
     exit_code = 1

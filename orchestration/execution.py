@@ -24,8 +24,9 @@ class Component:
     it for one whose outputs are its sample of t. The algorithm says which, once, through
     ``record_after_step``."""
 
-    def __init__(self, name, slave, step_multiple=1, sampled=False, feedthrough=False, stops=None):
+    def __init__(self, name, slave, step_multiple=1, sampled=False, feedthrough=False, stops=None, values=None):
         self.name, self.slave, self.step_multiple = name, slave, step_multiple
+        self.values = dict(values or {})  # parameters and start values, set before exitInitializationMode
         self.stops = stops if stops is not None else []  # (component, time): FMUs that asked to stop
         self.sampled = sampled          # its outputs after doStep(t, H) are its sample of t
         self.feedthrough = feedthrough  # some output it gives depends directly on an input
@@ -140,8 +141,8 @@ class Execution:
     def time(self, k):
         return self.start_time + k * self.step
 
-    def add_component(self, name, slave, step_multiple=1, sampled=False, feedthrough=False):
-        c = Component(name, slave, step_multiple, sampled, feedthrough, self.stops)
+    def add_component(self, name, slave, step_multiple=1, sampled=False, feedthrough=False, values=None):
+        c = Component(name, slave, step_multiple, sampled, feedthrough, self.stops, values)
         self.components[name] = c
         return c
 
@@ -151,16 +152,18 @@ class Execution:
     def add_observer(self, observer):
         self.observers.append(observer)
 
-    def initialize(self, values):
-        """Parameters and start values before exitInitializationMode; then the initial
-        outputs propagated along the connections in the algorithm's order."""
+    def initialize(self, values=None):
+        """Parameters and start values (each component's, or ``values`` {component: {...}})
+        before exitInitializationMode; then the initial outputs propagated along the
+        connections in the algorithm's order."""
         stop = self.time(self.n_steps)
         for c in self.components.values():
+            given = c.values if values is None else values.get(c.name) or {}
             c.slave.instantiate()
-            c.slave.configure(values.get(c.name) or {})
+            c.slave.configure(given)
             c.slave.enter_initialization(self.start_time, stop)
-            if values.get(c.name):
-                c.slave.set_values(values[c.name])
+            if given:
+                c.slave.set_values(given)
         for c in self.components.values():
             c.slave.exit_initialization()
             c.open_ports()

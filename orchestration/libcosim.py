@@ -52,12 +52,12 @@ def run_local_slaves(resolved, signals):
     quiet()
     ex = CosimExecution.from_step_size(round(resolved.step * 1e9))
     index, refs = {}, {}
-    for name, fmu in resolved.fmus.items():
-        index[name] = ex.add_local_slave(CosimLocalSlave(fmu_path=str(fmu), instance_name=name))
+    for name, spec in resolved.components.items():
+        index[name] = ex.add_local_slave(CosimLocalSlave(fmu_path=str(spec.fmu), instance_name=name))
         refs[name] = {v.name.decode(): v.reference for v in ex.slave_variables(index[name])}
-    for name, values in resolved.values.items():
-        types = {v.name: v.type for v in resolved.model_descriptions[name].modelVariables}
-        for var, value in values.items():
+    for name, spec in resolved.components.items():
+        types = {v.name: v.type for v in spec.model_description.modelVariables}
+        for var, value in spec.values.items():
             if types[var] in ("Real", "Float64"):
                 ex.real_initial_value(index[name], refs[name][var], float(value))
             else:

@@ -4,12 +4,15 @@
     series, error = simulate(resolved)  # the same without writing anything
     series, error, stopped = step_through(resolved, loader=fmi.Reuse().load)  # and why it ended early
 """
+from __future__ import annotations
+
 import math
 import signal
 import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Callable
 
 from . import fmi, remote
 from .algorithm import ALGORITHMS
@@ -18,6 +21,7 @@ from .metrics import compute
 from .observer import TimeSeries
 from .plots import Painter
 from .runfolder import RunFolder
+from .structure import SystemStructure
 
 
 @dataclass
@@ -38,31 +42,30 @@ def hosts_for(hosts=None):
     return {"sandbox": remote.Host(namespaces="bwrap"), "process": remote.Host(namespaces="none"), **(hosts or {})}
 
 
-def build_execution(resolved, on_log=None, loader=None, hosts=None):
+def build_execution(structure: SystemStructure, on_log: Callable | None = None, loader: Callable | None = None,
+                    hosts: dict | None = None) -> Execution:
     """``loader``: fmi.load's signature, for the components that run in the master's process
     (fmi.Reuse().load keeps the FMUs loaded between runs); ``hosts``: remote.Host by
     ``runs_in`` for the others (hosts_for)."""
     loaders = {"master": loader or fmi.load}
-    algorithm = ALGORITHMS[resolved.algorithm](resolved.order)
-    ex = Execution(resolved.start_time, resolved.step, resolved.n_steps, algorithm)
+    algorithm = ALGORITHMS[structure.algorithm](structure.order)
+    ex = Execution(structure.start_time, structure.step, structure.n_steps, algorithm)
     try:
-        for cname, path in resolved.fmus.items():
-            where = resolved.runs_in.get(cname, "master")
-            if where not in loaders:
+        for c in structure.components.values():
+            if c.runs_in not in loaders:
                 hosts = hosts_for(hosts)
-                loaders[where] = remote.loader(hosts[where])
-            slave = loaders[where](path, cname, on_log, resolved.interfaces[cname], resolved.solvers[cname],
-                                   resolved.shapes[cname], resolved.model_descriptions[cname])
-            ex.add_component(cname, slave, resolved.step_multiples[cname],
-                             resolved.sampled[cname], bool(resolved.feedthrough[cname]))
+                loaders[c.runs_in] = remote.loader(hosts[c.runs_in])
+            slave = loaders[c.runs_in](c.fmu, c.name, on_log, c.interface, c.solver, c.shapes, c.model_description)
+            ex.add_component(c.name, slave, c.step_multiple, c.sampled, bool(c.feedthrough), c.values)
     except Exception:
         ex.close()
         raise
-    for c in resolved.connections:
-        ex.connect(c.src, c.src_var, c.dst, c.dst_var, c.factor, c.offset)
-    for cname, (names, rows) in resolved.input_tables.items():
-        ex.components[cname].take_inputs_from(names, rows)
-    for cname, var in resolved.record:  # observed outputs join the components' read buffers
+    for conn in structure.connections:
+        ex.connect(conn.src, conn.src_var, conn.dst, conn.dst_var, conn.factor, conn.offset)
+    for c in structure.components.values():
+        if c.input_table is not None:
+            ex.components[c.name].take_inputs_from(*c.input_table)
+    for cname, var in structure.record:  # observed outputs join the components' read buffers
         comp = ex.components[cname]
         if var not in comp.input_names:
             comp.need_output(var)
@@ -109,7 +112,7 @@ def step_through(resolved, progress=None, on_log=None, interrupt=None, loader=No
         interrupt.stops = ex.stops
     error = stopped = None
     try:
-        ex.initialize(resolved.values)
+        ex.initialize()
         last = ex.run(progress)
         signal_after_the_end = ex.stops and ex.stops[0][0] is None and last == ex.n_steps
         if ex.stops and not signal_after_the_end:  # a signal once every step is done ends nothing

@@ -221,9 +221,9 @@ def resolved_yaml(resolved, wall_time):
     versions = {"python": platform.python_version(), "fmpy": fmpy.__version__, "numpy": np.__version__}
     data["provenance"] = {
         "scenario_file": resolved.file,
-        "fmus": {c: {"path": str(p), "sha256": sha256(p), "guid": resolved.model_descriptions[c].guid,
-                     "generation_tool": resolved.model_descriptions[c].generationTool}
-                 for c, p in resolved.fmus.items()},
+        "fmus": {c.name: {"path": str(c.fmu), "sha256": sha256(c.fmu), "guid": c.model_description.guid,
+                          "generation_tool": c.model_description.generationTool}
+                 for c in resolved.components.values()},
         "versions": versions,
         "seed": resolved.seed,
         "wall_time_s": wall_time,

@@ -52,7 +52,8 @@ def export(resolved, path):
                                                     "description": str(resolved.data.get("description", ""))})
     elements = ET.SubElement(system, q("ssd:Elements"))
     sources, used = {}, set()
-    for cname, fmu in resolved.fmus.items():
+    for spec in resolved.components.values():
+        cname, fmu = spec.name, spec.fmu
         name = fmu.name
         while name in used and sources.get(fmu) is None:  # two different FMU files with one name
             name = f"{cname}_{name}"
@@ -61,12 +62,12 @@ def export(resolved, path):
         comp = ET.SubElement(elements, q("ssd:Component"), {"name": cname, "source": sources[fmu],
                                                              "type": "application/x-fmu-sharedlibrary"})
         connectors = ET.SubElement(comp, q("ssd:Connectors"))
-        md = resolved.model_descriptions[cname]
+        md = spec.model_description
         for v in md.modelVariables:
             if v.causality in ("input", "output", "parameter") and v.type in SSV_TYPES:
                 c = ET.SubElement(connectors, q("ssd:Connector"), {"name": v.name, "kind": v.causality})
                 ET.SubElement(c, q(f"ssc:{SSV_TYPES[v.type]}"))
-        values = resolved.values.get(cname) or {}
+        values = spec.values
         if values:
             pset = ET.SubElement(ET.SubElement(ET.SubElement(comp, q("ssd:ParameterBindings")),
                                                q("ssd:ParameterBinding")), q("ssd:ParameterValues"))
@@ -78,9 +79,9 @@ def export(resolved, path):
                 text = _num(value) if typ == "Real" else (str(value).lower() if typ == "Boolean" else str(value))
                 ET.SubElement(ET.SubElement(params, q("ssv:Parameter"), {"name": vname}), q(f"ssv:{typ}"),
                               {"value": text})
-        if resolved.step_multiples[cname] != 1:
+        if spec.step_multiple != 1:
             ann = ET.SubElement(ET.SubElement(comp, q("ssd:Annotations")), q("ssc:Annotation"), {"type": OSP})
-            ET.SubElement(ann, q("osp:StepSizeHint"), {"value": _num(resolved.step * resolved.step_multiples[cname])})
+            ET.SubElement(ann, q("osp:StepSizeHint"), {"value": _num(resolved.step * spec.step_multiple)})
     conns = ET.SubElement(system, q("ssd:Connections"))
     for c in resolved.connections:
         e = ET.SubElement(conns, q("ssd:Connection"), {"startElement": c.src, "startConnector": c.src_var,
@@ -137,7 +138,7 @@ def _parameter_set(pset, where):
 def load(path, overrides=(), outside_sources=False):
     """An SSP archive (or an unpacked SystemStructure.ssd) as a scenario; an archive's
     FMUs are unpacked into the scenario's ``workdir`` (removed by its ``close()``)."""
-    from .scenario import Scenario, Source, check_schema, apply_set
+    from .scenario import Scenario, Source, apply_set, check_schema
     path = Path(path).resolve()
     workdir = None
     try:
@@ -224,7 +225,7 @@ def _bindings(comp, ssd, where, outside):
 
 def _xml(path, what, place=""):
     """The root element of an XML file of the archive, or an SSPError saying what is wrong."""
-    from .scenario import missing
+    from .yamlio import missing
     if missing(path):
         raise SSPError(f"{what}: not found{' ' + place if place else ''}")
     if not Path(path).is_file():  # a FIFO would hang the parser, a link to /dev/zero grow it

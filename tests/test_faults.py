@@ -130,7 +130,8 @@ def test_a_signal_after_the_last_step_leaves_the_run_complete(fmus, tmp_path, at
     in a campaign: the run was whole, but called interrupted): the run is complete, its
     folder too; sent half way, the run ends there, marked interrupted."""
     from orchestration.run import run
-    from orchestration.scenario import load, resolve
+    from orchestration.scenario import load
+    from orchestration.resolve import resolve
     resolved = resolve(load(HELIX, ["stop_time=0.5"]))
     n = 50
 

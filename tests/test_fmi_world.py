@@ -152,7 +152,8 @@ def test_integers_into_reals_and_strings_along_connections(c_fmus, tmp_path):
     """Counter.counter (Integer) into a Real input, converted by value; into an Integer input
     as it is; a String output into a String input."""
     from orchestration.run import build_execution
-    from orchestration.scenario import load, resolve
+    from orchestration.scenario import load
+    from orchestration.resolve import resolve
     text = f"""step: 0.5
 stop_time: 3.0
 components:
@@ -171,7 +172,7 @@ record: [n.counter, a.real_out, a.int_out]
     r = resolve(load(scenario(tmp_path, text)))
     ex = build_execution(r)
     try:
-        ex.initialize(r.values)
+        ex.initialize()
         ex.run()
         port, j = ex.components["b"].inputs.where["string_in"]
         assert port.values[j] == "from a"  # set on b through fmi2SetString, read back from a's output

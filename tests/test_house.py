@@ -10,7 +10,8 @@ import pytest
 
 from orchestration.run import build_execution, run
 from orchestration.runfolder import RunFolder
-from orchestration.scenario import load, resolve
+from orchestration.scenario import load
+from orchestration.resolve import resolve
 from study import cli
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -28,10 +29,10 @@ def test_the_generic_master_imports_nothing_of_the_study_or_the_maths():
 def test_the_step_sets_the_sample_period(fmus):
     """lambda once: --set step=0.1 on the lambda = 0.01 s scenario reaches the controller."""
     r = resolve(load(PAPER / "helix_lambda0.01.yaml", ["step=0.1", "stop_time=1.0"]))
-    assert r.values["controller"]["sample_period"] == 0.1 and "sample_period" not in r.values["plant"]
+    assert r.components["controller"].values["sample_period"] == 0.1 and "sample_period" not in r.components["plant"].values
     r = resolve(load(PAPER / "helix_lambda0.01.yaml", ["stop_time=1.0", "reference.step_multiple=10"]))
-    assert r.values["reference"].get("sample_period") is None  # the helix has no period parameter
-    assert r.values["controller"]["sample_period"] == 0.01
+    assert r.components["reference"].values.get("sample_period") is None  # the helix has no period parameter
+    assert r.components["controller"].values["sample_period"] == 0.01
 
 
 def test_a_step_change_runs_as_the_larger_lambda(fmus, tmp_path):
@@ -87,7 +88,7 @@ def test_an_observer_plugs_in_through_step_complete(fmus):
     obs = LastValue(("plant", "eta[1]"))
     ex.add_observer(obs)
     try:
-        ex.initialize(resolved.values)
+        ex.initialize()
         ex.run()
     finally:
         ex.close()

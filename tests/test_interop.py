@@ -16,7 +16,8 @@ from fmpy.util import read_csv
 from orchestration import libcosim, ssp
 from study import cli
 from orchestration.run import simulate
-from orchestration.scenario import load, resolve
+from orchestration.scenario import load
+from orchestration.resolve import resolve
 
 ROOT = Path(__file__).resolve().parent.parent
 PAPER = ROOT / "scenarios" / "paper"
@@ -88,10 +89,10 @@ def test_exported_ssp_has_the_structure_other_tools_read(fmus, tmp_path):
         root = ET.fromstring(z.read("SystemStructure.ssd"))
     assert "SystemStructure.ssd" in names
     assert sorted(n for n in names if n.startswith("resources/")) == sorted(
-        f"resources/{p.name}" for p in r.fmus.values())
+        f"resources/{c.fmu.name}" for c in r.components.values())
     q = ssp.q
     comps = root.findall(f"{q('ssd:System')}/{q('ssd:Elements')}/{q('ssd:Component')}")
-    assert sorted(c.get("name") for c in comps) == sorted(r.fmus)
+    assert sorted(c.get("name") for c in comps) == sorted(r.components)
     plant = next(c for c in comps if c.get("name") == "plant")
     kinds = {c.get("name"): c.get("kind") for c in plant.find(q("ssd:Connectors"))}
     assert kinds["tau[1]"] == "input" and kinds["eta[1]"] == "output" and kinds["m"] == "parameter"
@@ -260,12 +261,12 @@ connections:
     state = [f"plant.{n}[{i}]" for n in ("eta", "nu") for i in range(1, 7)]
     python_final = np.array([series.column(s)[-1] for s in state])
     plan = []
-    for name, path in r.fmus.items():
-        md = r.model_descriptions[name]
-        plan.append(f"load {name} {folders[Path(path).stem]} {md.coSimulation.modelIdentifier} {md.guid}")
-    vr = {n: {v.name: v.valueReference for v in md.modelVariables} for n, md in r.model_descriptions.items()}
-    for name, values in r.values.items():
-        plan += [f"real {name} {vr[name][k]} {v!r}" for k, v in values.items()]
+    for name, c in r.components.items():
+        md = c.model_description
+        plan.append(f"load {name} {folders[c.fmu.stem]} {md.coSimulation.modelIdentifier} {md.guid}")
+    vr = {n: {v.name: v.valueReference for v in c.model_description.modelVariables} for n, c in r.components.items()}
+    for name, c in r.components.items():
+        plan += [f"real {name} {vr[name][k]} {v!r}" for k, v in c.values.items()]
     plan += [f"connect {c.src} {vr[c.src][c.src_var]} {c.dst} {vr[c.dst][c.dst_var]}" for c in r.connections]
     plan += ["order reference controller plant", "step 0.01 3200",
              "print plant " + " ".join(str(vr["plant"][s.split(".")[1]]) for s in state)]

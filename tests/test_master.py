@@ -12,7 +12,8 @@ from fmpy.util import read_csv
 from study import cli
 from study.inprocess import paper_loop
 from orchestration.run import simulate
-from orchestration.scenario import load, resolve
+from orchestration.scenario import load
+from orchestration.resolve import resolve
 from fmus.common.trajectory import helix
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -81,10 +82,10 @@ def test_vector_shorthand_parameters_and_set_overrides(fmus, tmp_path):
                             "controller.Kp=[1, 1, 1, 1, 1, 1]"])
     r = resolve(loaded)
     assert r.step == 0.1 and r.n_steps == 5
-    assert r.values["plant"]["current[1]"] == 0.5
-    assert [r.values["controller"][f"Kp[{i}]"] for i in range(1, 7)] == [1.0] * 6
-    assert r.values["plant"]["eta0[6]"] == pytest.approx(math.pi / 2)
-    assert r.values["sensors"]["seed"] == 1  # the scenario seed reaches 'seed' parameters
+    assert r.components["plant"].values["current[1]"] == 0.5
+    assert [r.components["controller"].values[f"Kp[{i}]"] for i in range(1, 7)] == [1.0] * 6
+    assert r.components["plant"].values["eta0[6]"] == pytest.approx(math.pi / 2)
+    assert r.components["sensors"].values["seed"] == 1  # the scenario seed reaches 'seed' parameters
 
 
 def test_third_party_controller_with_other_names_and_unit_transformations(fmus, third_party, tmp_path):
@@ -276,7 +277,7 @@ def test_bad_set_override_names_the_key(fmus, tmp_path, capsys):
 
 def test_debug_shows_the_traceback(fmus, tmp_path):
     p = scenario(tmp_path, "extends: BASE\nstep: -1\n")
-    from orchestration.scenario import ScenarioError
+    from orchestration.errors import ScenarioError
     with pytest.raises(ScenarioError):
         cli.main([str(p), "--debug"])
 
@@ -302,7 +303,7 @@ record:
   - gain.y
 """)
     r, series = run_resolved(p)
-    assert r.model_descriptions["gain"].fmiVersion.startswith("3.")
+    assert r.components["gain"].model_description.fmiVersion.startswith("3.")
     x, y = series.column("plant.eta[1]"), series.column("gain.y")
     assert x[0] == 0.0 and x[-1] > 0.5
     assert list(y[:-1]) == [3.0 * v for v in x[:-1]] and y[-1] == y[-2]
@@ -319,7 +320,7 @@ def test_the_specialized_gauss_seidel_step_equals_the_general_one(fmus):
         ex = build_execution(r)
         series = TimeSeries(r.record)
         ex.add_observer(series)
-        ex.initialize(r.values)
+        ex.initialize()
         if not plain:
             ex.algorithm.plain = ()  # the general step
         ex.run()

@@ -11,7 +11,8 @@ from orchestration.execution import Execution
 from orchestration.fmi import load as load_slave
 from orchestration.observer import TimeSeries
 from orchestration.run import build_execution, simulate, step_through
-from orchestration.scenario import load, resolve
+from orchestration.scenario import load
+from orchestration.resolve import resolve
 
 H = 0.1
 N = 8  # macro steps
@@ -201,7 +202,7 @@ def test_the_recording_row_is_the_output_buffer_only_for_a_single_float64_port_a
     assert error is None
     ex = build_execution(resolved)
     try:
-        ex.initialize(resolved.values)
+        ex.initialize()
         buffers = {name: c.row_is_buffer for name, c in ex.components.items()}
     finally:
         ex.close()
@@ -290,7 +291,7 @@ def test_the_usual_loop_takes_the_specialized_step_and_an_unusual_one_the_genera
         resolved = scenario(tmp_path, {"a": integrator(c_fmus, u=1.0), "b": integrator(c_fmus, **extra)}, ["a.y -> b.u"])
         ex = build_execution(resolved)
         try:
-            ex.initialize(resolved.values)
+            ex.initialize()
             assert ex.algorithm.plain is None  # not before the first step
             ex.algorithm.step(0)
             assert bool(ex.algorithm.plain) is plain and isinstance(ex.algorithm.plain, tuple)

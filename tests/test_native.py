@@ -21,7 +21,8 @@ from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, 
 
 from fmus.native import build as native
 from orchestration.run import simulate
-from orchestration.scenario import load, resolve
+from orchestration.scenario import load
+from orchestration.resolve import resolve
 
 ROOT = Path(__file__).resolve().parent.parent
 PAPER = sorted(p for p in (ROOT / "scenarios" / "paper").glob("*.yaml") if not p.name.startswith("_"))
@@ -298,7 +299,7 @@ def test_libcosim_runs_the_exported_ssp_of_a_native_scenario(swap_to_native, tmp
     from orchestration import libcosim, ssp
     from test_interop import ETA, JACOBI, resolved
     r = resolved(sets=JACOBI + ["record=[plant.eta]"])
-    assert all("fmus-native" in str(p) for p in r.fmus.values())
+    assert all("fmus-native" in str(c.fmu) for c in r.components.values())
     series, error = simulate(r)
     assert error is None
     ours = np.column_stack([series.column(f"plant.{v}") for _, v in ETA])
@@ -341,7 +342,7 @@ def test_a_paper_scenario_with_fmi3_variants_is_the_same_bit_for_bit(twins, fmi3
     python = _run(scenario)
     monkeypatch.setenv("TDC_COSIM_FMU_MAP", json.dumps({str(twins[n][0].resolve()): str(p) for n, p in fmi3.items()}))
     r = resolve(load(scenario))
-    assert {md.fmiVersion for md in r.model_descriptions.values()} == {"3.0"}
+    assert {c.model_description.fmiVersion for c in r.components.values()} == {"3.0"}
     series, error = simulate(r)
     assert error is None and np.array_equal(series.data[:series.rows], python.data[:python.rows])
 

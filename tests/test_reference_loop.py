@@ -10,7 +10,8 @@ import pytest
 
 from orchestration.metrics import compute
 from orchestration.run import simulate
-from orchestration.scenario import load, resolve
+from orchestration.scenario import load
+from orchestration.resolve import resolve
 from reference_loop import reference_metrics
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -32,8 +33,8 @@ def test_the_paper_scenarios_agree_with_the_independent_loop(fmus, name):
     series, error = simulate(r)
     assert error is None
     ours = compute(series, r.metrics, 1.0, 32.0)["tracking"]
-    v_c = [r.values["plant"].get(f"current[{i}]", 0.0) for i in range(1, 4)]
-    theirs = reference_metrics(vehicle_parameters(r.model_descriptions["plant"]), r.step, v_c)
+    v_c = [r.components["plant"].values.get(f"current[{i}]", 0.0) for i in range(1, 4)]
+    theirs = reference_metrics(vehicle_parameters(r.components["plant"].model_description), r.step, v_c)
     for key, value in theirs.items():
         assert ours[key] == pytest.approx(value, rel=1e-3), (key, ours[key], value)
 
@@ -50,10 +51,10 @@ def test_with_table_1_noise_the_error_statistics_agree_with_the_independent_loop
     from reference_loop import metrics, paper_loop
     path, stop, n = PAPER / "helix_lambda0.1_current_noise.yaml", 8.0, 6
     r = resolve(load(path, [f"stop_time={stop}"]))
-    sensors = r.values["sensors"]
+    sensors = r.components["sensors"].values
     sigmas = [[sensors[f"{name}[{i}]"] for i in range(1, 7)] for name in ("sigma_eta", "sigma_eta_dot", "sigma_eta_ddot")]
-    v_c = [r.values["plant"].get(f"current[{i}]", 0.0) for i in range(1, 4)]
-    params = vehicle_parameters(r.model_descriptions["plant"])
+    v_c = [r.components["plant"].values.get(f"current[{i}]", 0.0) for i in range(1, 4)]
+    params = vehicle_parameters(r.components["plant"].model_description)
     keys = ("position_error_rms_m", "attitude_error_rms_rad")
     ours, theirs = [], []
     for seed in range(1, n + 1):
@@ -86,8 +87,8 @@ def test_the_robustness_runs_agree_with_the_independent_loop(fmus, name):
     series, error = simulate(r)
     assert error is None
     ours = compute(series, r.metrics, 1.0, stop)["tracking"]
-    params = vehicle_parameters(r.model_descriptions["plant"])
-    plant = r.values["plant"]
+    params = vehicle_parameters(r.components["plant"].model_description)
+    plant = r.components["plant"].values
     for key in ("added_mass", "D_lin", "D_quad"):
         params[key] = [plant.get(f"{key}[{i}]", params[key][i - 1]) for i in range(1, 7)]
     v_c = [plant.get(f"current[{i}]", 0.0) for i in range(1, 4)]

@@ -14,7 +14,8 @@ import pytest
 from orchestration import remote
 from orchestration.remote.client import RemoteFailure
 from orchestration.run import simulate
-from orchestration.scenario import load, resolve
+from orchestration.scenario import load
+from orchestration.resolve import resolve
 from study import cli
 
 from test_fmi_world import FEEDTHROUGH_VALUES, FMI3_VALUES
@@ -81,7 +82,7 @@ def test_the_paper_loop_with_a_remote_controller_is_the_in_process_loop(fmus, tm
     r = resolve(load(PAPER / "helix_lambda0.01.yaml", ["stop_time=2"]))
     a, e1 = simulate(r)
     host = remote.Host()
-    r.runs_in["controller"] = "sandbox"
+    r.components["controller"].runs_in = "sandbox"
     b, e2 = simulate(r, hosts={"sandbox": host})
     assert e1 is None and e2 is None
     ta, va = a.recorded()

@@ -19,7 +19,8 @@ from fmus import build, vehicles
 from orchestration.errors import BadInput
 from orchestration.run import simulate
 from orchestration.runfolder import RunFolder
-from orchestration.scenario import load, resolve
+from orchestration.scenario import load
+from orchestration.resolve import resolve
 from study import report
 from study import vehicles as study
 

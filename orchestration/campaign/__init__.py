@@ -94,7 +94,7 @@ def run_campaign(campaign, out, pool, resume=False, quiet=False, argv=(), prepar
 def _check_first_runs(campaign, prepare):
     """({index: Scenario} of each grid point's first run, resolved here before any run
     starts so that a bad key is one error, not N failed rows; runs.csv's metric columns)."""
-    from ..scenario import resolve
+    from ..resolve import resolve
     scenarios = {}
     for run in campaign.runs[::campaign.samples]:
         s = scenarios[run.index] = run.scenario()

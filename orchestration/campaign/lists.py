@@ -41,7 +41,8 @@ def scenario_files(folder):
 def run_case(path, out_root, overrides=(), folder=None):
     """One run into out_root/<folder> (default: its name)."""
     from ..run import run
-    from ..scenario import load, resolve
+    from ..scenario import load
+    from ..resolve import resolve
     try:
         resolved = resolve(load(path, overrides))
     except BadInput as e:

@@ -20,8 +20,9 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import BadInput
-from ..scenario import (COMPONENT_KEYS, INDEXED, TOP_KEYS, Scenario, apply_value, check_schema, load, load_yaml,
-                        missing)
+from ..scenario import COMPONENT_KEYS, TOP_KEYS, Scenario, apply_value, check_schema, load, load_mapping
+from ..resolve import INDEXED
+from ..yamlio import close, missing
 from . import expressions
 from .lists import CampaignError
 
@@ -88,7 +89,7 @@ class Campaign:
 def is_campaign_file(path):
     """A campaign file is a YAML mapping with a ``base`` key (scenarios have none)."""
     try:
-        data, _ = load_yaml(Path(path))
+        data, _ = load_mapping(Path(path), "campaign")
     except (BadInput, OSError):
         return False
     return "base" in data
@@ -96,7 +97,7 @@ def is_campaign_file(path):
 
 def read(path, overrides=()):
     path = Path(path).resolve()
-    data, lines = load_yaml(path)
+    data, lines = load_mapping(path, "campaign")
 
     def where(*keys):
         while keys and keys not in lines:
@@ -108,7 +109,6 @@ def read(path, overrides=()):
 
     for k in data:
         if k not in KEYS:
-            from ..scenario import close
             fail((k,), f"not a campaign key{close(str(k), KEYS)} (the keys: {', '.join(KEYS)})")
     if not isinstance(data.get("base"), str):
         fail(("base",), "expected the base scenario's file name")

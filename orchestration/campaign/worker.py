@@ -79,7 +79,7 @@ def _reuse():
 def execute(task, blobs=None):
     """Run ``task`` here; every failure becomes an Outcome, nothing raises."""
     from ..run import run, step_through
-    from ..scenario import resolve
+    from ..resolve import resolve
     t0 = time.perf_counter()
     try:
         scenario = localize(task.scenario, task.files, blobs) if task.files else task.scenario

@@ -19,7 +19,8 @@ from typing import Any
 
 from orchestration.remote import Budget, Host
 from orchestration.run import run
-from orchestration.scenario import load, resolve
+from orchestration.resolve import resolve
+from orchestration.scenario import load
 
 from .ports import ControllerSpec, Port
 from .suite import substitute_controller, substitute_vehicle

@@ -35,7 +35,7 @@ from orchestration import archive, plots
 from orchestration.errors import BadInput
 from orchestration.runfolder import DEFAULT_ROOT, RunFolder
 from orchestration.sandbox import SandboxUnavailable, layer, read_regular, tail
-from orchestration.scenario import missing
+from orchestration.yamlio import missing
 
 from .. import condition26
 from .criteria import evaluate, measure

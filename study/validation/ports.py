@@ -7,7 +7,9 @@ from pathlib import Path
 
 
 from orchestration.errors import BadInput
-from orchestration.scenario import ScenarioError, connectable, missing, parse_yaml, read_text, typed
+from orchestration.errors import ScenarioError
+from orchestration.fmi.types import connectable, typed
+from orchestration.yamlio import missing, parse_yaml, read_text
 
 INPUTS = {"eta": ("m", "rad"), "eta_dot": ("m/s", "rad/s"), "eta_ddot": ("m/s2", "rad/s2"),
           "eta_ref": ("m", "rad"), "eta_ref_dot": ("m/s", "rad/s"), "eta_ref_ddot": ("m/s2", "rad/s2")}

@@ -50,7 +50,7 @@ class Suite:
 
 
 def load_suite(path):
-    from orchestration.scenario import missing, parse_yaml, read_text
+    from orchestration.yamlio import missing, parse_yaml, read_text
     path = Path(path)
     data = parse_yaml(read_text(path, "suite"), path)
     if not isinstance(data, dict) or not isinstance(data.get("cases"), dict) or not data["cases"]:

@@ -1,0 +1,478 @@
+"""Resolution: a scenario (scenario.py) checked against its FMUs' model descriptions (read,
+never run) and made into a system structure (structure.py). A pure function of the files;
+every problem a ``ScenarioError`` of one line naming the file, the line, the key and what
+was expected.
+
+    structure = resolve(load(path, overrides))
+"""
+from __future__ import annotations
+
+import csv
+import io
+import math
+import re
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from . import archive
+from .errors import BadInput, ScenarioError
+from .fmi import arrays
+from .fmi.types import INTERFACES, TEXT, connectable, direct_inputs, interface_element, is_real, typed
+from .structure import ComponentSpec, Connection, SystemStructure
+from .text import printable
+from .yamlio import close, missing, read_text
+
+INDEXED = re.compile(r"^(.*)\[(\d+)\]$")
+COMPONENT_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+Where = Callable[..., str]
+
+
+class Element:
+    """One element of an FMI 3.0 array variable, seen as a scalar variable of its own name."""
+
+    def __init__(self, variable, name, index, size):
+        self.variable, self.name, self.index, self.size = variable, name, index, size
+
+    def __getattr__(self, attribute):
+        return getattr(self.variable, attribute)
+
+
+class _Names:
+    """Variables of one component's FMU, with vector shorthand: structured names
+    ``eta[1]``.. (FMI 2.0) and the elements of FMI 3.0 arrays (fmi/arrays.py)."""
+
+    def __init__(self, cname, md, shape_of=None):
+        self.cname = cname
+        self.shape_of = shape_of or {}
+        self.vars, self.arrays = {}, {}
+        for name, (v, i, size) in arrays.elements(md, self.shape_of).items():
+            self.vars[name] = v if v.name == name else Element(v, name, i, size)
+        for v in md.modelVariables:
+            if v.name in self.shape_of:
+                self.arrays[v.name] = arrays.element_names(v.name, self.shape_of[v.name])
+        self.vectors = {}
+        for v in md.modelVariables:
+            m = INDEXED.match(v.name)
+            if m:
+                self.vectors.setdefault(m.group(1), []).append(int(m.group(2)))
+
+    def expand(self, var):
+        """['x'] for a scalar, ['eta[1]', .., 'eta[6]'] for a vector or an array, or None."""
+        if var in self.arrays:
+            return self.arrays[var]
+        if var in self.vars:
+            return [var]
+        if var in self.vectors:
+            return [f"{var}[{i}]" for i in sorted(self.vectors[var])]
+        return None
+
+    def base(self, name):
+        """The FMU variable a name belongs to (an array for its elements)."""
+        v = self.vars.get(name)
+        return v.variable.name if isinstance(v, Element) else name
+
+    def suggest(self, var):
+        return close(var, list(self.vars) + list(self.vectors) + list(self.arrays), n=3)
+
+
+def _signal(spec, names, where, what):
+    if not isinstance(spec, str) or "." not in spec:
+        raise ScenarioError(f"{where}: {what} {spec!r}: expected 'component.variable'")
+    cname, var = spec.strip().split(".", 1)
+    if cname not in names:
+        raise ScenarioError(f"{where}: {what} {spec!r}: no component '{cname}'{close(cname, names)}")
+    expanded = names[cname].expand(var)
+    if expanded is None:
+        raise ScenarioError(f"{where}: {what} {spec!r}: component '{cname}' has no variable '{var}'"
+                            f"{names[cname].suggest(var)}")
+    return cname, expanded
+
+
+def resolve(scenario: Any) -> SystemStructure:
+    """The scenario checked against its FMUs: its system structure."""
+    data, where = scenario.data, scenario.where
+    start, step, n = _clock(data, where)
+    comps = {c: _component(c, entry, n, where) for c, entry in data["components"].items()}
+    _check_once_per_process(comps.values(), where)
+    names = {c: spec.names for c, spec in comps.items()}
+    for spec in comps.values():
+        spec.values = _values(spec, data, where)
+    _sample_periods(data["components"], comps, step, where)
+    connections, driven = _connections(data, names, where)
+    for spec in comps.values():
+        spec.input_table = _input_table(spec, data["components"][spec.name], driven, start, step, n, where)
+    metrics = _metrics(data, names, where)
+    record = _record(data, comps, metrics, driven, where)
+    _check_size(data, n, len(record), where)
+    algorithm = data.get("algorithm", "gauss-seidel")
+    return SystemStructure(name=str(data["name"]), file=str(scenario.file), data=data, start_time=start, step=step,
+                           n_steps=n, algorithm=algorithm, order=_order(data, algorithm, connections, comps, where),
+                           components=comps, connections=connections, record=record, metrics=metrics,
+                           seed=data.get("seed"))
+
+
+def _component(cname: str, comp: dict, n: int, where: Where) -> ComponentSpec:
+    """One component's FMU read and checked, and what its entry says of it."""
+    from fmpy import read_model_description
+    if not COMPONENT_NAME.match(str(cname)):
+        raise ScenarioError(f"{where('components', cname)}: components.{printable(cname)}: a component name is "
+                            f"ASCII letters, digits and '_', not starting with a digit (it names the FMU "
+                            f"instance, its connections and its files)")
+    w = where("components", cname, "fmu")
+    path = Path(str(comp["fmu"]))
+    if missing(path):
+        raise ScenarioError(f"{w}: components.{cname}.fmu: no FMU file {path}")
+    try:
+        archive.check(path, "FMU")
+    except BadInput as e:
+        raise ScenarioError(f"{w}: components.{cname}.fmu: {e}")
+    try:
+        md = read_model_description(str(path))
+    except Exception as e:
+        raise ScenarioError(f"{w}: components.{cname}.fmu: {path} is not a readable FMU: {e}")
+    interface = _interface(cname, comp, path, md, where)
+    try:
+        shape_of = arrays.shapes(md, comp.get("parameters") or {})
+    except (TypeError, ValueError) as e:
+        raise ScenarioError(f"{where('components', cname, 'parameters')}: components.{cname}: an array size "
+                            f"from a structural parameter is not a whole number: {e}")
+    names = _Names(cname, md, shape_of)
+    sm = comp.get("step_multiple", 1)
+    w = where("components", cname, "step_multiple")
+    if isinstance(sm, bool) or not isinstance(sm, int) or sm < 1:
+        raise ScenarioError(f"{w}: components.{cname}.step_multiple = {sm!r}: expected a whole number >= 1")
+    if n % sm:
+        raise ScenarioError(f"{w}: components.{cname}.step_multiple = {sm}: the run's {n} steps are not a "
+                            f"whole number of steps of this component")
+    feedthrough = {e: deps for out, deps in direct_inputs(md).items() for e in names.expand(out)}
+    return ComponentSpec(cname, path, md, interface, _solver(cname, comp, interface, where), sm,
+                         bool(comp.get("sampled", declares_sampled(path))), feedthrough, shape_of,
+                         runs_in=comp.get("runs_in", "master"), names=names)
+
+
+SAMPLED_TOOL = "org.tdc-cosim"  # the vendor annotation by which this project's FMUs say they are sampled
+
+
+def declares_sampled(path):
+    """Whether the FMU's model description says, in a <VendorAnnotations><Tool name=
+    "org.tdc-cosim"><Sampled/> element (FMI 3.0: <Annotations><Annotation type=...>), that
+    its outputs after doStep(t, H) are its sample of t (docs/interfaces.md). FMI has no
+    attribute for it; other FMUs follow FMI."""
+    import zipfile
+    from xml.etree import ElementTree as ET
+    with zipfile.ZipFile(path) as z:
+        root = ET.fromstring(z.read("modelDescription.xml"))
+    return (root.find(f"VendorAnnotations/Tool[@name='{SAMPLED_TOOL}']/Sampled") is not None
+            or root.find(f"Annotations/Annotation[@type='{SAMPLED_TOOL}']/Sampled") is not None)
+
+
+LIMITS = {"max_steps": 10_000_000, "max_recorded_values": 200_000_000}  # raised by a scenario's 'limits:'
+
+
+def _check_size(data, n, columns, where):
+    """Refuse a run whose size is absurd before it starts (docs/scenarios.md, limits)."""
+    limits = {**LIMITS, **(data.get("limits") or {})}
+    if n > limits["max_steps"]:
+        raise ScenarioError(f"{where('step')}: {n} macro steps, more than limits.max_steps = {limits['max_steps']}; "
+                            f"raise it in the scenario ('limits: {{max_steps: ...}}') if that is meant")
+    values = (n + 1) * (columns + 1)
+    if values > limits["max_recorded_values"]:
+        raise ScenarioError(f"{where('record')}: {n + 1} rows x {columns + 1} columns = {values} recorded values "
+                            f"({8 * values / 2 ** 30:.1f} GiB), more than limits.max_recorded_values = "
+                            f"{limits['max_recorded_values']}; record fewer signals, or raise the limit")
+
+
+def _clock(data, where):
+    """(start time, macro step, number of steps)."""
+    for key in ("step", "start_time", "stop_time"):
+        if key in data and not math.isfinite(data[key]):
+            raise ScenarioError(f"{where(key)}: {key} = {data[key]}: expected a finite number of seconds")
+    step = float(data["step"])
+    if not step > 0:
+        raise ScenarioError(f"{where('step')}: step = {step}: the macro step must be positive")
+    start = float(data.get("start_time", 0.0))
+    stop = float(data["stop_time"])
+    n = round((stop - start) / step)
+    if n < 1 or abs(n * step - (stop - start)) > 1e-9 * step:
+        raise ScenarioError(f"{where('stop_time')}: stop_time = {stop}: expected start_time + a whole "
+                            f"number (>= 1) of steps of {step} s")
+    return start, step, n
+
+
+def _interface(cname, comp, path, md, where):
+    """The interface the entry asks for, else co-simulation where the FMU has it."""
+    w = where("components", cname, "interface")
+    interface = comp.get("interface") or ("co-simulation" if md.coSimulation is not None else "model-exchange")
+    if interface not in INTERFACES:
+        raise ScenarioError(f"{w}: components.{cname}.interface = {interface!r}: expected one of {list(INTERFACES)}")
+    if interface_element(md, interface) is None:
+        raise ScenarioError(f"{where('components', cname, 'fmu')}: components.{cname}.fmu: {path} has no "
+                            f"{interface} interface")
+    return interface
+
+
+def _solver(cname, comp, interface, where):
+    """A model-exchange component's integrator settings: tolerance and max_step."""
+    given = comp.get("solver") or {}
+    w = where("components", cname, "solver")
+    if given and interface != "model-exchange":
+        raise ScenarioError(f"{w}: components.{cname}.solver: only a model-exchange component has a solver")
+    for key, value in given.items():
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
+            raise ScenarioError(f"{w}: components.{cname}.solver.{key} = {value!r}: expected a positive number")
+    return {k: float(v) for k, v in given.items()}
+
+
+def _values(spec: ComponentSpec, data: dict, where: Where) -> dict:
+    """{variable: typed value} of one component, vector shorthand expanded; the scenario's
+    seed given to its 'seed' parameter if not set."""
+    cname, names, vals = spec.name, spec.names, {}
+    for var, value in (data["components"][cname].get("parameters") or {}).items():
+        key = f"components.{cname}.parameters.{var}"
+        w = where("components", cname, "parameters", var)
+        expanded = names.expand(var)
+        if expanded is None:
+            raise ScenarioError(f"{w}: {key}: '{cname}' has no variable '{var}'{names.suggest(var)}")
+        if isinstance(value, list) and value and all(isinstance(row, list) for row in value):
+            shape = names.shape_of.get(var)  # a 2-D array, row by row
+            if not shape or len(shape) != 2 or len(value) != shape[0] or any(len(r) != shape[1] for r in value):
+                raise ScenarioError(f"{w}: {key}: a nested list needs a 2-D array variable of that shape"
+                                    f" ({var} is {shape or 'not an array'})")
+            value = [x for row in value for x in row]
+        if isinstance(value, list):
+            if len(expanded) == 1 and expanded[0] == var:
+                raise ScenarioError(f"{w}: {key}: '{var}' is a scalar; give one value, not a list")
+            if len(value) != len(expanded):
+                raise ScenarioError(f"{w}: {key}: {len(value)} values for {var}[1..{len(expanded)}]: "
+                                    f"vector shorthand needs one value per element")
+        elif len(expanded) > 1:
+            raise ScenarioError(f"{w}: {key}: '{var}' is a vector {var}[1..{len(expanded)}]; give a list")
+        for v_name, v_value in zip(expanded, value if isinstance(value, list) else [value]):
+            mv = names.vars[v_name]
+            if mv.causality not in ("parameter", "structuralParameter", "input"):
+                raise ScenarioError(f"{w}: {key}: '{v_name}' is {mv.causality} ({mv.variability}); only "
+                                    f"parameters and inputs take values")
+            vals[v_name] = typed(v_value, mv, w, key)
+    seed = data.get("seed")
+    if seed is not None and "seed" in names.vars and "seed" not in vals:
+        vals["seed"] = seed
+    return vals
+
+
+SAMPLE_PERIOD_PARAMETER = "sample_period"  # what this project's sampled FMUs call it
+
+
+def _sample_periods(entries: dict, comps: dict[str, ComponentSpec], step: float, where: Where) -> None:
+    """lambda once: a sampled component's period is the macro step times its step multiple.
+    The master sets the component's period parameter (``sample_period_parameter``, default
+    'sample_period' where the FMU has one; ``false`` for none) to it; a value the scenario
+    gives must agree."""
+    for cname, comp in entries.items():
+        spec = comps[cname]
+        explicit = "sample_period_parameter" in comp
+        param = comp.get("sample_period_parameter", SAMPLE_PERIOD_PARAMETER)
+        if param is False:
+            continue
+        w = where("components", cname, "sample_period_parameter")
+        mv = spec.names.vars.get(param) if isinstance(param, str) else None
+        if mv is None or mv.causality != "parameter" or not is_real(mv):
+            if explicit:
+                raise ScenarioError(f"{w}: components.{cname}.sample_period_parameter = {param!r}: expected a Real "
+                                    f"parameter of the FMU{spec.names.suggest(str(param))}, or false")
+            continue
+        period = step * spec.step_multiple
+        given = spec.values.get(param)
+        if given is not None and abs(given - period) > 1e-9 * period:
+            raise ScenarioError(f"{where('components', cname, 'parameters', param)}: components.{cname}.parameters."
+                                f"{param} = {given:g} s, but the component steps every {period:g} s (step "
+                                f"{step:g} s x step_multiple {spec.step_multiple}); state the period once, as 'step' "
+                                f"(and step_multiple), and leave {param} out")
+        spec.values[param] = period if given is None else given
+
+
+def _connections(data, names, where):
+    connections, driven = [], {}
+    for i, spec in enumerate(data.get("connections") or []):
+        w = where("connections", i)
+        if isinstance(spec, str):
+            if spec.count("->") != 1:
+                raise ScenarioError(f"{w}: connection {spec!r}: expected one 'component.output -> component.input'")
+            a, b = [s.strip() for s in spec.split("->")]
+            factor, offset = 1.0, 0.0
+        else:
+            a, b, factor, offset = spec["from"], spec["to"], spec.get("factor", 1.0), spec.get("offset", 0.0)
+        sc, s_vars = _signal(a, names, w, "connection from")
+        dc, d_vars = _signal(b, names, w, "connection to")
+        if len(s_vars) != len(d_vars):
+            raise ScenarioError(f"{w}: connection {a} -> {b}: {len(s_vars)} outputs to {len(d_vars)} inputs; "
+                                f"vector shorthand needs equal lengths")
+        factors = _per_element(factor, len(s_vars), w, "factor")
+        offsets = _per_element(offset, len(s_vars), w, "offset")
+        for sv, dv, f, o in zip(s_vars, d_vars, factors, offsets):
+            smv, dmv = names[sc].vars[sv], names[dc].vars[dv]
+            if smv.causality != "output":
+                raise ScenarioError(f"{w}: connection {a} -> {b}: {sc}.{sv} is {smv.causality}, not an output"
+                                    + (" (an input connected to an input)" if smv.causality == "input" else ""))
+            if dmv.causality != "input":
+                raise ScenarioError(f"{w}: connection {a} -> {b}: {dc}.{dv} is {dmv.causality}, not an input")
+            problem = connectable(smv, dmv, f, o)
+            if problem:
+                raise ScenarioError(f"{w}: connection {a} -> {b}: {sc}.{sv} ({smv.type}) -> {dc}.{dv} ({dmv.type}): "
+                                    f"{problem}")
+            if (dc, dv) in driven:
+                raise ScenarioError(f"{w}: connection {a} -> {b}: input {dc}.{dv} is already driven by "
+                                    f"{driven[(dc, dv)]}")
+            driven[(dc, dv)] = f"{sc}.{sv}"
+            connections.append(Connection(sc, sv, dc, dv, f, o))
+    return connections, driven
+
+
+def _input_table(spec: ComponentSpec, comp: dict, driven: dict, start: float, step: float, n: int,
+                 where: Where) -> tuple | None:
+    """Each component's ``input_file`` (the FMI cross-check layout: a header of names, time
+    first, then one row per time) resampled at every tick t_k: continuous Real inputs
+    interpolated linearly, the others held from the last row at or before t_k (at a time
+    given twice, the later row); before the first row and after the last, held. Its
+    values at t_0 are also the inputs' start values."""
+    cname, names = spec.name, spec.names
+    if "input_file" not in comp:
+        return None
+    key, w = f"components.{cname}.input_file", where("components", cname, "input_file")
+    path = Path(comp["input_file"])
+    try:
+        text = read_text(path, "input")  # a regular file of a bounded size: never a FIFO or a device
+    except ScenarioError as e:
+        raise ScenarioError(f"{w}: {key}: {e}")
+    header = next(csv.reader(io.StringIO(text)), [])
+    try:
+        rows = np.loadtxt(io.StringIO(text), delimiter=",", skiprows=1, ndmin=2)
+    except ValueError as e:
+        raise ScenarioError(f"{w}: {key}: {path}: expected numbers under the header: {e}")
+    header = [h.strip() for h in header]
+    if not header or header[0] != "time" or rows.shape[1] != len(header) or not len(rows):
+        raise ScenarioError(f"{w}: {key}: {path}: expected a header 'time' then input names, and rows of "
+                            f"as many numbers")
+    bad = np.argwhere(~np.isfinite(rows))
+    if len(bad):  # a NaN would reach the FMU as an input, and its failure be blamed on it
+        i, j = bad[0]
+        raise ScenarioError(f"{w}: {key}: {path}: row {i + 2}, column '{header[j]}': {rows[i, j]}: expected a "
+                            f"finite number")
+    t = rows[:, 0]
+    if np.any(np.diff(t) < 0):
+        i = int(np.nonzero(np.diff(t) < 0)[0][0])
+        raise ScenarioError(f"{w}: {key}: {path}: the time decreases at row {i + 3} ({t[i + 1]} after {t[i]})")
+    for name in header[1:]:
+        mv = names.vars.get(name)
+        if mv is None or mv.causality != "input":
+            raise ScenarioError(f"{w}: {key}: {path}: column '{name}' names no input of '{cname}'"
+                                f"{names.suggest(name)}")
+        if mv.type in TEXT:
+            raise ScenarioError(f"{w}: {key}: {path}: column '{name}': {mv.type} inputs do not come from files")
+        if (cname, name) in driven:
+            raise ScenarioError(f"{w}: {key}: {path}: column '{name}': the input is driven by {driven[(cname, name)]}")
+    ticks = start + np.arange(n + 1) * step
+    last = np.clip(np.searchsorted(t, ticks, side="right") - 1, 0, len(t) - 1)  # the row at or before t_k
+    columns = []
+    for j, name in enumerate(header[1:], 1):
+        held = rows[last, j]
+        mv = names.vars[name]
+        if is_real(mv) and mv.variability == "continuous":
+            after = np.minimum(last + 1, len(t) - 1)
+            span = t[after] - t[last]
+            frac = np.where((span > 0) & (ticks > t[last]), (ticks - t[last]) / np.where(span > 0, span, 1.0), 0.0)
+            held = held + frac * (rows[after, j] - held)
+        columns.append(held)
+        spec.values[name] = typed(_number(held[0], mv), mv, w, key)
+    return header[1:], np.column_stack(columns)
+
+
+def _number(x, mv):
+    """A table value as the variable's kind of number."""
+    if mv.type == "Boolean":
+        return bool(x)
+    return float(x) if is_real(mv) else int(round(x))
+
+
+def _order(data: dict, algorithm: str, connections: list[Connection], comps: dict[str, ComponentSpec],
+           where: Where) -> list | None:
+    """The order given, or under Gauss-Seidel the one the connections imply: each component
+    after the sampled components it reads and the feedthrough outputs it reads (algorithm.py)."""
+    from .algorithm import OrderError, derive_order
+    order = data.get("order")
+    if order is None and algorithm == "gauss-seidel":
+        constraints = [(c.src, c.dst, f"{c.src}.{c.src_var} -> {c.dst}.{c.dst_var}") for c in connections
+                       if comps[c.src].sampled or c.src_var in comps[c.src].feedthrough]
+        loops = [label for s, d, label in constraints if s == d and not comps[s].sampled]
+        try:
+            if loops:
+                raise OrderError(f"the connection {loops[0]} feeds an output back into an input it depends on "
+                                 f"directly: an algebraic loop")
+            return derive_order(list(comps), [x for x in constraints if x[0] != x[1]])
+        except OrderError as e:
+            raise ScenarioError(f"{where('connections')}: {e}")
+    if order is not None:
+        unknown = [c for c in order if c not in comps]
+        if unknown:
+            raise ScenarioError(f"{where('order')}: order: no component '{unknown[0]}'{close(unknown[0], comps)}")
+        if sorted(order) != sorted(comps):
+            missing = [c for c in comps if c not in order]
+            raise ScenarioError(f"{where('order')}: order must list every component once; missing {missing}")
+    return order
+
+
+def _metrics(data, names, where):
+    metrics = {}
+    for key, spec in (data.get("metrics") or {}).items():
+        c, vs = _signal(spec, names, where("metrics", key), f"metrics.{key}")
+        if len(vs) != 6:
+            raise ScenarioError(f"{where('metrics', key)}: metrics.{key} = {spec}: expected a 6-vector")
+        metrics[key] = [(c, v) for v in vs]
+    return metrics
+
+
+def _record(data: dict, comps: dict[str, ComponentSpec], metrics: dict, driven: dict, where: Where) -> list:
+    names = {c: spec.names for c, spec in comps.items()}
+    if "record" in data:
+        record = []
+        for i, spec in enumerate(data["record"]):
+            c, vs = _signal(spec, names, where("record", i), "record")
+            record += [(c, v) for v in vs]
+    else:  # every output a CSV column can hold
+        record = [(c, e) for c in data["components"] for v in comps[c].model_description.modelVariables
+                  if v.causality == "output" and v.type not in TEXT for e in names[c].expand(v.name)]
+    for sig in [s for sigs in metrics.values() for s in sigs]:
+        if sig not in record:
+            record.append(sig)
+    for c, v in record:
+        mv = names[c].vars[v]
+        if mv.type in TEXT:
+            raise ScenarioError(f"{where('record')}: record {c}.{v}: {mv.type} variables are not written to "
+                                f"results.csv (numbers only)")
+        if mv.causality not in ("output", "input") or (mv.causality == "input" and (c, v) not in driven):
+            raise ScenarioError(f"{where('record')}: record {c}.{v}: only outputs and connected inputs "
+                                f"are recorded")
+    return record
+
+
+def _per_element(x, n, where, what):
+    values = x if isinstance(x, list) else [x] * n
+    if len(values) != n:
+        raise ScenarioError(f"{where}: {what}: {len(values)} values for {n} connected signals")
+    if not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in values):
+        raise ScenarioError(f"{where}: {what}: expected finite numbers, not {x!r}")
+    return [float(v) for v in values]
+
+
+def _check_once_per_process(comps: Any, where: Where) -> None:
+    seen: dict = {}
+    for spec in comps:
+        if spec.runs_in != "master":
+            continue  # a process of its own
+        if spec.interface_element.canBeInstantiatedOnlyOncePerProcess:
+            key = spec.fmu.resolve()
+            if key in seen:
+                raise ScenarioError(f"{where('components', spec.name, 'fmu')}: components.{spec.name}: {spec.fmu.name} "
+                                    f"declares canBeInstantiatedOnlyOncePerProcess, and '{seen[key]}' already uses it")
+            seen[key] = spec.name
