@@ -16,8 +16,6 @@ initializing the FMUs), and the master's own cost per macro step with native FMU
 stepping time less the C work, taken as the C host's whole run (an upper bound of it).
 """
 import argparse
-import json
-import os
 import subprocess
 import sys
 import tempfile
@@ -42,11 +40,11 @@ SCENARIO = ROOT / "scenarios" / "paper" / "helix_lambda0.01.yaml"
 ETA = [("plant", f"eta[{i}]") for i in range(1, 7)]
 
 
-def stepping(repeat):
+def stepping(repeat, swap=None):
     """Best wall time of the macro steps alone (Execution.run), and the number of steps."""
     from orchestration.observer import TimeSeries
     from orchestration.run import build_execution
-    r = resolve(load(SCENARIO))
+    r = resolve(load(SCENARIO, (), swap))
     times = []
     for _ in range(repeat):
         ex = build_execution(r)
@@ -59,9 +57,9 @@ def stepping(repeat):
     return min(times)
 
 
-def master(sets=()):
+def master(sets=(), swap=None):
     def run():
-        _, error = simulate(resolve(load(SCENARIO, list(sets))))
+        _, error = simulate(resolve(load(SCENARIO, list(sets), swap)))
         assert error is None, error
     return run
 
@@ -72,26 +70,23 @@ def main():
     args = parser.parse_args()
     build.build()
     twins = native.build()
-    swap = json.dumps({str(build.fmu_path(n).resolve()): str(p) for n, p in twins.items()})
+    swap = {str(build.fmu_path(n).resolve()): str(p) for n, p in twins.items()}
     steps, simulated = 3200, 32.0
     rows = []
 
-    os.environ.pop("TDC_COSIM_FMU_MAP", None)
     master()()  # warm-up: imports, file cache
     rows.append(("pythonfmu FMUs, our master", best(master(), args.repeat)))
     steps_python = stepping(args.repeat)
-    os.environ["TDC_COSIM_FMU_MAP"] = swap
-    master()()
-    rows.append(("native FMUs, our master", best(master(), args.repeat)))
-    steps_native = stepping(args.repeat)
+    master((), swap)()
+    rows.append(("native FMUs, our master", best(master((), swap), args.repeat)))
+    steps_native = stepping(args.repeat, swap)
     jacobi = ["algorithm=jacobi", "controller.delay_samples=3"]
-    rows.append(("native FMUs, our master, Jacobi", best(master(jacobi), args.repeat)))
+    rows.append(("native FMUs, our master, Jacobi", best(master(jacobi, swap), args.repeat)))
     with tempfile.TemporaryDirectory() as tmp:
-        path = ssp.export(resolve(load(SCENARIO, jacobi)), Path(tmp) / "native.ssp")
+        path = ssp.export(resolve(load(SCENARIO, jacobi, swap)), Path(tmp) / "native.ssp")
         rows.append(("native FMUs, libcosim (Jacobi)",
                      best(lambda: libcosim.run_ssp(path, ETA, steps), args.repeat)))
         rows.append(("native FMUs, C host (3 FMUs)", best(c_host(Path(tmp), twins), args.repeat)))
-    os.environ.pop("TDC_COSIM_FMU_MAP", None)
 
     base = rows[0][1]
     print(f"paper loop, lambda = 0.01 s, {steps} macro steps, {simulated:g} s simulated; best of {args.repeat}")

@@ -17,7 +17,6 @@ never does.
 """
 import argparse
 import cProfile
-import json
 import math
 import os
 import platform
@@ -39,7 +38,7 @@ sys.path.insert(0, str(ROOT))
 from fmus import build  # noqa: E402
 from fmus.native import build as native  # noqa: E402
 from orchestration import fmi, libcosim, ssp  # noqa: E402
-from orchestration.metrics import compute  # noqa: E402
+from orchestration.analysis import compute  # noqa: E402
 from orchestration.observer import TimeSeries  # noqa: E402
 from orchestration.run import build_execution  # noqa: E402
 from orchestration.resolve import resolve  # noqa: E402
@@ -67,8 +66,7 @@ def master(sets, native_fmus=False, remote=()):
     stepping alone is kept too (``stepping`` attribute of the returned function).
     ``remote``: components run as remote slaves, each alone in a bwrap sandbox."""
     def once():
-        with fmu_map(native_fmus):
-            r = resolve(load(BASE, list(sets)))
+        r = resolve(load(BASE, list(sets), SWAP if native_fmus else None))
         for c in remote:
             r.components[c].runs_in = "sandbox"
         t0 = time.perf_counter()
@@ -88,19 +86,7 @@ def master(sets, native_fmus=False, remote=()):
     return once
 
 
-class fmu_map:
-    """TDC_COSIM_FMU_MAP set to the native twins while a scenario loads."""
-    swap = None
-
-    def __init__(self, on):
-        self.on = on
-
-    def __enter__(self):
-        if self.on:
-            os.environ["TDC_COSIM_FMU_MAP"] = fmu_map.swap
-
-    def __exit__(self, *exc):
-        os.environ.pop("TDC_COSIM_FMU_MAP", None)
+SWAP = {}  # our FMUs' native twins (main() fills it): the master's FMU-swap map
 
 
 def in_process(lam, stop):
@@ -300,7 +286,7 @@ def main():
     stop = 4.0 if quick else 32.0
     build.build()
     twins = native.build()
-    fmu_map.swap = json.dumps({str(build.fmu_path(n).resolve()): str(q) for n, q in twins.items()})
+    SWAP.update({str(build.fmu_path(n).resolve()): str(q) for n, q in twins.items()})
     sets = [f"stop_time={stop}"]
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
@@ -320,9 +306,8 @@ def main():
                       Case(f"in-process (no FMI), lambda = {lam}", in_process(lam, stop), f"loop{lam}"),
                       Case(f"plain C program, lambda = {lam}", c_loop(cbin, lam, stop, params), f"loop{lam}")]
         for native_fmus in (False, True):
-            with fmu_map(native_fmus):
-                jacobi = resolve(load(BASE, sets + JACOBI))
-                path = ssp.export(jacobi, tmp / f"paper{native_fmus}.ssp")
+            jacobi = resolve(load(BASE, sets + JACOBI, SWAP if native_fmus else None))
+            path = ssp.export(jacobi, tmp / f"paper{native_fmus}.ssp")
             kind = "native" if native_fmus else "pythonfmu"
             cases.append(Case(f"libcosim (libcosimpy), {kind} FMUs, Jacobi (d = 3), lambda = 0.01",
                               libcosim_run(path, round(stop / 0.01)), "others"))

@@ -10,6 +10,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from . import analysis
 from .errors import BadInput, RunFailure
 from .runfolder import PLOTS, default_folder
 
@@ -20,6 +21,7 @@ USAGE = """orchestrate.py SCENARIO.yaml [--set KEY=VALUE ...] [--out DIR] [--mat
        orchestrate.py campaign CAMPAIGN.yaml --out DIR [--workers N | --scheduler tcp://HOST:PORT]
                               [--resume | --overwrite]
        orchestrate.py export-ssp SCENARIO.yaml -o SYSTEM.ssp
+       (any command) --fmu-map MAP.yaml: the FMUs a scenario names as its keys run as its values
 {extra_usage}
 Co-simulate FMI co-simulation FMUs as a scenario describes (docs/scenarios.md).
 A run's results go to --out, by default results/<name>/ under the current directory.
@@ -59,6 +61,7 @@ class Cli:
     def __init__(self, commands=None, prepare=None):
         self.extra = dict(commands or {})
         self.prepare = prepare or (lambda scenario: None)
+        self.swap = {}  # FMU files swapped for others wherever a scenario names them (--fmu-map)
         self.commands = {"run": cmd_run, "describe": cmd_describe, "campaign": cmd_campaign,
                          "export-ssp": cmd_export_ssp, **{k: v[0] for k, v in self.extra.items()}}
 
@@ -73,7 +76,7 @@ class Cli:
         from .scenario import load
         from .resolve import resolve
         scenario = ssp.load(path, overrides, outside_sources) if Path(path).suffix in (".ssp", ".ssd") \
-            else load(path, overrides)
+            else load(path, overrides, self.swap)
         try:
             self.prepare(scenario)
             return scenario, resolve(scenario)
@@ -89,6 +92,7 @@ class Cli:
         command = self.commands.get(argv[0])
         rest = argv[1:] if command else argv
         try:
+            rest = self.take_fmu_map(rest)
             return (command or cmd_run)(self, rest)
         except (BadInput, RunFailure) as e:
             if "--debug" in argv:
@@ -98,6 +102,28 @@ class Cli:
         except KeyboardInterrupt:
             print("interrupted", file=sys.stderr)
             return 130
+
+    def take_fmu_map(self, argv):
+        """``--fmu-map FILE`` (any command) into ``swap``; the other arguments."""
+        rest = list(argv)
+        while "--fmu-map" in rest:
+            i = rest.index("--fmu-map")
+            if i + 1 >= len(rest):
+                raise BadInput("--fmu-map: expected a file")
+            self.swap.update(read_fmu_map(rest[i + 1]))
+            del rest[i:i + 2]
+        return rest
+
+
+def read_fmu_map(path):
+    """``--fmu-map FILE``: a YAML or JSON mapping {FMU path: FMU path}, relative paths from
+    the file's folder; each FMU a scenario names as a key runs as its value."""
+    from .yamlio import parse_yaml, read_text
+    path = Path(path)
+    data = parse_yaml(read_text(path, "FMU map"), path)
+    if not isinstance(data, dict) or not all(isinstance(k, str) and isinstance(v, str) for k, v in data.items()):
+        raise BadInput(f"{path}: an FMU map is a mapping of FMU paths to FMU paths")
+    return {str((path.parent / k).resolve()): str((path.parent / v).resolve()) for k, v in data.items()}
 
 
 def _run_parser():
@@ -179,16 +205,7 @@ def summary(resolved, result):
     m = result.metrics
     lines = [f"{resolved.name}: {resolved.n_steps} steps of {resolved.step:g} s in {m['wall_time_s']:.2f} s "
              f"wall time (real-time factor {m['real_time_factor']:.1f}); results in {result.out_dir}/"]
-    if "tracking" in m:
-        tr = m["tracking"]
-        lines.append(f"  {'axis':<6}{'max':>12}{'rms':>12}")
-        for axis, v in tr["per_axis"].items():
-            unit = "m" if axis in "xyz" else "rad"
-            lines.append(f"  {axis:<6}{v['max']:>12.3e}{v['rms']:>12.3e}  {unit}")
-        lines.append(f"  position error max {tr['position_error_max_m']:.3e} m, rms {tr['position_error_rms_m']:.3e} m;"
-                     f" attitude error max {tr['attitude_error_max_rad']:.3e} rad, rms "
-                     f"{tr['attitude_error_rms_rad']:.3e} rad")
-    return "\n".join(lines)
+    return "\n".join(lines + analysis.summary_lines(m))
 
 
 def cmd_describe(cli, argv):
@@ -233,7 +250,7 @@ def prepare_all(cli, paths, overrides=()):
     from .scenario import load
     for p in paths:
         try:
-            cli.prepare(load(p, overrides))
+            cli.prepare(load(p, overrides, cli.swap))
         except BadInput:
             pass
 
@@ -249,7 +266,7 @@ def cmd_campaign(cli, argv):
     p.add_argument("--overwrite", action="store_true", help="a campaign file: discard the results OUT holds first")
     args = p.parse_args(argv)
     from . import campaign
-    from .campaign import INTERRUPTED, NOT_RUN, not_run, run_many, summary_table
+    from .campaign import NOT_RUN, not_run, run_many, summary_table
     if len(args.scenarios) == 1 and campaign.is_campaign_file(args.scenarios[0]):
         return campaign_file(cli, args, argv)
     if args.resume or args.overwrite:
@@ -260,12 +277,12 @@ def cmd_campaign(cli, argv):
     except KeyboardInterrupt:  # before any run started: the summary still lists each, as not run
         results = [not_run(p.resolve()) for p in paths]
     else:
-        results = run_many(paths, args.out, args.jobs, args.set, args.quiet, args.scheduler)
-    table = summary_table(results, args.out)
+        results = run_many(paths, args.out, args.jobs, args.set, args.quiet, args.scheduler, swap=cli.swap)
+    table = summary_table(results, args.out, analysis.headline())
     failed = [r for r in results if r.error]
     print(f"{len(results) - len(failed)} of {len(results)} runs finished; summary in {table}"
           + "".join(f"\n  {r.name}: {r.error}" for r in failed))
-    if any(r.error == NOT_RUN or r.error.startswith(INTERRUPTED) for r in failed):
+    if any(r.error == NOT_RUN for r in failed):
         return 130
     return 1 if failed else 0
 
@@ -273,7 +290,7 @@ def cmd_campaign(cli, argv):
 def campaign_file(cli, args, argv):
     """``campaign FILE``: the runs of a campaign file (docs/campaigns.md)."""
     from . import campaign
-    plan = campaign.read(args.scenarios[0], args.set)
+    plan = campaign.read(args.scenarios[0], args.set, cli.swap)
     pool = campaign.DaskPool(args.scheduler) if args.scheduler else campaign.LocalPool(args.jobs)
     report = campaign.run_campaign(plan, args.out, pool, args.resume, args.quiet,
                                    ["python orchestrate.py campaign", *argv], cli.prepare, args.overwrite)

@@ -19,3 +19,7 @@ class ScenarioError(BadInput):
 
 class RunFailure(RuntimeError):
     exit_code = 1
+
+
+class CampaignError(BadInput):
+    """A campaign file, or a list of scenarios, that is wrong (exit code 2)."""

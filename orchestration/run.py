@@ -17,7 +17,7 @@ from typing import Callable
 from . import fmi, remote
 from .algorithm import ALGORITHMS
 from .execution import Execution
-from .metrics import compute
+from .analysis import compute
 from .observer import TimeSeries
 from .plots import Painter
 from .runfolder import RunFolder
@@ -153,7 +153,7 @@ def run(resolved, out_dir, mat=False, plots="summary", progress=None, on_log=Non
             series, error, stopped = step_through(resolved, progress, on_log, interrupt, loader, hosts)
         wall = time.perf_counter() - t0
         simulated = series.time[series.rows - 1] - resolved.start_time if series.rows else 0.0
-        metrics = compute(series, resolved.metrics, wall, simulated)
+        metrics = compute(series, resolved.metrics, wall, simulated, series.rows - 1 if series.rows else 0)
         if error:
             metrics["error"] = error
         early = interrupt.signal if stopped else None  # a signal that came once the run was done ended nothing

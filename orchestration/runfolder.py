@@ -28,7 +28,7 @@ import numpy as np
 import yaml
 
 from .errors import BadInput, RunFailure
-from .metrics import tracking_errors
+from . import analysis
 from .observer import write_csv, write_mat
 
 DEFAULT_ROOT = Path("results")
@@ -97,11 +97,6 @@ class RunData:
     def metric_signal(self, key):
         """The signal the scenario names as metrics.<key> (actual, reference, command)."""
         return self.signal(self.scenario["metrics"][key])
-
-    @property
-    def errors(self):
-        """Tracking errors eta_ref - eta (metrics.py), N x 6."""
-        return tracking_errors(self.metric_signal("actual"), self.metric_signal("reference"))
 
 
 def read_csv(path):
@@ -185,19 +180,15 @@ class RunFolder:
         return error
 
     def figures(self, series, resolved, plots):
-        """[(plots function, args)] for the figures ``plots`` asks for (summary, all)."""
-        folder, jobs = self.path / "plots", []
-        t, spec, title = series.time[:series.rows], resolved.metrics, resolved.name
-        col = lambda key: np.column_stack([series.column(f"{c}.{v}") for c, v in spec[key]]) if key in spec else None
-        actual, reference, command = col("actual"), col("reference"), col("command")
-        if actual is not None and reference is not None:
-            jobs.append(("errors_figure", (t, tracking_errors(actual, reference), ["position", "attitude"],
-                                           f"{title}: tracking errors", folder / "errors.png")))
-            if plots == "all":
-                jobs.append(("path_figure", (t, actual, reference, f"{title}: path", folder / "path.png")))
-        if command is not None and plots == "all":
-            jobs.append(("control_figure", (t, command, f"{title}: command", folder / "control.png")))
-        return jobs
+        """[(plots function, args)] for the figures ``plots`` asks for (summary, all): the
+        registered analyses' (analysis.py), drawn from the scenario's signal roles."""
+        roles = resolved.metrics
+
+        def signal(role):
+            if role not in roles:
+                return None
+            return np.column_stack([series.column(f"{c}.{v}") for c, v in roles[role]])
+        return analysis.figures(series.time[:series.rows], signal, resolved.name, plots, self.path / "plots")
 
     def read(self):
         t, columns = read_csv(self.path / "results.csv")

@@ -12,11 +12,11 @@ from __future__ import annotations
 
 import copy
 import json
-import os
 import re
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Iterable
 
 from .errors import ScenarioError
 from .yamlio import close, load_yaml, missing, parse_yaml
@@ -28,23 +28,7 @@ COMPONENT_KEYS = list(SCHEMA["properties"]["components"]["additionalProperties"]
 NAME = re.compile(r"^[A-Za-z0-9_.+-]+$")  # a run's name: it names its folder under results/
 
 
-FMU_MAP = "TDC_COSIM_FMU_MAP"
-
-
-def fmu_map():
-    """FMU files swapped for others wherever a scenario names them: the environment variable
-    TDC_COSIM_FMU_MAP, a JSON object of absolute paths {"/a/X.fmu": "/b/X.fmu"}. A tool sets
-    it for a whole command, its worker processes included (orchestrate.py --native does)."""
-    text = os.environ.get(FMU_MAP)
-    if not text:
-        return {}
-    try:
-        swap = json.loads(text)
-    except ValueError as e:
-        raise ScenarioError(f"environment variable {FMU_MAP}: not JSON: {e}")
-    if not isinstance(swap, dict) or not all(isinstance(k, str) and isinstance(v, str) for k, v in swap.items()):
-        raise ScenarioError(f"environment variable {FMU_MAP}: expected a JSON object of FMU paths")
-    return swap
+Swap = dict  # {absolute FMU path: absolute FMU path}: FMU files swapped for others wherever a scenario names them
 
 
 def load_mapping(path: Path, what: str = "scenario") -> tuple[dict, dict]:
@@ -107,7 +91,7 @@ def check_schema(data, file, source):
     raise ScenarioError(f"{source.where(path, file)}: {key}: {e.message}")
 
 
-def _load_merged(path, seen, cache):
+def _load_merged(path, seen, cache, swap):
     """A file merged over its ``extends`` parents, FMU paths made absolute; no checks yet
     (a parent may be a partial scenario). Each file is read and merged once (``cache``)."""
     if path in seen:
@@ -117,7 +101,6 @@ def _load_merged(path, seen, cache):
         return copy.deepcopy(data), source
     data, lines = load_mapping(path)
     comps = data.get("components")
-    swap = fmu_map()
     for cname, comp in (comps.items() if isinstance(comps, dict) else []):
         for key in ("fmu", "input_file"):  # paths are relative to the file that gives them
             if isinstance(comp, dict) and key in comp:
@@ -135,7 +118,7 @@ def _load_merged(path, seen, cache):
         ppath = _resolved(path.parent / str(parent), f"{path}:{line}: extends")
         if missing(ppath):
             raise ScenarioError(f"{path}:{line}: extends: no file {ppath}")
-        base, psource = _load_merged(ppath, seen + [path], cache)
+        base, psource = _load_merged(ppath, seen + [path], cache, swap)
         merged = _merge_scenarios(merged, base)
         source.origin.update(psource.origin)
     merged.pop("name", None)  # a name belongs to its own file
@@ -198,10 +181,11 @@ class Scenario:
         self.close()
 
 
-def load(path, overrides=()):
-    """The merged scenario (after ``extends`` and ``--set``), checked against the schema."""
+def load(path: Path | str, overrides: Iterable[str] = (), swap: Swap | None = None) -> Scenario:
+    """The merged scenario (after ``extends`` and ``--set``), checked against the schema;
+    ``swap``: FMU files swapped for others wherever a file names them (``--native``)."""
     path = Path(path).resolve()
-    data, source = _load_merged(path, [], {})
+    data, source = _load_merged(path, [], {}, swap or {})
     data.setdefault("name", path.stem)
     for item in overrides:
         apply_set(data, item)

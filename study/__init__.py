@@ -8,4 +8,7 @@
   condition26  the paper's stability condition (26) on the reference vehicle
   validation/  the harness for a third party's controller FMU
   inprocess    the paper loop without FMI: the yardstick of tests and benchmarks
+  tracking     the tracking errors and the command, this study's analysis of every run
+               (registered with the master's orchestration/analysis.py on import)
 """
+from . import tracking  # noqa: E402,F401  (registers the tracking analysis with the master)

@@ -3,7 +3,7 @@ scenarios/paper/_report.yaml names for it, with the verdict's thresholds from th
 The prose is here; which runs and which numbers decide, there."""
 import numpy as np
 
-from orchestration.metrics import AXES
+from .tracking import AXES
 
 
 def g(x, digits=3):

@@ -26,17 +26,13 @@ def cmd_build(cli, argv):
     return build.main(argv)
 
 
-def use_native():
-    """--native: every build/fmus/<id>.fmu a scenario names is swapped for its native twin
-    in build/fmus-native/ (built first), for this command and its worker processes
-    (orchestration.scenario.fmu_map)."""
-    import json
-    import os
+def native_swap():
+    """--native: every build/fmus/<id>.fmu a scenario names swapped for its native twin in
+    build/fmus-native/ (built first): the master's FMU-swap map (scenario.load's ``swap``)."""
     from fmus import build
     from fmus.native import build as native
     paths = native.build()
-    os.environ["TDC_COSIM_FMU_MAP"] = json.dumps({str(build.fmu_path(n).resolve()): str(p)
-                                                  for n, p in paths.items()})
+    return {str(build.fmu_path(n).resolve()): str(p) for n, p in paths.items()}
 
 
 def cmd_report(cli, argv):
@@ -51,7 +47,7 @@ def cmd_report(cli, argv):
     from fmus import build
     from .report import generate
     build.build()
-    readme, failed = generate(args.folder, args.out, args.runs, args.jobs, args.quiet, args.scheduler)
+    readme, failed = generate(args.folder, args.out, args.runs, args.jobs, args.quiet, args.scheduler, cli.swap)
     print(f"wrote {readme}" + (f"; {len(failed)} run(s) failed: " + ", ".join(c.name for c in failed) if failed else ""))
     return 1 if failed else 0
 
@@ -84,7 +80,8 @@ def cmd_validate(cli, argv):
     try:
         report, code = validate(args.fmu, args.map, args.suite, args.sample_period, args.out, args.jobs,
                                 log=(lambda *a: None) if args.quiet else lambda line: print(printable(line)),
-                                vehicles=args.vehicle, sandbox=args.sandbox, keep_going=args.keep_going)
+                                vehicles=args.vehicle, sandbox=args.sandbox, keep_going=args.keep_going,
+                                swap=cli.swap)
     except BadInput as e:
         raise BadInput(str(e).replace("\n", "; ")) from None
     n_pass = sum(c["passed"] for c in report["cases"])
@@ -116,7 +113,7 @@ def main(argv=None):
     if "--native" in argv and argv[:1] != ["build"]:
         argv.remove("--native")
         try:
-            use_native()
+            cli.swap.update(native_swap())
         except (BadInput, RunFailure) as e:
             print(f"error: {e}", file=sys.stderr)
             return e.exit_code

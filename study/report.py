@@ -16,11 +16,11 @@ import yaml
 from orchestration import plots
 from orchestration.campaign import run_many, scenario_files
 from orchestration.errors import BadInput
-from orchestration.metrics import AXES, summarize
 from orchestration.runfolder import DEFAULT_ROOT, RunFolder
 
 from . import condition26, vehicles
 from .claims import paper_claims
+from .tracking import AXES, summarize, tracking_errors
 
 
 class Run:
@@ -30,7 +30,8 @@ class Run:
         data = RunFolder(case.out_dir).read()
         self.name, self.labels, self.data = case.name, case.labels, data
         self.lam = data.scenario["step"]
-        self.t, self.reference, self.e = data.time, data.metric_signal("reference"), data.errors
+        self.t, self.reference = data.time, data.metric_signal("reference")
+        self.e = tracking_errors(data.metric_signal("actual"), self.reference)
         self.summary = summarize(self.e)
 
     def window(self, a, b):
@@ -53,7 +54,7 @@ def read_spec(folder):
     return vehicles.check(spec, path) if spec["kind"] == "vehicles" else spec
 
 
-def generate(folder, out, runs_dir=None, jobs=None, quiet=False, scheduler=None):
+def generate(folder, out, runs_dir=None, jobs=None, quiet=False, scheduler=None, swap=None):
     folder, out = Path(folder), Path(out)
     spec = read_spec(folder)
     runs_dir = Path(runs_dir or DEFAULT_ROOT / f"report-{folder.resolve().name}")
@@ -63,7 +64,7 @@ def generate(folder, out, runs_dir=None, jobs=None, quiet=False, scheduler=None)
         paths = scenario_files(folder)
     if not paths:
         raise BadInput(f"{folder}: no scenarios (*.yaml not starting with '_')")
-    cases = run_many(paths, runs_dir, jobs, quiet=quiet, scheduler=scheduler)
+    cases = run_many(paths, runs_dir, jobs, quiet=quiet, scheduler=scheduler, swap=swap)
     failed = [c for c in cases if c.error]
     runs = {c.name: Run(c) for c in cases if not c.error}
     out.mkdir(parents=True, exist_ok=True)

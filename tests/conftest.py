@@ -5,6 +5,7 @@ from pathlib import Path
 
 import pytest
 
+import study  # noqa: F401  (the tracking analysis, registered as orchestrate.py registers it)
 from fmus import build
 
 

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orchestration.metrics import tracking_errors
+from study.tracking import tracking_errors
 from study import cli
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -96,7 +96,8 @@ connections:
 """)
         out = tmp_path / f"out{ki}"
         assert cli.main([str(tmp_path / f"ki{ki}.yaml"), "--out", str(out), "--quiet", "--plots", "none"]) == 0
-        ends[ki] = abs(RunFolder(out).read().errors[-1, 0])
+        data = RunFolder(out).read()
+        ends[ki] = abs(tracking_errors(data.metric_signal("actual"), data.metric_signal("reference"))[-1, 0])
     assert 0.005 < ends[0.0] < 0.04 and ends[1.0] < 0.1 * ends[0.0], ends
 
 
@@ -166,7 +167,7 @@ class SyntheticRun:
     ``errors(t)`` gives the N x 6 tracking errors at the times t (0 to 32 s, 0.01 s apart)."""
 
     def __init__(self, name, lam, errors):
-        from orchestration.metrics import summarize
+        from study.tracking import summarize
         from study.report import Run
         self.name, self.lam = name, lam
         self.t = np.arange(0.0, 32.0 + 1e-9, 0.01)

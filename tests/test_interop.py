@@ -76,8 +76,8 @@ def test_outputs_are_valid_in_initialization_mode(fmus, unzipped):
 
 # -- SSP -------------------------------------------------------------------------------
 
-def resolved(name="helix_lambda0.01.yaml", sets=()):
-    loaded = load(PAPER / name, list(sets))
+def resolved(name="helix_lambda0.01.yaml", sets=(), swap=None):
+    loaded = load(PAPER / name, list(sets), swap)
     return resolve(loaded)
 
 

@@ -13,7 +13,7 @@ from fmus.common import control, integrators, linalg, trajectory
 from fmus.common.noise import GaussianNoise
 from fmus.common.spheroid import reference_vehicle
 from fmus.common.vehicle import ModelError, Vehicle
-from orchestration import metrics
+from study import tracking as metrics
 from reference_model import MatrixModel
 
 RNG = np.random.default_rng(5)

@@ -3,8 +3,6 @@ that have no Python: the same bits in every paper scenario, the same outputs alo
 random inputs and parameters, the same messages and statuses for bad parameters; a C host
 with nothing but PATH; the FMU's sources/ alone compiled, also under AddressSanitizer and
 UndefinedBehaviorSanitizer; two instances in one process; libcosim."""
-import json
-import os
 import random
 import shutil
 import subprocess
@@ -41,21 +39,21 @@ def twins(fmus):
 
 
 @pytest.fixture
-def swap_to_native(twins, monkeypatch):
-    monkeypatch.setenv("TDC_COSIM_FMU_MAP", json.dumps({str(p.resolve()): str(n) for p, n in twins.values()}))
+def native_swap(twins):
+    """The FMU-swap map of --native: each of our FMUs to its native twin."""
+    return {str(p.resolve()): str(n) for p, n in twins.values()}
 
 
-def _run(path):
-    series, error = simulate(resolve(load(path)))
+def _run(path, swap=None):
+    series, error = simulate(resolve(load(path, (), swap)))
     assert error is None, error
     return series
 
 
 @pytest.mark.parametrize("scenario", PAPER, ids=lambda p: p.stem)
-def test_each_paper_scenario_is_the_same_bit_for_bit(twins, monkeypatch, scenario):
+def test_each_paper_scenario_is_the_same_bit_for_bit(native_swap, scenario):
     python = _run(scenario)
-    monkeypatch.setenv("TDC_COSIM_FMU_MAP", json.dumps({str(p.resolve()): str(n) for p, n in twins.values()}))
-    c = _run(scenario)
+    c = _run(scenario, native_swap)
     assert c.names == python.names and c.rows == python.rows
     assert np.array_equal(c.data[:c.rows], python.data[:python.rows])  # every recorded signal, every row
 
@@ -295,10 +293,10 @@ def test_the_sources_alone_compile_into_the_same_fmu(twins, tmp_path, sanitize):
     assert np.array_equal(np.array([float(x) for x in run.stdout.split()]), python_final)
 
 
-def test_libcosim_runs_the_exported_ssp_of_a_native_scenario(swap_to_native, tmp_path):
+def test_libcosim_runs_the_exported_ssp_of_a_native_scenario(native_swap, tmp_path):
     from orchestration import libcosim, ssp
     from test_interop import ETA, JACOBI, resolved
-    r = resolved(sets=JACOBI + ["record=[plant.eta]"])
+    r = resolved(sets=JACOBI + ["record=[plant.eta]"], swap=native_swap)
     assert all("fmus-native" in str(c.fmu) for c in r.components.values())
     series, error = simulate(r)
     assert error is None
@@ -310,7 +308,7 @@ def test_libcosim_runs_the_exported_ssp_of_a_native_scenario(swap_to_native, tmp
 def test_orchestrate_native_runs_the_native_twins_and_says_so(twins, tmp_path):
     done = subprocess.run([sys.executable, str(ROOT / "orchestrate.py"), str(PAPER[0]), "--native", "--out",
                            str(tmp_path / "out"), "--plots", "none"], capture_output=True, text=True, timeout=300,
-                          env={k: v for k, v in os.environ.items() if k != "TDC_COSIM_FMU_MAP"})
+                          )
     assert done.returncode == 0, done.stderr
     assert "needsExecutionTool" not in done.stderr  # no component needs Python
     resolved_text = (tmp_path / "out" / "scenario.resolved.yaml").read_text()
@@ -338,10 +336,9 @@ def test_the_fmi3_variants_have_the_same_ports_and_pass_fmpy_validate(twins, fmi
 
 
 @pytest.mark.parametrize("scenario", [PAPER[0], PAPER[2], PAPER[6]], ids=lambda p: p.stem)
-def test_a_paper_scenario_with_fmi3_variants_is_the_same_bit_for_bit(twins, fmi3, monkeypatch, scenario):
+def test_a_paper_scenario_with_fmi3_variants_is_the_same_bit_for_bit(twins, fmi3, scenario):
     python = _run(scenario)
-    monkeypatch.setenv("TDC_COSIM_FMU_MAP", json.dumps({str(twins[n][0].resolve()): str(p) for n, p in fmi3.items()}))
-    r = resolve(load(scenario))
+    r = resolve(load(scenario, (), {str(twins[n][0].resolve()): str(p) for n, p in fmi3.items()}))
     assert {c.model_description.fmiVersion for c in r.components.values()} == {"3.0"}
     series, error = simulate(r)
     assert error is None and np.array_equal(series.data[:series.rows], python.data[:python.rows])
@@ -386,7 +383,7 @@ def test_validate_native_runs_the_reference_plants_native(twins, tmp_path):
     done = subprocess.run([sys.executable, str(ROOT / "orchestrate.py"), "validate", str(twins["TDCController"][0]),
                            "--suite", str(tmp_path / "suite.yaml"), "--out", str(tmp_path / "out"), "--native",
                            "--quiet"], capture_output=True, text=True, timeout=600,
-                          env={k: v for k, v in os.environ.items() if k != "TDC_COSIM_FMU_MAP"})
+                          )
     assert done.returncode == 0, done.stdout + done.stderr
     for case in ("helix_short", "step_x_short"):
         resolved = (tmp_path / "out" / "cases" / case / "run1" / "scenario.resolved.yaml").read_text()

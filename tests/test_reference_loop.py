@@ -8,7 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from orchestration.metrics import compute
+import study  # noqa: F401  (registers the tracking analysis)
+from orchestration.analysis import compute
 from orchestration.run import simulate
 from orchestration.scenario import load
 from orchestration.resolve import resolve

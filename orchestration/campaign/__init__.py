@@ -14,13 +14,14 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import BadInput, RunFailure
-from .lists import INTERRUPTED, NOT_RUN, CampaignError, CaseResult, not_run, run_many, scenario_files, summary_table  # noqa
+from ..errors import BadInput, CampaignError, RunFailure
+from .lists import NOT_RUN, CaseResult, not_run, run_many, scenario_files, summary_table  # noqa
 from .plan import is_campaign_file, read  # noqa: F401
 from .pool import DaskPool, LocalPool, Lost, PoolError  # noqa: F401
-from .store import LEADING, RunsTable, StoreError, check_resumable, provenance, write_atomically
+from .store import LEADING, RunsTable, StoreError, check_resumable, provenance, write_atomically, write_folder
 from .summary import passes, write_summary
-from .worker import OK, Task, files_of, metric_names
+from .. import analysis
+from .worker import OK, Task, files_of
 
 
 @dataclass
@@ -104,7 +105,7 @@ def _check_first_runs(campaign, prepare):
             resolved = resolve(s)
         except BadInput as e:
             raise CampaignError(f"{campaign.file}: run {run.id} ({_values_text(run.values)}): {e}") from None
-    return scenarios, metric_names(len(resolved.metrics.get("command") or []))
+    return scenarios, analysis.column_names(resolved.metrics)
 
 
 def _open(out, table, prov, resume, overwrite):
@@ -143,7 +144,7 @@ class _Recorder:
                                "reason": " ".join(o.reason.split()), "wall_s": round(o.wall_s, 3), **run.values,
                                **o.metrics})
             if o.folder:
-                _write_folder(self.out / "runs" / o.id, o.folder)
+                write_folder(self.out / "runs" / o.id, o.folder)
         except OSError as e:
             raise Unrecorded(f"{self.table.path}: {e.strerror or e} while recording run {o.id}") from None
         self.new += 1
@@ -188,12 +189,6 @@ def _bar(total, already, quiet):
     from tqdm import tqdm
     return tqdm(total=total, initial=already, unit="run", file=sys.stderr, smoothing=0.1,
                 bar_format="{l_bar}{bar}| {n_fmt}/{total_fmt} runs [{elapsed}<{remaining}{postfix}]")
-
-
-def _write_folder(folder, files):
-    folder.mkdir(parents=True, exist_ok=True)
-    for name, data in files.items():
-        write_atomically(folder / name, data)
 
 
 def _parquet(csv_path):

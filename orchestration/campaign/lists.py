@@ -1,26 +1,35 @@
-"""Many scenarios at once: local processes by default, a Dask cluster when one machine is
-not enough.
+"""Many scenario files at once (``orchestrate.py campaign FOLDER ...``, the study's reports),
+on the run engine every campaign uses: each scenario a ``Task`` that ``worker.execute``
+runs on a ``LocalPool`` (spawned processes; a crashed worker costs only its run, a run past
+its timeout is killed) or a ``DaskPool`` (no shared disk: the FMUs go as bytes, each run's
+folder comes back as bytes and is written here).
 
-    results = run_many(paths, out_root, jobs=None)                       # local processes
+    results = run_many(paths, out_root)                                  # local processes
     results = run_many(paths, out_root, scheduler="tcp://10.0.0.5:8786")  # a Dask cluster
 
-Either way each run is ``run_case`` in a fresh or reused worker process, and returns a
-CaseResult; a scenario that is bad input or fails is reported there and the others run on.
-The FMUs must exist before the runs start (the CLI's prepare hook builds ours).
-Runs are independent and deterministic, so the results do not depend on where they ran.
-Dask workers need this project installed and the scenario, FMU and output folders at the
-same paths as here (a shared filesystem); restart them after rebuilding the FMUs
-(pythonfmu's module cache keeps a loaded FMU's code for the life of a process).
+Each run writes out_root/<its name>/ (names made unique); a scenario that is bad input or
+fails is reported in its CaseResult and the others run on. Ctrl-C ends the campaign: the
+runs in flight are stopped and reported as not run, the finished ones stay. The FMUs must
+exist before the runs start (the CLI's prepare hook builds ours).
 """
-import multiprocessing
-import os
-import signal
-import sys
-from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass, field
-from pathlib import Path
+from __future__ import annotations
 
+import csv
+import json
+import os
+import sys
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Iterable
+
+from .. import analysis
 from ..errors import BadInput
+from ..scenario import load
+from .store import write_folder
+from .worker import BAD_INPUT, DIVERGED, OK, STOPPED, Task
+
+DEFAULT_TIMEOUT = 3600.0  # s of one run's wall time
+NOT_RUN = "not run: the campaign was interrupted"
 
 
 @dataclass
@@ -30,99 +39,80 @@ class CaseResult:
     out_dir: str
     labels: dict = field(default_factory=dict)
     metrics: dict = field(default_factory=dict)
-    error: str = None
+    error: str | None = None
 
 
-def scenario_files(folder):
+def scenario_files(folder: Path | str) -> list[Path]:
     """The runnable scenarios of a folder: its *.yaml files, except partials named _*.yaml."""
     return sorted(p for p in Path(folder).glob("*.yaml") if not p.name.startswith("_"))
 
 
-def run_case(path, out_root, overrides=(), folder=None):
-    """One run into out_root/<folder> (default: its name)."""
-    from ..run import run
-    from ..scenario import load
-    from ..resolve import resolve
-    try:
-        resolved = resolve(load(path, overrides))
-    except BadInput as e:
-        return CaseResult(Path(path).stem, str(path), "", error=f"bad input: {e}")
-    out = Path(out_root) / (folder or resolved.name)
-    result = run(resolved, out, plots="none")
-    error = result.error or (f"{INTERRUPTED}: {result.stopped}" if result.interrupted else None)
-    return CaseResult(resolved.name, str(path), str(out), dict(resolved.data.get("labels") or {}), result.metrics,
-                      error)
+def not_run(path: Path) -> CaseResult:
+    return CaseResult(path.stem, str(path), "", error=NOT_RUN)
 
 
-INTERRUPTED, NOT_RUN = "interrupted", "not run: the campaign was interrupted"
-
-
-def run_many(paths, out_root, jobs=None, overrides=(), quiet=False, scheduler=None):
+def run_many(paths: Iterable[Path | str], out_root: Path | str, jobs: int | None = None,
+             overrides: Iterable[str] = (), quiet: bool = False, scheduler: str | None = None,
+             timeout: float = DEFAULT_TIMEOUT, swap: dict | None = None) -> list[CaseResult]:
+    """Every scenario of ``paths`` run, its folder in out_root; one CaseResult each, in order;
+    ``swap``: FMU files swapped for others (scenario.load)."""
+    from . import DaskPool, LocalPool
+    from .worker import files_of
     paths = [Path(p).resolve() for p in paths]
     out_root = Path(out_root).resolve()
-    jobs = max(1, min(jobs or os.cpu_count() or 1, len(paths)))
+    results: dict[int, CaseResult] = {}  # filled as runs finish: an interruption keeps every finished one
     bar = None
-    cases = [(p, p.stem) for p in paths]  # until their names are read: Ctrl-C may come first
-    results = {}  # filled as runs finish, so that an interruption keeps every finished one
     try:
-        cases = list(zip(paths, unique_folders(paths, overrides)))
+        folders = unique_folders(paths, overrides)
+        tasks = []
+        for i, (p, folder) in enumerate(zip(paths, folders)):
+            try:
+                tasks.append(Task(i, folder, load(p, overrides, swap), timeout, keep=True))
+            except BadInput as e:
+                results[i] = CaseResult(p.stem, str(p), "", error=f"bad input: {e}")
+        blobs = None
+        if scheduler:  # no shared disk: the files every run reads, sent once
+            files = {}
+            for t in tasks:
+                files.update(files_of(t.scenario))
+            blobs = {sha: Path(f).read_bytes() for f, sha in files.items()}
+            for t in tasks:
+                t.files = files
         if not quiet and sys.stderr.isatty():
             from tqdm import tqdm
-            bar = tqdm(total=len(paths), unit="run", leave=False, file=sys.stderr)
-        if scheduler:
-            _on_dask(cases, out_root, overrides, scheduler, bar, results)
-        elif jobs == 1:
-            for i, (p, folder) in enumerate(cases):
-                results[i] = run_case(p, out_root, overrides, folder)
-                bar and bar.update(1)
-                if results[i].error and results[i].error.startswith(INTERRUPTED):
-                    break  # Ctrl-C ended this run: the campaign ends too
-        else:
-            # spawn: a fresh interpreter per worker, no FMU state inherited from this process
-            with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn"),
-                                     initializer=_ignore_sigint) as pool:
-                futures = {}
-                try:
-                    # workers start while submitting: with SIGINT ignored here they start ignoring it,
-                    # so that a Ctrl-C before their initializer cannot kill one (a broken pool)
-                    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
-                    try:
-                        for i, (p, folder) in enumerate(cases):
-                            futures[pool.submit(run_case, p, out_root, overrides, folder)] = (i, p)
-                    finally:
-                        signal.signal(signal.SIGINT, previous)
-                    _collect(futures, as_completed, bar, results)
-                except KeyboardInterrupt:  # the workers, in the same process group, end their runs too
-                    pool.shutdown(wait=True, cancel_futures=True)
-                    _collect({f: c for f, c in futures.items() if f.done() and not f.cancelled()},
-                             lambda fs: list(fs), None, results)
+            bar = tqdm(total=len(paths), initial=len(results), unit="run", leave=False, file=sys.stderr)
+        by_index = {t.index: t for t in tasks}
+
+        def done(o):
+            results[o.index] = _result(paths[o.index], out_root / o.id, by_index[o.index], o)
+            if bar:
+                bar.update(1)
+        pool = DaskPool(scheduler) if scheduler else LocalPool(min(jobs or os.cpu_count() or 1, max(1, len(tasks))))
+        pool.run(tasks, done, blobs)
     except KeyboardInterrupt:
         pass
     finally:
         if bar:
             bar.close()
-    return [results.get(i) or not_run(p) for i, (p, _) in enumerate(cases)]
+    return [results.get(i) or not_run(p) for i, p in enumerate(paths)]
 
 
-def not_run(path):
-    return CaseResult(path.stem, str(path), "", error=NOT_RUN)
+def _result(path: Path, out: Path, task: Task, o) -> CaseResult:
+    """A finished run's CaseResult, its folder written here from what the worker sent."""
+    data = task.scenario.data
+    if o.status == BAD_INPUT:
+        return CaseResult(path.stem, str(path), "", error=f"bad input: {o.reason}")
+    if o.folder:
+        write_folder(out, o.folder)
+    metrics = json.loads(o.folder["metrics.json"]) if o.folder and "metrics.json" in o.folder else {}
+    error = None if o.status in (OK, STOPPED, DIVERGED) else o.reason or o.status  # it ran to its end
+    return CaseResult(str(data["name"]), str(path), str(out) if o.folder else "", dict(data.get("labels") or {}),
+                      metrics, error)
 
 
-def _ignore_sigint():
-    """A worker between runs ignores Ctrl-C (its run in progress ends cleanly on it, run.py),
-    so that the pool stays whole while the parent stops the campaign. It leaves, when the
-    pool ends it, as fmi.exit_process does."""
-    import atexit
-    import signal
-    from ..fmi import leave_now
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    atexit.register(leave_now, 0)
-
-
-def unique_folders(paths, overrides=()):
+def unique_folders(paths: list[Path], overrides: Iterable[str] = ()) -> list[str]:
     """Each run's folder: its scenario's name, made unique (name-2, name-3, ...) where two
     scenarios share one, so that no run writes into another's folder."""
-    from ..scenario import load
     folders, seen = [], {}
     for p in paths:
         try:
@@ -134,55 +124,18 @@ def unique_folders(paths, overrides=()):
     return folders
 
 
-class CampaignError(BadInput):
-    pass
-
-
-def _collect(futures, completed, bar, results):
-    """Into ``results`` {index: CaseResult} as the futures (concurrent.futures or Dask; each
-    -> (index, path)) finish."""
-    for f in completed(futures):
-        i, p = futures[f]
-        try:
-            results[i] = f.result()
-        except Exception as e:  # a worker that died: report it, keep the rest
-            results[i] = CaseResult(p.stem, str(p), "", error=f"worker failed: {e!r}")
-        bar and bar.update(1)
-
-
-def _on_dask(cases, out_root, overrides, scheduler, bar, results):
-    try:
-        from distributed import Client, as_completed as dask_completed
-    except ImportError:
-        raise CampaignError("--scheduler needs Dask: pip install -e '.[dask]'")
-    try:
-        client = Client(scheduler, timeout="10s")  # distributed retries a refused connection until then
-    except (OSError, TimeoutError) as e:
-        raise CampaignError(f"cannot reach the Dask scheduler at {scheduler}: {e}")
-    with client:
-        futures = {client.submit(run_case, p, out_root, tuple(overrides), folder, pure=False,
-                                 key=f"run-{p.stem}-{i}"): (i, p) for i, (p, folder) in enumerate(cases)}
-        try:
-            _collect(futures, dask_completed, bar, results)
-        except KeyboardInterrupt:
-            client.cancel(list(futures))
-            raise
-
-
-def summary_table(results, out):
-    """campaign.csv (one row per run: name, error, the tracking metrics) and campaign.json."""
-    import csv
-    import json
-    from dataclasses import asdict
+def summary_table(results: list[CaseResult], out: Path | str, keys: Iterable[str] = ()) -> Path:
+    """campaign.csv (one row per run: name, error, and the registered analyses' columns
+    ``keys`` of each run's metrics) and campaign.json."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    keys = ["position_error_max_m", "position_error_rms_m", "attitude_error_max_rad", "attitude_error_rms_rad"]
+    keys = list(keys or [])
     with open(out / ".campaign.csv.partial", "w", newline="") as f:  # renamed when complete
         w = csv.writer(f)
         w.writerow(["name", "file", "error"] + keys)
         for r in results:
-            tr = r.metrics.get("tracking", {})
-            w.writerow([r.name, r.file, r.error or ""] + [repr(tr[k]) if k in tr else "" for k in keys])
+            flat = analysis.columns(r.metrics) if r.metrics else {}
+            w.writerow([r.name, r.file, r.error or ""] + [repr(flat[k]) if k in flat else "" for k in keys])
     (out / ".campaign.json.partial").write_text(json.dumps([asdict(r) for r in results], indent=1) + "\n")
     for name in ("campaign.csv", "campaign.json"):
         os.replace(out / f".{name}.partial", out / name)

@@ -19,12 +19,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import BadInput
+from .. import analysis
+from ..errors import BadInput, CampaignError
 from ..scenario import COMPONENT_KEYS, TOP_KEYS, Scenario, apply_value, check_schema, load, load_mapping
 from ..resolve import INDEXED
 from ..yamlio import close, missing
 from . import expressions
-from .lists import CampaignError
 
 KEYS = {"description": "what the campaign shows", "base": "the base scenario file, relative to this file",
         "set": "KEY=VALUE overrides of the base, in every run", "seed": "the master seed (an integer)",
@@ -95,7 +95,7 @@ def is_campaign_file(path):
     return "base" in data
 
 
-def read(path, overrides=()):
+def read(path, overrides=(), swap=None):
     path = Path(path).resolve()
     data, lines = load_mapping(path, "campaign")
 
@@ -118,7 +118,7 @@ def read(path, overrides=()):
     sets = data.get("set") or []
     if not isinstance(sets, list) or not all(isinstance(s, str) for s in sets):
         fail(("set",), "expected a list of KEY=VALUE strings, as --set takes")
-    base = load(base_file, [*sets, *overrides])
+    base = load(base_file, [*sets, *overrides], swap)
     seed = data.get("seed", 0)
     if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
         fail(("seed",), f"expected an integer >= 0, not {seed!r}")
@@ -194,7 +194,7 @@ def read(path, overrides=()):
     keep = data.get("keep_runs", False)
     if not isinstance(keep, bool):
         fail(("keep_runs",), f"expected true or false, not {keep!r}")
-    rank_by = data.get("rank_by", "position_error_max_m")
+    rank_by = data.get("rank_by", analysis.default_rank())
 
     n_grid = math.prod(len(v) for v in grid.values())  # Python integers: numpy's product wraps at 2**63
     if n_grid * samples > MAX_RUNS:

@@ -13,14 +13,15 @@ import os
 import time
 from multiprocessing.connection import wait
 
-from .lists import CampaignError
+from ..errors import RunFailure
 from .worker import FAILED, TIMEOUT, Outcome, execute
 
 GRACE_S = 10.0  # past a run's timeout: its worker did not stop between two steps, so it hangs in an FMU
 
 
-class PoolError(CampaignError):
-    pass
+class PoolError(RunFailure):
+    """The pool could not run anything (no Dask, a scheduler out of reach): exit code 1,
+    as any run that failed; the campaign's files were fine."""
 
 
 class Lost(Exception):

@@ -83,6 +83,25 @@ def write_atomically(path, text_or_bytes):
     os.replace(part, path)
 
 
+def write_folder(folder, files):
+    """A run's folder ({file name: bytes}, as a worker sent it) written whole: staged beside
+    it, then put in place of what was there, so that a reader never sees half of it."""
+    import shutil
+    folder = Path(folder)
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    stage = folder.with_name(f".{folder.name}.partial")
+    shutil.rmtree(stage, ignore_errors=True)
+    stage.mkdir()
+    for name, data in files.items():
+        (stage / Path(name).name).write_bytes(data)  # a file name, never a path out of the folder
+    old = folder.with_name(f".{folder.name}.old")
+    if folder.exists():
+        shutil.rmtree(old, ignore_errors=True)
+        os.replace(folder, old)
+    os.replace(stage, folder)
+    shutil.rmtree(old, ignore_errors=True)
+
+
 def provenance(campaign, files, argv):
     """campaign.resolved.yaml's content: what ran, from which files, on what."""
     import importlib.metadata as im

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import analysis
 from .store import write_atomically
 from .worker import OK
 
@@ -116,8 +117,7 @@ def _figures(campaign, rows, ok, folder):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     drawn = []
-    errors = [m for m in ("position_error_max_m", "position_error_rms_m", "attitude_error_max_rad",
-                          "attitude_error_rms_rad") if ok and all(r.get(m) for r in ok)]
+    errors = [m for m in analysis.headline()[:4] if ok and all(r.get(m) for r in ok)]
     groups = {}
     for r in ok:  # one histogram per grid point, overlaid
         groups.setdefault(", ".join(f"{a} = {_short(r[a])}" for a in campaign.grid) or "all runs", []).append(r)

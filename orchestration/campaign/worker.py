@@ -18,10 +18,9 @@ from pathlib import Path
 
 from .. import fmi
 from ..errors import BadInput
-from ..metrics import AXES, compute
+from .. import analysis
 
 OK, FAILED, TIMEOUT, DIVERGED, STOPPED, BAD_INPUT = "ok", "failed", "timeout", "diverged", "stopped early", "bad input"
-TRACKING = ["position_error_max_m", "position_error_rms_m", "attitude_error_max_rad", "attitude_error_rms_rad"]
 
 
 @dataclass
@@ -32,6 +31,7 @@ class Task:
     timeout: float
     keep: bool = False        # return the run's results folder too
     files: dict = None        # {path on the client: sha256}: files the worker gets as blobs
+    analyses: list = field(default_factory=analysis.modules)  # the client's analyses, imported here too
 
 
 @dataclass
@@ -40,27 +40,9 @@ class Outcome:
     id: str
     status: str
     reason: str = ""
-    metrics: dict = field(default_factory=dict)   # flat: metric_names()
+    metrics: dict = field(default_factory=dict)   # flat: the registered analyses' columns
     wall_s: float = 0.0
     folder: dict = None       # {file name: bytes} of the run's folder, when kept
-
-
-def metric_names(n_command=6):
-    """runs.csv's metric columns: the tracking metrics, per axis, and the command's."""
-    per_axis = [f"{a}_error_{s}" for a in AXES for s in ("max", "rms")]
-    command = [f"tau_{s}[{i}]" for s in ("rms", "max_abs") for i in range(1, n_command + 1)]
-    return TRACKING + per_axis + command
-
-
-def flatten(metrics):
-    tr, out = metrics.get("tracking", {}), {}
-    out.update({k: tr[k] for k in TRACKING if k in tr})
-    for a, v in tr.get("per_axis", {}).items():
-        out[f"{a}_error_max"], out[f"{a}_error_rms"] = v["max"], v["rms"]
-    for s in ("rms", "max_abs"):
-        for i, x in enumerate(metrics.get("control", {}).get(f"tau_{s}", []), 1):
-            out[f"tau_{s}[{i}]"] = x
-    return out
 
 
 class RunTimeout(Exception):
@@ -82,6 +64,7 @@ def execute(task, blobs=None):
     from ..resolve import resolve
     t0 = time.perf_counter()
     try:
+        analysis.load_modules(task.analyses)
         scenario = localize(task.scenario, task.files, blobs) if task.files else task.scenario
         resolved = resolve(scenario)
     except BadInput as e:
@@ -109,7 +92,7 @@ def execute(task, blobs=None):
     except Exception as e:  # anything else a run raises is this run's failure, not the campaign's
         return Outcome(task.index, task.id, FAILED, f"{type(e).__name__}: {e}", wall_s=time.perf_counter() - t0)
     wall = time.perf_counter() - t0
-    metrics = flatten(compute(series, resolved.metrics, wall, 0.0)) if series.rows else {}
+    metrics = analysis.columns(analysis.compute(series, resolved.metrics, wall, 0.0)) if series.rows else {}
     status, reason = OK, ""
     if error:
         status, reason = FAILED, error

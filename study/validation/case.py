@@ -47,7 +47,7 @@ def execute(spec_file: Path) -> dict:
     spec = json.loads(spec_file.read_text())
     out = spec_file.parent
     log = BoundedLog(out / "fmu.log")
-    scenario = load(spec["scenario"], spec["set"])
+    scenario = load(spec["scenario"], spec["set"], spec.get("swap"))
     cs = ControllerSpec(Path(spec["fmu"]), {k: Port(**v) for k, v in spec["ports"].items()}, spec["parameters"],
                         sample_period_parameter=spec["sample_period_parameter"])
     if spec.get("plant_fmu"):

@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 
-from orchestration.metrics import summarize, tracking_errors
+from ..tracking import summarize, tracking_errors
 
 CRITERIA = {  # name: (unit, what)
     "position_error_max_m": ("m", "largest position error norm"),

@@ -80,8 +80,10 @@ class CaseRun:
 class Cases:
     """Runs case processes, at most ``jobs`` at a time; a Ctrl-C kills them at once."""
 
-    def __init__(self, spec: Any, fmu: Path, sp: float, inertia_name: str | None, sandbox: str):
+    def __init__(self, spec: Any, fmu: Path, sp: float, inertia_name: str | None, sandbox: str,
+                 swap: dict | None = None):
         self.spec, self.fmu, self.sp, self.inertia_name, self.sandbox = spec, fmu, sp, inertia_name, sandbox
+        self.swap = dict(swap or {})
         self.running: set[subprocess.Popen] = set()
         self.lock = threading.Lock()
         self.stopping = False
@@ -95,7 +97,9 @@ class Cases:
         return {"scenario": str(case.scenario), "set": sets, "fmu": str(self.fmu.resolve()),
                 "ports": {p: asdict(v) for p, v in self.spec.ports.items()}, "parameters": params,
                 "sample_period_parameter": self.spec.sample_period_parameter,
-                "plant_fmu": case.plant_fmu, "thrusters_fmu": case.thrusters_fmu, "layer": self.sandbox,
+                "plant_fmu": self.swap.get(case.plant_fmu, case.plant_fmu),
+                "thrusters_fmu": self.swap.get(case.thrusters_fmu, case.thrusters_fmu), "swap": self.swap,
+                "layer": self.sandbox,
                 "budget": {"cpu_s": case.timeout_s, "blocked_s": case.timeout_s}}
 
     def run(self, case: Case, folder: Path, stop_time: float | None = None) -> CaseRun:
@@ -192,12 +196,13 @@ def clear_out(out: Path) -> None:
 def validate(fmu: Path | str, map_path: Path | str | None = None, suite_path: Path | str | None = None,
              sample_period: float | None = None, out: Path | str | None = None, jobs: int | None = None,
              log: Callable[..., Any] = print, vehicles: list[str] | None = None, sandbox: str = "bwrap",
-             keep_going: bool = False) -> tuple[dict, int]:
+             keep_going: bool = False, swap: dict | None = None) -> tuple[dict, int]:
     """Returns (report dict, exit code: 0 pass, 1 fail, 3 not judged or interrupted). Bad
     input raises BadInput (exit code 2). ``vehicles``: the names of the suite's vehicles to
     run (default: all); ``sandbox``: the controller's sandbox layer (orchestration/sandbox:
     'bwrap', or 'none' to run it unisolated on purpose); ``keep_going``: every case runs,
-    also after one timed out."""
+    also after one timed out; ``swap``: FMU files swapped for others in the cases' scenarios
+    (``--native``)."""
     fmu = Path(fmu)
     chosen = sandbox_layer(sandbox)
     build.build()  # the reference plants, the suite's other FMUs and ours, before anything reads them
@@ -214,7 +219,7 @@ def validate(fmu: Path | str, map_path: Path | str | None = None, suite_path: Pa
     out = Path(out or default_folder(fmu)).resolve()
     clear_out(out)
     inertia_name = (spec.inertia_parameter or "M_bar") if inertia_estimate(spec) is not None else None
-    runner = Cases(spec, fmu, sp, inertia_name, chosen)
+    runner = Cases(spec, fmu, sp, inertia_name, chosen, swap)
     report = {"fmu": str(fmu), "sha256": hashlib.sha256(fmu.read_bytes()).hexdigest(), "map": spec.map_file,
               "suite": str(suite.file), "sample_period_s": sp, "sandbox": chosen, "protected": chosen == "bwrap",
               "static_checks": [asdict(f) for f in findings], "static_checks_passed": all(f.ok for f in findings),
@@ -361,7 +366,7 @@ def _judge(case: Case, case_dir: Path, r1: CaseRun, r2: CaseRun | None, no_secon
 
 
 def _plot(case: Case, data: tuple, path: Path) -> str:
-    from orchestration.metrics import tracking_errors
+    from ..tracking import tracking_errors
     t, actual, ref, _ = data
     plots.errors_figure(t, tracking_errors(actual, ref), ["position", "attitude"], case.name, path)
     return str(path.relative_to(path.parents[2]))
