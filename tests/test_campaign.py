@@ -70,5 +70,5 @@ def test_an_unreachable_scheduler_is_one_clear_line(fmus, tmp_path, capsys):
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
     assert cli.main(["campaign", str(CASES[0]), "--out", str(tmp_path), "--scheduler", f"tcp://127.0.0.1:{port}",
-                     "--quiet"]) == 2
+                     "--quiet"]) == 1  # the environment failed, not the files: exit 1 (issue 27)
     assert f"cannot reach the Dask scheduler at tcp://127.0.0.1:{port}" in capsys.readouterr().err

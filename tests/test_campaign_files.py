@@ -198,7 +198,7 @@ def test_an_unreachable_scheduler_is_one_clear_line(twenty, tmp_path, capsys):
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
     assert cli.main(["campaign", str(twenty[0] / "twenty.yaml"), "--out", str(tmp_path),
-                     "--scheduler", f"tcp://127.0.0.1:{port}", "--quiet"]) == 2
+                     "--scheduler", f"tcp://127.0.0.1:{port}", "--quiet"]) == 1
     assert f"cannot reach the Dask scheduler at tcp://127.0.0.1:{port}" in capsys.readouterr().err
 
 

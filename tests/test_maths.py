@@ -13,6 +13,7 @@ from fmus.common import control, integrators, linalg, trajectory
 from fmus.common.noise import GaussianNoise
 from fmus.common.spheroid import reference_vehicle
 from fmus.common.vehicle import ModelError, Vehicle
+from orchestration import analysis
 from study import tracking as metrics
 from reference_model import MatrixModel
 
@@ -403,13 +404,13 @@ def test_compute_gives_tracking_control_and_the_real_time_factor():
     spec = {"actual": [("p", f"eta[{i}]") for i in range(1, 7)],
             "reference": [("r", f"ref[{i}]") for i in range(1, 7)],
             "command": [("c", f"tau[{i}]") for i in range(1, 7)]}
-    m = metrics.compute(_Series(cols), spec, 2.0, 10.0)
+    m = analysis.compute(_Series(cols), spec, 2.0, 10.0)
     assert m["tracking"]["position_error_max_m"] == 5.0
     assert m["control"]["tau_max_abs"] == [2.0 * i for i in range(1, 7)]
     assert m["control"]["tau_rms"] == pytest.approx([math.sqrt((i * i + 4 * i * i) / 2) for i in range(1, 7)])
     assert m["wall_time_s"] == 2.0 and m["real_time_factor"] == 5.0
-    assert metrics.compute(_Series(cols), spec, 0.0, 10.0)["real_time_factor"] == math.inf
-    assert "tracking" not in metrics.compute(_Series(cols), {"command": spec["command"]}, 1.0, 1.0)
+    assert analysis.compute(_Series(cols), spec, 0.0, 10.0)["real_time_factor"] == math.inf
+    assert "tracking" not in analysis.compute(_Series(cols), {"command": spec["command"]}, 1.0, 1.0)
 
 
 def test_the_smallest_rk4_step_is_allowed_and_a_smaller_one_named():
@@ -424,8 +425,8 @@ def test_the_smallest_rk4_step_is_allowed_and_a_smaller_one_named():
 def test_compute_reads_only_the_signals_it_is_given():
     cols = {f"p.eta[{i}]": [0.0, 1.0] for i in range(1, 7)}
     actual = [("p", f"eta[{i}]") for i in range(1, 7)]
-    m = metrics.compute(_Series(cols), {"actual": actual}, 0.5, 10.0)  # no reference, no command
+    m = analysis.compute(_Series(cols), {"actual": actual}, 0.5, 10.0)  # no reference, no command
     assert "tracking" not in m and "control" not in m
     assert m["real_time_factor"] == 20.0
-    both = metrics.compute(_Series(cols), {"actual": actual, "reference": actual}, 1.0, 1.0)
+    both = analysis.compute(_Series(cols), {"actual": actual, "reference": actual}, 1.0, 1.0)
     assert both["tracking"]["position_error_max_m"] == 0.0 and "control" not in both
