@@ -17,7 +17,7 @@ import numpy as np
 
 from .errors import BadInput, RunFailure
 from .resolve import resolve
-from .scenario import Scenario, Source, apply_set, check_schema, load
+from .scenario import Scenario, Source, apply_set, check_schema, load, load_data
 from .structure import SystemStructure
 
 
@@ -51,16 +51,7 @@ def scenario_of(source: Path | str | dict | Scenario, set: Iterable[str] = (), s
         check_schema(data, source.file, source.source)
         return Scenario(data, source.source, source.file, source.workdir)
     if isinstance(source, dict):
-        import tempfile
-
-        import yaml
-        base = Path(folder or Path.cwd()).resolve()
-        with tempfile.NamedTemporaryFile("w", suffix=".yaml", dir=base, delete=False) as f:
-            yaml.safe_dump(source, f)  # resolved there, so that its relative paths mean what they say
-        try:
-            return load(f.name, set, swap)
-        finally:
-            Path(f.name).unlink()
+        return load_data(source, folder or Path.cwd(), str(source.get("name", "scenario")), set, swap)
     return load(source, set, swap)
 
 

@@ -100,6 +100,13 @@ def _load_merged(path, seen, cache, swap):
         data, source = cache[path]
         return copy.deepcopy(data), source
     data, lines = load_mapping(path)
+    data, source = _merged(data, lines, path, seen, cache, swap)
+    cache[path] = (copy.deepcopy(data), source)
+    return data, source
+
+
+def _merged(data, lines, path, seen, cache, swap):
+    """``data`` (given at ``path``, its keys at ``lines``) merged over its parents."""
     comps = data.get("components")
     for cname, comp in (comps.items() if isinstance(comps, dict) else []):
         for key in ("fmu", "input_file"):  # paths are relative to the file that gives them
@@ -124,7 +131,6 @@ def _load_merged(path, seen, cache, swap):
     merged.pop("name", None)  # a name belongs to its own file
     data = _merge_scenarios(merged, data)
     source.add(path, lines)
-    cache[path] = (copy.deepcopy(data), source)
     return data, source
 
 
@@ -186,7 +192,22 @@ def load(path: Path | str, overrides: Iterable[str] = (), swap: Swap | None = No
     ``swap``: FMU files swapped for others wherever a file names them (``--native``)."""
     path = Path(path).resolve()
     data, source = _load_merged(path, [], {}, swap or {})
-    data.setdefault("name", path.stem)
+    return _finished(data, source, path, path.stem, overrides)
+
+
+def load_data(data: dict, folder: Path | str, name: str, overrides: Iterable[str] = (),
+              swap: Swap | None = None) -> Scenario:
+    """A scenario given as data, as a file named ``name`` in ``folder`` would give it: its
+    ``extends``, FMU and input-file paths relative to ``folder``."""
+    if not isinstance(data, dict):
+        raise ScenarioError(f"{name}: a scenario is a mapping of keys, not {type(data).__name__}")
+    where = Path(folder).resolve() / f"{name}.yaml"
+    merged, source = _merged(copy.deepcopy(data), {}, where, [], {}, swap or {})
+    return _finished(merged, source, where, name, overrides)
+
+
+def _finished(data, source, path, name, overrides):
+    data.setdefault("name", name)
     for item in overrides:
         apply_set(data, item)
     check_schema(data, path, source)

@@ -114,7 +114,7 @@ def scenarios(spec, folder, dest):
     """One scenario file per run of ``plan(spec)`` in ``dest`` (resolved: no extends), and
     {scenario name: Case}."""
     from fmus import build, vehicles
-    from orchestration.scenario import load
+    from orchestration.scenario import load_data
 
     from .validation.suite import substitute_vehicle
     folder, dest = Path(folder).resolve(), Path(dest)
@@ -123,10 +123,7 @@ def scenarios(spec, folder, dest):
     for case in plan(spec):
         c = spec["controllers"][case.controller]
         parents = [str(folder / spec["base"]), str(folder / c["extends"])]
-        stub = dest / f".{case.name}.parents.yaml"
-        stub.write_text(yaml.safe_dump({"extends": parents}))
-        data = load(stub, list(spec.get("set") or [])).data
-        stub.unlink()
+        data = load_data({"extends": parents}, dest, case.name, list(spec.get("set") or [])).data
         v = vehicles.load(case.vehicle)
         substitute_vehicle(data, str(build.fmu_path(f"UnderwaterVehicle_{case.vehicle}")),
                            str(build.fmu_path(f"Thrusters_{case.vehicle}")) if case.thrusters else None)

@@ -18,11 +18,12 @@ ROOT = Path(__file__).resolve().parent.parent
 
 # number: (what, file, text, planted text, the test files to run)
 BUGS = {
-    1: ("the heading wrap removed from metrics.tracking_errors", "orchestration/metrics.py",
+    1: ("the heading wrap removed from tracking.tracking_errors", "study/tracking.py",
         "    e[:, 5] = (e[:, 5] + np.pi) % (2 * np.pi) - np.pi\n    e[:, 5][e[:, 5] == -np.pi] = np.pi\n", "",
         ["test_blind_spots.py", "test_maths.py", "test_criteria.py", "test_paper.py", "test_reference_loop.py"]),
     2: ("the harness's determinism check forced true", "study/validation/harness.py",
-        "    same = r1 is None and r2", "    same = True or r1 is None and r2", ["test_blind_spots.py"]),
+        "        same = finished and r2.reason is None", "        same = True or finished and r2.reason is None",
+        ["test_blind_spots.py"]),
     3: ("claim 2's verdict comparison inverted", "study/claims.py",
         "holds &= max(pa, pd) > pc and max(aa, ad) > ac", "holds &= max(pa, pd) < pc and max(aa, ad) < ac",
         ["test_blind_spots.py", "test_paper.py"]),
