@@ -13,9 +13,9 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-import yaml
 
 from orchestration.errors import BadInput
+from orchestration.yamlio import parse_yaml, read_text
 
 from .common.kinetics import MRB
 
@@ -70,20 +70,26 @@ def path_of(name):
 
 
 def raw(name):
-    """The file's YAML as read, or None when it is not YAML (load() then says why)."""
+    """The file's YAML as read, or None when it cannot be read (load() then says why)."""
     try:
-        return yaml.safe_load(path_of(name).read_text())
-    except yaml.YAMLError:
+        return read(path_of(name), name)
+    except BadInput:
         return None
+
+
+def read(path, where):
+    """A vehicle file's data, read by the master's hardened YAML reader (a regular UTF-8
+    file, bounded, a key given twice refused), its errors one line naming ``where``."""
+    try:
+        return parse_yaml(read_text(path, "vehicle file"), where)
+    except BadInput as e:
+        raise VehicleFileError(str(e)) from None
 
 
 def load(name_or_path):
     path = path_of(name_or_path)
     where = str(path.relative_to(ROOT)) if path.resolve().is_relative_to(ROOT) else str(path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as e:
-        raise VehicleFileError(f"{where}: not YAML: {e}".splitlines()[0]) from None
+    data = read(path, where)
     r = _Reader(where, data)
     frame = r.get("frame", str)
     if frame not in FRAMES:

@@ -68,12 +68,14 @@ def missing(path):
         return True
 
 
-def parse_yaml(text, where):
+def parse_yaml(text, where, text_keys=True):
     """YAML text as plain data, refusing what would hang or explode a reader."""
-    return _parse(text, where)[0]
+    return _parse(text, where, text_keys)[0]
 
 
-def _parse(text, where):
+def _parse(text, where, text_keys=True):
+    """(data, lines); ``text_keys``: every mapping key must be text (a scenario's: YAML
+    would read an unquoted ``true:`` or ``3:`` as another type)."""
     try:
         node = yaml.compose(text, Loader=_Loader)
     except yaml.YAMLError as e:
@@ -96,7 +98,7 @@ def _parse(text, where):
         lines[p] = line
         if isinstance(n, yaml.MappingNode):
             for k, v in n.value:
-                if not (isinstance(k, yaml.ScalarNode) and k.tag.endswith(":str")):
+                if not isinstance(k, yaml.ScalarNode) or text_keys and not k.tag.endswith(":str"):
                     raise ScenarioError(f"{where}:{k.start_mark.line + 1}: the key {k.value!r} is not text (YAML reads "
                                         f"it as {k.tag.rsplit(':', 1)[-1]}); quote it")
                 if p + (k.value,) in lines:  # YAML keeps the last silently: a typo'd copy would win

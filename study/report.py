@@ -11,12 +11,12 @@ same bytes (no timings in them).
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from orchestration import plots
 from orchestration.campaign import run_many, scenario_files
 from orchestration.errors import BadInput
 from orchestration.runfolder import DEFAULT_ROOT, RunFolder
+from orchestration.yamlio import parse_yaml, read_text
 
 from . import condition26, vehicles
 from .claims import paper_claims
@@ -48,7 +48,9 @@ def read_spec(folder):
     path = Path(folder) / "_report.yaml"
     if not path.exists():
         return {}
-    spec = yaml.safe_load(path.read_text()) or {}
+    spec = parse_yaml(read_text(path, "report"), path, text_keys=False) or {}  # figures are numbered
+    if not isinstance(spec, dict):
+        raise BadInput(f"{path}: a report file is a mapping of keys, not {type(spec).__name__}")
     if spec.get("kind") not in ("paper", "robustness", "vehicles"):
         raise BadInput(f"{path}: kind: expected 'paper', 'robustness' or 'vehicles', not {spec.get('kind')!r}")
     return vehicles.check(spec, path) if spec["kind"] == "vehicles" else spec
