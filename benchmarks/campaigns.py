@@ -20,12 +20,13 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
-from orchestration import campaign, fmi  # noqa: E402
-from orchestration.run import step_through  # noqa: E402
-from orchestration.resolve import resolve  # noqa: E402
-from orchestration.scenario import load  # noqa: E402
 from dask_cluster import LocalCluster  # noqa: E402
+
 from fmus.build import build  # noqa: E402
+from orchestration import campaign, fmi  # noqa: E402
+from orchestration.resolve import resolve  # noqa: E402
+from orchestration.run import step_through  # noqa: E402
+from orchestration.scenario import load  # noqa: E402
 
 CAMPAIGN = """\
 base: {base}

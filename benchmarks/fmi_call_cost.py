@@ -13,8 +13,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from fmus.common.trajectory import helix  # noqa: E402
 from fmus import build  # noqa: E402
+from fmus.common.trajectory import helix  # noqa: E402
 from orchestration import fmi  # noqa: E402
 
 

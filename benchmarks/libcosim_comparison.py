@@ -19,8 +19,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from orchestration import libcosim, ssp  # noqa: E402
-from orchestration.run import simulate  # noqa: E402
 from orchestration.resolve import resolve  # noqa: E402
+from orchestration.run import simulate  # noqa: E402
 from orchestration.scenario import load  # noqa: E402
 
 SCENARIO = ROOT / "scenarios" / "paper" / "helix_lambda0.01.yaml"

@@ -29,11 +29,12 @@ sys.path.insert(0, str(ROOT / "tests"))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from master_overhead import best  # noqa: E402
+
 from fmus import build  # noqa: E402
 from fmus.native import build as native  # noqa: E402
 from orchestration import libcosim, ssp  # noqa: E402
-from orchestration.run import simulate  # noqa: E402
 from orchestration.resolve import resolve  # noqa: E402
+from orchestration.run import simulate  # noqa: E402
 from orchestration.scenario import load  # noqa: E402
 
 SCENARIO = ROOT / "scenarios" / "paper" / "helix_lambda0.01.yaml"

@@ -40,8 +40,8 @@ from fmus.native import build as native  # noqa: E402
 from orchestration import fmi, libcosim, ssp  # noqa: E402
 from orchestration.analysis import compute  # noqa: E402
 from orchestration.observer import TimeSeries  # noqa: E402
-from orchestration.run import build_execution  # noqa: E402
 from orchestration.resolve import resolve  # noqa: E402
+from orchestration.run import build_execution  # noqa: E402
 from orchestration.scenario import load  # noqa: E402
 
 PAPER = ROOT / "scenarios" / "paper"
@@ -236,7 +236,8 @@ def breakdown(stop):
             t0 = time.perf_counter()
             run(r, d / f"run-{k}", plots=plots)
             walls.setdefault(plots, []).append(time.perf_counter() - t0)
-        phases["plotting: what the summary figure adds to a run's wall time"] = min(walls["summary"]) - min(walls["none"])
+        phases["plotting: what the summary figure adds to a run's wall time"] = \
+            min(walls["summary"]) - min(walls["none"])
     ex = build_execution(r)
     ex.add_observer(TimeSeries(r.record))
     ex.initialize()
@@ -296,9 +297,11 @@ def main():
         for lam in (0.01, 0.1):
             s = sets + [f"step={lam}"]
             cases += [Case(f"our master, Gauss-Seidel, pythonfmu FMUs, lambda = {lam}", master(s), f"loop{lam}"),
-                      Case(f"our master, Jacobi (d = 3), pythonfmu FMUs, lambda = {lam}", master(s + JACOBI), f"loop{lam}"),
+                      Case(f"our master, Jacobi (d = 3), pythonfmu FMUs, lambda = {lam}", master(s + JACOBI),
+                           f"loop{lam}"),
                       Case(f"our master, Gauss-Seidel, native FMUs, lambda = {lam}", master(s, True), f"loop{lam}"),
-                      Case(f"our master, Jacobi (d = 3), native FMUs, lambda = {lam}", master(s + JACOBI, True), f"loop{lam}"),
+                      Case(f"our master, Jacobi (d = 3), native FMUs, lambda = {lam}", master(s + JACOBI, True),
+                           f"loop{lam}"),
                       Case(f"our master, Gauss-Seidel, pythonfmu FMUs, the controller a remote slave (bwrap), "
                            f"lambda = {lam}", master(s, False, ["controller"]), f"loop{lam}"),
                       Case(f"our master, Gauss-Seidel, native FMUs, the controller a remote slave (bwrap), "
@@ -314,7 +317,8 @@ def main():
         cofmupy_note = cofmupy(tmp, quick)
         for lam in (0.1, 0.01, 0.001):  # the plant's RK4 step set to lambda: one RK4 step per macro step
             if not (quick and lam == 0.001):
-                cases.append(Case(f"steps: lambda = {lam}", scenario_run(BASE, sets + [f"step={lam}", f"plant.h={lam}"]),
+                cases.append(Case(f"steps: lambda = {lam}",
+                                  scenario_run(BASE, sets + [f"step={lam}", f"plant.h={lam}"]),
                                   "steps"))
         for k in ((1, 2) if quick else (1, 4, 16)):
             cases.append(Case(f"vehicles: K = {k}", scenario_run(vehicles(k, tmp, 2.0 if quick else 8.0)), "K"))
@@ -362,12 +366,14 @@ def report(cases, rounds, stop, quick, cofmupy_note, phases, groups):
         ip = by[f"in-process (no FMI), lambda = {lam}"]
         lines += [f"**The paper loop at lambda = {lam} s** ({group[0].steps} macro steps; time from the loaded "
                   "scenario to the last step, FMU loading and initialization included):", "",
-                  "| loop | median (s) | spread (s) | us per step | x plain C | x in-process | stepping alone, us per step |",
+                  "| loop | median (s) | spread (s) | us per step | x plain C | x in-process "
+                  "| stepping alone, us per step |",
                   "|---|---|---|---|---|---|---|"]
         for c in group:
             alone = getattr(c.once, "stepping", [])[1:]  # the warm-up run left out
-            lines.append(f"| {c.name.rsplit(', lambda', 1)[0]} | {median(c):.4f} | {min(c.times):.4f}-{max(c.times):.4f} | "
-                         f"{1e6 * median(c) / c.steps:.1f} | {median(c) / median(cl):.1f} | {median(c) / median(ip):.2f} | "
+            lines.append(f"| {c.name.rsplit(', lambda', 1)[0]} | {median(c):.4f} | "
+                         f"{min(c.times):.4f}-{max(c.times):.4f} | {1e6 * median(c) / c.steps:.1f} | "
+                         f"{median(c) / median(cl):.1f} | {median(c) / median(ip):.2f} | "
                          + (f"{1e6 * statistics.median(alone) / c.steps:.1f} |" if alone else "- |"))
         lines.append("")
     others = [c for c in cases if c.group == "others"]

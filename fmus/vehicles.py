@@ -13,7 +13,6 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-
 from orchestration.errors import BadInput
 from orchestration.yamlio import parse_yaml, read_text
 

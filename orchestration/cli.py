@@ -73,8 +73,8 @@ class Cli:
         """A scenario (YAML, or an SSP archive), prepared, resolved: (Scenario, SystemStructure);
         ``outside_sources``: an SSP may name files outside itself."""
         from . import ssp
-        from .scenario import load
         from .resolve import resolve
+        from .scenario import load
         scenario = ssp.load(path, overrides, outside_sources) if Path(path).suffix in (".ssp", ".ssd") \
             else load(path, overrides, self.swap)
         try:

@@ -69,6 +69,7 @@ def write_mat(path, series):
     """MATLAB file: ``time`` and ``data`` arrays, ``names`` as a cell array of the signal
     names, and one variable per signal (``plant_eta_1`` for ``plant.eta[1]``)."""
     import re
+
     from scipy.io import savemat
     t, data = series.recorded()
     out = {"time": t, "data": data, "names": np.array(series.names, dtype=object)}

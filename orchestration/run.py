@@ -16,8 +16,8 @@ from typing import Callable
 
 from . import fmi, remote
 from .algorithm import ALGORITHMS
-from .execution import Execution
 from .analysis import compute
+from .execution import Execution
 from .observer import TimeSeries
 from .plots import Painter
 from .runfolder import RunFolder

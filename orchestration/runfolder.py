@@ -27,8 +27,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from .errors import BadInput, RunFailure
 from . import analysis
+from .errors import BadInput, RunFailure
 from .observer import write_csv, write_mat
 
 DEFAULT_ROOT = Path("results")

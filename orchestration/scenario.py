@@ -81,7 +81,8 @@ def check_schema(data, file, source):
     if e.validator == "additionalProperties":
         known = list(e.schema.get("properties", {}))
         extra = [k for k in e.instance if k not in known]
-        raise ScenarioError(f"{source.where(path + extra[:1], file)}: unknown key '{'.'.join(map(str, path + extra[:1]))}'"
+        key = ".".join(map(str, path + extra[:1]))
+        raise ScenarioError(f"{source.where(path + extra[:1], file)}: unknown key '{key}'"
                             f"{close(extra[0], known)}; expected one of {known}")
     if e.validator == "required":
         raise ScenarioError(f"{source.where(path, file)}: {key}: {e.message}")

@@ -89,7 +89,8 @@ def export(resolved, path):
         if c.factor != 1.0 or c.offset != 0.0:
             ET.SubElement(e, q("ssc:LinearTransformation"), {"factor": _num(c.factor), "offset": _num(c.offset)})
     stop = resolved.start_time + resolved.n_steps * resolved.step
-    de = ET.SubElement(root, q("ssd:DefaultExperiment"), {"startTime": _num(resolved.start_time), "stopTime": _num(stop)})
+    de = ET.SubElement(root, q("ssd:DefaultExperiment"),
+                       {"startTime": _num(resolved.start_time), "stopTime": _num(stop)})
     anns = ET.SubElement(de, q("ssd:Annotations"))
     osp = ET.SubElement(anns, q("ssc:Annotation"), {"type": OSP})
     ET.SubElement(ET.SubElement(osp, q("osp:Algorithm")), q("osp:FixedStepAlgorithm"),

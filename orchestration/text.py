@@ -14,4 +14,9 @@ def printable(text: object, newlines: bool = False) -> str:
     s = str(text)
     if not newlines:
         s = s.replace("\r\n", "\n").replace("\n", " ")
-    return _CONTROL.sub(lambda m: f"\\x{ord(m.group()):02x}" if ord(m.group()) < 0x100 else f"\\u{ord(m.group()):04x}", s)
+    return _CONTROL.sub(_escape, s)
+
+
+def _escape(m: re.Match) -> str:
+    c = ord(m.group())
+    return f"\\x{c:02x}" if c < 0x100 else f"\\u{c:04x}"

@@ -48,7 +48,8 @@ def validate(fmu: Path | str, map: Path | str | None = None, vehicles: list[str]
              jobs: int | None = None, sandbox: str = "bwrap", keep_going: bool = False,
              native: bool = False) -> Validation:
     """A controller FMU against the reference plants (docs/validation.md), quietly."""
-    from .validation.harness import default_folder, validate as run
+    from .validation.harness import default_folder
+    from .validation.harness import validate as run
     report, code = run(fmu, map, suite, sample_period, out, jobs, lambda *a: None, vehicles, sandbox, keep_going,
                        native_swap() if native else None)
     return Validation(report, report["verdict"], code, Path(out or default_folder(fmu)).resolve())

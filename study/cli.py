@@ -45,16 +45,19 @@ def cmd_report(cli, argv):
     if not Path(args.folder).is_dir():
         raise BadInput(f"{args.folder}: not a folder of scenarios")
     from fmus import build
+
     from .report import generate
     build.build()
     readme, failed = generate(args.folder, args.out, args.runs, args.jobs, args.quiet, args.scheduler, cli.swap)
-    print(f"wrote {readme}" + (f"; {len(failed)} run(s) failed: " + ", ".join(c.name for c in failed) if failed else ""))
+    print(f"wrote {readme}"
+          + (f"; {len(failed)} run(s) failed: " + ", ".join(c.name for c in failed) if failed else ""))
     return 1 if failed else 0
 
 
 def cmd_validate(cli, argv):
     p = argparse.ArgumentParser(prog="orchestrate.py validate",
-                                description="Validate a controller FMU against the reference plants (docs/validation.md).")
+                                description="Validate a controller FMU against the reference plants "
+                                            "(docs/validation.md).")
     p.add_argument("fmu", help="the controller FMU (FMI 2.0 or 3.0 co-simulation)")
     p.add_argument("--map", help="map of the standard ports onto the FMU's variables (docs/validation.md)")
     p.add_argument("--suite", help="the suite file (default scenarios/validation/suite.yaml)")
@@ -75,6 +78,7 @@ def cmd_validate(cli, argv):
     p.add_argument("--debug", action="store_true")
     args = p.parse_args(argv)
     from orchestration.text import printable
+
     from .validation.harness import default_folder, validate
     from .validation.reports import HEADLINE
     try:
@@ -101,7 +105,8 @@ COMMANDS = {
     "report": (cmd_report, "orchestrate.py report FOLDER --out DIR [--jobs N | --scheduler tcp://HOST:PORT]",
                "run every scenario of a folder in parallel processes and write its report\n"
                "                  (the folder's _report.yaml: the paper's figures and claims, robustness)"),
-    "validate": (cmd_validate, "orchestrate.py validate CONTROLLER.fmu [--map MAP.yaml] [--suite SUITE.yaml] [--out DIR]",
+    "validate": (cmd_validate,
+                 "orchestrate.py validate CONTROLLER.fmu [--map MAP.yaml] [--suite SUITE.yaml] [--out DIR]",
                  "check a controller FMU and run it against the reference plants\n"
                  "                  (docs/validation.md); exit 0 pass, 1 fail, 2 bad input, 3 not judged"),
 }

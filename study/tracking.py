@@ -57,7 +57,8 @@ class Tracking(analysis.Analysis):
         if actual is not None and ref is not None:
             out["tracking"] = summarize(tracking_errors(actual, ref))
         if tau is not None:
-            out["control"] = {"tau_rms": [rms(c) for c in tau.T], "tau_max_abs": [float(np.max(np.abs(c))) for c in tau.T]}
+            out["control"] = {"tau_rms": [rms(c) for c in tau.T],
+                              "tau_max_abs": [float(np.max(np.abs(c))) for c in tau.T]}
         return out
 
     def summary(self, m: dict) -> list[str]:

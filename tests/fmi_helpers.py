@@ -2,7 +2,7 @@
 it captures what the FMU logs and reports the status of each call."""
 from fmpy import read_model_description
 from fmpy.fmi1 import FMICallException  # noqa: F401  (fmpy defines it there)
-from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, defaultCallbacks
+from fmpy.fmi2 import FMU2Slave, defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 
 
 class SingleFMU:

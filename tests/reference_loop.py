@@ -13,7 +13,6 @@ and the plant integrates [t_k, t_k + lambda) with tau_k held, RK4 steps of h = 0
 The vehicle's parameter values are an input (the plant FMU's declared defaults)."""
 import numpy as np
 from numpy.polynomial import Polynomial as P
-
 from reference_model import MatrixModel
 
 R_HELIX, B_HELIX = 10.0, 0.3

@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from study.tracking import tracking_errors
 from study import cli
+from study.tracking import tracking_errors
 
 ROOT = Path(__file__).resolve().parent.parent
 HELIX = ROOT / "scenarios" / "paper" / "helix_lambda0.1.yaml"
@@ -106,8 +106,9 @@ connections:
 def test_a_controller_that_never_repeats_a_run_fails_the_determinism_check(fmus, third_party, tmp_path):
     """Misbehaving mode 10 adds 1e-9 N of OS entropy to its command: the two runs of every
     case differ, and the harness says so, even where every other criterion passes."""
-    from study.validation.harness import validate
     from test_validation import MISBEHAVING_SUITE, VALIDATION
+
+    from study.validation.harness import validate
     (tmp_path / "suite.yaml").write_text(MISBEHAVING_SUITE.replace("VALIDATION", str(VALIDATION)))
     (tmp_path / "map.yaml").write_text("parameters: {mode: 10}\n")
     report, code = validate(third_party["Misbehaving"], tmp_path / "map.yaml", tmp_path / "suite.yaml",
@@ -145,8 +146,9 @@ def test_a_unit_factor_the_wrong_way_round_fails_the_vendor_controller(fmus, thi
     passes). With the factor inverted on the measured position (it sees 1e6 times too
     little) or on the command (the plant gets 1e6 times too little), the 1 m step is not
     within 5 cm of its target after 9 s, and the case fails."""
-    from study.validation.harness import validate
     from test_validation import MISBEHAVING_SUITE, VALIDATION, VENDOR_MAP
+
+    from study.validation.harness import validate
     strict = MISBEHAVING_SUITE.replace("final_position_error_m: 10.0", "final_position_error_m: 0.05")
     (tmp_path / "suite.yaml").write_text(strict.replace("stop_time=3.0", "stop_time=10.0").replace(
         "VALIDATION", str(VALIDATION)))
@@ -167,8 +169,8 @@ class SyntheticRun:
     ``errors(t)`` gives the N x 6 tracking errors at the times t (0 to 32 s, 0.01 s apart)."""
 
     def __init__(self, name, lam, errors):
-        from study.tracking import summarize
         from study.report import Run
+        from study.tracking import summarize
         self.name, self.lam = name, lam
         self.t = np.arange(0.0, 32.0 + 1e-9, 0.01)
         self.e = np.asarray(errors(self.t), float)
@@ -188,6 +190,7 @@ def level(value):
 def verdict(runs, number):
     """The verdict the paper report gives claim ``number`` on these runs."""
     import yaml
+
     from study.claims import paper_claims
     spec = yaml.safe_load((ROOT / "scenarios" / "paper" / "_report.yaml").read_text())
     text = paper_claims(runs, spec).split(f"### {number}.")[1].split("###")[0]
@@ -250,6 +253,7 @@ def test_the_claim_5_verdict_wants_the_lower_delay_better_under_noise(small, lar
 
 def section(runs, number):
     import yaml
+
     from study.claims import paper_claims
     spec = yaml.safe_load((ROOT / "scenarios" / "paper" / "_report.yaml").read_text())
     return paper_claims(runs, spec).split(f"### {number}.")[1].split("###")[0]
@@ -354,6 +358,7 @@ def test_claim_5_wants_both_parts_strictly_better_at_the_lower_delay(small, larg
 def test_a_claim_whose_runs_are_not_all_there_is_left_out():
     """Only one run of claims 4 and 5 each: neither is judged (and nothing fails)."""
     import yaml
+
     from study.claims import paper_claims
     spec = yaml.safe_load((ROOT / "scenarios" / "paper" / "_report.yaml").read_text())
     runs = {n: SyntheticRun(n, lam, level(0.001)) for n, lam in (("helix_lambda0.1_current", 0.1),
@@ -405,6 +410,7 @@ def test_the_numbers_of_claims_2_to_5_are_the_runs(tmp_path):
         return np.max(norm(e, i)[on(a, b)])
 
     import yaml
+
     from study.claims import paper_claims
     whole = paper_claims(runs, yaml.safe_load((ROOT / "scenarios" / "paper" / "_report.yaml").read_text()))
     assert whole.startswith("### 1. ") and all(f"\n### {n}. " in whole for n in range(2, 6))
@@ -462,6 +468,7 @@ def test_condition_26_eigenvalues_are_the_added_mass_fractions_by_hand(fmus, k):
     I - M^-1 M_RB is diagonal with entries k a_i / (m_i + k a_i): eq. (30) in numbers, from
     the plant FMU's declared masses, inertias and added masses."""
     from fmpy import read_model_description
+
     from study import condition26
     start = {v.name: float(v.start) for v in
              read_model_description(str(ROOT / "build" / "fmus" / "UnderwaterVehicle.fmu")).modelVariables

@@ -17,10 +17,9 @@ import sys
 import time
 from pathlib import Path
 
+import confined
 import numpy as np
 import pytest
-
-import confined
 
 from orchestration import campaign
 from orchestration.campaign import expressions, plan, store
@@ -410,6 +409,7 @@ def test_a_full_disk_while_recording_is_one_line_and_keeps_the_recorded_rows(fmu
     one line naming runs.csv and the run, exit 1, the rows written before kept and
     summarized, and --resume (with room again) completes the campaign."""
     import errno
+
     from orchestration.campaign import store
     real, calls = store.RunsTable._write, []
 

@@ -4,11 +4,11 @@ import math
 
 import numpy as np
 import pytest
+from fmi_helpers import FMICallException, SingleFMU, closed_loop, tracking_errors
 from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
-
 from reference_model import MatrixModel
-from fmi_helpers import FMICallException, SingleFMU, closed_loop, tracking_errors
+
 from fmus.common.control import TimeDelayControl
 from fmus.common.spheroid import reference_vehicle, rigid_body_diagonal
 from fmus.common.trajectory import helix

@@ -12,9 +12,8 @@ import sys
 import time
 from pathlib import Path
 
-import pytest
-
 import confined
+import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 HELIX = ROOT / "scenarios" / "paper" / "helix_lambda0.01.yaml"
@@ -102,6 +101,7 @@ def test_ctrl_c_before_a_campaigns_first_run_still_lists_every_run(tmp_path, mon
     130, and campaign.csv lists each scenario as not run (the random points above may miss
     this window; CI once hit it)."""
     import csv
+
     from orchestration.campaign import lists
     from orchestration.cli import Cli
     folder = tmp_path / "scenarios"
@@ -129,9 +129,9 @@ def test_a_signal_after_the_last_step_leaves_the_run_complete(fmus, tmp_path, at
     """SIGINT sent from the progress callback after the last macro step (CI hit this window
     in a campaign: the run was whole, but called interrupted): the run is complete, its
     folder too; sent half way, the run ends there, marked interrupted."""
+    from orchestration.resolve import resolve
     from orchestration.run import run
     from orchestration.scenario import load
-    from orchestration.resolve import resolve
     resolved = resolve(load(HELIX, ["stop_time=0.5"]))
     n = 50
 

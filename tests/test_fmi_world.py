@@ -151,9 +151,9 @@ def test_every_fmi2_type_is_set_and_recorded_as_fmpy_does(c_fmus, tmp_path):
 def test_integers_into_reals_and_strings_along_connections(c_fmus, tmp_path):
     """Counter.counter (Integer) into a Real input, converted by value; into an Integer input
     as it is; a String output into a String input."""
+    from orchestration.resolve import resolve
     from orchestration.run import build_execution
     from orchestration.scenario import load
-    from orchestration.resolve import resolve
     text = f"""step: 0.5
 stop_time: 3.0
 components:

@@ -234,6 +234,7 @@ def test_a_full_disk_is_one_line_and_leaves_the_earlier_result(fmus, tmp_path, c
     """The disk fills up while metrics.json is written: exit 1, one line, no partial file,
     and the complete earlier result (results.csv and metrics.json) as it was."""
     import errno
+
     from orchestration import runfolder
     out = tmp_path / "out"
     out.mkdir()
@@ -288,6 +289,7 @@ def test_an_fmu_that_unpacks_too_large_is_refused_before_and_while_unpacking(fmu
     """Declared sizes are checked before anything is written; a member whose header lies
     about its size is stopped by the byte budget while unpacking."""
     import zipfile
+
     from orchestration import archive
     from orchestration.errors import BadInput
     bomb = _hostile_fmu(tmp_path, fmus["TDCController"], "resources/zeros.bin", bytes(3 << 20))

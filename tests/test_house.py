@@ -8,10 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from orchestration.resolve import resolve
 from orchestration.run import build_execution, run
 from orchestration.runfolder import RunFolder
 from orchestration.scenario import load
-from orchestration.resolve import resolve
 from study import cli
 
 ROOT = Path(__file__).resolve().parent.parent

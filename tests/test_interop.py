@@ -14,10 +14,10 @@ from fmpy import read_model_description
 from fmpy.util import read_csv
 
 from orchestration import libcosim, ssp
-from study import cli
+from orchestration.resolve import resolve
 from orchestration.run import simulate
 from orchestration.scenario import load
-from orchestration.resolve import resolve
+from study import cli
 
 ROOT = Path(__file__).resolve().parent.parent
 PAPER = ROOT / "scenarios" / "paper"

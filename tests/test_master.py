@@ -9,12 +9,12 @@ import pytest
 import yaml
 from fmpy.util import read_csv
 
-from study import cli
-from study.inprocess import paper_loop
+from fmus.common.trajectory import helix
+from orchestration.resolve import resolve
 from orchestration.run import simulate
 from orchestration.scenario import load
-from orchestration.resolve import resolve
-from fmus.common.trajectory import helix
+from study import cli
+from study.inprocess import paper_loop
 
 ROOT = Path(__file__).resolve().parent.parent
 BASE = ROOT / "scenarios" / "paper" / "_base.yaml"

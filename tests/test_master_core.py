@@ -10,9 +10,9 @@ from orchestration.algorithm import GaussSeidel, OrderError, derive_order
 from orchestration.execution import Execution
 from orchestration.fmi import load as load_slave
 from orchestration.observer import TimeSeries
+from orchestration.resolve import resolve
 from orchestration.run import build_execution, simulate, step_through
 from orchestration.scenario import load
-from orchestration.resolve import resolve
 
 H = 0.1
 N = 8  # macro steps

@@ -7,6 +7,7 @@ import random
 
 import numpy as np
 import pytest
+from reference_model import MatrixModel
 from scipy.spatial.transform import Rotation
 
 from fmus.common import control, integrators, linalg, trajectory
@@ -15,7 +16,6 @@ from fmus.common.spheroid import reference_vehicle
 from fmus.common.vehicle import ModelError, Vehicle
 from orchestration import analysis
 from study import tracking as metrics
-from reference_model import MatrixModel
 
 RNG = np.random.default_rng(5)
 

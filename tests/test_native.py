@@ -15,12 +15,12 @@ from xml.etree import ElementTree as ET
 import numpy as np
 import pytest
 from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, defaultCallbacks
+from fmpy.fmi2 import FMU2Slave, defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 
 from fmus.native import build as native
+from orchestration.resolve import resolve
 from orchestration.run import simulate
 from orchestration.scenario import load
-from orchestration.resolve import resolve
 
 ROOT = Path(__file__).resolve().parent.parent
 PAPER = sorted(p for p in (ROOT / "scenarios" / "paper").glob("*.yaml") if not p.name.startswith("_"))
@@ -294,8 +294,9 @@ def test_the_sources_alone_compile_into_the_same_fmu(twins, tmp_path, sanitize):
 
 
 def test_libcosim_runs_the_exported_ssp_of_a_native_scenario(native_swap, tmp_path):
-    from orchestration import libcosim, ssp
     from test_interop import ETA, JACOBI, resolved
+
+    from orchestration import libcosim, ssp
     r = resolved(sets=JACOBI + ["record=[plant.eta]"], swap=native_swap)
     assert all("fmus-native" in str(c.fmu) for c in r.components.values())
     series, error = simulate(r)

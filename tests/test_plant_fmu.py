@@ -7,10 +7,9 @@ import xml.etree.ElementTree as ET
 import zipfile
 
 import pytest
+from fmi_helpers import FMICallException, SingleFMU, vec
 from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
-
-from fmi_helpers import FMICallException, SingleFMU, vec
 
 
 def test_plant_fmu_is_valid(fmus):

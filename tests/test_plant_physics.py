@@ -4,13 +4,13 @@ import math
 
 import numpy as np
 import pytest
+from reference_model import MatrixModel
 from scipy.integrate import solve_ivp
 from scipy.spatial.transform import Rotation
 
 from fmus.common import kinematics as kin
 from fmus.common.spheroid import lamb_k_factors, reference_vehicle
 from fmus.common.vehicle import ModelError, Vehicle, VehicleSimulation
-from reference_model import MatrixModel
 
 
 def vehicle(**over):

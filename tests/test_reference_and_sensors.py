@@ -4,10 +4,10 @@ import math
 
 import numpy as np
 import pytest
+from fmi_helpers import FMICallException, SingleFMU, vec
 from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
 
-from fmi_helpers import FMICallException, SingleFMU, vec
 from fmus.common.trajectory import arc_length, helix
 
 A = math.sqrt(1 - 0.3 ** 2) / 10.0

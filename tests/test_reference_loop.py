@@ -7,13 +7,13 @@ from the code under test."""
 from pathlib import Path
 
 import pytest
+from reference_loop import reference_metrics
 
 import study  # noqa: F401  (registers the tracking analysis)
 from orchestration.analysis import compute
+from orchestration.resolve import resolve
 from orchestration.run import simulate
 from orchestration.scenario import load
-from orchestration.resolve import resolve
-from reference_loop import reference_metrics
 
 ROOT = Path(__file__).resolve().parent.parent
 PAPER = ROOT / "scenarios" / "paper"

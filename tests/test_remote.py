@@ -10,15 +10,14 @@ import time
 from pathlib import Path
 
 import pytest
+from test_fmi_world import FEEDTHROUGH_VALUES, FMI3_VALUES
 
 from orchestration import remote
 from orchestration.remote.client import RemoteFailure
+from orchestration.resolve import resolve
 from orchestration.run import simulate
 from orchestration.scenario import load
-from orchestration.resolve import resolve
 from study import cli
-
-from test_fmi_world import FEEDTHROUGH_VALUES, FMI3_VALUES
 
 PAPER = Path(__file__).resolve().parent.parent / "scenarios" / "paper"
 

@@ -17,9 +17,9 @@ import threading
 import time
 from pathlib import Path
 
+import confined
 import pytest
 
-import confined
 from orchestration.errors import BadInput
 from orchestration.sandbox import Limits, PidsCgroup, Sandbox, layer, read_regular
 

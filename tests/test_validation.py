@@ -121,6 +121,7 @@ def test_a_hostile_controller_is_contained_and_reported(fmus, third_party, tmp_p
     Its mode 7 (kill -1) is the
     C controller's mode 6 in test_validation_hostile.py, which proves it is confined first."""
     import resource
+
     from test_sandbox import _alive_with
     suite = tmp_path / "suite.yaml"
     suite.write_text(MISBEHAVING_SUITE.replace("VALIDATION", str(VALIDATION)))

@@ -14,8 +14,8 @@ import time
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-
 import confined
+
 from study.validation.harness import validate
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -17,10 +17,10 @@ from reference_model import MatrixModel
 
 from fmus import build, vehicles
 from orchestration.errors import BadInput
+from orchestration.resolve import resolve
 from orchestration.run import simulate
 from orchestration.runfolder import RunFolder
 from orchestration.scenario import load
-from orchestration.resolve import resolve
 from study import report
 from study import vehicles as study
 

@@ -28,7 +28,8 @@ class Thrusters(Slave):
         self.vector("tau_c", "input", WRENCH_UNITS, [f"commanded force, {b}" for b in body], [0.0] * 6)
         self.vector("tau", "output", WRENCH_UNITS, [f"applied force T u, {b}" for b in body], [0.0] * 6)
         self.vector("tau_limited", "output", WRENCH_UNITS,
-                    [f"T u_c: the command within the thrusters' limits, before their lag, {b}" for b in body], [0.0] * 6)
+                    [f"T u_c: the command within the thrusters' limits, before their lag, {b}" for b in body],
+                    [0.0] * 6)
         self.vector("u", "output", ["N"] * n, [f"thrust of thruster {k}" for k in range(1, n + 1)], [0.0] * n)
         self.scalar("saturated", "output", "", "how many thrusters the last sample's command saturated", 0,
                     integer=True)

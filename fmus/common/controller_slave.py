@@ -2,8 +2,18 @@
 docs/interfaces.md, the sample-period check and the zero-order hold of tau."""
 from pythonfmu.default_experiment import DefaultExperiment
 
-from .slavebase import (BODY_NAMES, INERTIA_UNITS, POSE_ACC_UNITS, POSE_NAMES, POSE_RATE_UNITS, POSE_UNITS,
-                        WRENCH_UNITS, Slave, SlaveError, check_finite)
+from .slavebase import (
+    BODY_NAMES,
+    INERTIA_UNITS,
+    POSE_ACC_UNITS,
+    POSE_NAMES,
+    POSE_RATE_UNITS,
+    POSE_UNITS,
+    WRENCH_UNITS,
+    Slave,
+    SlaveError,
+    check_finite,
+)
 from .spheroid import reference_vehicle, rigid_body_diagonal
 
 MEASURED = ("eta", "eta_dot", "eta_ddot")

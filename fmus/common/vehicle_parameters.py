@@ -39,7 +39,8 @@ def declare(slave, qualifier="", vehicle=None):
     slave.vector("D_quad", "parameter", ["N.s2/m2"] * 3 + ["N.m.s2/rad2"] * 3,
                  [f"{q}quadratic damping, {n}" for n in BODY_NAMES], ref["D_quad"])
     slave.vector("I_prod", "parameter", ["kg.m2"] * 3,
-                 [f"{q}product of inertia about the CG, I_{a} (integral of {a[0]} {a[1]} dm)" for a in ("xy", "xz", "yz")],
+                 [f"{q}product of inertia about the CG, I_{a} (integral of {a[0]} {a[1]} dm)"
+                  for a in ("xy", "xz", "yz")],
                  ref["I_prod"])
     for name, blocks, what in (("added_mass_coupling", ("kg", "kg.m", "kg.m", "kg.m2"), "added mass M_A"),
                                ("D_lin_coupling", ("N.s/m", "N.s/rad", "N.s", "N.m.s/rad"), "linear damping D_L"),

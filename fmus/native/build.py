@@ -32,8 +32,8 @@ from .. import build as python_build
 NATIVE = Path(__file__).resolve().parent
 BUILD_DIR = python_build.ROOT / "build" / "fmus-native"
 MATHS = ["linalg.c", "kinematics.c", "kinetics.c", "vehicle.c", "control.c", "trajectory.c", "noise.c", "pyrepr.c"]
-HEADERS = ["maths.h", "instance.h", "controller.h", "vehicle_parameters.h", "shell.h", "shell_common.h", "fmi2.h", "fmi2_shell.c", "fmi3.h",
-           "fmi3_shell.c"]
+HEADERS = ["maths.h", "instance.h", "controller.h", "vehicle_parameters.h", "shell.h", "shell_common.h", "fmi2.h",
+           "fmi2_shell.c", "fmi3.h", "fmi3_shell.c"]
 CFLAGS = ["-std=c99", "-O2", "-ffp-contract=off", "-Wall", "-Wextra", "-Werror"]  # no FMA: the twins' bits
 PLATFORMS = {"linux64": ("gcc", ".so", ["-fPIC", "-fvisibility=hidden"]),
              "win64": ("x86_64-w64-mingw32-gcc", ".dll", [])}

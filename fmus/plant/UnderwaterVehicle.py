@@ -3,8 +3,15 @@ fmus/common/vehicle.py; this file only maps FMI variables onto it."""
 from pythonfmu.default_experiment import DefaultExperiment
 
 from fmus.common import vehicle_parameters
-from fmus.common.slavebase import (BODY_NAMES, POSE_ACC_UNITS, POSE_NAMES, POSE_RATE_UNITS, POSE_UNITS,
-                                   WRENCH_UNITS, Slave)
+from fmus.common.slavebase import (
+    BODY_NAMES,
+    POSE_ACC_UNITS,
+    POSE_NAMES,
+    POSE_RATE_UNITS,
+    POSE_UNITS,
+    WRENCH_UNITS,
+    Slave,
+)
 from fmus.common.vehicle import VehicleSimulation
 from fmus.common.vehicle_parameters import ALL
 

@@ -3,7 +3,15 @@ import math
 
 from pythonfmu.default_experiment import DefaultExperiment
 
-from fmus.common.slavebase import POSE_ACC_UNITS, POSE_NAMES, POSE_RATE_UNITS, POSE_UNITS, Slave, SlaveError, check_finite
+from fmus.common.slavebase import (
+    POSE_ACC_UNITS,
+    POSE_NAMES,
+    POSE_RATE_UNITS,
+    POSE_UNITS,
+    Slave,
+    SlaveError,
+    check_finite,
+)
 from fmus.common.trajectory import helix
 
 

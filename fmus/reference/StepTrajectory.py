@@ -14,7 +14,8 @@ class StepTrajectory(Slave):
         self.vector("eta_ref", "output", POSE_UNITS, [f"reference {n}" for n in POSE_NAMES], [0.0] * 6)
         self.vector("eta_ref_dot", "output", POSE_RATE_UNITS, [f"reference d/dt {n}" for n in POSE_NAMES], [0.0] * 6)
         self.vector("eta_ref_ddot", "output", POSE_ACC_UNITS, [f"reference d2/dt2 {n}" for n in POSE_NAMES], [0.0] * 6)
-        self.vector("initial", "parameter", POSE_UNITS, [f"reference before the step, {n}" for n in POSE_NAMES], [0.0] * 6)
+        self.vector("initial", "parameter", POSE_UNITS, [f"reference before the step, {n}" for n in POSE_NAMES],
+                    [0.0] * 6)
         self.vector("amplitude", "parameter", POSE_UNITS, [f"step size, {n}" for n in POSE_NAMES], [0.0] * 6)
         self.scalar("t_step", "parameter", "s", "time of the step", 1.0)
         self.start_time = 0.0

@@ -2,7 +2,15 @@
 from pythonfmu.default_experiment import DefaultExperiment
 
 from fmus.common.noise import GaussianNoise
-from fmus.common.slavebase import POSE_ACC_UNITS, POSE_NAMES, POSE_RATE_UNITS, POSE_UNITS, Slave, SlaveError, check_finite
+from fmus.common.slavebase import (
+    POSE_ACC_UNITS,
+    POSE_NAMES,
+    POSE_RATE_UNITS,
+    POSE_UNITS,
+    Slave,
+    SlaveError,
+    check_finite,
+)
 
 SIGNALS = ("eta", "eta_dot", "eta_ddot")
 

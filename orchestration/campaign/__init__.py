@@ -14,13 +14,13 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+from .. import analysis
 from ..errors import BadInput, CampaignError, RunFailure
 from .lists import NOT_RUN, CaseResult, not_run, run_many, scenario_files, summary_table  # noqa
 from .plan import is_campaign_file, read  # noqa: F401
 from .pool import DaskPool, LocalPool, Lost, PoolError  # noqa: F401
 from .store import LEADING, RunsTable, StoreError, check_resumable, provenance, write_atomically, write_folder
 from .summary import passes, write_summary
-from .. import analysis
 from .worker import OK, Task, files_of
 
 
@@ -111,6 +111,7 @@ def _check_first_runs(campaign, prepare):
 def _open(out, table, prov, resume, overwrite):
     """The runs ``out`` holds already ({id: row}), after the checks that make resuming safe."""
     import shutil
+
     import yaml
     if overwrite:
         for name in OWN:

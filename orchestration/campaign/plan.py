@@ -21,8 +21,8 @@ import numpy as np
 
 from .. import analysis
 from ..errors import BadInput, CampaignError
-from ..scenario import COMPONENT_KEYS, TOP_KEYS, Scenario, apply_value, check_schema, load, load_mapping
 from ..resolve import INDEXED
+from ..scenario import COMPONENT_KEYS, TOP_KEYS, Scenario, apply_value, check_schema, load, load_mapping
 from ..yamlio import close, missing
 from . import expressions
 

@@ -34,6 +34,7 @@ def _serve(conn):
     (the worker is in the terminal's process group); it leaves as fmi.exit_process does."""
     import atexit
     import signal
+
     from ..fmi import leave_now
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     atexit.register(leave_now, 0)

@@ -16,9 +16,8 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .. import fmi
+from .. import analysis, fmi
 from ..errors import BadInput
-from .. import analysis
 
 OK, FAILED, TIMEOUT, DIVERGED, STOPPED, BAD_INPUT = "ok", "failed", "timeout", "diverged", "stopped early", "bad input"
 
@@ -60,8 +59,8 @@ def _reuse():
 
 def execute(task, blobs=None):
     """Run ``task`` here; every failure becomes an Outcome, nothing raises."""
-    from ..run import run, step_through
     from ..resolve import resolve
+    from ..run import run, step_through
     t0 = time.perf_counter()
     try:
         analysis.load_modules(task.analyses)

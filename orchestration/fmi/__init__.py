@@ -19,8 +19,8 @@ import shutil
 import tempfile
 from pathlib import Path
 
-import numpy as np
 import fmpy
+import numpy as np
 from fmpy import read_model_description
 
 from .. import archive
@@ -28,7 +28,8 @@ from ..errors import BadInput, RunFailure
 from . import arrays
 
 STATUS = {0: "ok", 1: "warning", 2: "discard", 3: "error", 4: "fatal", 5: "pending"}
-STOP = "stop"  # what do_step returns when the FMU asks to end the simulation (FMI 2 fmi2Terminated, FMI 3 terminateSimulation)
+# what do_step returns when the FMU asks to end the simulation (FMI 2 fmi2Terminated, FMI 3 terminateSimulation)
+STOP = "stop"
 
 
 class FMIError(RunFailure):

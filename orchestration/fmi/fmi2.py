@@ -2,8 +2,19 @@
 import ctypes
 from ctypes import byref
 
-from fmpy.fmi2 import (FMU2Slave, defaultCallbacks, fmi2Boolean, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE,
-                       fmi2Integer, fmi2LastSuccessfulTime, fmi2Real, fmi2String, fmi2Terminated, fmi2ValueReference)
+from fmpy.fmi2 import (
+    FMU2Slave,
+    defaultCallbacks,
+    fmi2Boolean,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+    fmi2Integer,
+    fmi2LastSuccessfulTime,
+    fmi2Real,
+    fmi2String,
+    fmi2Terminated,
+    fmi2ValueReference,
+)
 
 from . import STOP, BaseSlave, Kind, raw
 from .me import ModelExchange

@@ -18,8 +18,8 @@ from pathlib import Path
 from typing import Any
 
 from orchestration.remote import Budget, Host
-from orchestration.run import run
 from orchestration.resolve import resolve
+from orchestration.run import run
 from orchestration.scenario import load
 
 from .ports import ControllerSpec, Port

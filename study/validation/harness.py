@@ -283,7 +283,8 @@ def _run_all(runner: Cases, suite: Any, out: Path, jobs: int, keep_going: bool, 
     with ThreadPoolExecutor(jobs) as pool:
         try:
             first = list(pool.map(one, [(case, 1) for case in suite.cases]))
-            again = [c for c, r in zip(suite.cases, first) if r is not None and r.reason is None and not r.verdict_blocked]
+            again = [c for c, r in zip(suite.cases, first)
+                     if r is not None and r.reason is None and not r.verdict_blocked]
             second = dict(zip([c.name for c in again], pool.map(one, [(case, 2) for case in again])))
         except KeyboardInterrupt:
             runner.stop()  # the running cases killed now, the others not started
@@ -345,7 +346,8 @@ def _judge(case: Case, case_dir: Path, r1: CaseRun, r2: CaseRun | None, no_secon
             (case_dir / "run1" / "results.csv").read_bytes() == (case_dir / "run2" / "results.csv").read_bytes()
         criteria.append(("deterministic", None, None, same))
         if finished and not same:
-            reasons.append(f"second run: {r2.reason}" if r2.reason else "the second run gave other results than the first")
+            reasons.append(f"second run: {r2.reason}" if r2.reason else
+                           "the second run gave other results than the first")
     if finished and finite:
         step = any(k in case.criteria for k in ("settling_time_max_s", "overshoot_max"))
         measured = measure(*data, s1.get("wall_time_s", math.nan), step_response=step,

@@ -5,9 +5,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-
-from orchestration.errors import BadInput
-from orchestration.errors import ScenarioError
+from orchestration.errors import BadInput, ScenarioError
 from orchestration.fmi.types import connectable, typed
 from orchestration.yamlio import missing, parse_yaml, read_text
 
@@ -79,7 +77,8 @@ def load_map(path):
         base = key.split("[")[0]
         if base not in STANDARD:
             near = difflib.get_close_matches(base, list(STANDARD), 1)
-            raise BadInput(f"{path}: ports.{key}: not a standard port" + (f" (did you mean '{near[0]}'?)" if near else "")
+            raise BadInput(f"{path}: ports.{key}: not a standard port"
+                           + (f" (did you mean '{near[0]}'?)" if near else "")
                            + f"; standard ports: {', '.join(STANDARD)}")
         targets = [key] if "[" in key else [f"{key}[{i}]" for i in range(1, 7)]
         for n, std in enumerate(targets, 1):
@@ -92,7 +91,8 @@ def load_map(path):
             s = {"variable": spec} if isinstance(spec, str) else dict(spec)
             var = s.get("variable")
             if not isinstance(var, str) or not var:
-                raise BadInput(f"{path}: ports.{key}: give 'variable' (the FMU's name), or null for a port the FMU does not use")
+                raise BadInput(f"{path}: ports.{key}: give 'variable' (the FMU's name), or null for a port the FMU "
+                               f"does not use")
             for k in ("factor", "offset"):
                 if isinstance(s.get(k), list) and len(s[k]) != len(targets):
                     raise BadInput(f"{path}: ports.{key}.{k}: {len(s[k])} values; expected {len(targets)} (one per "
@@ -173,7 +173,8 @@ def static_checks(spec, sample_period, plant_steps):
         # the master's rule, so that validate and orchestrate.py accept the same FMUs
         problem = connectable(v, REAL) if causality == "output" else connectable(REAL, v)
         if problem:
-            out.append(Finding(f"port {std}", False, f"{where}: {std} -> '{port.variable}' is {v.type}: {problem}", True))
+            out.append(Finding(f"port {std}", False, f"{where}: {std} -> '{port.variable}' is {v.type}: {problem}",
+                               True))
             continue
         unit = getattr(v, "unit", None) or (v.declaredType.unit if getattr(v, "declaredType", None) else None)
         want = expected_unit(std)
@@ -181,7 +182,7 @@ def static_checks(spec, sample_period, plant_steps):
             scaled = port.factor != 1.0 or port.offset != 0.0
             out.append(Finding(f"unit {std}", scaled,
                                f"'{port.variable}' is in {unit}, {std} in {want}: "
-                               + ("converted by the map's factor %g and offset %g" % (port.factor, port.offset) if scaled
+                               + (f"converted by the map's factor {port.factor:g} and offset {port.offset:g}" if scaled
                                   else "give a factor (and offset) in the map to convert")))
     for name, value in spec.parameters.items():
         elements = [name] if name in variables else [k for k in variables if k.startswith(name + "[")]
@@ -204,7 +205,8 @@ def static_checks(spec, sample_period, plant_steps):
             out.append(Finding("sample period", True, f"{sample_period} s = {round(ratio)} plant steps of {h} s"))
     cs = md.coSimulation
     if cs.canBeInstantiatedOnlyOncePerProcess:
-        out.append(Finding("capabilities", True, "canBeInstantiatedOnlyOncePerProcess: every case runs in its own process"))
+        out.append(Finding("capabilities", True,
+                           "canBeInstantiatedOnlyOncePerProcess: every case runs in its own process"))
     if cs.needsExecutionTool:
         out.append(Finding("capabilities", True, "needsExecutionTool: the tool must be installed where the FMU runs"))
     if not cs.canHandleVariableCommunicationStepSize:

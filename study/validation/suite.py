@@ -158,6 +158,7 @@ def _derived_timeout(defaults, path):
 def _plant_step(scenario, name="plant"):
     """The plant's RK4 step h: what the scenario sets, else the plant FMU's default."""
     from fmpy import read_model_description
+
     from orchestration.scenario import load
     comp = load(scenario).data["components"].get(name)
     if comp is None:
