@@ -19,6 +19,10 @@ An algorithm is bound to one execution (``attach``), then ``step(k)`` steps macr
 It also says, once per component, which of its outputs belong to a communication point
 (``Component.record_after_step``); recording them is the observers' business.
 """
+from __future__ import annotations
+
+from typing import Any
+
 from .errors import BadInput
 from .fmi import STOP
 
@@ -27,7 +31,7 @@ class OrderError(BadInput):
     pass
 
 
-def derive_order(names, constraints):
+def derive_order(names: list[str], constraints: list[tuple[str, str, str]]) -> list[str]:
     """A topological order of ``constraints`` [(source, destination, 'src.out -> dst.in')]:
     each destination after its source; ties keep the order of ``names``. A cycle is an
     OrderError naming its connections."""
@@ -45,7 +49,7 @@ def derive_order(names, constraints):
     return order
 
 
-def _cycle(left, constraints):
+def _cycle(left: set[str], constraints: list[tuple[str, str, str]]) -> list[str]:
     """The connections of one cycle among the components ``left``."""
     into = {}
     for s, d, label in constraints:
@@ -62,11 +66,11 @@ def _cycle(left, constraints):
 class GaussSeidel:
     name = "gauss-seidel"
 
-    def __init__(self, order=None):
+    def __init__(self, order: list[str] | None = None):
         self.given_order = order
-        self.plain = None
+        self.plain: Any = None
 
-    def attach(self, execution):
+    def attach(self, execution: Any) -> None:
         self.execution = execution
         self.plain = None
         comps = execution.components
@@ -78,7 +82,7 @@ class GaussSeidel:
             # any other's are those of t_k + H, so it is recorded before
             c.record_after_step = c.sampled
 
-    def step(self, k):
+    def step(self, k: int) -> None:
         if self.plain is None:  # decided at the first step, once the rows are settled
             self.plain = self._plain_plan()
         if self.plain:
@@ -96,7 +100,7 @@ class GaussSeidel:
             if c.step_multiple == 1 or c.due(k):
                 c.advance(t, H)
 
-    def _plain_plan(self):
+    def _plain_plan(self) -> tuple:
         """The usual loop (every component steps every tick, no input file, no direct
         feedthrough) as tuples of what the step calls, for _plain_step; () where the
         general step is needed."""
@@ -106,7 +110,7 @@ class GaussSeidel:
         then = [(c.outputs.to_row, c.row, c.slave.do_step, c.outputs.read, c) for c in self.after]
         return first, then
 
-    def _plain_step(self, k):
+    def _plain_step(self, k: int) -> None:
         """step() specialized for the usual loop: the same calls in the same order, looked up
         once (about a tenth of the step loop's time with native FMUs, docs/performance.md)."""
         ex = self.execution
@@ -128,7 +132,7 @@ class GaussSeidel:
                 c.stops.append((c.name, c.slave.stop_time))
             read()
 
-    def finish(self, k):
+    def finish(self, k: int) -> None:
         """At the last communication point k, where nothing steps: feedthrough outputs follow
         their inputs there."""
         for c in self.order:
@@ -140,16 +144,16 @@ class GaussSeidel:
 class Jacobi:
     name = "jacobi"
 
-    def __init__(self, order=None):
+    def __init__(self, order: list[str] | None = None):
         self.given_order = order
 
-    def attach(self, execution):
+    def attach(self, execution: Any) -> None:
         self.execution = execution
         self.order = [execution.components[n] for n in (self.given_order or list(execution.components))]
         for c in self.order:  # every output used at t_k is the one held before the step
             c.record_after_step = False
 
-    def step(self, k):
+    def step(self, k: int) -> None:
         ex = self.execution
         t, H = ex.time(k), ex.step
         due = [c for c in self.order if c.due(k)]
@@ -158,7 +162,7 @@ class Jacobi:
         for c in due:
             c.advance(t, H)
 
-    def finish(self, k):
+    def finish(self, k: int) -> None:
         pass
 
 

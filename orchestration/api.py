@@ -124,7 +124,7 @@ def read_runs(path: Path) -> np.ndarray:
         rows = list(csv.reader(f))
     head, body = rows[0], rows[1:]
     columns = list(zip(*body)) if body else [()] * len(head)
-    kinds = []
+    kinds: list[tuple[str, type]] = []
     for name, col in zip(head, columns):
         try:
             [float(x) for x in col if x != ""]

@@ -9,10 +9,13 @@ unpacking if its headers lie).
 The limits hold for one archive; a user with a larger one raises them with the
 environment variables TDC_COSIM_MAX_MEMBERS and TDC_COSIM_MAX_UNPACKED_BYTES.
 """
+from __future__ import annotations
+
 import os
 import stat
 import zipfile
 from pathlib import Path, PurePosixPath
+from typing import Callable
 
 from .errors import BadInput, RunFailure
 
@@ -23,8 +26,8 @@ class ArchiveError(BadInput):
     pass
 
 
-def limits():
-    def env(name, default):
+def limits() -> tuple[int, int]:
+    def env(name: str, default: int) -> int:
         text = os.environ.get(name)
         if text is None:
             return default
@@ -34,7 +37,7 @@ def limits():
     return env("TDC_COSIM_MAX_MEMBERS", MAX_MEMBERS), env("TDC_COSIM_MAX_UNPACKED_BYTES", MAX_UNPACKED)
 
 
-def _member_problem(info):
+def _member_problem(info: zipfile.ZipInfo) -> str | None:
     name = info.filename
     if "\\" in name or ":" in name.split("/")[0]:
         return "a path with a backslash or a drive letter"
@@ -47,7 +50,7 @@ def _member_problem(info):
     return None
 
 
-def check(path, what="archive"):
+def check(path: Path | str, what: str = "archive") -> list[zipfile.ZipInfo]:
     """The zip file's members, or an ArchiveError naming the file and the member at fault."""
     path = Path(path)
     try:  # a FIFO would hang the reader, a link to /dev/zero grow it: only a regular file is opened
@@ -76,7 +79,8 @@ def check(path, what="archive"):
     return members
 
 
-def unpack(path, folder, what="archive", wanted=None):
+def unpack(path: Path | str, folder: Path | str, what: str = "archive",
+           wanted: Callable[[str], bool] | None = None) -> Path:
     """``path`` into the existing ``folder``; returns ``folder``. ``wanted(name)``: unpack only
     the members it accepts (all are checked). What it wrote stays for the caller to remove
     (it owns the folder) when this raises."""

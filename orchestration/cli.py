@@ -6,9 +6,12 @@ written); 130 interrupted. A project adds its own commands (study/cli.py does: b
 report, validate) and a ``prepare`` hook that is called with each loaded scenario before
 it is resolved (ours builds its FMUs there).
 """
+from __future__ import annotations
+
 import argparse
 import sys
 from pathlib import Path
+from typing import Any, Callable, Iterable
 
 from . import analysis
 from .errors import BadInput, RunFailure
@@ -41,35 +44,35 @@ commands:
 class Progress:
     """A tqdm bar on the terminal, updated every 50 steps."""
 
-    def __init__(self, total, name):
+    def __init__(self, total: int, name: str):
         from tqdm import tqdm
         self.bar = tqdm(total=total, unit="step", desc=name, leave=False, file=sys.stderr)
         self.total, self.shown = total, 0
 
-    def __call__(self, k):
+    def __call__(self, k: int) -> None:
         if k - self.shown >= 50 or k == self.total:
             self.bar.update(k - self.shown)
             self.shown = k
 
-    def close(self):
+    def close(self) -> None:
         self.bar.close()
 
 
 class Cli:
     """The generic commands, plus ``commands`` ({name: (function(cli, argv), usage, help)})."""
 
-    def __init__(self, commands=None, prepare=None):
+    def __init__(self, commands: dict | None = None, prepare: Callable | None = None):
         self.extra = dict(commands or {})
         self.prepare = prepare or (lambda scenario: None)
-        self.swap = {}  # FMU files swapped for others wherever a scenario names them (--fmu-map)
+        self.swap: dict[str, str] = {}  # FMU files swapped for others wherever a scenario names them (--fmu-map)
         self.commands = {"run": cmd_run, "describe": cmd_describe, "campaign": cmd_campaign,
                          "export-ssp": cmd_export_ssp, **{k: v[0] for k, v in self.extra.items()}}
 
-    def usage(self):
+    def usage(self) -> str:
         return USAGE.format(extra_usage="".join(f"       {u}\n" for _, u, _ in self.extra.values()),
                             extra_help="".join(f"  {name:<14}  {h}\n" for name, (_, _, h) in self.extra.items()))
 
-    def load(self, path, overrides=(), outside_sources=False):
+    def load(self, path: Path | str, overrides: Iterable[str] = (), outside_sources: bool = False) -> tuple:
         """A scenario (YAML, or an SSP archive), prepared, resolved: (Scenario, SystemStructure);
         ``outside_sources``: an SSP may name files outside itself."""
         from . import ssp
@@ -84,7 +87,7 @@ class Cli:
             scenario.close()
             raise
 
-    def main(self, argv=None):
+    def main(self, argv: list[str] | None = None) -> int:
         argv = list(sys.argv[1:] if argv is None else argv)
         if not argv or argv[0] in ("-h", "--help"):
             print(self.usage())
@@ -103,7 +106,7 @@ class Cli:
             print("interrupted", file=sys.stderr)
             return 130
 
-    def take_fmu_map(self, argv):
+    def take_fmu_map(self, argv: list[str]) -> list[str]:
         """``--fmu-map FILE`` (any command) into ``swap``; the other arguments."""
         rest = list(argv)
         while "--fmu-map" in rest:
@@ -115,7 +118,7 @@ class Cli:
         return rest
 
 
-def read_fmu_map(path):
+def read_fmu_map(path: Path | str) -> dict[str, str]:
     """``--fmu-map FILE``: a YAML or JSON mapping {FMU path: FMU path}, relative paths from
     the file's folder; each FMU a scenario names as a key runs as its value."""
     from .yamlio import parse_yaml, read_text
@@ -126,7 +129,7 @@ def read_fmu_map(path):
     return {str((path.parent / k).resolve()): str((path.parent / v).resolve()) for k, v in data.items()}
 
 
-def _run_parser():
+def _run_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="orchestrate.py", usage="orchestrate.py SCENARIO.yaml [options]",
                                 description="Run a co-simulation scenario.")
     p.add_argument("scenario", help="the scenario: a YAML file, or an SSP archive (.ssp)")
@@ -148,7 +151,7 @@ def _run_parser():
     return p
 
 
-def cmd_run(cli, argv):
+def cmd_run(cli: Cli, argv: list[str]) -> int:
     args = _run_parser().parse_args(argv)
     scenario, resolved = cli.load(args.scenario, args.set, args.ssp_outside_sources)  # bad input: here, unsandboxed
     with scenario:
@@ -165,10 +168,10 @@ def cmd_run(cli, argv):
         return execute(resolved, out, args)
 
 
-def execute(resolved, out, args):
+def execute(resolved: Any, out: Path, args: argparse.Namespace) -> int:
     from . import run
 
-    def on_log(slave, status, category, message):
+    def on_log(slave: Any, status: int, category: str, message: str) -> None:
         if status == 1:
             print(f"warning: component '{slave.name}': {message.strip()}", file=sys.stderr)
 
@@ -201,14 +204,14 @@ def execute(resolved, out, args):
     return 0
 
 
-def summary(resolved, result):
+def summary(resolved: Any, result: Any) -> str:
     m = result.metrics
     lines = [f"{resolved.name}: {resolved.n_steps} steps of {resolved.step:g} s in {m['wall_time_s']:.2f} s "
              f"wall time (real-time factor {m['real_time_factor']:.1f}); results in {result.out_dir}/"]
     return "\n".join(lines + analysis.summary_lines(m))
 
 
-def cmd_describe(cli, argv):
+def cmd_describe(cli: Cli, argv: list[str]) -> int:
     from .describe import markdown
     from .yamlio import missing
     if not argv or argv[0] in ("-h", "--help"):
@@ -221,14 +224,14 @@ def cmd_describe(cli, argv):
     return 0
 
 
-def parallel_options(p):
+def parallel_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--jobs", type=int, help="parallel local processes (default: the machine's cores)")
     p.add_argument("--scheduler", help="run on a Dask cluster instead: the scheduler's address, tcp://HOST:PORT")
     p.add_argument("--quiet", action="store_true")
     p.add_argument("--debug", action="store_true")
 
 
-def scenario_paths(items):
+def scenario_paths(items: list[str]) -> list[Path]:
     """Scenario files, and the runnable scenarios of folders (campaign.scenario_files)."""
     from .campaign import scenario_files
     from .yamlio import missing
@@ -245,7 +248,7 @@ def scenario_paths(items):
     return paths
 
 
-def prepare_all(cli, paths, overrides=()):
+def prepare_all(cli: Cli, paths: list[Path], overrides: Iterable[str] = ()) -> None:
     """The prepare hook for scenarios that run elsewhere (workers); a bad one is left to its run."""
     from .scenario import load
     for p in paths:
@@ -255,7 +258,7 @@ def prepare_all(cli, paths, overrides=()):
             pass
 
 
-def cmd_campaign(cli, argv):
+def cmd_campaign(cli: Cli, argv: list[str]) -> int:
     p = argparse.ArgumentParser(prog="orchestrate.py campaign", description="Run many scenarios.")
     p.add_argument("scenarios", nargs="+", help="scenario files, or folders of them (_*.yaml are partials)")
     p.add_argument("--out", required=True, help="each run's results in OUT/<name>/, the summary in OUT/campaign.csv")
@@ -287,7 +290,7 @@ def cmd_campaign(cli, argv):
     return 1 if failed else 0
 
 
-def campaign_file(cli, args, argv):
+def campaign_file(cli: Cli, args: argparse.Namespace, argv: list[str]) -> int:
     """``campaign FILE``: the runs of a campaign file (docs/campaigns.md)."""
     from . import campaign
     plan = campaign.read(args.scenarios[0], args.set, cli.swap)
@@ -303,7 +306,7 @@ def campaign_file(cli, args, argv):
     return 0  # every run recorded: one that failed is a result of the campaign (runs.csv says why)
 
 
-def cmd_export_ssp(cli, argv):
+def cmd_export_ssp(cli: Cli, argv: list[str]) -> int:
     p = argparse.ArgumentParser(prog="orchestrate.py export-ssp", description="Export a scenario as SSP 1.0.")
     p.add_argument("scenario")
     p.add_argument("-o", "--output", required=True, help="the .ssp archive to write")
@@ -333,7 +336,7 @@ def cmd_export_ssp(cli, argv):
     return 0
 
 
-def main(argv=None):
+def main(argv: list[str] | None = None) -> int:
     """The generic master's command line (no project commands)."""
     return Cli().main(argv)
 

@@ -1,18 +1,22 @@
 """Port tables of an FMU, vectors grouped (``eta[1..6]``), as Markdown.
 
     python -m orchestration.describe build/fmus/TDCController.fmu
-    python -m orchestration.describe --update-docs   # regenerate docs/interfaces.md's tables
+    python -m orchestration.describe --update-docs [PAGE [FMU ...]]   # docs/interfaces.md from build/fmus/
 """
+from __future__ import annotations
+
 import re
 import sys
 from collections import OrderedDict
+from pathlib import Path
+from typing import Any
 
 from fmpy import read_model_description
 
 INDEXED = re.compile(r"^(.*)\[(\d+)\]$")
 
 
-def port_groups(path):
+def port_groups(path: Path | str) -> tuple[Any, list]:
     """[(name, causality, units, starts, description)] with structured vectors grouped."""
     md = read_model_description(str(path))
     groups = OrderedDict()
@@ -34,7 +38,7 @@ def port_groups(path):
     return md, rows
 
 
-def _common_description(descs):
+def _common_description(descs: list[str]) -> str:
     """What the elements' descriptions share, cut back to a word or comma boundary."""
     if len(descs) == 1:
         return descs[0]
@@ -48,7 +52,7 @@ def _common_description(descs):
     return prefix.strip(" ,")
 
 
-def _fmt_start(starts):
+def _fmt_start(starts: list) -> str:
     if starts[0] is None:
         return ""
     vals = [float(s) if s not in ("true", "false") else s for s in starts]
@@ -57,7 +61,7 @@ def _fmt_start(starts):
     return ", ".join(f"{v:.6g}" for v in vals)
 
 
-def markdown(path):
+def markdown(path: Path | str) -> str:
     md, rows = port_groups(path)
     lines = [f"### `{(md.coSimulation or md.modelExchange).modelIdentifier}`", "", md.description or "", "",
              "| variable | causality | type | unit | default | description |", "|---|---|---|---|---|---|"]
@@ -72,18 +76,17 @@ def markdown(path):
 MARKER = "<!-- port tables below are generated: python -m orchestration.describe --update-docs -->"
 
 
-def update_docs(page, fmu_paths):
-    from pathlib import Path
+def update_docs(page: Path | str, fmu_paths: list[Path]) -> None:
     page = Path(page)
     head = page.read_text().split(MARKER)[0]
     page.write_text(head + MARKER + "\n\n" + "\n".join(markdown(p) for p in fmu_paths))
 
 
 if __name__ == "__main__":
-    if sys.argv[1:2] == ["--update-docs"]:
-        from fmus import build
-        paths = build.build()
-        update_docs(build.ROOT / "docs" / "interfaces.md", [paths[n] for n in sorted(paths)])
+    if sys.argv[1:2] == ["--update-docs"]:  # [PAGE [FMU ...]]: by default the built FMUs of build/fmus/
+        page = Path(sys.argv[2]) if len(sys.argv) > 2 else Path("docs") / "interfaces.md"
+        given = [Path(p) for p in sys.argv[3:]] or list(Path("build", "fmus").glob("*.fmu"))
+        update_docs(page, sorted(given, key=lambda p: p.stem))
     else:
         for p in sys.argv[1:]:
             print(markdown(p))

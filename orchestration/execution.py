@@ -8,6 +8,10 @@ the observers' (``observer.py``): after macro step k, each component's ``row`` h
 outputs at t_k, and every observer is told ``step_complete(k, t_k)``. The execution knows
 nothing about vehicles.
 """
+from __future__ import annotations
+
+from typing import Any, Callable
+
 import numpy as np
 
 from .fmi import STOP
@@ -24,7 +28,8 @@ class Component:
     it for one whose outputs are its sample of t. The algorithm says which, once, through
     ``record_after_step``."""
 
-    def __init__(self, name, slave, step_multiple=1, sampled=False, feedthrough=False, stops=None, values=None):
+    def __init__(self, name: str, slave: Any, step_multiple: int = 1, sampled: bool = False,
+                 feedthrough: bool = False, stops: list | None = None, values: dict | None = None):
         self.name, self.slave, self.step_multiple = name, slave, step_multiple
         self.values = dict(values or {})  # parameters and start values, set before exitInitializationMode
         self.stops = stops if stops is not None else []  # (component, time): FMUs that asked to stop
@@ -32,27 +37,28 @@ class Component:
         self.feedthrough = feedthrough  # some output it gives depends directly on an input
         self.output_names, self.input_names = [], []
         self.record_after_step = False
-        self.table = None  # (rows per tick, input names): inputs from an input file
+        self.table: tuple | None = None  # (rows per tick, input names): inputs from an input file
         self._links = []  # (source, output name, input name, factor, offset), as connected
 
-    def need_output(self, var):
+    def need_output(self, var: str) -> int:
         if var not in self.output_names:
             self.output_names.append(var)
         return self.output_names.index(var)
 
-    def need_input(self, var):
+    def need_input(self, var: str) -> int:
         if var not in self.input_names:
             self.input_names.append(var)
         return self.input_names.index(var)
 
-    def add_link(self, source, output_var, input_var, factor=1.0, offset=0.0):
+    def add_link(self, source: Component, output_var: str, input_var: str, factor: float = 1.0,
+                 offset: float = 0.0) -> None:
         """input_var = factor * source.output_var + offset, at every gather() (an Integer into
         a Real, a Float32 into a Float64, converted by value)."""
         source.need_output(output_var)
         self.need_input(input_var)
         self._links.append((source, output_var, input_var, factor, offset))
 
-    def open_ports(self):
+    def open_ports(self) -> None:
         self.outputs = self.slave.ports(self.output_names)
         self.inputs = self.slave.ports(self.input_names)
         for port in self.inputs.partial:  # an array input written whole keeps its other elements
@@ -60,7 +66,7 @@ class Component:
         self.row = np.zeros(self.outputs.row_size)
         self.row_is_buffer = False
 
-    def settle_row(self):
+    def settle_row(self) -> None:
         """Once the algorithm has said when it is recorded: a component recorded after its
         step whose numeric outputs are one Real port records from that port's buffer, the
         row being the buffer (no copy in the step loop)."""
@@ -69,18 +75,18 @@ class Component:
                 and numeric[0][1] == slice(0, self.outputs.row_size)):
             self.row, self.row_is_buffer = numeric[0][0], True
 
-    def to_row(self):
+    def to_row(self) -> None:
         """The numeric outputs as they are now into ``row``."""
         if not self.row_is_buffer:
             self.outputs.to_row(self.row)
 
-    def take_inputs_from(self, names, rows):
+    def take_inputs_from(self, names: list[str], rows: Any) -> None:
         """Inputs ``names`` from ``rows[k]`` at tick k (an input file, resampled by resolve())."""
         for n in names:
             self.need_input(n)
         self.table = (np.asarray(rows, float), list(names))
 
-    def bind_links(self):
+    def bind_links(self) -> None:
         """The connections into this component as copies between typed ports (once every
         component's ports are open)."""
         self.table_links = []
@@ -102,7 +108,7 @@ class Component:
             identity = bool(np.all(f == 1.0) and np.all(o == 0.0))
             self.links.append((sp.values, _as_slice(si), dp.values, _as_slice(di), None if identity else (f, o)))
 
-    def gather(self, k):
+    def gather(self, k: int) -> None:
         """Inputs of tick k: from the sources' current outputs, through the linear
         transformations, and from the input file."""
         for src, si, dst, di, transform in self.links:
@@ -111,12 +117,12 @@ class Component:
             else:
                 dst[di] = src[si] * transform[0] + transform[1]
         if self.table_links:
-            row = self.table[0][k]
+            row = self.table[0][k]  # type: ignore[index]  # table_links come from the table
             for values, i, cols in self.table_links:
                 values[i] = row[cols]
         self.inputs.write()
 
-    def advance(self, t, H):
+    def advance(self, t: float, H: float) -> None:
         """doStep(t, n H), the outputs read, ``row`` kept for the communication point t."""
         if not self.record_after_step:
             self.outputs.to_row(self.row)
@@ -126,33 +132,35 @@ class Component:
         if self.record_after_step and not self.row_is_buffer:
             self.outputs.to_row(self.row)
 
-    def due(self, k):
+    def due(self, k: int) -> bool:
         return k % self.step_multiple == 0
 
 
 class Execution:
-    def __init__(self, start_time, step, n_steps, algorithm):
+    def __init__(self, start_time: float, step: float, n_steps: int, algorithm: Any):
         self.start_time, self.step, self.n_steps = start_time, step, n_steps
         self.algorithm = algorithm
         self.components = {}
         self.observers = []
         self.stops = []  # (component, time) of FMUs that asked to end the simulation
 
-    def time(self, k):
+    def time(self, k: int) -> float:
         return self.start_time + k * self.step
 
-    def add_component(self, name, slave, step_multiple=1, sampled=False, feedthrough=False, values=None):
+    def add_component(self, name: str, slave: Any, step_multiple: int = 1, sampled: bool = False,
+                      feedthrough: bool = False, values: dict | None = None) -> Component:
         c = Component(name, slave, step_multiple, sampled, feedthrough, self.stops, values)
         self.components[name] = c
         return c
 
-    def connect(self, src, src_var, dst, dst_var, factor=1.0, offset=0.0):
+    def connect(self, src: str, src_var: str, dst: str, dst_var: str, factor: float = 1.0,
+                offset: float = 0.0) -> None:
         self.components[dst].add_link(self.components[src], src_var, dst_var, factor, offset)
 
-    def add_observer(self, observer):
+    def add_observer(self, observer: Any) -> None:
         self.observers.append(observer)
 
-    def initialize(self, values=None):
+    def initialize(self, values: dict | None = None) -> None:
         """Parameters and start values (each component's, or ``values`` {component: {...}})
         before exitInitializationMode; then the initial outputs propagated along the
         connections in the algorithm's order."""
@@ -179,7 +187,7 @@ class Execution:
         for o in self.observers:
             o.started(self)
 
-    def run(self, progress=None):
+    def run(self, progress: Callable[[int], None] | None = None) -> int:
         """Step from tick 0 to n_steps, or to the end of the macro step in which an FMU asked
         to stop (``stops``); observers told of every communication point, the last one
         included. ``progress(k)`` after each macro step, if given. Returns the last tick."""
@@ -206,7 +214,7 @@ class Execution:
             o.step_complete(last, self.time(last))
         return last
 
-    def close(self):
+    def close(self) -> list[Exception]:
         """Every slave terminated and freed as its state allows; the errors of doing so."""
         errors = []
         for c in self.components.values():

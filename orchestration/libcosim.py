@@ -7,16 +7,21 @@ our master with a co-simulation master nobody in this project wrote.
 ``signals`` are (component, variable) pairs; ``values[k]`` holds them at ``times[k]``
 (the communication points after each step). libcosim's time is in integer nanoseconds.
 """
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
 import numpy as np
 
 
-def quiet():
+def quiet() -> None:
     """libcosim logs every FMU load at debug level; keep its warnings and errors only."""
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     log_output_level(CosimLogLevel.WARNING)
 
 
-def _observe(ex, signals, n_steps):
+def _observe(ex: Any, signals: list, n_steps: int) -> tuple[np.ndarray | None, np.ndarray]:
     from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimObserver import CosimObserver
     obs = CosimObserver.create_time_series(buffer_size=n_steps + 2)
@@ -37,14 +42,14 @@ def _observe(ex, signals, n_steps):
     return times, np.column_stack(columns)
 
 
-def run_ssp(path, signals, n_steps):
+def run_ssp(path: Path | str, signals: list, n_steps: int) -> tuple[np.ndarray | None, np.ndarray]:
     from libcosimpy.CosimExecution import CosimExecution
     quiet()
     ex = CosimExecution.from_ssp_file(str(path))
     return _observe(ex, signals, n_steps)
 
 
-def run_local_slaves(resolved, signals):
+def run_local_slaves(resolved: Any, signals: list) -> tuple[np.ndarray | None, np.ndarray]:
     """The resolved scenario built by hand in libcosim: local slaves, start values,
     connections (identity transformations only), its fixed-step algorithm."""
     from libcosimpy.CosimExecution import CosimExecution

@@ -3,10 +3,15 @@
 ``step_complete(k, t)`` when the values of communication point k (time t) are final: each
 component's ``row`` and connected ``inputs``. ``TimeSeries`` keeps chosen signals, one row
 per communication point, in a preallocated array; writers turn it into files."""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Iterable
+
 import numpy as np
 
 
-def as_slice(indices):
+def as_slice(indices: Iterable[int]) -> slice | np.ndarray:
     """A run of consecutive indices as a slice (cheaper than fancy indexing in the step loop)."""
     indices = list(indices)
     if indices == list(range(indices[0], indices[0] + len(indices))):
@@ -18,7 +23,7 @@ class TimeSeries:
     """Signals ``component.variable`` (outputs, or connected inputs), rows at t_0 .. t_N.
     At each row the values are those the loop used at that time (see algorithm.py)."""
 
-    def __init__(self, signals):
+    def __init__(self, signals: Iterable[tuple[str, str]]):
         self.signals = list(signals)  # [(component, variable)]
         self.names = [f"{c}.{v}" for c, v in self.signals]
 
@@ -26,7 +31,7 @@ class TimeSeries:
         self.time = np.zeros(0)
         self.data = np.zeros((0, len(self.signals)))
 
-    def started(self, execution):
+    def started(self, execution: Any) -> None:
         n = execution.n_steps + 1
         self.time = np.full(n, np.nan)
         self.data = np.full((n, len(self.signals)), np.nan)
@@ -42,21 +47,21 @@ class TimeSeries:
             g[1].append(idx), g[2].append(col)
         self._plan = [(array, as_slice(idx), as_slice(cols)) for array, idx, cols in groups.values()]
 
-    def step_complete(self, k, t):
+    def step_complete(self, k: int, t: float) -> None:
         row = self.data[k]
         for array, idx, cols in self._plan:
             row[cols] = array[idx]
         self.time[k] = t
         self.rows = k + 1
 
-    def column(self, name):
+    def column(self, name: str) -> np.ndarray:
         return self.data[:self.rows, self.names.index(name)]
 
-    def recorded(self):
+    def recorded(self) -> tuple[np.ndarray, np.ndarray]:
         return self.time[:self.rows], self.data[:self.rows]
 
 
-def write_csv(path, series):
+def write_csv(path: Path | str, series: TimeSeries) -> None:
     """The FMI cross-check layout: a header line of quoted names, "time" first, then
     one row per communication point, every value as Python's shortest exact repr."""
     t, data = series.recorded()
@@ -65,7 +70,7 @@ def write_csv(path, series):
         f.writelines(",".join(map(repr, [ti] + row)) + "\n" for ti, row in zip(t.tolist(), data.tolist()))
 
 
-def write_mat(path, series):
+def write_mat(path: Path | str, series: TimeSeries) -> None:
     """MATLAB file: ``time`` and ``data`` arrays, ``names`` as a cell array of the signal
     names, and one variable per signal (``plant_eta_1`` for ``plant.eta[1]``)."""
     import re

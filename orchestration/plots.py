@@ -10,17 +10,25 @@ and without pyplot (no GUI machinery: the Agg canvas straight away).
 matplotlib on the other core while the run steps, and draws while the results are
 written; a failure there costs no result.
 """
+from __future__ import annotations
+
 import os
 import pickle
 import subprocess
 import sys
+from typing import IO, TYPE_CHECKING, Any, cast
+
+if TYPE_CHECKING:  # for the annotations only: the helper process imports what it draws with
+    from pathlib import Path
+
+    import numpy as np
 
 DPI = 100
 PANELS = {"position": ((0, 1, 2), ("x", "y", "z"), "position error (m)"),
           "attitude": ((3, 4, 5), ("phi", "theta", "psi"), "attitude error (rad)")}
 
 
-def figure(figsize, rows=1, cols=1, **kw):
+def figure(figsize: tuple[float, float], rows: int = 1, cols: int = 1, **kw: Any) -> tuple:
     """(figure, axes array rows x cols) on an Agg canvas."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -29,7 +37,7 @@ def figure(figsize, rows=1, cols=1, **kw):
     return fig, fig.subplots(rows, cols, squeeze=False, **kw)
 
 
-def save(fig, path):
+def save(fig: Any, path: Path) -> None:
     """The figure as a PNG at ``path``, written under a temporary name and renamed."""
     fig.tight_layout()
     tmp = path.with_name(f".{path.name}.partial")
@@ -37,7 +45,7 @@ def save(fig, path):
     os.replace(tmp, path)
 
 
-def errors_figure(t, e, panels, title, path):
+def errors_figure(t: np.ndarray, e: np.ndarray, panels: list[str], title: str, path: Path) -> None:
     """The tracking errors against time, one panel per group ("position", "attitude")."""
     fig, axes = figure((6.4, 3.6 if len(panels) == 1 else 2.3 * len(panels)), len(panels), sharex=True)
     for ax, which in zip(axes[:, 0], panels):
@@ -52,7 +60,7 @@ def errors_figure(t, e, panels, title, path):
     save(fig, path)
 
 
-def control_figure(t, tau, title, path):
+def control_figure(t: np.ndarray, tau: np.ndarray, title: str, path: Path) -> None:
     """Forces X, Y, Z and moments K, M, N against time."""
     fig, axes = figure((6.4, 4.6), 2, sharex=True)
     a1, a2 = axes[:, 0]
@@ -67,7 +75,7 @@ def control_figure(t, tau, title, path):
     save(fig, path)
 
 
-def path_figure(t, actual, reference, title, path):
+def path_figure(t: np.ndarray, actual: np.ndarray, reference: np.ndarray, title: str, path: Path) -> None:
     """The path in plan (north against east) and the depth against time, NED: two flat
     panels, a fraction of the cost of a 3-D projection."""
     fig, axes = figure((8.0, 3.6), 1, 2)
@@ -91,31 +99,32 @@ class Painter:
     """A helper process that draws figures: ``draw([(function name, args), ...])``, then
     ``wait()``, which returns None or the helper's one-line error."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.proc = subprocess.Popen([sys.executable, "-m", "orchestration.plots"], stdin=subprocess.PIPE,
                                      stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        self.stdin, self.stderr = cast(IO[bytes], self.proc.stdin), cast(IO[bytes], self.proc.stderr)  # pipes
 
-    def draw(self, jobs):
+    def draw(self, jobs: list) -> None:
         try:
-            pickle.dump(jobs, self.proc.stdin)
-            self.proc.stdin.close()
+            pickle.dump(jobs, self.stdin)
+            self.stdin.close()
         except OSError:  # the helper died; wait() says why
             pass
 
-    def wait(self):
-        err = self.proc.stderr.read()
-        self.proc.stderr.close()
+    def wait(self) -> str | None:
+        err = self.stderr.read()
+        self.stderr.close()
         lines = err.decode(errors="replace").strip().splitlines()
         return None if self.proc.wait() == 0 else (lines[-1] if lines else f"exit code {self.proc.returncode}")
 
-    def cancel(self):
+    def cancel(self) -> None:
         self.proc.kill()
         self.proc.wait()
-        for f in (self.proc.stdin, self.proc.stderr):
+        for f in (self.stdin, self.stderr):
             f.close()
 
 
-def _serve():
+def _serve() -> None:
     import signal
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is for the run, which decides what to draw
     figure((1, 1))  # matplotlib imported before the jobs arrive

@@ -32,10 +32,10 @@ Where = Callable[..., str]
 class Element:
     """One element of an FMI 3.0 array variable, seen as a scalar variable of its own name."""
 
-    def __init__(self, variable, name, index, size):
+    def __init__(self, variable: Any, name: str, index: int, size: int):
         self.variable, self.name, self.index, self.size = variable, name, index, size
 
-    def __getattr__(self, attribute):
+    def __getattr__(self, attribute: str) -> Any:
         return getattr(self.variable, attribute)
 
 
@@ -43,22 +43,23 @@ class _Names:
     """Variables of one component's FMU, with vector shorthand: structured names
     ``eta[1]``.. (FMI 2.0) and the elements of FMI 3.0 arrays (fmi/arrays.py)."""
 
-    def __init__(self, cname, md, shape_of=None):
+    def __init__(self, cname: str, md: Any, shape_of: dict | None = None):
         self.cname = cname
         self.shape_of = shape_of or {}
-        self.vars, self.arrays = {}, {}
+        self.vars: dict[str, Any] = {}
+        self.arrays: dict[str, list[str]] = {}
         for name, (v, i, size) in arrays.elements(md, self.shape_of).items():
             self.vars[name] = v if v.name == name else Element(v, name, i, size)
         for v in md.modelVariables:
             if v.name in self.shape_of:
                 self.arrays[v.name] = arrays.element_names(v.name, self.shape_of[v.name])
-        self.vectors = {}
+        self.vectors: dict[str, list[int]] = {}
         for v in md.modelVariables:
             m = INDEXED.match(v.name)
             if m:
                 self.vectors.setdefault(m.group(1), []).append(int(m.group(2)))
 
-    def expand(self, var):
+    def expand(self, var: str) -> list[str] | None:
         """['x'] for a scalar, ['eta[1]', .., 'eta[6]'] for a vector or an array, or None."""
         if var in self.arrays:
             return self.arrays[var]
@@ -68,16 +69,16 @@ class _Names:
             return [f"{var}[{i}]" for i in sorted(self.vectors[var])]
         return None
 
-    def base(self, name):
+    def base(self, name: str) -> str:
         """The FMU variable a name belongs to (an array for its elements)."""
         v = self.vars.get(name)
         return v.variable.name if isinstance(v, Element) else name
 
-    def suggest(self, var):
+    def suggest(self, var: str) -> str:
         return close(var, list(self.vars) + list(self.vectors) + list(self.arrays), n=3)
 
 
-def _signal(spec, names, where, what):
+def _signal(spec: Any, names: dict, where: str, what: str) -> tuple[str, list[str]]:
     if not isinstance(spec, str) or "." not in spec:
         raise ScenarioError(f"{where}: {what} {spec!r}: expected 'component.variable'")
     cname, var = spec.strip().split(".", 1)
@@ -146,7 +147,7 @@ def _component(cname: str, comp: dict, n: int, where: Where) -> ComponentSpec:
     if n % sm:
         raise ScenarioError(f"{w}: components.{cname}.step_multiple = {sm}: the run's {n} steps are not a "
                             f"whole number of steps of this component")
-    feedthrough = {e: deps for out, deps in direct_inputs(md).items() for e in names.expand(out)}
+    feedthrough = {e: deps for out, deps in direct_inputs(md).items() for e in names.expand(out) or []}
     return ComponentSpec(cname, path, md, interface, _solver(cname, comp, interface, where), sm,
                          bool(comp.get("sampled", declares_sampled(path))), feedthrough, shape_of,
                          runs_in=comp.get("runs_in", "master"), names=names)
@@ -155,7 +156,7 @@ def _component(cname: str, comp: dict, n: int, where: Where) -> ComponentSpec:
 SAMPLED_TOOL = "org.tdc-cosim"  # the vendor annotation by which this project's FMUs say they are sampled
 
 
-def declares_sampled(path):
+def declares_sampled(path: Path) -> bool:
     """Whether the FMU's model description says, in a <VendorAnnotations><Tool name=
     "org.tdc-cosim"><Sampled/> element (FMI 3.0: <Annotations><Annotation type=...>), that
     its outputs after doStep(t, H) are its sample of t (docs/interfaces.md). FMI has no
@@ -171,7 +172,7 @@ def declares_sampled(path):
 LIMITS = {"max_steps": 10_000_000, "max_recorded_values": 200_000_000}  # raised by a scenario's 'limits:'
 
 
-def _check_size(data, n, columns, where):
+def _check_size(data: dict, n: int, columns: int, where: Where) -> None:
     """Refuse a run whose size is absurd before it starts (docs/scenarios.md, limits)."""
     limits = {**LIMITS, **(data.get("limits") or {})}
     if n > limits["max_steps"]:
@@ -184,7 +185,7 @@ def _check_size(data, n, columns, where):
                             f"{limits['max_recorded_values']}; record fewer signals, or raise the limit")
 
 
-def _clock(data, where):
+def _clock(data: dict, where: Where) -> tuple[float, float, int]:
     """(start time, macro step, number of steps)."""
     for key in ("step", "start_time", "stop_time"):
         if key in data and not math.isfinite(data[key]):
@@ -201,7 +202,7 @@ def _clock(data, where):
     return start, step, n
 
 
-def _interface(cname, comp, path, md, where):
+def _interface(cname: str, comp: dict, path: Path, md: Any, where: Where) -> str:
     """The interface the entry asks for, else co-simulation where the FMU has it."""
     w = where("components", cname, "interface")
     interface = comp.get("interface") or ("co-simulation" if md.coSimulation is not None else "model-exchange")
@@ -213,7 +214,7 @@ def _interface(cname, comp, path, md, where):
     return interface
 
 
-def _solver(cname, comp, interface, where):
+def _solver(cname: str, comp: dict, interface: str, where: Where) -> dict:
     """A model-exchange component's integrator settings: tolerance and max_step."""
     given = comp.get("solver") or {}
     w = where("components", cname, "solver")
@@ -292,7 +293,7 @@ def _sample_periods(entries: dict, comps: dict[str, ComponentSpec], step: float,
         spec.values[param] = period if given is None else given
 
 
-def _connections(data, names, where):
+def _connections(data: dict, names: dict, where: Where) -> tuple[list[Connection], dict]:
     connections, driven = [], {}
     for i, spec in enumerate(data.get("connections") or []):
         w = where("connections", i)
@@ -388,7 +389,7 @@ def _input_table(spec: ComponentSpec, comp: dict, driven: dict, start: float, st
     return header[1:], np.column_stack(columns)
 
 
-def _number(x, mv):
+def _number(x: float, mv: Any) -> float | int | bool:
     """A table value as the variable's kind of number."""
     if mv.type == "Boolean":
         return bool(x)
@@ -422,7 +423,7 @@ def _order(data: dict, algorithm: str, connections: list[Connection], comps: dic
     return order
 
 
-def _metrics(data, names, where):
+def _metrics(data: dict, names: dict, where: Where) -> dict:
     metrics = {}
     for key, spec in (data.get("metrics") or {}).items():
         c, vs = _signal(spec, names, where("metrics", key), f"metrics.{key}")
@@ -456,7 +457,7 @@ def _record(data: dict, comps: dict[str, ComponentSpec], metrics: dict, driven: 
     return record
 
 
-def _per_element(x, n, where, what):
+def _per_element(x: Any, n: int, where: str, what: str) -> list[float]:
     values = x if isinstance(x, list) else [x] * n
     if len(values) != n:
         raise ScenarioError(f"{where}: {what}: {len(values)} values for {n} connected signals")

@@ -12,7 +12,7 @@ import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
+from typing import Any, Callable
 
 from . import fmi, remote
 from .algorithm import ALGORITHMS
@@ -29,14 +29,14 @@ class RunResult:
     series: TimeSeries
     metrics: dict
     out_dir: Path
-    error: str = None
+    error: str | None = None
     wall_time: float = 0.0
-    figures_error: str = None  # why the figures asked for are missing
-    stopped: str = None        # which FMU asked to end the run, or which signal, and when
-    interrupted: str = None    # the signal that ended the run early (SIGINT, SIGTERM), if one did
+    figures_error: str | None = None  # why the figures asked for are missing
+    stopped: str | None = None        # which FMU asked to end the run, or which signal, and when
+    interrupted: str | None = None    # the signal that ended the run early (SIGINT, SIGTERM), if one did
 
 
-def hosts_for(hosts=None):
+def hosts_for(hosts: dict | None = None) -> dict:
     """Where components that do not run in the master run (orchestration/remote): by
     ``runs_in``, a sandbox (bwrap, refused where it cannot be made) or a plain process."""
     return {"sandbox": remote.Host(namespaces="bwrap"), "process": remote.Host(namespaces="none"), **(hosts or {})}
@@ -72,7 +72,8 @@ def build_execution(structure: SystemStructure, on_log: Callable | None = None, 
     return ex
 
 
-def simulate(resolved, progress=None, on_log=None, loader=None, hosts=None):
+def simulate(resolved: SystemStructure, progress: Callable | None = None, on_log: Callable | None = None,
+             loader: Callable | None = None, hosts: dict | None = None) -> tuple[TimeSeries, str | None]:
     """(series, error message or None): on an FMU failure, what was recorded until then."""
     series, error, _ = step_through(resolved, progress, on_log, loader=loader, hosts=hosts)
     return series, error
@@ -83,27 +84,31 @@ class Interrupt:
     instead of raising inside an FMU's code (where pythonfmu would turn it into fmi2Fatal).
     A second signal acts as usual. ``signal`` names the first one, or is None."""
 
-    def __init__(self):
-        self.signal, self.stops, self._old = None, None, {}
+    def __init__(self) -> None:
+        self.signal: str | None = None
+        self.stops: list | None = None
+        self._old: dict = {}
 
-    def __enter__(self):
+    def __enter__(self) -> Interrupt:
         if threading.current_thread() is threading.main_thread():
             for sig in (signal.SIGINT, signal.SIGTERM):
                 self._old[sig] = signal.signal(sig, self._caught)
         return self
 
-    def _caught(self, signum, frame):
+    def _caught(self, signum: int, frame: Any) -> None:
         self.signal = signal.Signals(signum).name
         signal.signal(signum, self._old.get(signum, signal.SIG_DFL))
         if self.stops is not None:
             self.stops.append((None, None))
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: Any) -> None:
         for sig, old in self._old.items():
             signal.signal(sig, old)
 
 
-def step_through(resolved, progress=None, on_log=None, interrupt=None, loader=None, hosts=None):
+def step_through(resolved: SystemStructure, progress: Callable | None = None, on_log: Callable | None = None,
+                 interrupt: Interrupt | None = None, loader: Callable | None = None,
+                 hosts: dict | None = None) -> tuple[TimeSeries, str | None, str | None]:
     """(series, error or None, why the run stopped early or None)."""
     ex = build_execution(resolved, on_log, loader, hosts)
     series = TimeSeries(resolved.record)
@@ -117,7 +122,7 @@ def step_through(resolved, progress=None, on_log=None, interrupt=None, loader=No
         signal_after_the_end = ex.stops and ex.stops[0][0] is None and last == ex.n_steps
         if ex.stops and not signal_after_the_end:  # a signal once every step is done ends nothing
             name, when = ex.stops[0]
-            stopped = (f"interrupted by {interrupt.signal}" if name is None else
+            stopped = (f"interrupted by {interrupt.signal if interrupt else 'a signal'}" if name is None else
                        f"component '{name}' asked to end the simulation"
                        + (f" (last successful time {when:g} s)" if when is not None else ""))
             stopped += f"; the run ends at t = {ex.time(last):g} s"
@@ -130,7 +135,7 @@ def step_through(resolved, progress=None, on_log=None, interrupt=None, loader=No
     return series, error, stopped
 
 
-def _non_finite_outputs(ex):
+def _non_finite_outputs(ex: Execution) -> str:
     """What the other components last output that is NaN or inf: often the cause of a failure."""
     bad = []
     for c in ex.components.values():
@@ -140,8 +145,9 @@ def _non_finite_outputs(ex):
     return f"; NaN or inf in the outputs {', '.join(bad[:6])}{' ...' if len(bad) > 6 else ''}" if bad else ""
 
 
-def run(resolved, out_dir, mat=False, plots="summary", progress=None, on_log=None, keep_interrupted=True,
-        loader=None, hosts=None):
+def run(resolved: SystemStructure, out_dir: Path | str, mat: bool = False, plots: str = "summary",
+        progress: Callable | None = None, on_log: Callable | None = None, keep_interrupted: bool = True,
+        loader: Callable | None = None, hosts: dict | None = None) -> RunResult:
     """Run and write the run folder. An interrupted run (Ctrl-C, SIGTERM) is written, marked
     ``interrupted`` in metrics.json, only if ``keep_interrupted`` (the user named the folder);
     else the folder, and any complete earlier result in it, is left as it was."""

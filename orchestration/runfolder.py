@@ -16,6 +16,8 @@ with the commit and the new ones renamed into place when drawn, so a figure in t
 always of the results beside it. The default folder of a run is ``results/<name>`` under the current
 directory (``DEFAULT_ROOT``), for every command.
 """
+from __future__ import annotations
+
 import hashlib
 import json
 import os
@@ -23,6 +25,7 @@ import platform
 import sys
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, Callable, Iterable
 
 import numpy as np
 import yaml
@@ -35,7 +38,7 @@ DEFAULT_ROOT = Path("results")
 PLOTS = ("none", "summary", "all")
 
 
-def default_folder(name):
+def default_folder(name: str) -> Path:
     return DEFAULT_ROOT / name
 
 
@@ -43,22 +46,22 @@ class _Staged:
     """Files written under temporary names, renamed into place together once all are
     complete; if one cannot be written (a full disk), none is, and the folder is as it was."""
 
-    def __init__(self, folder):
+    def __init__(self, folder: Path):
         self.folder, self.files = folder, []
 
-    def write(self, name, write):
+    def write(self, name: str, write: Callable[[Path], Any]) -> None:
         tmp = self.folder / f".{name}.partial"
         self.files.append((tmp, self.folder / name))
         write(tmp)
 
-    def text(self, name, text):
+    def text(self, name: str, text: str) -> None:
         self.write(name, lambda p: p.write_text(text))
 
-    def discard(self):
+    def discard(self) -> None:
         for tmp, _ in self.files:
             tmp.unlink(missing_ok=True)
 
-    def commit(self, stale=()):
+    def commit(self, stale: Iterable[Path] = ()) -> None:
         """Rename every file into place, and remove ``stale`` ones (an earlier run's figures),
         with SIGINT and SIGTERM held back meanwhile: a signal cannot split one run's files."""
         import signal
@@ -83,7 +86,7 @@ class RunData:
     metrics: dict
     scenario: dict
 
-    def signal(self, spec):
+    def signal(self, spec: str) -> np.ndarray:
         """'plant.eta' -> N x 6 (its elements [1]..[n]); 'plant.x' -> N."""
         if spec in self.columns:
             return self.columns[spec]
@@ -94,12 +97,12 @@ class RunData:
             raise KeyError(f"{self.folder}: no signal {spec} in results.csv")
         return np.column_stack([self.columns[f"{spec}[{i}]"] for i in range(1, n)])
 
-    def metric_signal(self, key):
+    def metric_signal(self, key: str) -> np.ndarray:
         """The signal the scenario names as metrics.<key> (actual, reference, command)."""
         return self.signal(self.scenario["metrics"][key])
 
 
-def read_csv(path):
+def read_csv(path: Path | str) -> tuple[np.ndarray, dict]:
     """(time, {name: column}) of a results.csv."""
     path = Path(path)
     with open(path) as f:
@@ -112,11 +115,11 @@ def read_csv(path):
 
 
 class RunFolder:
-    def __init__(self, path):
+    def __init__(self, path: Path | str):
         self.path = Path(path)
-        self._lock = None
+        self._lock: int | None = None
 
-    def lock(self):
+    def lock(self) -> RunFolder:
         """Hold the folder for this run (an advisory lock on the folder itself, released
         when the run ends or its process dies): a second run into it is refused."""
         import fcntl
@@ -131,14 +134,15 @@ class RunFolder:
         self._lock = fd
         return self
 
-    def unlock(self):
+    def unlock(self) -> None:
         if self._lock is not None:
             os.close(self._lock)
             self._lock = None
             if self._made and not any(self.path.iterdir()):  # nothing written: no folder either
                 self.path.rmdir()
 
-    def write(self, result, resolved, mat=False, plots="summary", painter=None):
+    def write(self, result: Any, resolved: Any, mat: bool = False, plots: str = "summary",
+              painter: Any = None) -> str | None:
         """Every file of the run; the figures by ``painter`` (plots.Painter) while the
         results are written, if one is given, else after them. Returns None, or why the
         figures are missing."""
@@ -179,33 +183,33 @@ class RunFolder:
                 os.replace(_hidden(final), final)
         return error
 
-    def figures(self, series, resolved, plots):
+    def figures(self, series: Any, resolved: Any, plots: str) -> list:
         """[(plots function, args)] for the figures ``plots`` asks for (summary, all): the
         registered analyses' (analysis.py), drawn from the scenario's signal roles."""
         roles = resolved.metrics
 
-        def signal(role):
+        def signal(role: str) -> np.ndarray | None:
             if role not in roles:
                 return None
             return np.column_stack([series.column(f"{c}.{v}") for c, v in roles[role]])
         return analysis.figures(series.time[:series.rows], signal, resolved.name, plots, self.path / "plots")
 
-    def read(self):
+    def read(self) -> RunData:
         t, columns = read_csv(self.path / "results.csv")
         metrics = json.loads((self.path / "metrics.json").read_text())
         scenario = yaml.safe_load((self.path / "scenario.resolved.yaml").read_text())
         return RunData(self.path, t, columns, metrics, scenario)
 
 
-def _hidden(path):
+def _hidden(path: Path) -> Path:
     return path.with_name(f".{path.stem}.partial{path.suffix}")  # the suffix tells matplotlib the format
 
 
-def sha256(path):
+def sha256(path: Path | str) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
-def resolved_yaml(resolved, wall_time):
+def resolved_yaml(resolved: Any, wall_time: float) -> str:
     """The scenario after extends and --set, with provenance."""
     import fmpy
     data = dict(resolved.data)

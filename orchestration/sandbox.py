@@ -294,10 +294,10 @@ def _readable_binds(extra: Iterable[Path]) -> list[str]:
         elif os.path.isdir(p):
             args += ["--ro-bind", p, p]
             bound.append(Path(p))
-    for p in sorted({Path(os.path.realpath(x)) for x in [*_python_paths(), *extra]}, key=lambda x: len(x.parts)):
-        if not any(p == b or b in p.parents for b in bound) and p.exists():
-            args += ["--ro-bind", str(p), str(p)]
-            bound.append(p)
+    for q in sorted({Path(os.path.realpath(x)) for x in [*_python_paths(), *extra]}, key=lambda x: len(x.parts)):
+        if not any(q == b or b in q.parents for b in bound) and q.exists():
+            args += ["--ro-bind", str(q), str(q)]
+            bound.append(q)
     return args
 
 

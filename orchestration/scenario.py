@@ -16,7 +16,7 @@ import re
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterable
+from typing import Any, Iterable
 
 from .errors import ScenarioError
 from .yamlio import close, load_yaml, missing, parse_yaml
@@ -39,7 +39,7 @@ def load_mapping(path: Path, what: str = "scenario") -> tuple[dict, dict]:
     return data, lines
 
 
-def _merge(base, over):
+def _merge(base: dict, over: dict) -> dict:
     """``over`` on top of ``base``: mappings merge key by key, anything else replaces;
     ``null`` removes an inherited key."""
     out = copy.deepcopy(base)
@@ -54,14 +54,14 @@ def _merge(base, over):
 class Source:
     """Where each key came from, for messages: {path tuple: (file, line)}."""
 
-    def __init__(self):
-        self.origin = {}
+    def __init__(self) -> None:
+        self.origin: dict = {}
 
-    def add(self, file, lines):
+    def add(self, file: Path | str, lines: dict) -> None:
         for p, line in lines.items():
             self.origin[p] = (file, line)
 
-    def where(self, path, fallback):
+    def where(self, path: Iterable, fallback: Path | str) -> str:
         path = tuple(path)
         while path and path not in self.origin:
             path = path[:-1]
@@ -69,7 +69,7 @@ class Source:
         return f"{file}:{line}" if line else f"{file}"
 
 
-def check_schema(data, file, source):
+def check_schema(data: dict, file: Path | str, source: Source) -> None:
     import jsonschema
     validator = jsonschema.Draft202012Validator(SCHEMA)
     errors = sorted(validator.iter_errors(data), key=lambda e: list(e.absolute_path))
@@ -92,7 +92,7 @@ def check_schema(data, file, source):
     raise ScenarioError(f"{source.where(path, file)}: {key}: {e.message}")
 
 
-def _load_merged(path, seen, cache, swap):
+def _load_merged(path: Path, seen: list, cache: dict, swap: Swap) -> tuple[dict, Source]:
     """A file merged over its ``extends`` parents, FMU paths made absolute; no checks yet
     (a parent may be a partial scenario). Each file is read and merged once (``cache``)."""
     if path in seen:
@@ -106,7 +106,7 @@ def _load_merged(path, seen, cache, swap):
     return data, source
 
 
-def _merged(data, lines, path, seen, cache, swap):
+def _merged(data: dict, lines: dict, path: Path, seen: list, cache: dict, swap: Swap) -> tuple[dict, Source]:
     """``data`` (given at ``path``, its keys at ``lines``) merged over its parents."""
     comps = data.get("components")
     for cname, comp in (comps.items() if isinstance(comps, dict) else []):
@@ -135,7 +135,7 @@ def _merged(data, lines, path, seen, cache, swap):
     return data, source
 
 
-def _resolved(path, where):
+def _resolved(path: Path, where: str) -> Path:
     """``path`` made absolute, its links followed; a loop of links is a one-line error."""
     try:
         return path.resolve()
@@ -143,7 +143,7 @@ def _resolved(path, where):
         raise ScenarioError(f"{where}: {path}: cannot be followed ({e}): a loop of symbolic links?")
 
 
-def _merge_scenarios(base, over):
+def _merge_scenarios(base: dict, over: dict) -> dict:
     """``_merge``, except that a component given another FMU is replaced whole: the
     parent's parameters for a different FMU are not inherited."""
     base = copy.deepcopy(base)
@@ -162,29 +162,29 @@ class Scenario:
     from, its file; ``workdir``, a temporary folder its FMUs were unpacked into (an SSP
     archive), removed by ``close()``."""
     data: dict
-    source: "Source"
+    source: Source
     file: Path
-    workdir: str = None
+    workdir: str | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         name = str(self.data.get("name", ""))
         if not NAME.match(name) or name in (".", ".."):
             self.close()
             raise ScenarioError(f"{self.where('name')}: name = {name!r}: a run's name is a file name (letters, "
                                 f"digits, '_', '-', '.', '+'), since it names the run folder")
 
-    def where(self, *path):
+    def where(self, *path: Any) -> str:
         return self.source.where(path, self.file)
 
-    def close(self):
+    def close(self) -> None:
         if self.workdir:
             shutil.rmtree(self.workdir, ignore_errors=True)
             self.workdir = None
 
-    def __enter__(self):
+    def __enter__(self) -> Scenario:
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: Any) -> None:
         self.close()
 
 
@@ -207,7 +207,7 @@ def load_data(data: dict, folder: Path | str, name: str, overrides: Iterable[str
     return _finished(merged, source, where, name, overrides)
 
 
-def _finished(data, source, path, name, overrides):
+def _finished(data: dict, source: Source, path: Path, name: str, overrides: Iterable[str]) -> Scenario:
     data.setdefault("name", name)
     for item in overrides:
         apply_set(data, item)
@@ -215,7 +215,7 @@ def _finished(data, source, path, name, overrides):
     return Scenario(data, source, path)
 
 
-def apply_set(data, item):
+def apply_set(data: dict, item: str) -> None:
     """``--set key=value``: a top-level key (``step=0.1``, ``metrics.actual=plant.eta``)
     or a component's parameter (``plant.current[1]=0.5``, ``controller.Kp=[1,2,3,4,5,6]``)."""
     if "=" not in item:
@@ -224,7 +224,7 @@ def apply_set(data, item):
     apply_value(data, key, parse_yaml(text, f"--set {key}"))
 
 
-def apply_value(data, key, value, what="--set"):
+def apply_value(data: dict, key: str, value: Any, what: str = "--set") -> None:
     """``apply_set`` with the value given as data (a campaign's runs set theirs so)."""
     head, _, rest = key.partition(".")
     comps = data.get("components") or {}

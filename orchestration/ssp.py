@@ -12,12 +12,15 @@ for (algorithm, order, recorded signals, metrics) travels in an annotation of ou
 that scenario -> SSP -> run equals the scenario run. The import takes inline bindings and
 bindings to a separate .ssv file.
 """
+from __future__ import annotations
+
 import json
 import math
 import shutil
 import tempfile
 import zipfile
 from pathlib import Path
+from typing import Any, Callable, Iterable
 from xml.etree import ElementTree as ET
 
 from . import archive
@@ -36,16 +39,16 @@ SSV_TYPES = {"Real": "Real", "Float64": "Real", "Integer": "Integer", "Enumerati
              "Boolean": "Boolean", "String": "String"}
 
 
-def q(tag):
+def q(tag: str) -> str:
     p, t = tag.split(":")
     return f"{{{NS[p]}}}{t}"
 
 
-def _num(x):
+def _num(x: float) -> str:
     return repr(float(x))
 
 
-def export(resolved, path):
+def export(resolved: Any, path: Path | str) -> Path:
     path = Path(path)
     root = ET.Element(q("ssd:SystemStructureDescription"), {"name": resolved.name, "version": "1.0"})
     system = ET.SubElement(root, q("ssd:System"), {"name": resolved.name,
@@ -116,7 +119,7 @@ class SSPError(BadInput):
     pass
 
 
-def _ssv_value(param, where):
+def _ssv_value(param: Any, where: str) -> Any:
     for typ in ("Real", "Integer", "Boolean", "String"):
         e = param.find(q(f"ssv:{typ}"))
         if e is not None:
@@ -131,12 +134,12 @@ def _ssv_value(param, where):
     raise SSPError(f"{where}: parameter '{param.get('name')}' has no ssv:Real/Integer/Boolean/String value")
 
 
-def _parameter_set(pset, where):
+def _parameter_set(pset: Any, where: str) -> dict:
     params = pset.find(q("ssv:Parameters"))
     return {} if params is None else {p.get("name"): _ssv_value(p, where) for p in params.findall(q("ssv:Parameter"))}
 
 
-def load(path, overrides=(), outside_sources=False):
+def load(path: Path | str, overrides: Iterable[str] = (), outside_sources: bool = False) -> Any:
     """An SSP archive (or an unpacked SystemStructure.ssd) as a scenario; an archive's
     FMUs are unpacked into the scenario's ``workdir`` (removed by its ``close()``)."""
     from .scenario import Scenario, Source, apply_set, check_schema
@@ -165,13 +168,13 @@ def load(path, overrides=(), outside_sources=False):
     return Scenario(data, Source(), path, workdir)
 
 
-def _scenario_data(path, ssd, outside=False):
+def _scenario_data(path: Path, ssd: Path, outside: bool = False) -> dict:
     """The scenario form (scenario.py's data) of a SystemStructure.ssd."""
     root = _xml(ssd, f"{path}: SystemStructure.ssd", "at the archive's root")
     system = root.find(q("ssd:System"))
     if system is None:
         raise SSPError(f"{path}: SystemStructure.ssd has no ssd:System")
-    data = {"name": root.get("name") or path.stem, "components": {}, "connections": []}
+    data: dict[str, Any] = {"name": root.get("name") or path.stem, "components": {}, "connections": []}
     if system.get("description"):
         data["description"] = system.get("description")
     hints = {}
@@ -207,7 +210,7 @@ def _scenario_data(path, ssd, outside=False):
     return data
 
 
-def _bindings(comp, ssd, where, outside):
+def _bindings(comp: Any, ssd: Path, where: str, outside: bool) -> dict:
     """A component's parameter bindings, inline or from a separate .ssv file."""
     values = {}
     for binding in comp.findall(f"{q('ssd:ParameterBindings')}/{q('ssd:ParameterBinding')}"):
@@ -224,7 +227,7 @@ def _bindings(comp, ssd, where, outside):
     return values
 
 
-def _xml(path, what, place=""):
+def _xml(path: Path, what: str, place: str = "") -> Any:
     """The root element of an XML file of the archive, or an SSPError saying what is wrong."""
     from .yamlio import missing
     if missing(path):
@@ -237,7 +240,7 @@ def _xml(path, what, place=""):
         raise SSPError(f"{what}: not valid XML: {e}")
 
 
-def _number(text, what, kind=float):
+def _number(text: Any, what: str, kind: Callable = float) -> Any:
     """An attribute's number, or an SSPError saying which attribute and what it held."""
     try:
         value = kind(text)
@@ -248,7 +251,7 @@ def _number(text, what, kind=float):
     return value
 
 
-def _inside(base, relative, what, outside=False):
+def _inside(base: Path, relative: str, what: str, outside: bool = False) -> Path:
     """``relative`` under the folder ``base``, or an SSPError: an SSP refers only to its own
     files, unless the user allowed others (``outside``, --ssp-outside-sources)."""
     target = (base / str(relative)).resolve()
@@ -260,7 +263,7 @@ def _inside(base, relative, what, outside=False):
 
 
 
-def _experiment(root, data, path):
+def _experiment(root: Any, data: dict, path: Path) -> tuple[float | None, dict]:
     """Start and stop time into ``data``; (the OSP base step or None, our annotation's content)."""
     de = root.find(q("ssd:DefaultExperiment"))
     base_step, ours = None, {}

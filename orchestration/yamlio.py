@@ -13,14 +13,14 @@ import difflib
 import re
 import stat
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterable
 
 import yaml
 
 from .errors import ScenarioError
 
 
-def close(word, options, n=1):
+def close(word: str, options: Iterable[str], n: int = 1) -> str:
     m = difflib.get_close_matches(word, list(options), n=n, cutoff=0.5)
     return f" (did you mean {' or '.join(repr(x) for x in m)}?)" if m else ""
 
@@ -42,7 +42,7 @@ _Loader.add_implicit_resolver("tag:yaml.org,2002:float", re.compile(r"""^[-+]?(?
     [0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+ | \.[0-9_]+[eE][-+]?[0-9]+)$""", re.X), list("-+0123456789."))
 
 
-def read_text(path, what="scenario"):
+def read_text(path: Path | str, what: str = "scenario") -> str:
     """A small regular file's text, or a ScenarioError saying why not (a device, a folder,
     too large, not UTF-8)."""
     path = Path(path)
@@ -59,7 +59,7 @@ def read_text(path, what="scenario"):
         raise ScenarioError(f"{path}: not UTF-8 text (byte {e.start} is 0x{e.object[e.start]:02x})")
 
 
-def missing(path):
+def missing(path: Path | str) -> bool:
     """No file at ``path`` (a name too long for the file system is none either: exists()
     raises there)."""
     try:
@@ -68,12 +68,12 @@ def missing(path):
         return True
 
 
-def parse_yaml(text, where, text_keys=True):
+def parse_yaml(text: str, where: Path | str, text_keys: bool = True) -> Any:
     """YAML text as plain data, refusing what would hang or explode a reader."""
     return _parse(text, where, text_keys)[0]
 
 
-def _parse(text, where, text_keys=True):
+def _parse(text: str, where: Path | str, text_keys: bool = True) -> tuple[Any, dict]:
     """(data, lines); ``text_keys``: every mapping key must be text (a scenario's: YAML
     would read an unquoted ``true:`` or ``3:`` as another type)."""
     try:
@@ -88,7 +88,7 @@ def _parse(text, where, text_keys=True):
         raise ScenarioError(f"{where}: nested too deeply (at most {MAX_DEPTH} levels)")
     lines, count = {}, [0]
 
-    def walk(n, p):
+    def walk(n: yaml.Node, p: tuple) -> None:
         count[0] += 1
         line = n.start_mark.line + 1
         if count[0] > MAX_VALUES:

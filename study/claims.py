@@ -1,28 +1,30 @@
 """The claims of the paper's text (section 4), each measured on the runs that
 scenarios/paper/_report.yaml names for it, with the verdict's thresholds from there.
 The prose is here; which runs and which numbers decide, there."""
+from __future__ import annotations
+
 import numpy as np
 
 from .tracking import AXES
 
 
-def g(x, digits=3):
+def g(x: float, digits: int = 3) -> str:
     return f"{x:.{digits}g}"
 
 
-def ratio(a, b):
+def ratio(a: float, b: float) -> float:
     """a / b; nan where an axis of the smaller run has no error at all (a 2-D scenario)."""
     return a / b if b else float("nan")
 
 
-def extrema_count(e, threshold):
+def extrema_count(e: np.ndarray, threshold: float) -> int:
     """Local extrema of a signal whose magnitude exceeds threshold: a count of swings."""
     d = np.sign(np.diff(e))
     turns = np.nonzero(d[1:] * d[:-1] < 0)[0] + 1
     return int(np.sum(np.abs(e[turns]) > threshold))
 
 
-def paper_claims(runs, spec):
+def paper_claims(runs: dict, spec: dict) -> str:
     """Each claim of the text, measured, as Markdown; ``spec`` is _report.yaml's content
     (which runs test each claim, the phases, the thresholds)."""
     out = []

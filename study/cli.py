@@ -2,9 +2,12 @@
 project's: ``build`` (the FMUs), ``report`` (a folder of scenarios), ``validate`` (a
 controller FMU). Scenarios that name our FMUs in build/fmus/ get them built first.
 """
+from __future__ import annotations
+
 import argparse
 import sys
 from pathlib import Path
+from typing import Any
 
 from orchestration.cli import Cli, parallel_options
 from orchestration.errors import BadInput, RunFailure
@@ -12,13 +15,13 @@ from orchestration.errors import BadInput, RunFailure
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def prepare(scenario):
+def prepare(scenario: Any) -> None:
     """Our FMUs that the scenario names, built when missing or stale."""
     from fmus.build import ensure_built
     ensure_built(c["fmu"] for c in scenario.data["components"].values() if isinstance(c, dict) and "fmu" in c)
 
 
-def cmd_build(cli, argv):
+def cmd_build(cli: Cli, argv: list[str]) -> int:
     if "--native" in argv:
         from fmus.native import build as native
         return native.main([a for a in argv if a != "--native"])
@@ -26,7 +29,7 @@ def cmd_build(cli, argv):
     return build.main(argv)
 
 
-def native_swap():
+def native_swap() -> dict[str, str]:
     """--native: every build/fmus/<id>.fmu a scenario names swapped for its native twin in
     build/fmus-native/ (built first): the master's FMU-swap map (scenario.load's ``swap``)."""
     from fmus import build
@@ -35,7 +38,7 @@ def native_swap():
     return {str(build.fmu_path(n).resolve()): str(p) for n, p in paths.items()}
 
 
-def cmd_report(cli, argv):
+def cmd_report(cli: Cli, argv: list[str]) -> int:
     p = argparse.ArgumentParser(prog="orchestrate.py report", description="Run a folder of scenarios and report.")
     p.add_argument("folder", help="a folder of scenarios (files named _*.yaml are partials, not run)")
     p.add_argument("--out", required=True, help="where README.md and the figures go")
@@ -54,7 +57,7 @@ def cmd_report(cli, argv):
     return 1 if failed else 0
 
 
-def cmd_validate(cli, argv):
+def cmd_validate(cli: Cli, argv: list[str]) -> int:
     p = argparse.ArgumentParser(prog="orchestrate.py validate",
                                 description="Validate a controller FMU against the reference plants "
                                             "(docs/validation.md).")
@@ -112,7 +115,7 @@ COMMANDS = {
 }
 
 
-def main(argv=None):
+def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     cli = Cli(COMMANDS, prepare)
     if "--native" in argv and argv[:1] != ["build"]:

@@ -5,14 +5,16 @@ It steps exactly as the master's algorithms do (docs/interfaces.md): in Gauss-Se
 reference -> sensors -> controller -> plant with the newest values; in Jacobi, every
 component with the outputs of the previous communication point.
 """
+from __future__ import annotations
+
 from fmus.common.control import TimeDelayControl
 from fmus.common.spheroid import reference_vehicle, rigid_body_diagonal
 from fmus.common.trajectory import helix
 from fmus.common.vehicle import Vehicle, VehicleSimulation
 
 
-def paper_loop(lam, T=32.0, algorithm="gauss-seidel", plant=None, current=(0.0, 0.0, 0.0), Kp=2.25, Kd=3.0,
-               delay_samples=1):
+def paper_loop(lam: float, T: float = 32.0, algorithm: str = "gauss-seidel", plant: dict | None = None,
+               current: tuple = (0.0, 0.0, 0.0), Kp: float = 2.25, Kd: float = 3.0, delay_samples: int = 1) -> list:
     """Rows (t_k, eta(t_k), eta_ref as used at t_k, tau applied from t_k), k = 0 .. N-1."""
     p = reference_vehicle()
     p.update(plant or {})

@@ -8,7 +8,10 @@ vehicles`` (the study on each shipped vehicle, study/vehicles.py, which writes t
 scenarios itself); without one, a table of errors. Figures and README.md are deterministic: the same runs give the
 same bytes (no timings in them).
 """
+from __future__ import annotations
+
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -26,7 +29,7 @@ from .tracking import AXES, summarize, tracking_errors
 class Run:
     """One finished case read back: its errors, summary, labels and lambda (its step)."""
 
-    def __init__(self, case):
+    def __init__(self, case: Any):
         data = RunFolder(case.out_dir).read()
         self.name, self.labels, self.data = case.name, case.labels, data
         self.lam = data.scenario["step"]
@@ -34,16 +37,16 @@ class Run:
         self.e = tracking_errors(data.metric_signal("actual"), self.reference)
         self.summary = summarize(self.e)
 
-    def window(self, a, b):
+    def window(self, a: float, b: float) -> tuple[np.ndarray, np.ndarray]:
         m = (self.t >= a - 1e-9) & (self.t <= b + 1e-9)
         return self.t[m], self.e[m]
 
-    def norms(self, a=-np.inf, b=np.inf):
+    def norms(self, a: float = -np.inf, b: float = np.inf) -> tuple[np.ndarray, np.ndarray]:
         _, e = self.window(a, b)
         return np.linalg.norm(e[:, :3], axis=1), np.linalg.norm(e[:, 3:], axis=1)
 
 
-def read_spec(folder):
+def read_spec(folder: Path | str) -> dict:
     """The folder's _report.yaml, or {} (a table of errors)."""
     path = Path(folder) / "_report.yaml"
     if not path.exists():
@@ -56,7 +59,8 @@ def read_spec(folder):
     return vehicles.check(spec, path) if spec["kind"] == "vehicles" else spec
 
 
-def generate(folder, out, runs_dir=None, jobs=None, quiet=False, scheduler=None, swap=None):
+def generate(folder: Path | str, out: Path | str, runs_dir: Path | str | None = None, jobs: int | None = None,
+             quiet: bool = False, scheduler: str | None = None, swap: dict | None = None) -> tuple[Path, list]:
     folder, out = Path(folder), Path(out)
     spec = read_spec(folder)
     runs_dir = Path(runs_dir or DEFAULT_ROOT / f"report-{folder.resolve().name}")
@@ -86,11 +90,11 @@ def generate(folder, out, runs_dir=None, jobs=None, quiet=False, scheduler=None,
 
 # -- formatting -------------------------------------------------------------------
 
-def g(x, digits=3):
+def g(x: float, digits: int = 3) -> str:
     return f"{x:.{digits}g}"
 
 
-def axis_table(runs, names, key):
+def axis_table(runs: dict, names: list[str], key: str) -> str:
     head = "| scenario | " + " | ".join(f"{a} ({'m' if a in 'xyz' else 'rad'})" for a in AXES) + \
            " | position (m) | attitude (rad) |\n|---|" + "---|" * 8 + "\n"
     rows = ""
@@ -103,14 +107,14 @@ def axis_table(runs, names, key):
     return head + rows
 
 
-def summary_report(runs):
+def summary_report(runs: dict) -> str:
     return "# Results\n\n## Maximum errors\n\n" + axis_table(runs, sorted(runs), "max") + \
            "\n## RMS errors\n\n" + axis_table(runs, sorted(runs), "rms")
 
 
 # -- the paper report ----------------------------------------------------------------
 
-def fig_six_panels(run, title, path):
+def fig_six_panels(run: Run, title: str, path: Path) -> None:
     """Figs. 13-14: the six error components, one panel each."""
     fig, axes = plots.figure((7.5, 7), 3, 2, sharex=True)
     names = ["x (m)", "y (m)", "z (m)", "phi (rad)", "theta (rad)", "psi (rad)"]
@@ -125,7 +129,7 @@ def fig_six_panels(run, title, path):
     plots.save(fig, path)
 
 
-def fig_trajectory(run, path):
+def fig_trajectory(run: Run, path: Path) -> None:
     """Fig. 2: the reference against its arc length s."""
     from fmus.common.trajectory import arc_length
     s = np.array([arc_length(t)[0] for t in run.t])
@@ -141,7 +145,7 @@ def fig_trajectory(run, path):
     plots.save(fig, path)
 
 
-def paper_report(runs, spec, out):
+def paper_report(runs: dict, spec: dict, out: Path) -> str:
     captions = spec["figures"]
     figures = []
     ordered = sorted(runs.values(), key=lambda r: min(r.labels.get("figures", [99])))
@@ -206,7 +210,7 @@ Position and attitude: the Euclidean norms of the (x, y, z) and (phi, theta, psi
 
 # -- the robustness report ---------------------------------------------------------------
 
-def robustness_report(runs, spec, out):
+def robustness_report(runs: dict, spec: dict, out: Path) -> str:
     order = {c: i for i, c in enumerate(spec["controllers"])}
     controllers = sorted({r.labels.get("controller") for r in runs.values()}, key=lambda c: order.get(c, len(order)))
     plants = spec["plants"]
@@ -232,8 +236,8 @@ def robustness_report(runs, spec, out):
     for l in lams:
         tdc = [find(spread["controller"], plant[p], l) for p in spread["plants"]]
         if all(tdc):
-            pos = [r.summary["position_error_max_m"] for r in tdc]
-            att = [r.summary["attitude_error_max_rad"] for r in tdc]
+            pos = [r.summary["position_error_max_m"] for r in tdc if r]
+            att = [r.summary["attitude_error_max_rad"] for r in tdc if r]
             sp, sa = max(pos) / min(pos), max(att) / min(att)
             claims.append(f"- lambda = {l} s: across the x0.5, nominal and x1.5 plants the TDC's largest "
                           f"position errors differ by a factor {g(sp)}, its attitude errors by {g(sa)} "

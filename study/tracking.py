@@ -93,7 +93,7 @@ class Tracking(analysis.Analysis):
 
     def figures(self, t: np.ndarray, signal: Callable[[str], np.ndarray | None], title: str, plots: str,
                 folder: Any) -> list[tuple[str, tuple]]:
-        jobs = []
+        jobs: list[tuple[str, tuple]] = []
         actual, reference, command = signal("actual"), signal("reference"), signal("command")
         if actual is not None and reference is not None:
             jobs.append(("errors_figure", (t, tracking_errors(actual, reference), ["position", "attitude"],

@@ -9,9 +9,12 @@ study/validation) or built on its model (ComputedTorqueController_<vehicle>), an
 saturation study the vehicle's thrusters between controller and plant. ``page`` writes the
 page from the finished runs.
 """
+from __future__ import annotations
+
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import yaml
@@ -33,16 +36,16 @@ class Case:
     lam: float          # s: the controller's sample period and the macro step
     speed_scale: float  # the helix's k: cruise at 2 k m/s
     thrusters: bool
-    fed_back: str = None  # the thrusters' output fed to the TDC's tau_applied (applied_feedback = 1), if any
+    fed_back: str | None = None  # the thrusters' output fed to the TDC's tau_applied (applied_feedback = 1), if any
 
     @property
-    def name(self):
+    def name(self) -> str:
         slug = self.controller.lower().replace(" ", "_")
         return (f"{slug}_{self.vehicle}_lambda{self.lam:g}_k{self.speed_scale:g}" + ("_thrusters" if self.thrusters else "")
                 + (f"_fed_{self.fed_back}" if self.fed_back else ""))
 
 
-def check(spec, path):
+def check(spec: dict, path: Path) -> dict:
     """The spec's keys and types, with one-line errors naming ``path`` and the key."""
     from fmus import vehicles
     unknown = set(spec) - KEYS
@@ -86,18 +89,18 @@ def check(spec, path):
     return spec
 
 
-def _list(x, where):
+def _list(x: Any, where: str) -> list:
     if not isinstance(x, list) or not x:
         raise BadInput(f"{where} = {x!r}: expected a non-empty list")
     return x
 
 
-def _positive(x, where):
+def _positive(x: Any, where: str) -> None:
     if isinstance(x, bool) or not isinstance(x, (int, float)) or not 0 < x < math.inf:
         raise BadInput(f"{where} = {x!r}: expected a positive number")
 
 
-def plan(spec):
+def plan(spec: dict) -> list[Case]:
     """Every run: each controller on each vehicle at each lambda (ideal actuation, the
     vehicle's speed scale), then the saturation study's, without repeats."""
     cases = [Case(c, v, float(lam), float(spec["vehicles"][v]["speed_scale"]), False)
@@ -110,7 +113,7 @@ def plan(spec):
     return list(dict.fromkeys(cases))
 
 
-def scenarios(spec, folder, dest):
+def scenarios(spec: dict, folder: Path | str, dest: Path | str) -> tuple[list[Path], dict]:
     """One scenario file per run of ``plan(spec)`` in ``dest`` (resolved: no extends), and
     {scenario name: Case}."""
     from fmus import build, vehicles
@@ -153,7 +156,7 @@ def scenarios(spec, folder, dest):
 
 # -- what the page measures ---------------------------------------------------------------
 
-def surge_speed_at_full_thrust(v):
+def surge_speed_at_full_thrust(v: Any) -> float | None:
     """The steady surge speed (m/s) when the thrusters push straight ahead as hard as the
     allocation allows: the surge force X at which the first thruster reaches its limit,
     balanced by the surge damping D(nu) nu of the plant (bisection). None without thrusters."""
@@ -177,7 +180,7 @@ def surge_speed_at_full_thrust(v):
 CRUISE = 2.0  # m/s: the paper's helix cruises at 2 m/s (k = 1)
 
 
-def saturation_figures(run):
+def saturation_figures(run: Any) -> tuple[float, float, float]:
     """(share of samples with a thruster saturated, largest |tau_c - tau| force (N) and
     moment (N m)) of a run through thrusters."""
     sat = run.data.signal("thrusters.saturated")
@@ -185,11 +188,11 @@ def saturation_figures(run):
     return float(np.mean(sat > 0)), float(np.max(gap[:, :3])), float(np.max(gap[:, 3:]))
 
 
-def g(x, digits=3):
+def g(x: float, digits: int = 3) -> str:
     return f"{x:.{digits}g}"
 
 
-def page(runs, cases, spec, out):
+def page(runs: dict, cases: dict, spec: dict, out: Path) -> str:
     """The page (Markdown) from the finished runs {name: report.Run}; figures into ``out``."""
     from fmus import vehicles
     find = {(c.controller, c.vehicle, c.lam, c.speed_scale, c.thrusters, c.fed_back): runs.get(n)
@@ -199,7 +202,7 @@ def page(runs, cases, spec, out):
     files = {n: vehicles.load(n) for n in names}
     k_of = {n: float(spec["vehicles"][n]["speed_scale"]) for n in names}
 
-    def nominal(ctrl, v, lam):
+    def nominal(ctrl: str, v: str, lam: float) -> Any:
         return find.get((ctrl, v, lam, k_of[v], False, None))
 
     rows = []

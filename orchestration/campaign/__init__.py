@@ -9,10 +9,13 @@ Two kinds (docs/campaigns.md):
 The pieces: ``plan`` (the file -> runs), ``worker`` (one run, where it runs), ``pool``
 (local processes or Dask), ``store`` (runs.csv, resume, provenance), ``summary``.
 """
+from __future__ import annotations
+
 import signal
 import sys
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, Callable, Iterable
 
 from .. import analysis
 from ..errors import BadInput, CampaignError, RunFailure
@@ -30,7 +33,7 @@ class Report:
     recorded: int
     failed: int
     new: int
-    interrupted: str    # why the campaign ended before its last run, or None
+    interrupted: str | None  # why the campaign ended before its last run, or None
     out: Path
 
 
@@ -41,7 +44,8 @@ class Unrecorded(Exception):
     """A finished run that could not be written down (a full disk): the campaign stops."""
 
 
-def run_campaign(campaign, out, pool, resume=False, quiet=False, argv=(), prepare=None, overwrite=False):
+def run_campaign(campaign: Any, out: Path | str, pool: Any, resume: bool = False, quiet: bool = False,
+                 argv: Iterable[str] = (), prepare: Callable | None = None, overwrite: bool = False) -> Report:
     """Run the campaign's runs that ``out`` does not hold yet; -> Report. ``prepare``: the
     CLI's hook, called with each grid point's first scenario (it builds our FMUs);
     ``overwrite``: first remove what an earlier campaign wrote into ``out`` (OWN)."""
@@ -92,7 +96,7 @@ def run_campaign(campaign, out, pool, resume=False, quiet=False, argv=(), prepar
         lock.close()
 
 
-def _check_first_runs(campaign, prepare):
+def _check_first_runs(campaign: Any, prepare: Callable | None) -> tuple[dict, list[str]]:
     """({index: Scenario} of each grid point's first run, resolved here before any run
     starts so that a bad key is one error, not N failed rows; runs.csv's metric columns)."""
     from ..resolve import resolve
@@ -108,7 +112,7 @@ def _check_first_runs(campaign, prepare):
     return scenarios, analysis.column_names(resolved.metrics)
 
 
-def _open(out, table, prov, resume, overwrite):
+def _open(out: Path, table: RunsTable, prov: dict, resume: bool, overwrite: bool) -> dict:
     """The runs ``out`` holds already ({id: row}), after the checks that make resuming safe."""
     import shutil
 
@@ -133,12 +137,12 @@ class _Recorder:
     """What happens as each run finishes: its row appended, its folder written (keep_runs),
     the progress bar moved (runs done, failed, time left)."""
 
-    def __init__(self, campaign, out, table, done, quiet):
+    def __init__(self, campaign: Any, out: Path, table: RunsTable, done: dict, quiet: bool):
         self.campaign, self.out, self.table = campaign, out, table
         self.new, self.failed = 0, sum(1 for r in done.values() if r["status"] != OK)
         self.bar = _bar(len(campaign.runs), len(done), quiet)
 
-    def __call__(self, o):
+    def __call__(self, o: Any) -> None:
         run = self.campaign.runs[o.index]
         try:
             self.table.append({"run": o.id, "status": o.status, "pass": passes(self.campaign, o.status, o.metrics),
@@ -154,25 +158,25 @@ class _Recorder:
             self.bar.set_postfix(failed=self.failed, refresh=False)
             self.bar.update(1)
 
-    def close(self):
+    def close(self) -> None:
         if self.bar:
             self.bar.close()
 
 
-def _values_text(values):
+def _values_text(values: dict) -> str:
     return ", ".join(f"{k} = {v}" for k, v in values.items())[:200]
 
 
-def _as_interrupt(signum, frame):
+def _as_interrupt(signum: int, frame: Any) -> None:
     raise KeyboardInterrupt
 
 
-def _main_thread():
+def _main_thread() -> bool:
     import threading
     return threading.current_thread() is threading.main_thread()
 
 
-def _lock(out):
+def _lock(out: Path) -> Any:
     """One campaign at a time writes into a folder."""
     import fcntl
     f = open(out / ".campaign.lock", "w")
@@ -184,7 +188,7 @@ def _lock(out):
     return f
 
 
-def _bar(total, already, quiet):
+def _bar(total: int, already: int, quiet: bool) -> Any:
     if quiet or not sys.stderr.isatty():
         return None
     from tqdm import tqdm
@@ -192,7 +196,7 @@ def _bar(total, already, quiet):
                 bar_format="{l_bar}{bar}| {n_fmt}/{total_fmt} runs [{elapsed}<{remaining}{postfix}]")
 
 
-def _parquet(csv_path):
+def _parquet(csv_path: Path) -> None:
     """runs.parquet beside runs.csv, when pyarrow is installed."""
     try:
         import pyarrow.csv

@@ -8,8 +8,11 @@ Allowed: numbers, the names given (draws and grid axes), ``pi``, ``e``, + - * / 
 unary -, lists ``[...]``, and the functions of FUNCTIONS. A number times a list is
 elementwise, as in numpy; a list result is a list of Python floats.
 """
+from __future__ import annotations
+
 import ast
 import math
+from typing import Any, Callable
 
 import numpy as np
 
@@ -24,23 +27,23 @@ class ExpressionError(ValueError):
     pass
 
 
-def names_in(text):
+def names_in(text: str) -> set[str]:
     """The variable names an expression reads (for the check that every draw is used)."""
     return {n.id for n in ast.walk(_parse(text)) if isinstance(n, ast.Name)} - set(FUNCTIONS) - set(CONSTANTS) \
         - {"nominal"}
 
 
-def _parse(text):
+def _parse(text: str) -> ast.AST:
     try:
         return ast.parse(str(text), mode="eval")
     except SyntaxError as e:
         raise ExpressionError(f"{text!r} is not an expression ({e.msg})") from None
 
 
-def value(text, variables, nominal=None):
+def value(text: str, variables: dict, nominal: Callable[[str], Any] | None = None) -> Any:
     """The expression's value: a float, an int (an integer expression stays one, for seeds),
     or a list of floats. ``nominal(key)``: a scenario key's value in the base scenario."""
-    def ev(node):
+    def ev(node: ast.AST) -> Any:
         if isinstance(node, ast.Expression):
             return ev(node.body)
         if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)) \
@@ -68,7 +71,7 @@ def value(text, variables, nominal=None):
                     and isinstance(node.args[0], ast.Constant) and isinstance(node.args[0].value, str):
                 return np.asarray(nominal(node.args[0].value), dtype=float)
             if node.func.id in FUNCTIONS:
-                return FUNCTIONS[node.func.id](*[np.asarray(ev(a), float) for a in node.args])
+                return FUNCTIONS[node.func.id](*[np.asarray(ev(a), float) for a in node.args])  # type: ignore[operator]
             raise ExpressionError(f"{text!r}: no function {node.func.id!r} (there are "
                                   f"{', '.join(sorted(FUNCTIONS))} and nominal('component.parameter'))")
         raise ExpressionError(f"{text!r}: {ast.unparse(node)!r} is not allowed (numbers, names, + - * / ** %, "

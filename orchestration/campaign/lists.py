@@ -20,7 +20,7 @@ import os
 import sys
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Iterable
+from typing import Any, Iterable
 
 from .. import analysis
 from ..errors import BadInput
@@ -51,14 +51,14 @@ def not_run(path: Path) -> CaseResult:
     return CaseResult(path.stem, str(path), "", error=NOT_RUN)
 
 
-def run_many(paths: Iterable[Path | str], out_root: Path | str, jobs: int | None = None,
+def run_many(paths_given: Iterable[Path | str], out_root: Path | str, jobs: int | None = None,
              overrides: Iterable[str] = (), quiet: bool = False, scheduler: str | None = None,
              timeout: float = DEFAULT_TIMEOUT, swap: dict | None = None) -> list[CaseResult]:
     """Every scenario of ``paths`` run, its folder in out_root; one CaseResult each, in order;
     ``swap``: FMU files swapped for others (scenario.load)."""
     from . import DaskPool, LocalPool
     from .worker import files_of
-    paths = [Path(p).resolve() for p in paths]
+    paths = [Path(p).resolve() for p in paths_given]
     out_root = Path(out_root).resolve()
     results: dict[int, CaseResult] = {}  # filled as runs finish: an interruption keeps every finished one
     bar = None
@@ -83,7 +83,7 @@ def run_many(paths: Iterable[Path | str], out_root: Path | str, jobs: int | None
             bar = tqdm(total=len(paths), initial=len(results), unit="run", leave=False, file=sys.stderr)
         by_index = {t.index: t for t in tasks}
 
-        def done(o):
+        def done(o: Any) -> None:
             results[o.index] = _result(paths[o.index], out_root / o.id, by_index[o.index], o)
             if bar:
                 bar.update(1)

@@ -9,6 +9,8 @@ parameters depend on the master seed and on nothing else, not on the number of r
 where the others ran. Every grid point takes the same N draws (common random numbers),
 so differences between grid points are not differences of noise.
 """
+from __future__ import annotations
+
 import copy
 import hashlib
 import itertools
@@ -16,6 +18,7 @@ import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, Callable, Iterable, NoReturn
 
 import numpy as np
 
@@ -44,9 +47,9 @@ class Run:
     id: str
     values: dict             # {key or name: value}: grid axes, draws, derived keys
     overrides: dict          # {scenario key: value}
-    base: "Campaign" = field(repr=False, default=None)
+    base: Any = field(repr=False, default=None)  # the Campaign it belongs to
 
-    def scenario(self):
+    def scenario(self) -> Scenario:
         """The base scenario with this run's values applied, checked against the schema."""
         b = self.base
         data = copy.deepcopy(b.base_data)
@@ -76,17 +79,17 @@ class Campaign:
     runs: list = field(default_factory=list)
 
     @property
-    def axes(self):
+    def axes(self) -> list[str]:
         """The parameter columns, in order: grid axes, draws, derived keys."""
         return list(self.grid) + list(self.draws) + list(self.derive)
 
-    def plan_hash(self):
+    def plan_hash(self) -> str:
         """What identifies the runs (their ids and values): a resumed campaign must match it."""
         text = json.dumps([[r.id, r.values] for r in self.runs], sort_keys=True, default=repr)
         return hashlib.sha256(text.encode()).hexdigest()
 
 
-def is_campaign_file(path):
+def is_campaign_file(path: Path | str) -> bool:
     """A campaign file is a YAML mapping with a ``base`` key (scenarios have none)."""
     try:
         data, _ = load_mapping(Path(path), "campaign")
@@ -95,16 +98,16 @@ def is_campaign_file(path):
     return "base" in data
 
 
-def read(path, overrides=(), swap=None):
+def read(path: Path | str, overrides: Iterable[str] = (), swap: dict | None = None) -> Campaign:
     path = Path(path).resolve()
     data, lines = load_mapping(path, "campaign")
 
-    def where(*keys):
+    def where(*keys: Any) -> str:
         while keys and keys not in lines:
             keys = keys[:-1]
         return f"{path}:{lines[keys]}" if keys in lines else str(path)
 
-    def fail(keys, message):
+    def fail(keys: tuple, message: str) -> NoReturn:
         raise CampaignError(f"{where(*keys)}: {'.'.join(map(str, keys))}: {message}")
 
     for k in data:
@@ -172,7 +175,7 @@ def read(path, overrides=(), swap=None):
             if not isinstance(e, (str, int, float)) or isinstance(e, bool):
                 fail(("derive", key), f"expected an expression or a list of them, not {e!r}")
             try:
-                names = expressions.names_in(e)
+                names = expressions.names_in(str(e))
             except expressions.ExpressionError as err:
                 fail(("derive", key), str(err))
             if names - variables:
@@ -205,16 +208,16 @@ def read(path, overrides=(), swap=None):
     return c
 
 
-def _is_number(x):
+def _is_number(x: Any) -> bool:
     return isinstance(x, (int, float)) and not isinstance(x, bool) and np.isfinite(x)
 
 
-def _is_scenario_key(key, data):
+def _is_scenario_key(key: str, data: dict) -> bool:
     head, _, rest = str(key).partition(".")
     return (head in TOP_KEYS and head != "components") or (head in (data.get("components") or {}) and bool(rest))
 
 
-def draw(kind, args, rng):
+def draw(kind: str, args: list, rng: np.random.Generator) -> Any:
     if kind == "uniform":
         return float(rng.uniform(args[0], args[1]))
     if kind == "normal":
@@ -222,13 +225,13 @@ def draw(kind, args, rng):
     return int(rng.integers(args[0], args[1], endpoint=True))
 
 
-def sample(campaign, j):
+def sample(campaign: Campaign, j: int) -> dict:
     """The draws of Monte Carlo sample j: its own generator, seeded by (seed, j)."""
     rng = np.random.default_rng(np.random.SeedSequence([campaign.seed, j]))
     return {name: draw(kind, args, rng) for name, (kind, args) in campaign.draws.items()}
 
 
-def _runs(c, nominal, fail):
+def _runs(c: Campaign, nominal: Callable, fail: Callable) -> list[Run]:
     points = list(itertools.product(*c.grid.values())) if c.grid else [()]
     samples = [sample(c, j) for j in range(c.samples)]
     width = len(str(len(points) * c.samples - 1))
@@ -249,19 +252,19 @@ def _runs(c, nominal, fail):
     return runs
 
 
-def _derived(ex, variables, nominal):
+def _derived(ex: Any, variables: dict, nominal: Callable) -> Any:
     if isinstance(ex, (int, float)):
         return ex
     v = expressions.value(ex, variables, nominal)
     return v[0] if isinstance(v, list) and len(v) == 1 else v
 
 
-def _nominal(base):
+def _nominal(base: Scenario) -> Callable[[str], Any]:
     """nominal('component.parameter'): what the base scenario sets it to, else the FMU's
     start values (all elements of an array, as a list); nominal('step'): a top-level key."""
     cache = {}
 
-    def nominal(key):
+    def nominal(key: str) -> Any:
         if key in cache:
             return cache[key]
         head, _, rest = key.partition(".")
@@ -287,7 +290,7 @@ def _nominal(base):
     return nominal
 
 
-def _start_values(fmu, name, params):
+def _start_values(fmu: Any, name: str, params: dict) -> Any:
     """The start values of ``name`` or of its elements name[1..n], the base's element
     settings applied over them."""
     from fmpy import read_model_description

@@ -8,13 +8,16 @@ The local pool watches its workers: a worker that dies (a segfault in an FMU, th
 killer) costs only its run, reported as failed, and a new worker takes its place; a run
 that hangs inside an FMU, past its timeout and a grace period, has its worker killed.
 """
+from __future__ import annotations
+
 import multiprocessing
 import os
 import time
 from multiprocessing.connection import wait
+from typing import Any, Callable
 
 from ..errors import RunFailure
-from .worker import FAILED, TIMEOUT, Outcome, execute
+from .worker import FAILED, TIMEOUT, Outcome, Task, execute
 
 GRACE_S = 10.0  # past a run's timeout: its worker did not stop between two steps, so it hangs in an FMU
 
@@ -29,7 +32,7 @@ class Lost(Exception):
     runs in flight are not results, and are left to --resume."""
 
 
-def _serve(conn):
+def _serve(conn: Any) -> None:
     """A worker process: runs tasks until told to stop. Ctrl-C is the parent's to handle
     (the worker is in the terminal's process group); it leaves as fmi.exit_process does."""
     import atexit
@@ -49,18 +52,19 @@ def _serve(conn):
 
 
 class _Worker:
-    def __init__(self, ctx):
+    def __init__(self, ctx: Any):
         self.conn, child = ctx.Pipe()
         self.process = ctx.Process(target=_serve, args=(child,), daemon=True)
         self.process.start()
         child.close()
-        self.task, self.started = None, None
+        self.task: Task | None = None
+        self.started = 0.0
 
-    def give(self, task):
+    def give(self, task: Task) -> None:
         self.task, self.started = task, time.monotonic()
         self.conn.send(task)
 
-    def stop(self, kill=False):
+    def stop(self, kill: bool = False) -> None:
         if self.process.is_alive():
             if kill:
                 self.process.kill()
@@ -77,11 +81,11 @@ class _Worker:
 
 
 class LocalPool:
-    def __init__(self, workers=None, grace=GRACE_S):
+    def __init__(self, workers: int | None = None, grace: float = GRACE_S):
         self.workers = max(1, workers or os.cpu_count() or 1)
         self.grace = grace
 
-    def run(self, tasks, done, blobs=None):
+    def run(self, tasks: list[Task], done: Callable[[Outcome], None], blobs: dict | None = None) -> None:
         pending = list(reversed(tasks))
         if not pending:
             return
@@ -110,10 +114,11 @@ class LocalPool:
             for w in pool:
                 w.stop(kill=w.task is not None)
 
-    def _check(self, w):
+    def _check(self, w: _Worker) -> Any:
         """The worker's outcome if its run ended; (outcome, 'replace') if the worker died or
         hangs; None while it runs."""
         t = w.task
+        assert t is not None  # only busy workers are checked
         if w.conn.poll():
             try:
                 return w.conn.recv()
@@ -137,10 +142,10 @@ class DaskPool:
     runs read (FMUs, input tables) once, as bytes, so the workers need this project
     installed but no disk shared with the client."""
 
-    def __init__(self, scheduler):
+    def __init__(self, scheduler: str):
         self.scheduler = scheduler
 
-    def run(self, tasks, done, blobs=None):
+    def run(self, tasks: list[Task], done: Callable[[Outcome], None], blobs: dict | None = None) -> None:
         try:
             from distributed import Client, KilledWorker, as_completed
         except ImportError:

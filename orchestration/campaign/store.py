@@ -9,6 +9,8 @@ A row is appended with a single ``write`` on a file opened O_APPEND and made dur
 fsync before the next; a process killed mid-write leaves at most a last line without its
 newline, which ``finished`` cuts off.
 """
+from __future__ import annotations
+
 import csv
 import io
 import json
@@ -16,6 +18,7 @@ import os
 import platform
 import sys
 from pathlib import Path
+from typing import Any, Iterable
 
 from ..errors import BadInput
 
@@ -26,7 +29,7 @@ class StoreError(BadInput):
     pass
 
 
-def cell(v):
+def cell(v: Any) -> str:
     """A value as runs.csv shows it: floats as repr (round-trips exactly), lists as JSON."""
     if isinstance(v, bool):
         return "true" if v else "false"
@@ -38,10 +41,10 @@ def cell(v):
 
 
 class RunsTable:
-    def __init__(self, path, columns):
+    def __init__(self, path: Path | str, columns: list[str]):
         self.path, self.columns = Path(path), list(columns)
 
-    def finished(self):
+    def finished(self) -> dict[str, dict]:
         """{run id: row} of the complete rows, after cutting off a torn last line."""
         if not self.path.exists():
             return {}
@@ -58,14 +61,14 @@ class RunsTable:
                              f"start anew in another --out")
         return {r[0]: dict(zip(self.columns, r)) for r in rows[1:] if len(r) == len(self.columns)}
 
-    def start(self):
+    def start(self) -> None:
         if not self.path.exists() or self.path.stat().st_size == 0:
             self._write(self.columns)
 
-    def append(self, values):
+    def append(self, values: dict) -> None:
         self._write([cell(values.get(c)) for c in self.columns])
 
-    def _write(self, fields):
+    def _write(self, fields: list[str]) -> None:
         buf = io.StringIO()
         csv.writer(buf, lineterminator="\n").writerow(fields)
         fd = os.open(self.path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
@@ -76,14 +79,17 @@ class RunsTable:
             os.close(fd)
 
 
-def write_atomically(path, text_or_bytes):
+def write_atomically(path: Path | str, text_or_bytes: str | bytes) -> None:
     path = Path(path)
     part = path.with_name(f".{path.name}.partial")
-    (part.write_bytes if isinstance(text_or_bytes, bytes) else part.write_text)(text_or_bytes)
+    if isinstance(text_or_bytes, bytes):
+        part.write_bytes(text_or_bytes)
+    else:
+        part.write_text(text_or_bytes)
     os.replace(part, path)
 
 
-def write_folder(folder, files):
+def write_folder(folder: Path | str, files: dict[str, bytes]) -> None:
     """A run's folder ({file name: bytes}, as a worker sent it) written whole: staged beside
     it, then put in place of what was there, so that a reader never sees half of it."""
     import shutil
@@ -102,12 +108,12 @@ def write_folder(folder, files):
     shutil.rmtree(old, ignore_errors=True)
 
 
-def provenance(campaign, files, argv):
+def provenance(campaign: Any, files: dict, argv: Iterable[str]) -> dict:
     """campaign.resolved.yaml's content: what ran, from which files, on what."""
     import importlib.metadata as im
     import subprocess
 
-    def version(pkg):
+    def version(pkg: str) -> str | None:
         try:
             return im.version(pkg)
         except im.PackageNotFoundError:
@@ -139,12 +145,12 @@ def provenance(campaign, files, argv):
     }
 
 
-def _sha(path):
+def _sha(path: Path | str) -> str:
     from .worker import digest
     return digest(path)
 
 
-def check_resumable(out, prov):
+def check_resumable(out: Path, prov: dict) -> None:
     """Refuse to resume into a folder whose campaign, or whose FMUs, differ from these."""
     import yaml
     f = Path(out) / "campaign.resolved.yaml"

@@ -3,8 +3,11 @@ summarized from what its folder holds).
 
     write_summary(campaign, out, rows, columns)
 """
+from __future__ import annotations
+
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -15,28 +18,28 @@ from .worker import OK
 PERCENTILES = (0, 5, 50, 95, 100)
 
 
-def _float(s):
+def _float(s: Any) -> float:
     try:
         return float(s)
     except (TypeError, ValueError):
         return math.nan
 
 
-def _scalar_axes(campaign, rows):
+def _scalar_axes(campaign: Any, rows: list[dict]) -> list[str]:
     """Parameters with one number per run (vector-valued derived keys are left out)."""
     return [a for a in campaign.axes if rows and all(_is_float(r.get(a, "")) for r in rows)]
 
 
-def _is_float(s):
+def _is_float(s: Any) -> bool:
     return not math.isnan(_float(s)) or s == "nan"
 
 
-def passes(campaign, status, metrics):
+def passes(campaign: Any, status: str, metrics: dict) -> bool | None:
     """A run passes when it finished and each ``pass`` metric is at most its bound."""
     return status == OK and all(_float(metrics.get(m)) <= b for m, b in campaign.passes.items())
 
 
-def write_summary(campaign, out, rows, metric_names, command):
+def write_summary(campaign: Any, out: Path, rows: list[dict], metric_names: list[str], command: str) -> None:
     out = Path(out)
     figures = out / "figures"
     figures.mkdir(exist_ok=True)
@@ -88,14 +91,14 @@ def write_summary(campaign, out, rows, metric_names, command):
     write_atomically(out / "summary.md", "\n".join(lines) + "\n")
 
 
-def _short(s):
+def _short(s: Any) -> str:
     if s.lstrip("-").isdigit():  # an integer (a seed) as it is
         return s
     f = _float(s)
     return f"{f:.4g}" if not math.isnan(f) else (s if len(s) < 40 else s[:37] + "...")
 
 
-def _per_grid_point(campaign, rows):
+def _per_grid_point(campaign: Any, rows: list[dict]) -> list[str]:
     rank = campaign.rank_by
     axes = list(campaign.grid)
     head = ["| " + " | ".join(axes) + f" | runs | finished | pass | {rank} p50 | p95 | max |",
@@ -112,7 +115,7 @@ def _per_grid_point(campaign, rows):
     return out
 
 
-def _figures(campaign, rows, ok, folder):
+def _figures(campaign: Any, rows: list[dict], ok: list[dict], folder: Path) -> list[str]:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -158,7 +161,7 @@ def _figures(campaign, rows, ok, folder):
     return drawn
 
 
-def _pass_map(campaign, rows, folder, plt):
+def _pass_map(campaign: Any, rows: list[dict], folder: Path, plt: Any) -> str:
     (xa, xs), (ya, ys) = campaign.grid.items()
     rate = np.full((len(ys), len(xs)), np.nan)
     median = np.full_like(rate, np.nan)
@@ -186,11 +189,11 @@ def _pass_map(campaign, rows, folder, plt):
     return _save(fig, folder, "pass_rate_map.png")
 
 
-def _file_name(a):
+def _file_name(a: str) -> str:
     return "".join(ch if ch.isalnum() or ch in "._-" else "_" for ch in a)
 
 
-def _save(fig, folder, name):
+def _save(fig: Any, folder: Path, name: str) -> str:
     import matplotlib.pyplot as plt
     part = folder / f".{name}.partial.png"
     fig.savefig(part, dpi=110, metadata={"Software": None})

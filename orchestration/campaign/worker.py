@@ -7,6 +7,8 @@ A worker keeps its FMUs loaded between runs (fmi.Reuse, one per thread) and inst
 them anew for each. The outcome is all the client writes: a worker writes nothing that
 the client must read, so a cluster needs no shared disk.
 """
+from __future__ import annotations
+
 import hashlib
 import math
 import os
@@ -15,6 +17,7 @@ import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from .. import analysis, fmi
 from ..errors import BadInput
@@ -26,10 +29,10 @@ OK, FAILED, TIMEOUT, DIVERGED, STOPPED, BAD_INPUT = "ok", "failed", "timeout", "
 class Task:
     index: int
     id: str
-    scenario: object          # a scenario.Scenario, this run's values applied
+    scenario: Any             # a scenario.Scenario, this run's values applied
     timeout: float
     keep: bool = False        # return the run's results folder too
-    files: dict = None        # {path on the client: sha256}: files the worker gets as blobs
+    files: dict | None = None  # {path on the client: sha256}: files the worker gets as blobs
     analyses: list = field(default_factory=analysis.modules)  # the client's analyses, imported here too
 
 
@@ -41,7 +44,7 @@ class Outcome:
     reason: str = ""
     metrics: dict = field(default_factory=dict)   # flat: the registered analyses' columns
     wall_s: float = 0.0
-    folder: dict = None       # {file name: bytes} of the run's folder, when kept
+    folder: dict | None = None  # {file name: bytes} of the run's folder, when kept
 
 
 class RunTimeout(Exception):
@@ -51,13 +54,13 @@ class RunTimeout(Exception):
 _local = threading.local()
 
 
-def _reuse():
+def _reuse() -> fmi.Reuse:
     if not hasattr(_local, "reuse"):
         _local.reuse = fmi.Reuse()
     return _local.reuse
 
 
-def execute(task, blobs=None):
+def execute(task: Task, blobs: dict | None = None) -> Outcome:
     """Run ``task`` here; every failure becomes an Outcome, nothing raises."""
     from ..resolve import resolve
     from ..run import run, step_through
@@ -70,7 +73,7 @@ def execute(task, blobs=None):
         return Outcome(task.index, task.id, BAD_INPUT, str(e), wall_s=time.perf_counter() - t0)
     deadline = t0 + task.timeout
 
-    def progress(k):
+    def progress(k: int) -> None:
         if time.perf_counter() > deadline:
             raise RunTimeout()
 
@@ -105,7 +108,7 @@ def execute(task, blobs=None):
 
 # -- files without a shared disk ------------------------------------------------------
 
-def digest(path):
+def digest(path: Path | str) -> str:
     h = hashlib.sha256()
     with open(path, "rb") as f:
         for chunk in iter(lambda: f.read(1 << 20), b""):
@@ -113,7 +116,7 @@ def digest(path):
     return h.hexdigest()
 
 
-def files_of(scenario):
+def files_of(scenario: Any) -> dict[str, str]:
     """{path: sha256} of the files a scenario's runs read: its FMUs and input tables."""
     out = {}
     for comp in scenario.data.get("components", {}).values():
@@ -123,7 +126,7 @@ def files_of(scenario):
     return {p: digest(p) for p in out}
 
 
-def localize(scenario, files, blobs):
+def localize(scenario: Any, files: dict, blobs: dict | None) -> Any:
     """The scenario with its files' paths swapped for copies in this machine's cache,
     written from ``blobs`` ({sha256: bytes}) once per file and machine."""
     from ..scenario import Scenario
@@ -132,6 +135,8 @@ def localize(scenario, files, blobs):
     for path, sha in files.items():
         target = cache / sha / Path(path).name
         if not target.exists():
+            if not blobs or sha not in blobs:
+                raise BadInput(f"{path}: the client sent no copy of it")
             data = blobs[sha]
             if hashlib.sha256(data).hexdigest() != sha:
                 raise BadInput(f"{path}: the copy the client sent is damaged (sha256 differs)")
@@ -144,7 +149,7 @@ def localize(scenario, files, blobs):
     return Scenario(data, scenario.source, scenario.file)
 
 
-def _swap_paths(data, local):
+def _swap_paths(data: dict, local: dict) -> dict:
     import copy
     data = copy.deepcopy(data)
     for comp in data.get("components", {}).values():

@@ -11,6 +11,8 @@
 A failed call raises ``FMIError`` naming the component, its FMU file, the time and
 the lines the FMU logged. The wrappers know nothing about scenarios or vehicles.
 """
+from __future__ import annotations
+
 import atexit
 import collections
 import ctypes
@@ -18,6 +20,7 @@ import os
 import shutil
 import tempfile
 from pathlib import Path
+from typing import Any, Callable, NoReturn
 
 import fmpy
 import numpy as np
@@ -33,7 +36,7 @@ STOP = "stop"
 
 
 class FMIError(RunFailure):
-    def __init__(self, slave, call, status, time=None):
+    def __init__(self, slave: Any, call: str, status: int, time: float | None = None):
         self.slave, self.call, self.status, self.time = slave, call, status, time
         where = f" at t = {time:.6g} s" if time is not None else ""
         lines = [m for _, m in slave.log if m.strip()]
@@ -47,15 +50,15 @@ class Kind:
     """How one FMI type is got and set: the ctypes element type and the functions' names;
     ``sized``: FMI 3.0 passes the number of values as well; ``text``: strings."""
 
-    def __init__(self, name, ctype, get, set, sized=False, text=False):
+    def __init__(self, name: str, ctype: Any, get: str, set: str, sized: bool = False, text: bool = False):
         self.name, self.ctype, self.get, self.set, self.sized, self.text = name, ctype, get, set, sized, text
 
 
-def raw(fn):
+def raw(fn: Any) -> Any:
     """A ctypes function of the FMU's library as a prototype without argtypes: called with
     ctypes objects only (never plain ints or floats, which it would pass as C ints), it
     skips the per-argument conversion, half the cost of a call (benchmarks/native.py)."""
-    return ctypes.CFUNCTYPE(fn.restype or ctypes.c_int)(ctypes.cast(fn, ctypes.c_void_p).value)
+    return ctypes.CFUNCTYPE(fn.restype or ctypes.c_int)(ctypes.cast(fn, ctypes.c_void_p).value or 0)
 
 
 class Port:
@@ -64,7 +67,7 @@ class Port:
     calls are the version's C functions on the FMU's library, called with arguments built
     once, without fmpy's per-call wrapper (the step loop's hot path)."""
 
-    def __init__(self, slave, names, kind):
+    def __init__(self, slave: Any, names: list[str], kind: Kind):
         variables = self.lay_out(slave, names, kind)
         n = self.n
         self._vr = (slave.vr_type * self.nvr)(*[v.valueReference for v in variables])
@@ -72,7 +75,7 @@ class Port:
         extra = (ctypes.c_size_t(n),) if kind.sized else ()  # FMI 3.0: the number of elements
         self._args = (ctypes.c_void_p(slave.fmu.component), self._vr, ctypes.c_size_t(self.nvr), self._buf, *extra)
 
-    def lay_out(self, slave, names, kind):
+    def lay_out(self, slave: Any, names: list[str], kind: Kind) -> list:
         """Its variables (an array is got whole), element names and value buffer; the
         variables. A remote slave's ports (orchestration/remote) are laid out alike."""
         self.slave, self.kind = slave, kind
@@ -87,14 +90,14 @@ class Port:
             self.values[:] = ""
         return variables
 
-    def read(self):
+    def read(self) -> None:
         status = self._get(*self._args)
         if status:
             self.slave.check(self.kind.get, status, self.slave.time)
         if self.kind.text:
             self.values[:] = [(b or b"").decode("utf-8", errors="replace") for b in self._buf]
 
-    def write(self):
+    def write(self) -> None:
         self.slave.inputs_changed = True  # a model-exchange slave takes it as an event
         if self.kind.text:
             self._buf[:] = [str(s).encode("utf-8") for s in self.values]
@@ -108,7 +111,7 @@ class Ports:
     written with one call. ``where[name]`` = (port, index); the numeric ones (all but
     strings) also have a place in a float row (``row_index``) for recording."""
 
-    def __init__(self, slave, names):
+    def __init__(self, slave: Any, names: list[str]):
         groups = {}
         for name in names:
             groups.setdefault(slave.kind_of(name), []).append(name)
@@ -124,31 +127,53 @@ class Ports:
                 at += p.n
         self.row_size = at
         if len(self.ports) == 1:  # the usual case: one call, no loop (the step loop's hot path)
-            self.read, self.write = self.ports[0].read, self.ports[0].write
+            self.read, self.write = self.ports[0].read, self.ports[0].write  # type: ignore[method-assign]
 
-    def read(self):
+    def read(self) -> None:
         for p in self.ports:
             p.read()
 
-    def write(self):
+    def write(self) -> None:
         for p in self.ports:
             p.write()
 
-    def to_row(self, row):
+    def to_row(self, row: np.ndarray) -> None:
         """The numeric values into a float row (Boolean as 0/1, Enumeration as its integer)."""
         for values, place in self.numeric:
             row[place] = values
 
 
-class BaseSlave:
-    """What both FMI versions share: model description, extraction, the log, status
-    checks and the rules for shutting an instance down. A version's slave gives ``KINDS``
-    (FMI type -> Kind), ``vr_type`` and ``set_values``."""
+class Slave:
+    """What every slave has, in this process or remote (orchestration/remote): its model
+    description's variables and elements, the ports laid out from them, its log and the
+    rule for a failed status; and the interface the execution drives. A version's slave
+    gives ``KINDS`` (FMI type -> Kind), ``vr_type`` and the calls."""
 
-    KINDS, SAME_FUNCTIONS = {}, {}
-    port_class = Port
+    KINDS: dict[str, Kind] = {}
+    SAME_FUNCTIONS: dict[str, str] = {}
+    port_class: type = Port
+    vr_type: Any = None
 
-    def kind_of(self, name):
+    def describe(self, path: Path | str, name: str, md: Any, shapes: dict | None = None,
+                 on_log: Callable | None = None) -> None:
+        self.path, self.name, self.md, self.on_log = Path(path), name, md, on_log
+        self.variables = {v.name: v for v in md.modelVariables}
+        self.shape_of = dict(shapes or {})  # FMI 3.0 arrays: name -> shape
+        self.elements = arrays.elements(md, self.shape_of)  # name -> (variable, flat index, size)
+        self.log: collections.deque = collections.deque(maxlen=200)
+        self._fresh()
+
+    def _fresh(self) -> None:
+        """What one instance's life sets: cleared for the next instance of a reused slave."""
+        self.log.clear()
+        self.time: float | None = None
+        self.stop_time: float | None = None  # set when the FMU asks to stop: its last successful time
+        self.errors_logged = 0  # messages of status error or fatal the FMU logged
+        self.inputs_changed = False
+        self.state = "none"    # none, instantiated, initialization, initialized
+        self.worst = 0  # worst status seen: after error only freeing is allowed, after fatal nothing
+
+    def kind_of(self, name: str) -> Kind:
         """The Kind by which variable (or array element) ``name`` is got and set."""
         t = self.elements[name][0].type
         kind = self.KINDS.get(self.SAME_FUNCTIONS.get(t, t))
@@ -156,20 +181,48 @@ class BaseSlave:
             raise BadInput(f"component '{self.name}': {name} is {t}, which the master does not exchange")
         return kind
 
-    def ports(self, names):
+    def ports(self, names: list[str]) -> Ports:
         return Ports(self, names)
 
-    def configure(self, values):
+    def check(self, call: str, status: int, time: float | None = None) -> int:
+        if status > 1:
+            self.worst = max(self.worst, status)
+            raise FMIError(self, call, status, time)
+        return status
+
+    def configure(self, values: dict) -> None:
         """Structural parameters, set before initialization (FMI 3.0 configuration mode)."""
 
-    def __init__(self, path, name, model_description=None, on_log=None):
-        self.path, self.name = Path(path), name
-        self.md = model_description or read_model_description(str(path))
-        self.variables = {v.name: v for v in self.md.modelVariables}
-        self.shape_of = {}  # FMI 3.0 arrays: name -> shape
-        self.elements = arrays.elements(self.md, {})  # name -> (variable, flat index, size)
-        self.log = collections.deque(maxlen=200)
-        self.on_log = on_log
+    def instantiate(self) -> None:
+        raise NotImplementedError
+
+    def enter_initialization(self, start_time: float, stop_time: float | None = None) -> None:
+        raise NotImplementedError
+
+    def set_values(self, values: dict) -> None:
+        raise NotImplementedError
+
+    def exit_initialization(self) -> None:
+        raise NotImplementedError
+
+    def do_step(self, t: float, H: float) -> str | None:
+        """None, or STOP when the FMU asks to end the simulation."""
+        raise NotImplementedError
+
+    def close(self) -> None:
+        raise NotImplementedError
+
+
+class BaseSlave(Slave):
+    """A slave in this process: the FMU unpacked, its library loaded by fmpy, the rules for
+    shutting an instance down and for keeping it loaded between runs (Reuse)."""
+
+    fmu: Any  # fmpy's FMU2Slave, FMU3Slave, FMU2Model or FMU3Model, set by the version's slave
+    keeper: Callable | None
+
+    def __init__(self, path: Path | str, name: str, model_description: Any = None,
+                 on_log: Callable | None = None, shapes: dict | None = None):
+        self.describe(path, name, model_description or read_model_description(str(path)), shapes, on_log)
         safe = "".join(ch if ch.isascii() and (ch.isalnum() or ch in "_-") else "_" for ch in name)[:40]
         self._dir = tempfile.mkdtemp(prefix=f"fmu_{safe}_", dir=work_folder())  # no user text in paths as is
         try:
@@ -179,28 +232,17 @@ class BaseSlave:
             raise
         self.keeper = None  # Reuse: where close() gives the slave back, its library loaded
         self.kept_instance = False  # an instance terminated, not freed: reset for the next run
-        self._fresh()
 
-    def _fresh(self):
-        """What one instance's life sets: cleared for the next instance of a reused slave."""
-        self.log.clear()
-        self.time = None
-        self.stop_time = None  # set when the FMU asks to stop: its last successful time
-        self.errors_logged = 0  # messages of status error or fatal the FMU logged
-        self.inputs_changed = False
-        self.state = "none"    # none, instantiated, initialization, initialized
-        self.worst = 0  # worst status seen: after error only freeing is allowed, after fatal nothing
-
-    def _logged(self, status, category, message):
-        category = (category or b"").decode(errors="replace")
-        message = (message or b"").decode(errors="replace")
+    def _logged(self, status: int, category_bytes: bytes | None, message_bytes: bytes | None) -> None:
+        category = (category_bytes or b"").decode(errors="replace")
+        message = (message_bytes or b"").decode(errors="replace")
         self.log.append((status, message))
         if status >= 3:
             self.errors_logged += 1
         if self.on_log:
             self.on_log(self, status, category, message)
 
-    def _call(self, what, fn, *args):
+    def _call(self, what: str, fn: Callable, *args: Any) -> Any:
         """One of fmpy's wrapped calls; fmpy raises on a failed status, we say which."""
         try:
             return fn(*args)
@@ -208,13 +250,7 @@ class BaseSlave:
             status = getattr(e, "status", 3)
             self.check(what, status if status > 1 else 3, self.time)
 
-    def check(self, call, status, time=None):
-        if status > 1:
-            self.worst = max(self.worst, status)
-            raise FMIError(self, call, status, time)
-        return status
-
-    def terminate_and_free(self):
+    def terminate_and_free(self) -> None:
         """By the state the instance is in, as FMI allows: after a fatal status no call (the
         library stays loaded); after an error, or before initialization is complete (FMI
         forbids Terminate there), only freeing; else terminate, then free."""
@@ -227,7 +263,7 @@ class BaseSlave:
         finally:
             self.fmu.freeInstance()
 
-    def close(self):
+    def close(self) -> None:
         if self.keeper and self.worst < 3:  # kept for the next run, its instance reset then (Reuse)
             self._keep()
             return
@@ -236,7 +272,7 @@ class BaseSlave:
         finally:
             shutil.rmtree(self._dir, ignore_errors=True)
 
-    def _keep(self):
+    def _keep(self) -> None:
         """Terminate, but do not free: pythonfmu's library does not survive the freeing of its
         last instance and a new instantiation (seen: a segfault in fmi2Instantiate), while
         fmi2Reset / fmi3Reset gives a fresh instance, as FMI defines it."""
@@ -250,9 +286,10 @@ class BaseSlave:
             self.close()
             return
         self.state = "none"
-        self.keeper(self)
+        if self.keeper:
+            self.keeper(self)
 
-    def reset_or_instantiate(self, instantiate):
+    def reset_or_instantiate(self, instantiate: Callable[[], Any]) -> None:
         """``instantiate()`` for a new slave; fmi2Reset / fmi3Reset for one kept by Reuse."""
         if self.kept_instance:
             self.kept_instance = False
@@ -268,10 +305,11 @@ class Reuse:
     unpacking the FMU, loading its library or instantiating again. A slave whose instance
     failed is not kept. Model exchange loads each time."""
 
-    def __init__(self):
-        self.idle = {}
+    def __init__(self) -> None:
+        self.idle: dict = {}
 
-    def load(self, path, name, on_log=None, interface="co-simulation", *args):
+    def load(self, path: Path | str, name: str, on_log: Callable | None = None, interface: str = "co-simulation",
+             *args: Any) -> Any:
         st = os.stat(path)
         shapes = args[1] if len(args) > 1 else None  # FMI 3.0 array sizes: part of what was loaded
         key = (str(Path(path).resolve()), st.st_size, st.st_mtime_ns, name, repr(shapes))
@@ -286,7 +324,7 @@ class Reuse:
         slave.keeper = self.idle.setdefault(key, []).append
         return slave
 
-    def close(self):
+    def close(self) -> None:
         for slaves in self.idle.values():
             for s in slaves:
                 s.keeper = None
@@ -295,7 +333,7 @@ class Reuse:
         self.idle.clear()
 
 
-def _needed_here(member):
+def _needed_here(member: str) -> bool:
     """What a slave on this machine reads of an FMU: not the binaries of other platforms, not
     the sources or the documentation."""
     top = member.split("/", 1)[0]
@@ -304,7 +342,7 @@ def _needed_here(member):
     return top not in ("sources", "documentation")
 
 
-def _alive(pid):
+def _alive(pid: int) -> bool:
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
@@ -314,7 +352,7 @@ def _alive(pid):
     return True
 
 
-def work_folder():
+def work_folder() -> Path:
     """This process's folder for unpacked FMUs and archives, <tmp>/tdc-cosim-<pid>. The
     folders of processes that are gone (killed before they could clean up) are removed
     when a process makes its own; its own is removed when it exits."""
@@ -330,7 +368,7 @@ def work_folder():
     return mine
 
 
-def exit_process(code=0):
+def exit_process(code: int = 0) -> NoReturn:
     """End the process as sys.exit would, but without the C libraries' exit handlers.
     pythonfmu's binaries finalize at exit reading memory the C++ runtime has already freed
     (seen: 'corrupted double-linked list', exit 134, after a complete run with the paper's
@@ -340,7 +378,7 @@ def exit_process(code=0):
     leave_now(code)
 
 
-def leave_now(code=0):
+def leave_now(code: int = 0) -> NoReturn:
     """The end of exit_process, without the atexit handlers: a campaign worker registers it
     when it starts, so that the handlers registered later (its work folder's removal) run
     first and the C libraries' do not run at all."""
@@ -353,7 +391,7 @@ def leave_now(code=0):
     os._exit(code if isinstance(code, int) else 1)
 
 
-def slave_class(md, interface="co-simulation", path=""):
+def slave_class(md: Any, interface: str = "co-simulation", path: Path | str = "") -> type[BaseSlave]:
     """The slave class for an FMU's FMI version and interface, or BadInput saying why none."""
     if interface == "model-exchange":
         if md.modelExchange is None:
@@ -369,7 +407,8 @@ def slave_class(md, interface="co-simulation", path=""):
     raise BadInput(f"{path}: FMI version {md.fmiVersion} is not supported (2.0 and 3.0 are)")
 
 
-def load(path, name, on_log=None, interface="co-simulation", solver=None, shapes=None, model_description=None):
+def load(path: Path | str, name: str, on_log: Callable | None = None, interface: str = "co-simulation",
+         solver: dict | None = None, shapes: dict | None = None, model_description: Any = None) -> Any:
     """A slave for the FMU at ``path``: its co-simulation interface, or its model-exchange
     one integrated by the master (``solver``: tolerance, max_step); ``shapes``: the sizes
     of FMI 3.0 arrays (fmi/arrays.py); ``model_description``: fmpy's, if already read."""

@@ -4,11 +4,14 @@ row-major as this project names its vectors: ``y[1]`` .. ``y[n]``, ``A[1,1]``, `
     shape_of = shapes(md, given)        # {array: shape}, from fixed sizes and structural parameters
     table = elements(md, shape_of)      # {element or scalar name: (variable, flat index, size)}
 """
+from __future__ import annotations
+
 import itertools
 import math
+from typing import Any
 
 
-def shapes(md, given=None):
+def shapes(md: Any, given: dict | None = None) -> dict[str, tuple[int, ...]]:
     """{array variable name: shape}: each <Dimension> is its fixed ``start`` or the value of
     the structural parameter it names, as ``given`` sets it ({name: value}) or its start."""
     given = given or {}
@@ -28,11 +31,11 @@ def shapes(md, given=None):
     return out
 
 
-def element_names(name, shape):
+def element_names(name: str, shape: tuple[int, ...]) -> list[str]:
     return [f"{name}[{','.join(str(i + 1) for i in idx)}]" for idx in itertools.product(*[range(n) for n in shape])]
 
 
-def elements(md, shape_of):
+def elements(md: Any, shape_of: dict) -> dict[str, tuple[Any, int, int]]:
     """{name: (variable, flat index, number of elements of the variable)} for every scalar
     variable and every element of every array."""
     out = {}
@@ -46,16 +49,17 @@ def elements(md, shape_of):
     return out
 
 
-def start_values(variable, size):
+def start_values(variable: Any, size: int) -> list:
     """An array's start values as a list (its ``start`` attribute, space-separated)."""
     text = variable.start
-    items = str(text).split() if text is not None else []
+    words = str(text).split() if text is not None else []
+    items: list
     if variable.type.startswith("Float"):
-        items = [float(x) for x in items]
+        items = [float(x) for x in words]
     elif variable.type == "Boolean":
-        items = [x.lower() in ("true", "1") for x in items]
+        items = [x.lower() in ("true", "1") for x in words]
     else:
-        items = [int(x) for x in items]
+        items = [int(x) for x in words]
     if len(items) == 1 and size > 1:  # one start value for every element
         items *= size
     return items[:size] + [items[-1] if items else 0] * (size - len(items))

@@ -1,6 +1,9 @@
 """FMI 2.0 co-simulation slave over fmpy's FMU2Slave, every type through typed ports."""
+from __future__ import annotations
+
 import ctypes
 from ctypes import byref
+from typing import Any, Callable
 
 from fmpy.fmi2 import (
     FMU2Slave,
@@ -29,14 +32,14 @@ class Fmi2Slave(BaseSlave):
              "String": Kind("String", fmi2String, "fmi2GetString", "fmi2SetString", text=True)}
     SAME_FUNCTIONS = {"Enumeration": "Integer"}
 
-    def __init__(self, path, name, md, on_log=None):
+    def __init__(self, path: Any, name: str, md: Any, on_log: Callable | None = None):
         super().__init__(path, name, md, on_log)
         self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=self.unzipdir,
                              modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
         self._callbacks = self._make_callbacks()
-        self._do_step = None
+        self._do_step: Any = None
 
-    def _make_callbacks(self):
+    def _make_callbacks(self) -> Any:
         callbacks = fmi2CallbackFunctions()
         self._logger = fmi2CallbackLoggerTYPE(lambda env, inst, status, cat, msg: self._logged(status, cat, msg))
         callbacks.logger = self._logger
@@ -44,7 +47,7 @@ class Fmi2Slave(BaseSlave):
         callbacks.freeMemory = defaultCallbacks.freeMemory
         return callbacks
 
-    def instantiate(self):
+    def instantiate(self) -> None:
         self.reset_or_instantiate(lambda: self._call("fmi2Instantiate", self.fmu.instantiate, False,
                                                      self._callbacks, True))
         self.state = "instantiated"
@@ -52,17 +55,17 @@ class Fmi2Slave(BaseSlave):
         self._do_step = raw(self.fmu.dll.fmi2DoStep)
         self._step_args = (ctypes.c_void_p(self.fmu.component), ctypes.c_double(), ctypes.c_double(), ctypes.c_int(1))
 
-    def enter_initialization(self, start_time, stop_time=None):
+    def enter_initialization(self, start_time: float, stop_time: float | None = None) -> None:
         self.time = start_time
         self._call("fmi2SetupExperiment", self.fmu.setupExperiment, None, start_time, stop_time)
         self._call("fmi2EnterInitializationMode", self.fmu.enterInitializationMode)
         self.state = "initialization"
 
-    def exit_initialization(self):
+    def exit_initialization(self) -> None:
         self._call("fmi2ExitInitializationMode", self.fmu.exitInitializationMode)
         self.state = "initialized"
 
-    def set_values(self, values):
+    def set_values(self, values: dict) -> None:
         """Set variables of any type by name (parameters, start values)."""
         by_type = {}
         for name, value in values.items():
@@ -79,7 +82,7 @@ class Fmi2Slave(BaseSlave):
             call, fn, conv = setters[typ]
             self._call(call, fn, vrs, [conv(x) for x in vals])
 
-    def do_step(self, t, H):
+    def do_step(self, t: float, H: float) -> str | None:
         self.time = t
         logged = self.errors_logged
         args = self._step_args
@@ -89,8 +92,9 @@ class Fmi2Slave(BaseSlave):
             if status == 2 and self.errors_logged == logged and self._asks_to_stop():
                 return STOP
             self.check("fmi2DoStep", status, t)
+        return None
 
-    def _asks_to_stop(self):
+    def _asks_to_stop(self) -> bool:
         """After a discard: fmi2Terminated says a requested stop from a failure. (A discard
         with an error logged in the same step is a failure whatever fmi2Terminated says:
         pythonfmu FMUs report fmi2Terminated after every discard.)"""
@@ -106,21 +110,22 @@ class Fmi2Slave(BaseSlave):
 class Fmi2ModelExchangeSlave(ModelExchange, Fmi2Slave):
     """An FMI 2.0 model-exchange FMU stepped by the master (me.py)."""
 
-    def __init__(self, path, name, md, on_log=None, tolerance=1e-6, max_step=None):
+    def __init__(self, path: Any, name: str, md: Any, on_log: Callable | None = None, tolerance: float = 1e-6,
+                 max_step: float | None = None):
         BaseSlave.__init__(self, path, name, md, on_log)
         from fmpy.fmi2 import FMU2Model
         self.fmu = FMU2Model(guid=md.guid, unzipDirectory=self.unzipdir,
                              modelIdentifier=md.modelExchange.modelIdentifier, instanceName=name)
         self._callbacks = self._make_callbacks()
-        ModelExchange.__init__(self, tolerance, max_step)
+        self.init_solver(tolerance, max_step)
 
-    def instantiate(self):
+    def instantiate(self) -> None:
         self.reset_or_instantiate(lambda: self._call("fmi2Instantiate", self.fmu.instantiate, False,
                                                      self._callbacks, True))
         self.state = "instantiated"
 
-    def _new_discrete_states(self):
+    def _new_discrete_states(self) -> Any:
         return self._call("fmi2NewDiscreteStates", self.fmu.newDiscreteStates)
 
-    def _derivatives(self):
+    def _derivatives(self) -> Any:
         return self.fmu.getDerivatives

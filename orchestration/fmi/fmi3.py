@@ -1,4 +1,8 @@
 """FMI 3.0 co-simulation slave over fmpy's FMU3Slave, every type through typed ports."""
+from __future__ import annotations
+
+from typing import Any, Callable
+
 from fmpy import fmi3
 from fmpy.fmi3 import FMU3Slave, fmi3ValueReference
 
@@ -15,29 +19,27 @@ class Fmi3Slave(BaseSlave):
              "String": Kind("String", fmi3.fmi3String, "fmi3GetString", "fmi3SetString", sized=True, text=True)}
     SAME_FUNCTIONS = {"Enumeration": "Int64"}
 
-    def __init__(self, path, name, md, on_log=None, shapes=None):
-        super().__init__(path, name, md, on_log)
-        self.shape_of = dict(shapes or {})
-        self.elements = arrays.elements(md, self.shape_of)
+    def __init__(self, path: Any, name: str, md: Any, on_log: Callable | None = None, shapes: dict | None = None):
+        super().__init__(path, name, md, on_log, shapes)
         self.fmu = FMU3Slave(guid=md.guid, unzipDirectory=self.unzipdir,
                              modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
 
-    def instantiate(self):
+    def instantiate(self) -> None:
         log = lambda env, status, category, message: self._logged(status, category, message)
         self.reset_or_instantiate(lambda: self._call("fmi3InstantiateCoSimulation", self.fmu.instantiate, False,
                                                      True, False, False, log))
         self.state = "instantiated"
 
-    def enter_initialization(self, start_time, stop_time=None):
+    def enter_initialization(self, start_time: float, stop_time: float | None = None) -> None:
         self.time = start_time
         self._call("fmi3EnterInitializationMode", self.fmu.enterInitializationMode, None, start_time, stop_time)
         self.state = "initialization"
 
-    def exit_initialization(self):
+    def exit_initialization(self) -> None:
         self._call("fmi3ExitInitializationMode", self.fmu.exitInitializationMode)
         self.state = "initialized"
 
-    def configure(self, values):
+    def configure(self, values: dict) -> None:
         """Structural parameters in configuration mode, before initialization (FMI 3.0)."""
         structural = {n: x for n, x in values.items() if self.elements[n][0].causality == "structuralParameter"}
         if structural:
@@ -45,12 +47,12 @@ class Fmi3Slave(BaseSlave):
             self._set(structural)
             self._call("fmi3ExitConfigurationMode", self.fmu.exitConfigurationMode)
 
-    def set_values(self, values):
+    def set_values(self, values: dict) -> None:
         """Parameters and start values by name (array elements too), typed as resolve()
         typed them (Binary: bytes); an array is set whole, its other elements at their start."""
         self._set({n: x for n, x in values.items() if self.elements[n][0].causality != "structuralParameter"})
 
-    def _set(self, values):
+    def _set(self, values: dict) -> None:
         whole = {}
         for name, value in values.items():
             v, i, size = self.elements[name]
@@ -62,7 +64,7 @@ class Fmi3Slave(BaseSlave):
             conv = {"Float64": float, "Float32": float, "Boolean": bool, "String": str, "Binary": bytes}.get(typ, int)
             self._call(f"fmi3Set{typ}", getattr(self.fmu, f"set{typ}"), [v.valueReference], [conv(x) for x in items])
 
-    def do_step(self, t, H):
+    def do_step(self, t: float, H: float) -> str | None:
         self.time = t
         event, terminate, early, last = self._call("fmi3DoStep", self.fmu.doStep, t, H)
         if terminate:
@@ -71,27 +73,27 @@ class Fmi3Slave(BaseSlave):
         if early:  # instantiated with earlyReturnAllowed = false: a step that ended early is a failure
             self.log.append((3, f"fmi3DoStep returned early at t = {last:g} s, which the master did not allow"))
             self.check("fmi3DoStep", 3, t)
+        return None
 
 
 class Fmi3ModelExchangeSlave(ModelExchange, Fmi3Slave):
     """An FMI 3.0 model-exchange FMU stepped by the master (me.py)."""
 
-    def __init__(self, path, name, md, on_log=None, shapes=None, tolerance=1e-6, max_step=None):
-        BaseSlave.__init__(self, path, name, md, on_log)
+    def __init__(self, path: Any, name: str, md: Any, on_log: Callable | None = None, shapes: dict | None = None,
+                 tolerance: float = 1e-6, max_step: float | None = None):
+        BaseSlave.__init__(self, path, name, md, on_log, shapes)
         from fmpy.fmi3 import FMU3Model
-        self.shape_of = dict(shapes or {})
-        self.elements = arrays.elements(md, self.shape_of)
         self.fmu = FMU3Model(guid=md.guid, unzipDirectory=self.unzipdir,
                              modelIdentifier=md.modelExchange.modelIdentifier, instanceName=name)
-        ModelExchange.__init__(self, tolerance, max_step)
+        self.init_solver(tolerance, max_step)
 
-    def instantiate(self):
+    def instantiate(self) -> None:
         log = lambda env, status, category, message: self._logged(status, category, message)
         self._call("fmi3InstantiateModelExchange", self.fmu.instantiate, False, True, log)
         self.state = "instantiated"
 
-    def _new_discrete_states(self):
+    def _new_discrete_states(self) -> Any:
         return self._call("fmi3UpdateDiscreteStates", self.fmu.updateDiscreteStates)
 
-    def _derivatives(self):
+    def _derivatives(self) -> Any:
         return self.fmu.getContinuousStateDerivatives

@@ -6,27 +6,42 @@ updated until none need it, continuous-time mode, the solver restarted. Inputs s
 the last step are an event too. A version's slave gives ``_new_discrete_states()`` (the
 6-tuple of fmpy's newDiscreteStates / updateDiscreteStates) and ``_derivatives()``.
 """
-from . import STOP
+from __future__ import annotations
+
+from typing import Any, Callable
+
+from . import STOP, BaseSlave
 
 
 class _HeldInputs:
     """The solver's view of the inputs: held over the macro step (zero-order hold), so it
     has nothing to apply between communication points."""
 
-    def apply(self, time, **_):
+    def apply(self, time: float, **_: Any) -> None:
         pass
 
 
-class ModelExchange:
+class ModelExchange(BaseSlave):
     """``tolerance``: CVode's relative tolerance (absolute: it times the states' nominal
     values); ``max_step``: its largest step (default the macro step)."""
 
-    def __init__(self, tolerance=1e-6, max_step=None):
+    solver: Any
+    next_event: float | None
+
+    def init_solver(self, tolerance: float = 1e-6, max_step: float | None = None) -> None:
         self.tolerance, self.max_step = tolerance, max_step
         self.solver = None
         self.next_event = None
 
-    def exit_initialization(self):
+    def _new_discrete_states(self) -> tuple:
+        """The version's newDiscreteStates / updateDiscreteStates: (needed, terminate, ...)."""
+        raise NotImplementedError
+
+    def _derivatives(self) -> Callable:
+        """The version's function that gets the derivatives into an array."""
+        raise NotImplementedError
+
+    def exit_initialization(self) -> None:
         super().exit_initialization()
         if self._discrete_update(self.time) is STOP:  # the initial event iteration
             self.log.append((3, "the model asked to terminate in its initial event iteration"))
@@ -34,7 +49,7 @@ class ModelExchange:
         self._call("enterContinuousTimeMode", self.fmu.enterContinuousTimeMode)
         self.inputs_changed = False
 
-    def _discrete_update(self, time):
+    def _discrete_update(self, time: float | None) -> str | None:
         """The discrete states updated until none need it; STOP if the model asks to terminate."""
         needed = True
         while needed:
@@ -45,7 +60,7 @@ class ModelExchange:
         self.next_event = next_time if defined else None
         return None
 
-    def _event(self, time):
+    def _event(self, time: float) -> str | None:
         self._call("enterEventMode", self.fmu.enterEventMode)
         if self._discrete_update(time) is STOP:
             return STOP
@@ -53,7 +68,7 @@ class ModelExchange:
         self.solver.reset(time)
         return None
 
-    def _make_solver(self, t, H):
+    def _make_solver(self, t: float, H: float) -> None:
         from fmpy.sundials import CVodeSolver
         md, fmu = self.md, self.fmu
         self.solver = CVodeSolver(nx=md.numberOfContinuousStates, nz=md.numberOfEventIndicators,
@@ -63,7 +78,7 @@ class ModelExchange:
                                   input=_HeldInputs(), startTime=t, maxStep=self.max_step or H,
                                   relativeTolerance=self.tolerance)
 
-    def do_step(self, t, H):
+    def do_step(self, t: float, H: float) -> str | None:
         self.time = t
         end = t + H
         if self.solver is None:

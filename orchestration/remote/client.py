@@ -15,7 +15,6 @@ capped (RLIMIT_CPU), and the time it spends in calls neither running nor waiting
 """
 from __future__ import annotations
 
-import collections
 import math
 import os
 import shutil
@@ -136,7 +135,7 @@ class RemotePort(fmi.Port):
     def __init__(self, slave: RemoteSlave, names: list[str], kind: fmi.Kind):
         self.lay_out(slave, names, kind)
         self.id = len(slave.remote_ports)
-        self.raw = None if kind.text else memoryview(self._buf).cast("B")
+        self.raw = memoryview(b"") if kind.text else memoryview(self._buf).cast("B")
         self.fresh = -1       # the slave's generation its values belong to
         self.wanted = False   # read after each step (an output)
         slave.remote_ports.append(self)
@@ -168,38 +167,26 @@ class RemotePort(fmi.Port):
         return at
 
 
-class RemoteSlave:
+class RemoteSlave(fmi.Slave):
     """An FMU in a server process of its own (``host``): what orchestration/fmi's slaves
     offer the execution, each call a message."""
 
     port_class = RemotePort
-    kind_of = fmi.BaseSlave.kind_of
-    ports = fmi.BaseSlave.ports
-    check = fmi.BaseSlave.check
 
     def __init__(self, path: Path | str, name: str, md: Any, on_log: Callable | None = None,
                  interface: str = "co-simulation", solver: dict | None = None, shapes: dict | None = None,
                  host: Host | None = None):
         cls = fmi.slave_class(md, interface, path)
-        self.path, self.name, self.md, self.on_log = Path(path), name, md, on_log
-        self.host = host or Host()
         self.KINDS, self.SAME_FUNCTIONS, self.vr_type = cls.KINDS, cls.SAME_FUNCTIONS, cls.vr_type
-        self.variables = {v.name: v for v in md.modelVariables}
-        self.shape_of = dict(shapes or {}) if md.fmiVersion.startswith("3.") else {}
-        self.elements = fmi.arrays.elements(md, self.shape_of)
-        self.log: collections.deque = collections.deque(maxlen=200)
-        self.time = self.stop_time = None
-        self.errors_logged = 0
-        self.inputs_changed = False
-        self.state, self.worst = "none", 0
+        self.describe(path, name, md, shapes if md.fmiVersion.startswith("3.") else None, on_log)
+        self.host = host or Host()
         self.remote_ports: list[RemotePort] = []
         self.pending: dict[int, bytes] = {}
         self.generation = 0
         self.calls = 0
         self.running: Running | None = None
         self._own_folder = self.host.folder is None
-        self.folder = Path(tempfile.mkdtemp(prefix="remote_", dir=fmi.work_folder())) if self._own_folder \
-            else Path(self.host.folder)
+        self.folder = Path(self.host.folder or tempfile.mkdtemp(prefix="remote_", dir=fmi.work_folder()))
         try:
             self._start()
             self.call("load", str(self.path.resolve()), name, interface, solver,
@@ -262,8 +249,9 @@ class RemoteSlave:
                 running.proc.wait(timeout=2)
             except Exception:
                 pass
-        ended = running is not None and running.proc.poll() is not None
-        reason = (running.outcome().reason() or "exit code 0, before the run's end") if ended else None
+        reason = None
+        if running is not None and running.proc.poll() is not None:
+            reason = running.outcome().reason() or "exit code 0, before the run's end"
         self._stop()
         if reason and "SIGXCPU" in reason:
             what, timed_out = f"it used up its CPU time ({self.host.budget.cpu_s:g} s), {reason}", True

@@ -21,8 +21,9 @@ from __future__ import annotations
 import base64
 import json
 import math
+import socket
 import struct
-from typing import Any
+from typing import Any, Callable
 
 CALL, DEFINE, STEP, SET_GET, BYE = 1, 2, 3, 4, 5
 DONE, LOG, STEPPED, FAILED, READY = 10, 11, 12, 13, 14
@@ -110,7 +111,7 @@ class Channel:
     function called every ``slice_s`` seconds while nothing arrives) the caller can give up
     by raising from it."""
 
-    def __init__(self, sock, slice_s: float | None = None):
+    def __init__(self, sock: socket.socket, slice_s: float | None = None):
         self.sock, self.slice_s = sock, slice_s
         self.buf = bytearray()
         sock.settimeout(slice_s)
@@ -121,7 +122,7 @@ class Channel:
         except OSError as e:
             raise EOFError(f"the connection broke ({e.strerror or e})") from None
 
-    def receive(self, wait=None) -> tuple[int, memoryview]:
+    def receive(self, wait: Callable[[], None] | None = None) -> tuple[int, memoryview]:
         while True:
             if len(self.buf) >= 4:
                 (size,) = U32.unpack_from(self.buf, 0)

@@ -1,6 +1,9 @@
 """A validation case's criteria (docs/validation.md): what is measured from a run
 (``measure``) and how each threshold judges it (``evaluate``)."""
+from __future__ import annotations
+
 import math
+from typing import Any
 
 import numpy as np
 
@@ -23,7 +26,7 @@ CRITERIA = {  # name: (unit, what)
 }
 ALWAYS = ("finished", "finite", "deterministic")
 
-def _step_response(t, actual, reference):
+def _step_response(t: np.ndarray, actual: np.ndarray, reference: np.ndarray) -> tuple[float | None, float | None]:
     """(settling time, overshoot) of the axis whose reference steps, the step found in the
     recorded reference: settling is measured from it to the last time outside 2 %."""
     jump = reference[-1] - reference[0]
@@ -40,7 +43,8 @@ def _step_response(t, actual, reference):
     return float(settling), float(max(0.0, np.max(y[after]) - 1.0))
 
 
-def measure(t, actual, reference, tau, wall_time, step_response=False, cpu_time=None):
+def measure(t: np.ndarray, actual: np.ndarray, reference: np.ndarray, tau: np.ndarray, wall_time: float,
+            step_response: bool = False, cpu_time: float | None = None) -> dict:
     e = tracking_errors(actual, reference)
     s = summarize(e)
     m = {k: s[k] for k in ("position_error_max_m", "position_error_rms_m", "attitude_error_max_rad",
@@ -56,7 +60,7 @@ def measure(t, actual, reference, tau, wall_time, step_response=False, cpu_time=
     return m
 
 
-def evaluate(case, measured):
+def evaluate(case: Any, measured: dict) -> list[tuple[str, Any, float, bool]]:
     """[(criterion, value, threshold, passed)] for the case's thresholds."""
     out = []
     for k, limit in case.criteria.items():

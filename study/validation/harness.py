@@ -220,7 +220,7 @@ def validate(fmu: Path | str, map_path: Path | str | None = None, suite_path: Pa
     clear_out(out)
     inertia_name = (spec.inertia_parameter or "M_bar") if inertia_estimate(spec) is not None else None
     runner = Cases(spec, fmu, sp, inertia_name, chosen, swap)
-    report = {"fmu": str(fmu), "sha256": hashlib.sha256(fmu.read_bytes()).hexdigest(), "map": spec.map_file,
+    report: dict[str, Any] = {"fmu": str(fmu), "sha256": hashlib.sha256(fmu.read_bytes()).hexdigest(), "map": spec.map_file,
               "suite": str(suite.file), "sample_period_s": sp, "sandbox": chosen, "protected": chosen == "bwrap",
               "static_checks": [asdict(f) for f in findings], "static_checks_passed": all(f.ok for f in findings),
               "vehicles": suite.vehicles, "condition_26": condition_26(spec, suite), "interrupted": False}
@@ -314,7 +314,7 @@ def _not_run(case: Case, why: str) -> dict:
             "passed": False, "controller": {}}
 
 
-def _read(run_dir: Path) -> tuple:
+def _read(run_dir: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     run = RunFolder(run_dir).read()
     return run.time, run.metric_signal("actual"), run.metric_signal("reference"), run.metric_signal("command")
 
@@ -322,13 +322,14 @@ def _read(run_dir: Path) -> tuple:
 def _judge(case: Case, case_dir: Path, r1: CaseRun, r2: CaseRun | None, no_second: str | None) -> dict:
     """The case's verdict from its two runs' files; ``r2`` None when the second run was not
     run (``no_second`` says why). What cannot be judged is not called a failure."""
-    res = {"name": case.name, "vehicle": case.vehicle, "thrusters": case.thrusters_fmu is not None,
+    res: dict[str, Any] = {"name": case.name, "vehicle": case.vehicle, "thrusters": case.thrusters_fmu is not None,
            "description": case.description, "criteria": [], "reason": None, "plot": None,
            "controller": r1.status.get("controller") or {}}
     if r1.verdict_blocked:
         res.update(result=NOT_JUDGED, passed=False, reason=r1.verdict_blocked)
         return res
-    s1, criteria, reasons = r1.status, [], []
+    s1, reasons = r1.status, []
+    criteria: list[tuple[str, Any, Any, bool]] = []
     finished = r1.reason is None and s1.get("rows", 0) > 0
     if r1.reason:
         reasons.append(r1.reason)
@@ -348,10 +349,10 @@ def _judge(case: Case, case_dir: Path, r1: CaseRun, r2: CaseRun | None, no_secon
         if finished and not same:
             reasons.append(f"second run: {r2.reason}" if r2.reason else
                            "the second run gave other results than the first")
-    if finished and finite:
+    if data is not None and finished and finite:
         step = any(k in case.criteria for k in ("settling_time_max_s", "overshoot_max"))
         measured = measure(*data, s1.get("wall_time_s", math.nan), step_response=step,
-                           cpu_time=res["controller"].get("cpu_s"))
+                           cpu_time=r1.status.get("controller", {}).get("cpu_s"))
         for k, v, limit, ok in evaluate(case, measured):
             criteria.append((k, v, limit, ok))
             if not ok:

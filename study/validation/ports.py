@@ -1,9 +1,12 @@
 """The standard controller ports (docs/interfaces.md), the map onto a vendor's names and
 units, and the static checks made before anything runs."""
+from __future__ import annotations
+
 import difflib
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from orchestration.errors import BadInput, ScenarioError
 from orchestration.fmi.types import connectable, typed
@@ -18,16 +21,16 @@ ALIASES = {"N.m": {"N.m", "N*m", "Nm", "N m"}, "m/s2": {"m/s2", "m/s^2", "m/(s*s
            "rad/s2": {"rad/s2", "rad/s^2", "rad/s**2"}}
 
 
-def port_names():
+def port_names() -> list[str]:
     return [f"{base}[{i}]" for base in STANDARD for i in range(1, 7)]
 
 
-def expected_unit(port):
+def expected_unit(port: str) -> str:
     base, i = port.split("[")
     return STANDARD[base][0 if int(i[:-1]) <= 3 else 1]
 
 
-def same_unit(a, b):
+def same_unit(a: str, b: str) -> bool:
     return a == b or any(a in s and b in s for s in ALIASES.values())
 
 
@@ -42,7 +45,7 @@ REAL = _Real()
 @dataclass
 class Port:
     standard: str          # eta[1]
-    variable: str = None   # the FMU's variable, None when not used
+    variable: str | None = None  # the FMU's variable, None when not used
     factor: float = 1.0    # inputs: fmu = factor * standard + offset; outputs: standard = factor * fmu + offset
     offset: float = 0.0
 
@@ -52,12 +55,12 @@ class ControllerSpec:
     fmu: Path
     ports: dict                       # standard name -> Port
     parameters: dict = field(default_factory=dict)
-    inertia_parameter: str = None     # the FMU's diagonal inertia estimate (for condition 26)
-    map_file: str = None
-    sample_period_parameter: str = None  # the FMU's period parameter, if not 'sample_period'; false: none
+    inertia_parameter: str | None = None  # the FMU's diagonal inertia estimate (for condition 26)
+    map_file: str | None = None
+    sample_period_parameter: str | bool | None = None  # the FMU's period parameter, if not 'sample_period'; false: none
 
 
-def load_map(path):
+def load_map(path: Path | str) -> tuple[dict, dict, str | None, str | bool | None]:
     """The map file (docs/validation.md) -> (ports {standard: Port}, parameters, inertia_parameter)."""
     path = Path(path)
     data = parse_yaml(read_text(path, "map"), path) or {}
@@ -111,14 +114,14 @@ def load_map(path):
     return ports, params, data.get("inertia_parameter"), period
 
 
-def _number(x, where):
+def _number(x: Any, where: str) -> float:
     """A finite number, or bad input naming where it was given."""
     if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
         raise BadInput(f"{where} = {x!r}: expected a finite number")
     return float(x)
 
 
-def controller_spec(fmu, map_path=None):
+def controller_spec(fmu: Path | str, map_path: Path | str | None = None) -> ControllerSpec:
     ports, params, inertia, period = ({}, {}, None, None) if map_path is None else load_map(map_path)
     for std in port_names():
         ports.setdefault(std, Port(std, std))  # without a map: the standard names
@@ -133,7 +136,7 @@ class Finding:
     fatal: bool = False   # bad input: nothing can run
 
 
-def static_checks(spec, sample_period, plant_steps):
+def static_checks(spec: ControllerSpec, sample_period: float, plant_steps: list[float]) -> list[Finding]:
     """Findings about the FMU itself; fatal ones are bad input."""
     from fmpy import read_model_description
     from fmpy.validation import validate_fmu
@@ -214,7 +217,7 @@ def static_checks(spec, sample_period, plant_steps):
     return out
 
 
-def default_sample_period(fmu):
+def default_sample_period(fmu: Path | str) -> float:
     from fmpy import read_model_description
     md = read_model_description(str(fmu))
     de = md.defaultExperiment
@@ -223,7 +226,7 @@ def default_sample_period(fmu):
     return 0.01
 
 
-def inertia_estimate(spec):
+def inertia_estimate(spec: ControllerSpec) -> list[float] | None:
     """The FMU's diagonal inertia estimate, if it has one (M_bar[1..6], or the map's
     inertia_parameter), from the map's parameters or the FMU's start values."""
     from fmpy import read_model_description

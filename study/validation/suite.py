@@ -1,9 +1,12 @@
 """The suite file: cases (scenarios run with the controller under test in place of the
 'controller' component) and their acceptance criteria (judged by criteria.py)."""
+from __future__ import annotations
+
 import difflib
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from orchestration.errors import BadInput
 
@@ -18,11 +21,11 @@ class Case:
     criteria: dict = field(default_factory=dict)
     description: str = ""
     timeout_s: float = 60.0
-    plant_step: float = None   # s: the reference plant's RK4 step, as the case's scenario sets it
+    plant_step: float | None = None  # s: the reference plant's RK4 step, as the case's scenario sets it
     vehicle: str = "spheroid"  # the reference plant: a vehicle file's (vehicles/), see load_suite
-    plant_fmu: str = None      # the vehicle's plant FMU in place of the scenario's; None: the scenario's
-    thrusters_fmu: str = None  # the vehicle's Thrusters FMU between controller and plant; None: ideal
-    inertia: list = None       # the vehicle's diag(M_RB), told to the controller as its M_bar
+    plant_fmu: str | None = None      # the vehicle's plant FMU in place of the scenario's; None: the scenario's
+    thrusters_fmu: str | None = None  # the vehicle's Thrusters FMU between controller and plant; None: ideal
+    inertia: list | None = None       # the vehicle's diag(M_RB), told to the controller as its M_bar
 
 
 @dataclass
@@ -32,14 +35,14 @@ class Suite:
     cases: list
 
     @property
-    def plant_steps(self):
+    def plant_steps(self) -> list[float]:
         return sorted({c.plant_step for c in self.cases})
 
     @property
-    def vehicles(self):
+    def vehicles(self) -> list[str]:
         return list(dict.fromkeys(c.vehicle for c in self.cases))
 
-    def only(self, vehicles):
+    def only(self, vehicles: list[str] | None) -> Suite:
         """The suite restricted to ``vehicles`` (names; None: all)."""
         if not vehicles:
             return self
@@ -49,7 +52,7 @@ class Suite:
         return Suite(self.file, self.description, [c for c in self.cases if c.vehicle in vehicles])
 
 
-def load_suite(path):
+def load_suite(path: Path | str) -> Suite:
     from orchestration.yamlio import missing, parse_yaml, read_text
     path = Path(path)
     data = parse_yaml(read_text(path, "suite"), path)
@@ -80,7 +83,7 @@ def load_suite(path):
     return Suite(path, str(data.get("description", "")), cases)
 
 
-def _vehicle_cases(path, vehicle, entry, base):
+def _vehicle_cases(path: Path, vehicle: str, entry: dict, base: dict) -> list[Case]:
     """The cases of one vehicle: each named base case again on the vehicle's plant FMU
     (UnderwaterVehicle_<vehicle>), with the entry's ``set`` and the case's own ``set`` and
     criteria; under ``thrusters``, again with Thrusters_<vehicle> in the loop. The spheroid
@@ -118,7 +121,7 @@ def _vehicle_cases(path, vehicle, entry, base):
     return out
 
 
-def _check_criteria(where, criteria):
+def _check_criteria(where: str, criteria: dict) -> None:
     for k, v in criteria.items():
         if k not in CRITERIA:
             near = difflib.get_close_matches(k, list(CRITERIA), 1)
@@ -128,7 +131,7 @@ def _check_criteria(where, criteria):
             raise BadInput(f"{where}.{k} = {v!r}: expected a number")
 
 
-def mapping(x, where):
+def mapping(x: Any, where: str) -> dict:
     """``x`` if a mapping, {} if absent; else a one-line error naming ``where``."""
     if x is None:
         return {}
@@ -140,7 +143,7 @@ def mapping(x, where):
 TIMEOUT_MULTIPLE, TIMEOUT_FLOOR = 20, 60.0  # a case's budget: 20 times what the reference needs, 60 s at least
 
 
-def _derived_timeout(defaults, path):
+def _derived_timeout(defaults: dict, path: Path) -> float:
     """The budget of a case (``timeout_s``): TIMEOUT_MULTIPLE times the CPU time the
     reference controller's process needs (the suite's ``reference_cpu_time_s``), at least
     TIMEOUT_FLOOR. It caps both the controller's CPU seconds and its seconds asleep or
@@ -155,7 +158,7 @@ def _derived_timeout(defaults, path):
     return max(TIMEOUT_FLOOR, TIMEOUT_MULTIPLE * ref)
 
 
-def _plant_step(scenario, name="plant"):
+def _plant_step(scenario: Path, name: str = "plant") -> float:
     """The plant's RK4 step h: what the scenario sets, else the plant FMU's default."""
     from fmpy import read_model_description
 
@@ -173,21 +176,21 @@ def _plant_step(scenario, name="plant"):
 
 # -- rewiring the controller ---------------------------------------------------------
 
-def _parse(conn):
+def _parse(conn: Any) -> tuple:
     if isinstance(conn, str):
         a, b = [s.strip() for s in conn.split("->")]
         return a, b, 1.0, 0.0
     return conn["from"], conn["to"], conn.get("factor", 1.0), conn.get("offset", 0.0)
 
 
-def _elements(var):
+def _elements(var: str) -> list[tuple[str, int | None]]:
     """'eta' -> [(eta[1], 1), ...]; 'eta[3]' -> [(eta[3], None)]."""
     if "[" in var:
         return [(var, None)]
     return [(f"{var}[{i}]", i) for i in range(1, 7)]
 
 
-def substitute_vehicle(data, plant_fmu, thrusters_fmu=None):
+def substitute_vehicle(data: dict, plant_fmu: str, thrusters_fmu: str | None = None) -> dict:
     """The scenario's plant replaced by a vehicle's plant FMU; with ``thrusters_fmu``, the
     thrusters put between what drove plant.tau and the plant (their tau_c in, tau out)."""
     data["components"]["plant"]["fmu"] = plant_fmu
@@ -208,7 +211,7 @@ def substitute_vehicle(data, plant_fmu, thrusters_fmu=None):
     return data
 
 
-def substitute_controller(data, spec, name="controller"):
+def substitute_controller(data: dict, spec: Any, name: str = "controller") -> dict:
     """The scenario with the FMU under test as component ``name``: its connections rewired
     through the map (names, factors, offsets), its parameters the map's; its sample period
     is the scenario's step, set by the master into the map's ``sample_period_parameter``."""
@@ -242,5 +245,5 @@ def substitute_controller(data, spec, name="controller"):
     return data
 
 
-def _at(x, i):
-    return x[i - 1] if isinstance(x, list) else x
+def _at(x: Any, i: int | None) -> Any:
+    return x[i - 1] if isinstance(x, list) and i is not None else x
