@@ -95,3 +95,93 @@ def test_an_observer_plugs_in_through_step_complete(fmus):
     ks, ts, xs = zip(*obs.calls)
     assert list(ks) == list(range(11)) and ts == pytest.approx([0.1 * k for k in range(11)])
     assert xs[0] == 10.0  # eta0: the plant's state at t_0, recorded before its first step
+
+
+# -- the house's rules, read from the source (docs/architecture.md) --------------------------
+
+def _imports(path):
+    """Every module a file imports, at its top or inside a function, absolute names."""
+    import ast
+    tree = ast.parse(path.read_text())
+    package = ".".join(path.relative_to(ROOT).with_suffix("").parts[:-1])
+    out = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            out += [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")[:len(package.split(".")) - node.level + 1]
+                out.append(".".join(base + ([node.module] if node.module else [])))
+            else:
+                out.append(node.module)
+    return out
+
+
+def _python_files(folder):
+    return sorted((ROOT / folder).rglob("*.py"))
+
+
+def test_no_module_of_the_master_imports_the_study_or_the_fmus_not_even_lazily():
+    offenders = [(str(f.relative_to(ROOT)), m) for f in _python_files("orchestration") for m in _imports(f)
+                 if m.split(".")[0] in ("study", "fmus")]
+    assert offenders == []
+
+
+def test_the_fmus_import_nothing_of_the_master_but_its_leaf():
+    leaf = {"orchestration.errors", "orchestration.yamlio"}
+    offenders = [(str(f.relative_to(ROOT)), m) for f in _python_files("fmus") for m in _imports(f)
+                 if m.split(".")[0] in ("orchestration", "study") and m not in leaf]
+    assert offenders == []
+
+
+def test_no_process_pool_outside_the_run_engine():
+    engine = ROOT / "orchestration" / "campaign" / "pool.py"
+    users = [str(f.relative_to(ROOT)) for folder in ("orchestration", "study", "fmus", "benchmarks")
+             for f in _python_files(folder) if "ProcessPoolExecutor" in f.read_text() and f != engine]
+    assert users == []
+
+
+def _layout():
+    """{first cell: description} of the README's layout table."""
+    import re
+    text = (ROOT / "README.md").read_text().split("## Layout", 1)[1]
+    rows = {}
+    for line in text.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if line.startswith("| `") and len(cells) >= 2:
+            rows[cells[0]] = "|".join(cells[1:])
+    names = {first: re.findall(r"`([^`]+)`", first) for first in rows}
+    return rows, names
+
+
+def test_the_readme_layout_names_every_folder_and_module_of_the_tree():
+    """Every path the table names exists; every package module, native C file, test FMU,
+    doc page and top-level folder is named in its folder's row."""
+    import subprocess
+    rows, names = _layout()
+    for first, paths in names.items():
+        for p in paths:
+            assert (ROOT / p).exists(), f"README layout: {p} does not exist"
+
+    def row_of(folder):
+        for first, paths in names.items():
+            if any(p.rstrip("/") == folder for p in paths):
+                return rows[first]
+        raise AssertionError(f"README layout: no row for {folder}/")
+    missing = []
+    for folder in ("orchestration", "study", "fmus/common"):
+        row = row_of(folder)
+        for f in _python_files(folder):
+            if f.name != "__init__.py" and f"`{f.stem}`" not in row and f"`{f.name}`" not in row:
+                missing.append(str(f.relative_to(ROOT)))
+    for folder, pattern in (("fmus/native", "*.[ch]"), ("tests/fmus", "*.c"), ("tests/third_party", "*.py"),
+                            ("tests/c_host", "*.c"), ("docs", "*.md")):
+        row = row_of(folder)
+        for f in sorted((ROOT / folder).glob(pattern)):
+            if f"`{f.stem}`" not in row and f"`{f.name}`" not in row:
+                missing.append(str(f.relative_to(ROOT)))
+    tracked = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=True).stdout.split()
+    tops = sorted({t.split("/")[0] for t in tracked if "/" in t and not t.startswith(".")})
+    named = " ".join(p for paths in names.values() for p in paths)
+    missing += [f"{top}/" for top in tops if f"{top}/" not in named and not any(p.startswith(top) for p in named.split())]
+    assert missing == [], f"README layout does not name: {missing}"
