@@ -9,14 +9,18 @@ docs/api.md has a worked example; its code runs in the tests.
 """
 from __future__ import annotations
 
+import csv
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterable
 
 import numpy as np
 
+from . import campaign as engine
+from .analysis import compute
 from .errors import BadInput, RunFailure
 from .resolve import resolve
+from .run import run, step_through
 from .scenario import Scenario, Source, apply_set, check_schema, load, load_data
 from .structure import SystemStructure
 
@@ -36,7 +40,7 @@ class Result:
 
     def dataframe(self) -> Any:
         """The results as a pandas DataFrame indexed by time (pandas must be installed)."""
-        import pandas as pd
+        import pandas as pd  # optional: only where pandas is installed
         return pd.DataFrame(self.results).set_index("time")
 
 
@@ -61,7 +65,6 @@ def simulate(scenario: Path | str | dict | Scenario, set: Iterable[str] = (), ou
     for others; ``isolate``: every FMU alone in a sandbox (orchestration/remote);
     ``prepare``: a hook called with the loaded scenario before it is resolved. Bad input
     raises BadInput, with the one-line message orchestrate.py prints."""
-    from .run import run, step_through
     loaded = scenario_of(scenario, set, swap)
     with loaded:
         if prepare:
@@ -74,7 +77,6 @@ def simulate(scenario: Path | str | dict | Scenario, set: Iterable[str] = (), ou
             r = run(structure, out, plots=plots)
             series, metrics, error, stopped, folder = r.series, r.metrics, r.error, r.stopped, Path(out)
         else:
-            from .analysis import compute
             series, error, stopped = step_through(structure)
             metrics = compute(series, structure.metrics, float("nan"), 0.0, max(series.rows - 1, 0))
             folder = None
@@ -98,7 +100,7 @@ class CampaignResult:
     interrupted: str | None
 
     def dataframe(self) -> Any:
-        import pandas as pd
+        import pandas as pd  # optional: only where pandas is installed
         return pd.DataFrame(self.runs)
 
 
@@ -108,7 +110,6 @@ def campaign(path: Path | str, out: Path | str, workers: int | None = None, sche
     """Run a campaign file (docs/campaigns.md) into ``out``: on ``workers`` local processes,
     or a Dask cluster at ``scheduler``. ``prepare``: a hook called with each grid point's
     first scenario before it is resolved (the study's builds its FMUs)."""
-    from . import campaign as engine
     plan = engine.read(path, list(set), swap)
     pool = engine.DaskPool(scheduler) if scheduler else engine.LocalPool(workers)
     report = engine.run_campaign(plan, out, pool, resume, True, ["orchestration.api.campaign", str(path)], prepare,
@@ -119,7 +120,6 @@ def campaign(path: Path | str, out: Path | str, workers: int | None = None, sche
 
 def read_runs(path: Path) -> np.ndarray:
     """runs.csv as a structured array: a column of numbers as floats, any other as text."""
-    import csv
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     head, body = rows[0], rows[1:]

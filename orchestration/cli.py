@@ -14,8 +14,13 @@ from pathlib import Path
 from typing import Any, Callable, Iterable
 
 from . import analysis
+from .describe import markdown
 from .errors import BadInput, RunFailure
+from .resolve import resolve
 from .runfolder import PLOTS, default_folder
+from .sandbox import SandboxUnavailable, layer
+from .scenario import load
+from .yamlio import missing, parse_yaml, read_text
 
 USAGE = """orchestrate.py SCENARIO.yaml [--set KEY=VALUE ...] [--out DIR] [--mat] [--plots none|summary|all] [--quiet]
        orchestrate.py SYSTEM.ssp [--set KEY=VALUE ...]
@@ -45,7 +50,7 @@ class Progress:
     """A tqdm bar on the terminal, updated every 50 steps."""
 
     def __init__(self, total: int, name: str):
-        from tqdm import tqdm
+        from tqdm import tqdm  # here: only with a terminal
         self.bar = tqdm(total=total, unit="step", desc=name, leave=False, file=sys.stderr)
         self.total, self.shown = total, 0
 
@@ -75,9 +80,7 @@ class Cli:
     def load(self, path: Path | str, overrides: Iterable[str] = (), outside_sources: bool = False) -> tuple:
         """A scenario (YAML, or an SSP archive), prepared, resolved: (Scenario, SystemStructure);
         ``outside_sources``: an SSP may name files outside itself."""
-        from . import ssp
-        from .resolve import resolve
-        from .scenario import load
+        from . import ssp  # here: start-up time (as above)
         scenario = ssp.load(path, overrides, outside_sources) if Path(path).suffix in (".ssp", ".ssd") \
             else load(path, overrides, self.swap)
         try:
@@ -121,7 +124,6 @@ class Cli:
 def read_fmu_map(path: Path | str) -> dict[str, str]:
     """``--fmu-map FILE``: a YAML or JSON mapping {FMU path: FMU path}, relative paths from
     the file's folder; each FMU a scenario names as a key runs as its value."""
-    from .yamlio import parse_yaml, read_text
     path = Path(path)
     data = parse_yaml(read_text(path, "FMU map"), path)
     if not isinstance(data, dict) or not all(isinstance(k, str) and isinstance(v, str) for k, v in data.items()):
@@ -157,7 +159,6 @@ def cmd_run(cli: Cli, argv: list[str]) -> int:
     with scenario:
         out = Path(args.out or default_folder(resolved.name))
         if args.isolate:
-            from .sandbox import SandboxUnavailable, layer
             try:
                 layer("bwrap")  # refused here, in one line, where bubblewrap cannot sandbox
             except SandboxUnavailable as e:
@@ -169,7 +170,7 @@ def cmd_run(cli: Cli, argv: list[str]) -> int:
 
 
 def execute(resolved: Any, out: Path, args: argparse.Namespace) -> int:
-    from . import run
+    from . import run  # here: each command imports what it runs (start-up time)
 
     def on_log(slave: Any, status: int, category: str, message: str) -> None:
         if status == 1:
@@ -212,8 +213,6 @@ def summary(resolved: Any, result: Any) -> str:
 
 
 def cmd_describe(cli: Cli, argv: list[str]) -> int:
-    from .describe import markdown
-    from .yamlio import missing
     if not argv or argv[0] in ("-h", "--help"):
         print("usage: orchestrate.py describe FMU ...")
         return 0 if argv else 2
@@ -233,8 +232,7 @@ def parallel_options(p: argparse.ArgumentParser) -> None:
 
 def scenario_paths(items: list[str]) -> list[Path]:
     """Scenario files, and the runnable scenarios of folders (campaign.scenario_files)."""
-    from .campaign import scenario_files
-    from .yamlio import missing
+    from .campaign import scenario_files  # here: start-up time (as above)
     paths = []
     for item in items:
         if not missing(item) and Path(item).is_dir():
@@ -250,7 +248,6 @@ def scenario_paths(items: list[str]) -> list[Path]:
 
 def prepare_all(cli: Cli, paths: list[Path], overrides: Iterable[str] = ()) -> None:
     """The prepare hook for scenarios that run elsewhere (workers); a bad one is left to its run."""
-    from .scenario import load
     for p in paths:
         try:
             cli.prepare(load(p, overrides, cli.swap))
@@ -268,8 +265,8 @@ def cmd_campaign(cli: Cli, argv: list[str]) -> int:
     p.add_argument("--resume", action="store_true", help="a campaign file: run only the runs OUT lacks")
     p.add_argument("--overwrite", action="store_true", help="a campaign file: discard the results OUT holds first")
     args = p.parse_args(argv)
-    from . import campaign
-    from .campaign import NOT_RUN, not_run, run_many, summary_table
+    from . import campaign  # here: start-up time (as above)
+    from .campaign import NOT_RUN, not_run, run_many, summary_table  # here: start-up time
     if len(args.scenarios) == 1 and campaign.is_campaign_file(args.scenarios[0]):
         return campaign_file(cli, args, argv)
     if args.resume or args.overwrite:
@@ -292,7 +289,7 @@ def cmd_campaign(cli: Cli, argv: list[str]) -> int:
 
 def campaign_file(cli: Cli, args: argparse.Namespace, argv: list[str]) -> int:
     """``campaign FILE``: the runs of a campaign file (docs/campaigns.md)."""
-    from . import campaign
+    from . import campaign  # here: start-up time (as above)
     plan = campaign.read(args.scenarios[0], args.set, cli.swap)
     pool = campaign.DaskPool(args.scheduler) if args.scheduler else campaign.LocalPool(args.jobs)
     report = campaign.run_campaign(plan, args.out, pool, args.resume, args.quiet,
@@ -316,7 +313,7 @@ def cmd_export_ssp(cli: Cli, argv: list[str]) -> int:
                         "scenario's for_jacobi overrides; as-is: the scenario as it runs here")
     p.add_argument("--debug", action="store_true")
     args = p.parse_args(argv)
-    from . import ssp
+    from . import ssp  # here: start-up time (as above)
     scenario, resolved = cli.load(args.scenario, args.set)
     note = None
     if args.master == "jacobi" and resolved.algorithm != "jacobi":

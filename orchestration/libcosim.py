@@ -17,7 +17,7 @@ import numpy as np
 
 def quiet() -> None:
     """libcosim logs every FMU load at debug level; keep its warnings and errors only."""
-    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level  # optional: libcosimpy (.[dev])
     log_output_level(CosimLogLevel.WARNING)
 
 

@@ -5,6 +5,7 @@ component's ``row`` and connected ``inputs``. ``TimeSeries`` keeps chosen signal
 per communication point, in a preallocated array; writers turn it into files."""
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Any, Iterable
 
@@ -73,9 +74,8 @@ def write_csv(path: Path | str, series: TimeSeries) -> None:
 def write_mat(path: Path | str, series: TimeSeries) -> None:
     """MATLAB file: ``time`` and ``data`` arrays, ``names`` as a cell array of the signal
     names, and one variable per signal (``plant_eta_1`` for ``plant.eta[1]``)."""
-    import re
 
-    from scipy.io import savemat
+    from scipy.io import savemat  # here: scipy's start-up, for --mat only
     t, data = series.recorded()
     out = {"time": t, "data": data, "names": np.array(series.names, dtype=object)}
     for name, col in zip(series.names, data.T):

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import os
 import pickle
+import signal
 import subprocess
 import sys
 from typing import IO, TYPE_CHECKING, Any, cast
@@ -30,7 +31,7 @@ PANELS = {"position": ((0, 1, 2), ("x", "y", "z"), "position error (m)"),
 
 def figure(figsize: tuple[float, float], rows: int = 1, cols: int = 1, **kw: Any) -> tuple:
     """(figure, axes array rows x cols) on an Agg canvas."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.backends.backend_agg import FigureCanvasAgg  # here: matplotlib, in the drawing process only
     from matplotlib.figure import Figure
     fig = Figure(figsize=figsize)
     FigureCanvasAgg(fig)
@@ -125,7 +126,6 @@ class Painter:
 
 
 def _serve() -> None:
-    import signal
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is for the run, which decides what to draw
     figure((1, 1))  # matplotlib imported before the jobs arrive
     for name, args in pickle.load(sys.stdin.buffer):

@@ -11,12 +11,16 @@ import csv
 import io
 import math
 import re
+import zipfile
 from pathlib import Path
 from typing import Any, Callable
+from xml.etree import ElementTree as ET
 
 import numpy as np
+from fmpy import read_model_description
 
 from . import archive
+from .algorithm import OrderError, derive_order
 from .errors import BadInput, ScenarioError
 from .fmi import arrays
 from .fmi.types import INTERFACES, TEXT, connectable, direct_inputs, interface_element, is_real, typed
@@ -116,7 +120,6 @@ def resolve(scenario: Any) -> SystemStructure:
 
 def _component(cname: str, comp: dict, n: int, where: Where) -> ComponentSpec:
     """One component's FMU read and checked, and what its entry says of it."""
-    from fmpy import read_model_description
     if not COMPONENT_NAME.match(str(cname)):
         raise ScenarioError(f"{where('components', cname)}: components.{printable(cname)}: a component name is "
                             f"ASCII letters, digits and '_', not starting with a digit (it names the FMU "
@@ -161,8 +164,6 @@ def declares_sampled(path: Path) -> bool:
     "org.tdc-cosim"><Sampled/> element (FMI 3.0: <Annotations><Annotation type=...>), that
     its outputs after doStep(t, H) are its sample of t (docs/interfaces.md). FMI has no
     attribute for it; other FMUs follow FMI."""
-    import zipfile
-    from xml.etree import ElementTree as ET
     with zipfile.ZipFile(path) as z:
         root = ET.fromstring(z.read("modelDescription.xml"))
     return (root.find(f"VendorAnnotations/Tool[@name='{SAMPLED_TOOL}']/Sampled") is not None
@@ -400,7 +401,6 @@ def _order(data: dict, algorithm: str, connections: list[Connection], comps: dic
            where: Where) -> list | None:
     """The order given, or under Gauss-Seidel the one the connections imply: each component
     after the sampled components it reads and the feedthrough outputs it reads (algorithm.py)."""
-    from .algorithm import OrderError, derive_order
     order = data.get("order")
     if order is None and algorithm == "gauss-seidel":
         constraints = [(c.src, c.dst, f"{c.src}.{c.src_var} -> {c.dst}.{c.dst_var}") for c in connections

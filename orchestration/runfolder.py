@@ -18,19 +18,23 @@ directory (``DEFAULT_ROOT``), for every command.
 """
 from __future__ import annotations
 
+import fcntl
 import hashlib
 import json
 import os
 import platform
+import signal
 import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Iterable
 
+import fmpy
 import numpy as np
 import yaml
 
 from . import analysis
+from . import plots as fig
 from .errors import BadInput, RunFailure
 from .observer import write_csv, write_mat
 
@@ -64,7 +68,6 @@ class _Staged:
     def commit(self, stale: Iterable[Path] = ()) -> None:
         """Rename every file into place, and remove ``stale`` ones (an earlier run's figures),
         with SIGINT and SIGTERM held back meanwhile: a signal cannot split one run's files."""
-        import signal
         held = {signal.SIGINT, signal.SIGTERM}
         old = signal.pthread_sigmask(signal.SIG_BLOCK, held)
         try:
@@ -122,7 +125,6 @@ class RunFolder:
     def lock(self) -> RunFolder:
         """Hold the folder for this run (an advisory lock on the folder itself, released
         when the run ends or its process dies): a second run into it is refused."""
-        import fcntl
         self._made = not self.path.exists()
         self.path.mkdir(parents=True, exist_ok=True)
         fd = os.open(self.path, os.O_RDONLY)
@@ -174,7 +176,6 @@ class RunFolder:
         if painter:
             error = painter.wait()
         else:
-            from . import plots as fig
             for name, args in jobs:
                 getattr(fig, name)(*args)
             error = None
@@ -211,7 +212,6 @@ def sha256(path: Path | str) -> str:
 
 def resolved_yaml(resolved: Any, wall_time: float) -> str:
     """The scenario after extends and --set, with provenance."""
-    import fmpy
     data = dict(resolved.data)
     versions = {"python": platform.python_version(), "fmpy": fmpy.__version__, "numpy": np.__version__}
     data["provenance"] = {

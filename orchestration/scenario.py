@@ -70,7 +70,7 @@ class Source:
 
 
 def check_schema(data: dict, file: Path | str, source: Source) -> None:
-    import jsonschema
+    import jsonschema  # here: its start-up is paid by the commands that load scenarios
     validator = jsonschema.Draft202012Validator(SCHEMA)
     errors = sorted(validator.iter_errors(data), key=lambda e: list(e.absolute_path))
     if not errors:

@@ -25,6 +25,9 @@ from xml.etree import ElementTree as ET
 
 from . import archive
 from .errors import BadInput
+from .fmi import work_folder
+from .scenario import Scenario, Source, apply_set, check_schema
+from .yamlio import missing
 
 NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
       "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
@@ -142,12 +145,10 @@ def _parameter_set(pset: Any, where: str) -> dict:
 def load(path: Path | str, overrides: Iterable[str] = (), outside_sources: bool = False) -> Any:
     """An SSP archive (or an unpacked SystemStructure.ssd) as a scenario; an archive's
     FMUs are unpacked into the scenario's ``workdir`` (removed by its ``close()``)."""
-    from .scenario import Scenario, Source, apply_set, check_schema
     path = Path(path).resolve()
     workdir = None
     try:
         if path.suffix == ".ssp":
-            from .fmi import work_folder
             workdir = tempfile.mkdtemp(prefix="ssp_", dir=work_folder())
             archive.unpack(path, workdir, "SSP archive")
             ssd = Path(workdir) / "SystemStructure.ssd"
@@ -229,7 +230,6 @@ def _bindings(comp: Any, ssd: Path, where: str, outside: bool) -> dict:
 
 def _xml(path: Path, what: str, place: str = "") -> Any:
     """The root element of an XML file of the archive, or an SSPError saying what is wrong."""
-    from .yamlio import missing
     if missing(path):
         raise SSPError(f"{what}: not found{' ' + place if place else ''}")
     if not Path(path).is_file():  # a FIFO would hang the parser, a link to /dev/zero grow it

@@ -17,6 +17,8 @@ from orchestration.api import CampaignResult, Result, read_runs  # noqa: F401  (
 
 from . import tracking  # noqa: F401  (registers the tracking analysis)
 from .cli import native_swap, prepare
+from .validation.harness import default_folder
+from .validation.harness import validate as run_validation
 
 
 def simulate(scenario: Any, set: Iterable[str] = (), out: Path | str | None = None, native: bool = False,
@@ -48,8 +50,7 @@ def validate(fmu: Path | str, map: Path | str | None = None, vehicles: list[str]
              jobs: int | None = None, sandbox: str = "bwrap", keep_going: bool = False,
              native: bool = False) -> Validation:
     """A controller FMU against the reference plants (docs/validation.md), quietly."""
-    from .validation.harness import default_folder
-    from .validation.harness import validate as run
-    report, code = run(fmu, map, suite, sample_period, out, jobs, lambda *a: None, vehicles, sandbox, keep_going,
+    report, code = run_validation(fmu, map, suite, sample_period, out, jobs, lambda *a: None, vehicles, sandbox,
+                                  keep_going,
                        native_swap() if native else None)
     return Validation(report, report["verdict"], code, Path(out or default_folder(fmu)).resolve())

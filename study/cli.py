@@ -9,31 +9,31 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from fmus import build
+from fmus.build import ensure_built
 from orchestration.cli import Cli, parallel_options
 from orchestration.errors import BadInput, RunFailure
+from orchestration.text import printable
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def prepare(scenario: Any) -> None:
     """Our FMUs that the scenario names, built when missing or stale."""
-    from fmus.build import ensure_built
     ensure_built(c["fmu"] for c in scenario.data["components"].values() if isinstance(c, dict) and "fmu" in c)
 
 
 def cmd_build(cli: Cli, argv: list[str]) -> int:
     if "--native" in argv:
-        from fmus.native import build as native
+        from fmus.native import build as native  # here: the C build, for --native only (start-up time)
         return native.main([a for a in argv if a != "--native"])
-    from fmus import build
     return build.main(argv)
 
 
 def native_swap() -> dict[str, str]:
     """--native: every build/fmus/<id>.fmu a scenario names swapped for its native twin in
     build/fmus-native/ (built first): the master's FMU-swap map (scenario.load's ``swap``)."""
-    from fmus import build
-    from fmus.native import build as native
+    from fmus.native import build as native  # here: the C build, for --native only (start-up time)
     paths = native.build()
     return {str(build.fmu_path(n).resolve()): str(p) for n, p in paths.items()}
 
@@ -47,9 +47,8 @@ def cmd_report(cli: Cli, argv: list[str]) -> int:
     args = p.parse_args(argv)
     if not Path(args.folder).is_dir():
         raise BadInput(f"{args.folder}: not a folder of scenarios")
-    from fmus import build
 
-    from .report import generate
+    from .report import generate  # here: each command imports what it runs (start-up time)
     build.build()
     readme, failed = generate(args.folder, args.out, args.runs, args.jobs, args.quiet, args.scheduler, cli.swap)
     print(f"wrote {readme}"
@@ -80,9 +79,8 @@ def cmd_validate(cli: Cli, argv: list[str]) -> int:
     p.add_argument("--quiet", action="store_true")
     p.add_argument("--debug", action="store_true")
     args = p.parse_args(argv)
-    from orchestration.text import printable
 
-    from .validation.harness import default_folder, validate
+    from .validation.harness import default_folder, validate  # here: start-up time (as above)
     from .validation.reports import HEADLINE
     try:
         report, code = validate(args.fmu, args.map, args.suite, args.sample_period, args.out, args.jobs,

@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from fmus.common.trajectory import arc_length
 from orchestration import plots
 from orchestration.campaign import run_many, scenario_files
 from orchestration.errors import BadInput
@@ -131,7 +132,6 @@ def fig_six_panels(run: Run, title: str, path: Path) -> None:
 
 def fig_trajectory(run: Run, path: Path) -> None:
     """Fig. 2: the reference against its arc length s."""
-    from fmus.common.trajectory import arc_length
     s = np.array([arc_length(t)[0] for t in run.t])
     fig, axes = plots.figure((6.4, 5), 2, 1, sharex=True)
     a1, a2 = axes[:, 0]

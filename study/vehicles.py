@@ -19,11 +19,15 @@ from typing import Any
 import numpy as np
 import yaml
 
+from fmus import build, vehicles
+from fmus.common import thrusters as thr
+from fmus.common.vehicle import Vehicle
 from orchestration import plots
 from orchestration.errors import BadInput
+from orchestration.scenario import load_data
 
 from . import condition26
-from .validation.suite import mapping
+from .validation.suite import mapping, substitute_vehicle
 
 FED_BACK = ("tau_limited", "tau")  # the Thrusters outputs a TDC may be fed in place of its command
 KEYS = {"kind", "description", "base", "set", "controllers", "lambdas", "vehicles", "lambda_ratio", "saturation"}
@@ -47,7 +51,6 @@ class Case:
 
 def check(spec: dict, path: Path) -> dict:
     """The spec's keys and types, with one-line errors naming ``path`` and the key."""
-    from fmus import vehicles
     unknown = set(spec) - KEYS
     if unknown:
         raise BadInput(f"{path}: unknown key {min(unknown)!r}; known: {', '.join(sorted(KEYS))}")
@@ -116,10 +119,7 @@ def plan(spec: dict) -> list[Case]:
 def scenarios(spec: dict, folder: Path | str, dest: Path | str) -> tuple[list[Path], dict]:
     """One scenario file per run of ``plan(spec)`` in ``dest`` (resolved: no extends), and
     {scenario name: Case}."""
-    from fmus import build, vehicles
-    from orchestration.scenario import load_data
 
-    from .validation.suite import substitute_vehicle
     folder, dest = Path(folder).resolve(), Path(dest)
     dest.mkdir(parents=True, exist_ok=True)
     cases, paths = {}, []
@@ -160,8 +160,6 @@ def surge_speed_at_full_thrust(v: Any) -> float | None:
     """The steady surge speed (m/s) when the thrusters push straight ahead as hard as the
     allocation allows: the surge force X at which the first thruster reaches its limit,
     balanced by the surge damping D(nu) nu of the plant (bisection). None without thrusters."""
-    from fmus.common import thrusters as thr
-    from fmus.common.vehicle import Vehicle
     t = v.thrusters
     if t is None:
         return None
@@ -194,7 +192,6 @@ def g(x: float, digits: int = 3) -> str:
 
 def page(runs: dict, cases: dict, spec: dict, out: Path) -> str:
     """The page (Markdown) from the finished runs {name: report.Run}; figures into ``out``."""
-    from fmus import vehicles
     find = {(c.controller, c.vehicle, c.lam, c.speed_scale, c.thrusters, c.fed_back): runs.get(n)
             for n, c in cases.items()}
     lams = [float(x) for x in spec["lambdas"]]

@@ -11,14 +11,20 @@ The pieces: ``plan`` (the file -> runs), ``worker`` (one run, where it runs), ``
 """
 from __future__ import annotations
 
+import fcntl
+import shutil
 import signal
 import sys
+import threading
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Iterable
 
+import yaml
+
 from .. import analysis
 from ..errors import BadInput, CampaignError, RunFailure
+from ..resolve import resolve
 from .lists import NOT_RUN, CaseResult, not_run, run_many, scenario_files, summary_table  # noqa
 from .plan import is_campaign_file, read  # noqa: F401
 from .pool import DaskPool, LocalPool, Lost, PoolError  # noqa: F401
@@ -99,7 +105,6 @@ def run_campaign(campaign: Any, out: Path | str, pool: Any, resume: bool = False
 def _check_first_runs(campaign: Any, prepare: Callable | None) -> tuple[dict, list[str]]:
     """({index: Scenario} of each grid point's first run, resolved here before any run
     starts so that a bad key is one error, not N failed rows; runs.csv's metric columns)."""
-    from ..resolve import resolve
     scenarios = {}
     for run in campaign.runs[::campaign.samples]:
         s = scenarios[run.index] = run.scenario()
@@ -114,9 +119,7 @@ def _check_first_runs(campaign: Any, prepare: Callable | None) -> tuple[dict, li
 
 def _open(out: Path, table: RunsTable, prov: dict, resume: bool, overwrite: bool) -> dict:
     """The runs ``out`` holds already ({id: row}), after the checks that make resuming safe."""
-    import shutil
 
-    import yaml
     if overwrite:
         for name in OWN:
             shutil.rmtree(out / name, ignore_errors=True) if (out / name).is_dir() else \
@@ -172,13 +175,11 @@ def _as_interrupt(signum: int, frame: Any) -> None:
 
 
 def _main_thread() -> bool:
-    import threading
     return threading.current_thread() is threading.main_thread()
 
 
 def _lock(out: Path) -> Any:
     """One campaign at a time writes into a folder."""
-    import fcntl
     f = open(out / ".campaign.lock", "w")
     try:
         fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
@@ -191,7 +192,7 @@ def _lock(out: Path) -> Any:
 def _bar(total: int, already: int, quiet: bool) -> Any:
     if quiet or not sys.stderr.isatty():
         return None
-    from tqdm import tqdm
+    from tqdm import tqdm  # here: only with a terminal
     return tqdm(total=total, initial=already, unit="run", file=sys.stderr, smoothing=0.1,
                 bar_format="{l_bar}{bar}| {n_fmt}/{total_fmt} runs [{elapsed}<{remaining}{postfix}]")
 
@@ -199,7 +200,7 @@ def _bar(total: int, already: int, quiet: bool) -> Any:
 def _parquet(csv_path: Path) -> None:
     """runs.parquet beside runs.csv, when pyarrow is installed."""
     try:
-        import pyarrow.csv
+        import pyarrow.csv  # optional: .[parquet]
         import pyarrow.parquet
     except ImportError:
         return

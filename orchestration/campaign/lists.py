@@ -25,8 +25,9 @@ from typing import Any, Iterable
 from .. import analysis
 from ..errors import BadInput
 from ..scenario import load
+from .pool import DaskPool, LocalPool
 from .store import write_folder
-from .worker import BAD_INPUT, DIVERGED, OK, STOPPED, Task
+from .worker import BAD_INPUT, DIVERGED, OK, STOPPED, Task, files_of
 
 DEFAULT_TIMEOUT = 3600.0  # s of one run's wall time
 NOT_RUN = "not run: the campaign was interrupted"
@@ -56,8 +57,6 @@ def run_many(paths_given: Iterable[Path | str], out_root: Path | str, jobs: int 
              timeout: float = DEFAULT_TIMEOUT, swap: dict | None = None) -> list[CaseResult]:
     """Every scenario of ``paths`` run, its folder in out_root; one CaseResult each, in order;
     ``swap``: FMU files swapped for others (scenario.load)."""
-    from . import DaskPool, LocalPool
-    from .worker import files_of
     paths = [Path(p).resolve() for p in paths_given]
     out_root = Path(out_root).resolve()
     results: dict[int, CaseResult] = {}  # filled as runs finish: an interruption keeps every finished one
@@ -79,7 +78,7 @@ def run_many(paths_given: Iterable[Path | str], out_root: Path | str, jobs: int 
             for t in tasks:
                 t.files = files
         if not quiet and sys.stderr.isatty():
-            from tqdm import tqdm
+            from tqdm import tqdm  # here: only with a terminal
             bar = tqdm(total=len(paths), initial=len(results), unit="run", leave=False, file=sys.stderr)
         by_index = {t.index: t for t in tasks}
 

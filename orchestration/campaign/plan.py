@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any, Callable, Iterable, NoReturn
 
 import numpy as np
+from fmpy import read_model_description
 
 from .. import analysis
 from ..errors import BadInput, CampaignError
@@ -293,7 +294,6 @@ def _nominal(base: Scenario) -> Callable[[str], Any]:
 def _start_values(fmu: Any, name: str, params: dict) -> Any:
     """The start values of ``name`` or of its elements name[1..n], the base's element
     settings applied over them."""
-    from fmpy import read_model_description
     md = read_model_description(str(fmu))
     by_name = {v.name: v for v in md.modelVariables}
     if name in by_name and by_name[name].start is not None:

@@ -10,13 +10,16 @@ that hangs inside an FMU, past its timeout and a grace period, has its worker ki
 """
 from __future__ import annotations
 
+import atexit
 import multiprocessing
 import os
+import signal
 import time
 from multiprocessing.connection import wait
 from typing import Any, Callable
 
 from ..errors import RunFailure
+from ..fmi import leave_now
 from .worker import FAILED, TIMEOUT, Outcome, Task, execute
 
 GRACE_S = 10.0  # past a run's timeout: its worker did not stop between two steps, so it hangs in an FMU
@@ -35,10 +38,7 @@ class Lost(Exception):
 def _serve(conn: Any) -> None:
     """A worker process: runs tasks until told to stop. Ctrl-C is the parent's to handle
     (the worker is in the terminal's process group); it leaves as fmi.exit_process does."""
-    import atexit
-    import signal
 
-    from ..fmi import leave_now
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     atexit.register(leave_now, 0)
     while True:
@@ -147,7 +147,7 @@ class DaskPool:
 
     def run(self, tasks: list[Task], done: Callable[[Outcome], None], blobs: dict | None = None) -> None:
         try:
-            from distributed import Client, KilledWorker, as_completed
+            from distributed import Client, KilledWorker, as_completed  # optional: .[dask]
         except ImportError:
             raise PoolError("--scheduler needs Dask: pip install -e '.[dask]'")
         try:

@@ -12,15 +12,21 @@ newline, which ``finished`` cuts off.
 from __future__ import annotations
 
 import csv
+import importlib.metadata as im
 import io
 import json
 import os
 import platform
+import shutil
+import subprocess
 import sys
 from pathlib import Path
 from typing import Any, Iterable
 
+import yaml
+
 from ..errors import BadInput
+from .worker import digest
 
 LEADING = ["run", "status", "pass", "reason", "wall_s"]
 
@@ -92,7 +98,6 @@ def write_atomically(path: Path | str, text_or_bytes: str | bytes) -> None:
 def write_folder(folder: Path | str, files: dict[str, bytes]) -> None:
     """A run's folder ({file name: bytes}, as a worker sent it) written whole: staged beside
     it, then put in place of what was there, so that a reader never sees half of it."""
-    import shutil
     folder = Path(folder)
     folder.parent.mkdir(parents=True, exist_ok=True)
     stage = folder.with_name(f".{folder.name}.partial")
@@ -110,8 +115,6 @@ def write_folder(folder: Path | str, files: dict[str, bytes]) -> None:
 
 def provenance(campaign: Any, files: dict, argv: Iterable[str]) -> dict:
     """campaign.resolved.yaml's content: what ran, from which files, on what."""
-    import importlib.metadata as im
-    import subprocess
 
     def version(pkg: str) -> str | None:
         try:
@@ -146,13 +149,11 @@ def provenance(campaign: Any, files: dict, argv: Iterable[str]) -> dict:
 
 
 def _sha(path: Path | str) -> str:
-    from .worker import digest
     return digest(path)
 
 
 def check_resumable(out: Path, prov: dict) -> None:
     """Refuse to resume into a folder whose campaign, or whose FMUs, differ from these."""
-    import yaml
     f = Path(out) / "campaign.resolved.yaml"
     if not f.exists():
         raise StoreError(f"{out}: no campaign.resolved.yaml, so nothing to resume; run without --resume")

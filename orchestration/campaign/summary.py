@@ -116,9 +116,9 @@ def _per_grid_point(campaign: Any, rows: list[dict]) -> list[str]:
 
 
 def _figures(campaign: Any, rows: list[dict], ok: list[dict], folder: Path) -> list[str]:
-    import matplotlib
+    import matplotlib  # here: matplotlib's start-up, paid when a summary is drawn
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # here: start-up (as above)
     drawn = []
     errors = [m for m in analysis.headline()[:4] if ok and all(r.get(m) for r in ok)]
     groups = {}
@@ -194,7 +194,7 @@ def _file_name(a: str) -> str:
 
 
 def _save(fig: Any, folder: Path, name: str) -> str:
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # here: start-up (as above)
     part = folder / f".{name}.partial.png"
     fig.savefig(part, dpi=110, metadata={"Software": None})
     plt.close(fig)

@@ -9,6 +9,7 @@ the client must read, so a cluster needs no shared disk.
 """
 from __future__ import annotations
 
+import copy
 import hashlib
 import math
 import os
@@ -21,6 +22,9 @@ from typing import Any
 
 from .. import analysis, fmi
 from ..errors import BadInput
+from ..resolve import resolve
+from ..run import run, step_through
+from ..scenario import Scenario
 
 OK, FAILED, TIMEOUT, DIVERGED, STOPPED, BAD_INPUT = "ok", "failed", "timeout", "diverged", "stopped early", "bad input"
 
@@ -62,8 +66,6 @@ def _reuse() -> fmi.Reuse:
 
 def execute(task: Task, blobs: dict | None = None) -> Outcome:
     """Run ``task`` here; every failure becomes an Outcome, nothing raises."""
-    from ..resolve import resolve
-    from ..run import run, step_through
     t0 = time.perf_counter()
     try:
         analysis.load_modules(task.analyses)
@@ -129,7 +131,6 @@ def files_of(scenario: Any) -> dict[str, str]:
 def localize(scenario: Any, files: dict, blobs: dict | None) -> Any:
     """The scenario with its files' paths swapped for copies in this machine's cache,
     written from ``blobs`` ({sha256: bytes}) once per file and machine."""
-    from ..scenario import Scenario
     cache = Path(tempfile.gettempdir()) / "tdc-cosim-campaign-files"
     local = {}
     for path, sha in files.items():
@@ -150,7 +151,6 @@ def localize(scenario: Any, files: dict, blobs: dict | None) -> Any:
 
 
 def _swap_paths(data: dict, local: dict) -> dict:
-    import copy
     data = copy.deepcopy(data)
     for comp in data.get("components", {}).values():
         for key in ("fmu", "input_file"):

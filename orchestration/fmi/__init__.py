@@ -18,6 +18,7 @@ import collections
 import ctypes
 import os
 import shutil
+import sys
 import tempfile
 from pathlib import Path
 from typing import Any, Callable, NoReturn
@@ -382,7 +383,6 @@ def leave_now(code: int = 0) -> NoReturn:
     """The end of exit_process, without the atexit handlers: a campaign worker registers it
     when it starts, so that the handlers registered later (its work folder's removal) run
     first and the C libraries' do not run at all."""
-    import sys
     for stream in (sys.stdout, sys.stderr):
         try:
             stream.flush()
@@ -399,10 +399,10 @@ def slave_class(md: Any, interface: str = "co-simulation", path: Path | str = ""
     elif md.coSimulation is None:
         raise BadInput(f"{path}: not a co-simulation FMU (no <CoSimulation> element)")
     if md.fmiVersion.startswith("2."):
-        from . import fmi2
+        from . import fmi2  # here: fmi2 imports this module
         return fmi2.Fmi2ModelExchangeSlave if interface == "model-exchange" else fmi2.Fmi2Slave
     if md.fmiVersion.startswith("3."):
-        from . import fmi3
+        from . import fmi3  # here: fmi3 imports this module
         return fmi3.Fmi3ModelExchangeSlave if interface == "model-exchange" else fmi3.Fmi3Slave
     raise BadInput(f"{path}: FMI version {md.fmiVersion} is not supported (2.0 and 3.0 are)")
 

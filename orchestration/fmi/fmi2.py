@@ -6,6 +6,7 @@ from ctypes import byref
 from typing import Any, Callable
 
 from fmpy.fmi2 import (
+    FMU2Model,
     FMU2Slave,
     defaultCallbacks,
     fmi2Boolean,
@@ -113,7 +114,6 @@ class Fmi2ModelExchangeSlave(ModelExchange, Fmi2Slave):
     def __init__(self, path: Any, name: str, md: Any, on_log: Callable | None = None, tolerance: float = 1e-6,
                  max_step: float | None = None):
         BaseSlave.__init__(self, path, name, md, on_log)
-        from fmpy.fmi2 import FMU2Model
         self.fmu = FMU2Model(guid=md.guid, unzipDirectory=self.unzipdir,
                              modelIdentifier=md.modelExchange.modelIdentifier, instanceName=name)
         self._callbacks = self._make_callbacks()

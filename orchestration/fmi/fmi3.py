@@ -4,7 +4,7 @@ from __future__ import annotations
 from typing import Any, Callable
 
 from fmpy import fmi3
-from fmpy.fmi3 import FMU3Slave, fmi3ValueReference
+from fmpy.fmi3 import FMU3Model, FMU3Slave, fmi3ValueReference
 
 from . import STOP, BaseSlave, Kind, arrays
 from .me import ModelExchange
@@ -82,7 +82,6 @@ class Fmi3ModelExchangeSlave(ModelExchange, Fmi3Slave):
     def __init__(self, path: Any, name: str, md: Any, on_log: Callable | None = None, shapes: dict | None = None,
                  tolerance: float = 1e-6, max_step: float | None = None):
         BaseSlave.__init__(self, path, name, md, on_log, shapes)
-        from fmpy.fmi3 import FMU3Model
         self.fmu = FMU3Model(guid=md.guid, unzipDirectory=self.unzipdir,
                              modelIdentifier=md.modelExchange.modelIdentifier, instanceName=name)
         self.init_solver(tolerance, max_step)

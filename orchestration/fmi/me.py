@@ -69,7 +69,7 @@ class ModelExchange(BaseSlave):
         return None
 
     def _make_solver(self, t: float, H: float) -> None:
-        from fmpy.sundials import CVodeSolver
+        from fmpy.sundials import CVodeSolver  # here: loads CVode's library, for model exchange only
         md, fmu = self.md, self.fmu
         self.solver = CVodeSolver(nx=md.numberOfContinuousStates, nz=md.numberOfEventIndicators,
                                   get_x=fmu.getContinuousStates, set_x=fmu.setContinuousStates,

@@ -14,6 +14,8 @@ from __future__ import annotations
 
 from typing import Any, Callable
 
+from fmpy import read_model_description
+
 from .client import Budget, Host, RemoteFailure, RemoteSlave
 
 __all__ = ["Budget", "Host", "RemoteFailure", "RemoteSlave", "loader"]
@@ -23,7 +25,6 @@ def loader(host: Host) -> Callable[..., RemoteSlave]:
     """fmi.load's signature, each FMU loaded as a remote slave on ``host``."""
     def load(path: Any, name: str, on_log: Callable | None = None, interface: str = "co-simulation",
              solver: dict | None = None, shapes: dict | None = None, model_description: Any = None) -> RemoteSlave:
-        from fmpy import read_model_description
         md = model_description or read_model_description(str(path))
         return RemoteSlave(path, name, md, on_log, interface, solver, shapes, host)
     return load

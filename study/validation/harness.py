@@ -30,16 +30,19 @@ from typing import Any, Callable
 
 import numpy as np
 
-from fmus import build
+from fmus import build, vehicles
 from orchestration import archive, plots
 from orchestration.errors import BadInput
 from orchestration.runfolder import DEFAULT_ROOT, RunFolder
 from orchestration.sandbox import SandboxUnavailable, layer, read_regular, tail
+from orchestration.scenario import load
 from orchestration.yamlio import missing
 
 from .. import condition26
+from ..tracking import tracking_errors
 from .criteria import evaluate, measure
 from .ports import controller_spec, default_sample_period, inertia_estimate, static_checks
+from .reports import write_reports
 from .suite import Case, load_suite
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -220,7 +223,8 @@ def validate(fmu: Path | str, map_path: Path | str | None = None, suite_path: Pa
     clear_out(out)
     inertia_name = (spec.inertia_parameter or "M_bar") if inertia_estimate(spec) is not None else None
     runner = Cases(spec, fmu, sp, inertia_name, chosen, swap)
-    report: dict[str, Any] = {"fmu": str(fmu), "sha256": hashlib.sha256(fmu.read_bytes()).hexdigest(), "map": spec.map_file,
+    report: dict[str, Any] = {
+              "fmu": str(fmu), "sha256": hashlib.sha256(fmu.read_bytes()).hexdigest(), "map": spec.map_file,
               "suite": str(suite.file), "sample_period_s": sp, "sandbox": chosen, "protected": chosen == "bwrap",
               "static_checks": [asdict(f) for f in findings], "static_checks_passed": all(f.ok for f in findings),
               "vehicles": suite.vehicles, "condition_26": condition_26(spec, suite), "interrupted": False}
@@ -234,7 +238,6 @@ def validate(fmu: Path | str, map_path: Path | str | None = None, suite_path: Pa
     report["cases"] = results
     report["verdict"] = verdict(report)
     report["passed"] = report["verdict"] == PASS
-    from .reports import write_reports
     write_reports(report, out)
     return report, 130 if report["interrupted"] else EXIT[report["verdict"]]
 
@@ -304,7 +307,6 @@ def _run_all(runner: Cases, suite: Any, out: Path, jobs: int, keep_going: bool, 
 
 
 def _start_time(case: Case) -> float:
-    from orchestration.scenario import load
     return float(load(case.scenario, case.set).data.get("start_time", 0.0))
 
 
@@ -369,7 +371,6 @@ def _judge(case: Case, case_dir: Path, r1: CaseRun, r2: CaseRun | None, no_secon
 
 
 def _plot(case: Case, data: tuple, path: Path) -> str:
-    from ..tracking import tracking_errors
     t, actual, ref, _ = data
     plots.errors_figure(t, tracking_errors(actual, ref), ["position", "attitude"], case.name, path)
     return str(path.relative_to(path.parents[2]))
@@ -380,7 +381,6 @@ def condition_26(spec: Any, suite: Any) -> dict | None:
     inertia estimate is a parameter: the spheroid's with the FMU's M_bar and its added
     mass scaled as in the hydro cases; every other vehicle's with its own diag(M_RB),
     which the suite gives the controller."""
-    from fmus import vehicles
     M_bar = inertia_estimate(spec)
     if M_bar is None:
         return None

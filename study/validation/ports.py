@@ -8,6 +8,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from fmpy import read_model_description
+from fmpy.validation import validate_fmu
+
 from orchestration.errors import BadInput, ScenarioError
 from orchestration.fmi.types import connectable, typed
 from orchestration.yamlio import missing, parse_yaml, read_text
@@ -138,8 +141,6 @@ class Finding:
 
 def static_checks(spec: ControllerSpec, sample_period: float, plant_steps: list[float]) -> list[Finding]:
     """Findings about the FMU itself; fatal ones are bad input."""
-    from fmpy import read_model_description
-    from fmpy.validation import validate_fmu
     out = []
     where = spec.map_file or "the FMU (no --map: standard names expected)"
     if missing(spec.fmu):
@@ -218,7 +219,6 @@ def static_checks(spec: ControllerSpec, sample_period: float, plant_steps: list[
 
 
 def default_sample_period(fmu: Path | str) -> float:
-    from fmpy import read_model_description
     md = read_model_description(str(fmu))
     de = md.defaultExperiment
     if de is not None and de.stepSize:
@@ -229,7 +229,6 @@ def default_sample_period(fmu: Path | str) -> float:
 def inertia_estimate(spec: ControllerSpec) -> list[float] | None:
     """The FMU's diagonal inertia estimate, if it has one (M_bar[1..6], or the map's
     inertia_parameter), from the map's parameters or the FMU's start values."""
-    from fmpy import read_model_description
     md = read_model_description(str(spec.fmu))
     variables = {v.name: v for v in md.modelVariables}
     name = spec.inertia_parameter or "M_bar"

@@ -4,11 +4,16 @@ from __future__ import annotations
 
 import difflib
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from fmpy import read_model_description
+
+from fmus import build, vehicles
 from orchestration.errors import BadInput
+from orchestration.scenario import load
+from orchestration.yamlio import missing, parse_yaml, read_text
 
 from .criteria import CRITERIA
 
@@ -53,7 +58,6 @@ class Suite:
 
 
 def load_suite(path: Path | str) -> Suite:
-    from orchestration.yamlio import missing, parse_yaml, read_text
     path = Path(path)
     data = parse_yaml(read_text(path, "suite"), path)
     if not isinstance(data, dict) or not isinstance(data.get("cases"), dict) or not data["cases"]:
@@ -88,9 +92,7 @@ def _vehicle_cases(path: Path, vehicle: str, entry: dict, base: dict) -> list[Ca
     (UnderwaterVehicle_<vehicle>), with the entry's ``set`` and the case's own ``set`` and
     criteria; under ``thrusters``, again with Thrusters_<vehicle> in the loop. The spheroid
     is the base cases' own plant: its entry may only describe it."""
-    from dataclasses import replace
 
-    from fmus import build, vehicles
     where = f"{path}: vehicles.{vehicle}"
     if vehicle not in vehicles.names():
         raise BadInput(f"{where}: no vehicle file vehicles/{vehicle}.yaml; vehicles: {vehicles.names()}")
@@ -160,9 +162,7 @@ def _derived_timeout(defaults: dict, path: Path) -> float:
 
 def _plant_step(scenario: Path, name: str = "plant") -> float:
     """The plant's RK4 step h: what the scenario sets, else the plant FMU's default."""
-    from fmpy import read_model_description
 
-    from orchestration.scenario import load
     comp = load(scenario).data["components"].get(name)
     if comp is None:
         raise BadInput(f"{scenario}: components: a validation case needs a '{name}' component")
