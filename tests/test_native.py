@@ -18,6 +18,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave, defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 
 from fmus.native import build as native
+from fmus.native.toolchain import MATHS
 from orchestration.resolve import resolve
 from orchestration.run import simulate
 from orchestration.scenario import load
@@ -181,13 +182,19 @@ def test_bad_parameters_give_the_twins_message_and_status(twins, tmp_path, name,
 
 
 def test_a_failing_step_gives_the_twins_message_and_discard(twins, tmp_path):
+    """A NaN input, then a step size that is not the sample period: fmi2Discard and the
+    twin's words. After a discard the slave is in state stepFailed, where FMI 2.0.4 section
+    4.2.4 allows no fmi2DoStep: the native FMU refuses one (pythonfmu checks no state)."""
     py, c = (Alone(p, tmp_path / k) for k, p in zip(("py", "c"), twins["TDCController"]))
-    for f in (py, c):
-        assert f.initialize({}) == 0
-        f.set({"eta_dot[4]": float("nan")})
-    assert py.step(0.0, 0.01) == c.step(0.0, 0.01) == 2
-    assert py.step(0.01, 0.05) == c.step(0.01, 0.05) == 2
-    assert [m for s, m in py.log if s >= 3][:2] == [m for s, m in c.log if s >= 3][:2]
+    for values, h in (({"eta_dot[4]": float("nan")}, 0.01), ({}, 0.05)):
+        for f in (py, c):
+            assert f.dll.fmi2Reset(f.c) == 0
+            assert f.initialize({}) == 0
+            f.set(values)
+        assert py.step(0.0, h) == c.step(0.0, h) == 2
+    assert [m for s, m in py.log if s >= 3] == [m for s, m in c.log if s >= 3]
+    assert c.step(0.0, 0.01) == 3
+    assert c.log[-1] == (3, "TDCController 'alone': fmi2DoStep is not allowed in state step failed")
 
 
 def test_two_instances_in_one_process_do_not_disturb_each_other(twins, tmp_path):
@@ -279,7 +286,7 @@ def test_the_sources_alone_compile_into_the_same_fmu(twins, tmp_path, sanitize):
     for name in LOOP:
         folder = folders[name] = _unzip(twins[name][1], tmp_path / name)
         units = [f.get("name") for f in ET.parse(folder / "modelDescription.xml").getroot().iter("File")]
-        assert units == [f"{name}.c", *native.MATHS]
+        assert units == [f"{name}.c", *MATHS, "shell_common.c", "fmi2_shell.c"]
         so = folder / "binaries" / "linux64" / f"{name}.so"
         so.unlink()
         subprocess.run(["gcc", "-std=c99", "-O2", "-ffp-contract=off", "-Wall", "-Wextra", "-Werror", "-fPIC",
@@ -320,7 +327,7 @@ def test_orchestrate_native_runs_the_native_twins_and_says_so(twins, tmp_path):
 
 @pytest.fixture(scope="session")
 def fmi3(twins):
-    return {n: native.fmu_path(n, native.BUILD_DIR / "fmi3") for n in NAMES}
+    return {n: native.fmu_path(n, fmi=3) for n in NAMES}
 
 
 def test_the_fmi3_variants_have_the_same_ports_and_pass_fmpy_validate(twins, fmi3):

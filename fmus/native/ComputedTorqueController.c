@@ -9,15 +9,15 @@ typedef struct {
     double Kp[6], Kd[6], tau_max[6];
 } State;
 
-#include "instance.h"
+#include "model.h"
 #include "controller.h"
 #include "vehicle_parameters.h"
 
-static void release(Instance *in) { (void)in; }
+void model_release(Instance *in) { (void)in; }
 
 static int make_law(Instance *in)
 {
-    State *s = &in->s;
+    State *s = STATE(in);
     VehicleParameters p;
     read_vehicle_parameters(in, &p);
     if (vehicle_init(&s->vehicle, &p, in->msg, sizeof in->msg))
@@ -42,7 +42,7 @@ static void initial_output(const Instance *in, double tau[6])
 
 static void update(Instance *in, const double *const sig[6], double tau[6])
 {
-    const State *s = &in->s;
+    const State *s = STATE(in);
     const double *eta = sig[0];
     double u[6], e[6], nu[6], jd[6], w[6], nu_dot[6], raw[6];
     tracking_acceleration(eta, sig[1], sig[3], sig[4], sig[5], s->Kp, s->Kd, u, e);
@@ -55,4 +55,4 @@ static void update(Instance *in, const double *const sig[6], double tau[6])
     saturate(raw, s->tau_max, tau);
 }
 
-#include "shell.h"
+MODEL(State);

@@ -10,7 +10,7 @@ typedef struct {
     int unused;
 } State;
 
-#include "instance.h"
+#include "model.h"
 
 static void sample(Instance *in, double t)
 {
@@ -18,7 +18,7 @@ static void sample(Instance *in, double t)
           R(in, eta_ref_ddot));
 }
 
-static int setup(Instance *in)
+int model_setup(Instance *in)
 {
     if (check_input(in, "center", R(in, center), 3))
         return -1;
@@ -39,19 +39,19 @@ static int setup(Instance *in)
     return 0;
 }
 
-static int before_first_step(Instance *in)
+int model_before_first_step(Instance *in)
 {
     (void)in;
     return 0;
 }
 
-static int step(Instance *in, double t, double H)
+int model_step(Instance *in, double t, double H)
 {
     (void)H;
     sample(in, t);
     return 0;
 }
 
-static void release(Instance *in) { (void)in; }
+void model_release(Instance *in) { (void)in; }
 
-#include "shell.h"
+MODEL(State);

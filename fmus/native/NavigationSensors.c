@@ -11,7 +11,7 @@ typedef struct {
     int silent;
 } State;
 
-#include "instance.h"
+#include "model.h"
 
 static const char *const NAMES[3] = {"eta", "eta_dot", "eta_ddot"};
 
@@ -22,9 +22,9 @@ static void pass_through(Instance *in)
     memcpy(R(in, eta_ddot), R(in, eta_ddot_true), 6 * sizeof(double));
 }
 
-static int setup(Instance *in)
+int model_setup(Instance *in)
 {
-    State *s = &in->s;
+    State *s = STATE(in);
     const double *sig[3] = {R(in, sigma_eta), R(in, sigma_eta_dot), R(in, sigma_eta_ddot)};
     s->silent = 1;
     for (int k = 0; k < 3; k++) {
@@ -48,16 +48,16 @@ static int setup(Instance *in)
     return 0;
 }
 
-static int before_first_step(Instance *in)
+int model_before_first_step(Instance *in)
 {
     pass_through(in);
     return 0;
 }
 
-static int step(Instance *in, double t, double H)
+int model_step(Instance *in, double t, double H)
 {
     (void)t, (void)H;
-    State *s = &in->s;
+    State *s = STATE(in);
     const double *truth[3] = {R(in, eta_true), R(in, eta_dot_true), R(in, eta_ddot_true)};
     double *measured[3] = {R(in, eta), R(in, eta_dot), R(in, eta_ddot)};
     for (int k = 0; k < 3; k++) {
@@ -72,6 +72,6 @@ static int step(Instance *in, double t, double H)
     return 0;
 }
 
-static void release(Instance *in) { (void)in; }
+void model_release(Instance *in) { (void)in; }
 
-#include "shell.h"
+MODEL(State);

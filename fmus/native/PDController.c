@@ -8,14 +8,14 @@ typedef struct {
     double M_bar[6], Kp[6], Kd[6], Ki[6], tau_max[6], lam, z[6];
 } State;
 
-#include "instance.h"
+#include "model.h"
 #include "controller.h"
 
-static void release(Instance *in) { (void)in; }
+void model_release(Instance *in) { (void)in; }
 
 static int make_law(Instance *in)
 {
-    State *s = &in->s;
+    State *s = STATE(in);
     if (check_input(in, "Ki", R(in, Ki), 6) || checked_inertia_estimate(in, s->M_bar))
         return -1;
     memcpy(s->Kp, R(in, Kp), sizeof s->Kp);
@@ -41,7 +41,7 @@ static void initial_output(const Instance *in, double tau[6])
 
 static void update(Instance *in, const double *const sig[6], double tau[6])
 {
-    State *s = &in->s;
+    State *s = STATE(in);
     double u[6], e[6], w[6], v[6], raw[6];
     tracking_acceleration(sig[0], sig[1], sig[3], sig[4], sig[5], s->Kp, s->Kd, u, e);
     for (int k = 0; k < 6; k++) {
@@ -54,4 +54,4 @@ static void update(Instance *in, const double *const sig[6], double tau[6])
     saturate(raw, s->tau_max, tau);
 }
 
-#include "shell.h"
+MODEL(State);

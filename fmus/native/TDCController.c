@@ -19,18 +19,18 @@ typedef struct {
     double eta_dot_prev[6];
 } State;
 
-#include "instance.h"
+#include "model.h"
 #include "controller.h"
 
-static void release(Instance *in)
+void model_release(Instance *in)
 {
-    free(in->s.history);
-    in->s.history = NULL;
+    free(STATE(in)->history);
+    STATE(in)->history = NULL;
 }
 
 static int make_law(Instance *in)
 {
-    State *s = &in->s;
+    State *s = STATE(in);
     double M_bar[6];
     if (checked_inertia_estimate(in, M_bar))
         return -1;
@@ -44,7 +44,7 @@ static int make_law(Instance *in)
         return FAIL(in, "applied_feedback = %d must be 0 or 1", feedback);
     if (check_input(in, "tau_initial", R(in, tau_initial), 6))
         return -1;
-    release(in);
+    model_release(in);
     s->history = malloc((size_t)d * sizeof *s->history);
     if (!s->history)
         return FAIL(in, "no memory for %d samples of tau", d);
@@ -66,7 +66,7 @@ static int make_law(Instance *in)
 
 static int before_update(Instance *in)
 {
-    State *s = &in->s;
+    State *s = STATE(in);
     if (!s->applied_feedback)
         return 0;
     if (check_input(in, "tau_applied", R(in, tau_applied), 6))
@@ -75,11 +75,11 @@ static int before_update(Instance *in)
     return 0;
 }
 
-static void initial_output(const Instance *in, double tau[6]) { memcpy(tau, in->s.tau, 6 * sizeof(double)); }
+static void initial_output(const Instance *in, double tau[6]) { memcpy(tau, STATE(in)->tau, 6 * sizeof(double)); }
 
 static void update(Instance *in, const double *const sig[6], double tau[6])
 {
-    State *s = &in->s;
+    State *s = STATE(in);
     const double *eta = sig[0], *eta_dot = sig[1], *eta_ddot = sig[2];
     double u[6], e[6], a[6], w[6], v[6], raw[6];
     tracking_acceleration(eta, eta_dot, sig[3], sig[4], sig[5], s->Kp, s->Kd, u, e);
@@ -99,4 +99,4 @@ static void update(Instance *in, const double *const sig[6], double tau[6])
     memcpy(tau, s->tau, sizeof s->tau);
 }
 
-#include "shell.h"
+MODEL(State);

@@ -7,7 +7,7 @@ typedef struct {
     VehicleSimulation sim;
 } State;
 
-#include "instance.h"
+#include "model.h"
 #include "vehicle_parameters.h"
 
 #include <string.h>
@@ -16,7 +16,7 @@ static void copy(double *to, const double *from, int n) { memcpy(to, from, (size
 
 static void publish(Instance *in)
 {
-    const VehicleSimulation *s = &in->s.sim;
+    const VehicleSimulation *s = &STATE(in)->sim;
     copy(R(in, eta), s->eta, 6);
     copy(R(in, nu), s->nu, 6);
     copy(R(in, eta_dot), s->eta_dot, 6);
@@ -24,11 +24,11 @@ static void publish(Instance *in)
     copy(R(in, eta_ddot), s->eta_ddot, 6);
 }
 
-static int setup(Instance *in)
+int model_setup(Instance *in)
 {
     VehicleParameters p;
     read_vehicle_parameters(in, &p);
-    VehicleSimulation *s = &in->s.sim;
+    VehicleSimulation *s = &STATE(in)->sim;
     if (vehicle_init(&s->vehicle, &p, in->msg, sizeof in->msg) ||
         simulation_init(s, R(in, eta0), R(in, nu0), *R(in, h), in->msg, sizeof in->msg) ||
         simulation_set_inputs(s, R(in, tau), R(in, current), in->msg, sizeof in->msg))
@@ -38,9 +38,9 @@ static int setup(Instance *in)
     return 0;
 }
 
-static int before_first_step(Instance *in)
+int model_before_first_step(Instance *in)
 {
-    VehicleSimulation *s = &in->s.sim;
+    VehicleSimulation *s = &STATE(in)->sim;
     if (simulation_set_inputs(s, R(in, tau), R(in, current), in->msg, sizeof in->msg))
         return -1;
     simulation_update_outputs(s);  /* nu_dot, eta_ddot see the initial command */
@@ -48,10 +48,10 @@ static int before_first_step(Instance *in)
     return 0;
 }
 
-static int step(Instance *in, double t, double H)
+int model_step(Instance *in, double t, double H)
 {
     (void)t;
-    VehicleSimulation *s = &in->s.sim;
+    VehicleSimulation *s = &STATE(in)->sim;
     if (simulation_set_inputs(s, R(in, tau), R(in, current), in->msg, sizeof in->msg) ||
         simulation_step(s, H, in->msg, sizeof in->msg))
         return -1;
@@ -59,6 +59,6 @@ static int step(Instance *in, double t, double H)
     return 0;
 }
 
-static void release(Instance *in) { (void)in; }
+void model_release(Instance *in) { (void)in; }
 
-#include "shell.h"
+MODEL(State);

@@ -1,261 +1,134 @@
 """Build the native FMUs: every component a second time, from the C of fmus/native/,
-into ``build/fmus-native/<ModelIdentifier>.fmu``.
+into ``build/fmus-native/<ModelIdentifier>.fmu`` (FMI 2.0) and
+``build/fmus-native/fmi3/<ModelIdentifier>.fmu`` (FMI 3.0).
 
     python -m fmus.native.build [--force] [NAME ...]    (also: python orchestrate.py build --native)
 
 Each native FMU has its pythonfmu twin's model description (the same variables, value
-references, units, defaults and model structure; built first if needed), with
-``needsExecutionTool="false"`` and the C sources listed in ``<SourceFiles>``. It holds
-``binaries/linux64/<id>.so``, ``binaries/win64/<id>.dll`` where the MinGW-w64 cross
-compiler is installed, and ``sources/``: the component's C file, the shared maths, the
-FMI shells and ``<id>_vars.h``, the value references generated from the model description.
-Its FMI 3.0 variant, ``build/fmus-native/fmi3/<id>.fmu``, has the same scalar ports as
-Float64 and Int32 variables, ``sources/buildDescription.xml`` and binaries compiled with
--DFMI3 (``binaries/x86_64-linux/``). The binaries are compiled from exactly that
-``sources/`` folder. Only gcc is needed.
+references, units, defaults and model structure; built first if needed; descriptions.py),
+with ``needsExecutionTool="false"``. It holds a binary for each platform whose compiler
+this machine has (gcc; the MinGW-w64 cross compiler for win64) and ``sources/``: the
+compilation units and headers of its FMI version (toolchain.py), listed in
+``<SourceFiles>`` (FMI 2.0) or ``sources/buildDescription.xml`` (FMI 3.0). The binaries
+are compiled from exactly that folder.
 """
+from __future__ import annotations
+
 import argparse
 import hashlib
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 import zipfile
 from pathlib import Path
-from xml.etree import ElementTree as ET
+from typing import Callable, Iterable
 
 from orchestration.errors import BadInput, RunFailure
 
 from .. import build as python_build
+from .. import vehicles
+from . import descriptions
+from .toolchain import NATIVE, binary_member, compile_binary, platforms, source_files
 
-NATIVE = Path(__file__).resolve().parent
 BUILD_DIR = python_build.ROOT / "build" / "fmus-native"
-MATHS = ["linalg.c", "kinematics.c", "kinetics.c", "vehicle.c", "control.c", "trajectory.c", "noise.c", "pyrepr.c"]
-HEADERS = ["maths.h", "instance.h", "controller.h", "vehicle_parameters.h", "shell.h", "shell_common.h", "fmi2.h",
-           "fmi2_shell.c", "fmi3.h", "fmi3_shell.c"]
-CFLAGS = ["-std=c99", "-O2", "-ffp-contract=off", "-Wall", "-Wextra", "-Werror"]  # no FMA: the twins' bits
-PLATFORMS = {"linux64": ("gcc", ".so", ["-fPIC", "-fvisibility=hidden"]),
-             "win64": ("x86_64-w64-mingw32-gcc", ".dll", [])}
-PLATFORMS_FMI3 = {"linux64": "x86_64-linux", "win64": "x86_64-windows"}  # FMI 3.0's platform tuples
-GENERATION_TOOL = "tdc-cosim native (C99)"
 
 
-class NativeBuildError(RunFailure):
-    pass
-
-
-def names():
+def names() -> list[str]:
     """The components that have a native twin: fmus/native/<ModelIdentifier>.c, and their
     per-vehicle variants (fmus/build.py's PER_VEHICLE, such as UnderwaterVehicle_<vehicle>:
     the same C with its twin's start values)."""
-    from .. import vehicles
     base = [p.stem for p in NATIVE.glob("*.c") if p.stem[:1].isupper()]
     return sorted(base + [f"{b}_{v}" for b in base if b in python_build.PER_VEHICLE for v in vehicles.names()])
 
 
-def template(name):
+def template(name: str) -> str:
     """The C file of component ``name``: its own, or its template's for a per-vehicle variant."""
     return next((t for t in python_build.PER_VEHICLE if name.startswith(t + "_")), name)
 
 
-def platforms():
-    """The platforms whose compiler this machine has."""
-    return [p for p, (cc, _, _) in PLATFORMS.items() if shutil.which(cc)]
+def fmu_path(name: str, build_dir: Path | str = BUILD_DIR, fmi: int = 2) -> Path:
+    return Path(build_dir) / ("fmi3" if fmi == 3 else "") / f"{name}.fmu"
 
 
-def fmu_path(name, build_dir=BUILD_DIR):
-    return Path(build_dir) / f"{name}.fmu"
-
-
-def _twin_description(name):
+def _twin_description(name: str) -> str:
     twin = python_build.build([name])[name]
     with zipfile.ZipFile(twin) as z:
         return z.read("modelDescription.xml").decode("utf-8")
 
 
-def vars_header(xml):
-    """<id>_vars.h: NV, the type and start value of every value reference, and V_<name>,
-    the value reference of each variable (of a vector's first element)."""
-    root = ET.fromstring(xml)
-    variables = []
-    for sv in root.iter("ScalarVariable"):
-        kind = next(iter(sv))
-        variables.append((sv.get("name"), int(sv.get("valueReference")), kind.tag, kind.get("start")))
-    nv = max(vr for _, vr, _, _ in variables) + 1
-    types, reals, ints, defines = ["-"] * nv, ["0.0"] * nv, ["0"] * nv, []
-    for name, vr, tag, start in variables:
-        if tag not in ("Real", "Integer"):
-            raise NativeBuildError(f"{name}: a {tag} variable; the native shell has Real and Integer only")
-        types[vr] = tag[0]
-        if start is not None:
-            (reals if tag == "Real" else ints)[vr] = repr(float(start)) if tag == "Real" else str(int(start))
-        base, _, index = name.partition("[")
-        if index in ("", "1]", "1,1]"):  # a scalar, a vector's or a matrix's first element
-            defines.append(f"#define V_{base} {vr}")
-    co = root.find("CoSimulation")
-    return "\n".join([
-        f"/* generated by fmus/native/build.py from {co.get('modelIdentifier')}'s model description: do not edit */",
-        f'#define MODEL_NAME "{root.get("modelName")}"',
-        f'#define GUID "{root.get("guid")}"',
-        f"#define NV {nv}",
-        *defines,
-        f'static const char VTYPE[NV + 1] = "{"".join(types)}";',
-        f"static const double START_R[NV] = {{{', '.join(reals)}}};",
-        f"static const int START_I[NV] = {{{', '.join(ints)}}};",
-        ""])
-
-
-def model_description(xml, sources):
-    """The twin's model description, for a binary that needs no tool and has sources."""
-    files = "".join(f'\n\t\t\t<File name="{f}"/>' for f in sources)
-    head, sep, rest = xml.partition("<CoSimulation ")
-    attributes, _, tail = rest.partition("/>")
-    if not sep or "needsExecutionTool=\"true\"" not in attributes:
-        raise NativeBuildError("the twin's model description has no <CoSimulation needsExecutionTool=\"true\"/>")
-    attributes = attributes.replace('needsExecutionTool="true"', 'needsExecutionTool="false"')
-    head = head.replace('generationTool="', f'generationTool="{GENERATION_TOOL}, from ', 1)
-    return (f"{head}<CoSimulation {attributes}>\n\t\t<SourceFiles>{files}\n\t\t</SourceFiles>\n\t</CoSimulation>"
-            f"{tail}")
-
-
-def model_description_fmi3(xml):
-    """The FMI 3.0 model description of the same component: the same scalar variables
-    (Real as Float64, Integer as Int32) with the same names, value references, units and
-    defaults; the instantiation token is the twin's GUID; dependencies by value reference."""
-    root = ET.fromstring(xml)
-    co = root.find("CoSimulation")
-    out = ET.Element("fmiModelDescription", {
-        "fmiVersion": "3.0", "modelName": root.get("modelName"), "instantiationToken": root.get("guid"),
-        "description": root.get("description", ""), "author": root.get("author", ""),
-        "generationTool": f"{GENERATION_TOOL}, from {root.get('generationTool')}",
-        "generationDateAndTime": root.get("generationDateAndTime", ""), "variableNamingConvention": "structured"})
-    ET.SubElement(out, "CoSimulation", {
-        "modelIdentifier": co.get("modelIdentifier"), "needsExecutionTool": "false",
-        "canBeInstantiatedOnlyOncePerProcess": "false", "canHandleVariableCommunicationStepSize": "true",
-        "canGetAndSetFMUState": "false", "canSerializeFMUState": "false", "providesIntermediateUpdate": "false",
-        "hasEventMode": "false", "canReturnEarlyAfterIntermediateUpdate": "false"})
-    units = root.find("UnitDefinitions")
-    if units is not None:
-        out.append(units)
-    de = root.find("DefaultExperiment")
-    if de is not None:
-        out.append(de)
-    variables, vr_of_index = ET.SubElement(out, "ModelVariables"), {}
-    nv = max(int(sv.get("valueReference")) for sv in root.find("ModelVariables")) + 1
-    ET.SubElement(variables, "Float64", {"name": "time", "valueReference": str(nv), "causality": "independent",
-                                         "variability": "continuous",
-                                         "description": "simulation time, s"})  # FMI 3.0 wants one; NV in the shell
-    for index, sv in enumerate(root.find("ModelVariables"), 1):
-        kind = next(iter(sv))
-        attrs = {k: sv.get(k) for k in ("name", "valueReference", "description", "causality", "variability",
-                                        "initial") if sv.get(k) is not None}
-        attrs.update({k: v for k, v in kind.attrib.items() if k in ("start", "unit")})
-        ET.SubElement(variables, {"Real": "Float64", "Integer": "Int32"}[kind.tag], attrs)
-        vr_of_index[str(index)] = sv.get("valueReference")
-    structure = ET.SubElement(out, "ModelStructure")
-    for tag, new in (("Outputs", "Output"), ("InitialUnknowns", "InitialUnknown")):
-        for unknown in root.findall(f"ModelStructure/{tag}/Unknown"):
-            deps = " ".join(vr_of_index[d] for d in (unknown.get("dependencies") or "").split())
-            attrs = {"valueReference": vr_of_index[unknown.get("index")]}
-            if unknown.get("dependencies") is not None:
-                attrs["dependencies"] = deps
-            ET.SubElement(structure, new, attrs)
-    tool = root.find("VendorAnnotations/Tool")
-    if tool is not None:  # the Sampled annotation (docs/interfaces.md), last as FMI 3.0 orders it
-        ET.SubElement(ET.SubElement(out, "Annotations"), "Annotation", {"type": tool.get("name")}).extend(list(tool))
-    ET.indent(out, "\t")
-    return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(out, encoding="unicode") + "\n"
-
-
-def build_description(name, units):
-    """sources/buildDescription.xml of FMI 3.0: what a tool compiles, with which macros."""
-    files = "".join(f'\n\t\t\t<SourceFile name="{u}"/>' for u in units)
-    return (f'<?xml version="1.0" encoding="UTF-8"?>\n<fmiBuildDescription fmiVersion="3.0">\n'
-            f'\t<BuildConfiguration modelIdentifier="{name}" description="C99, -ffp-contract=off for the twins\' bits">'
-            f'\n\t\t<SourceFileSet language="C99" compiler="gcc" compilerOptions="-ffp-contract=off">{files}'
-            f'\n\t\t\t<PreprocessorDefinition name="FMI3"/>\n\t\t</SourceFileSet>\n\t\t<Library name="m"/>'
-            f'\n\t</BuildConfiguration>\n</fmiBuildDescription>\n')
-
-
-def source_files(name):
-    """Compilation units (what <SourceFiles> lists), then the headers and included files."""
-    return [f"{name}.c", *MATHS], [f"{name}_vars.h", *HEADERS]
-
-
-def compile_binary(sources_dir, name, platform, out, extra=()):
-    """gcc of exactly what the FMU's sources/ folder holds; raises with gcc's message."""
-    cc, _, flags = PLATFORMS[platform]
-    units, _ = source_files(name)
-    cmd = [cc, *CFLAGS, *flags, *extra, "-shared", "-I", str(sources_dir),
-           *[str(Path(sources_dir) / u) for u in units], "-o", str(out), "-lm"]
-    run = subprocess.run(cmd, capture_output=True, text=True)
-    if run.returncode != 0:
-        raise NativeBuildError(f"compiling {name} for {platform} failed:\n{run.stderr.strip()}")
-
-
-def digest(name, xml, targets):
+def _digest(xml: str, targets: list[str]) -> str:
+    """What a built FMU is made of: the twin's description, the platforms, every C file and
+    this package's Python."""
     h = hashlib.sha256(xml.encode())
     h.update(" ".join(targets).encode())
-    for f in sorted(NATIVE.glob("*.[ch]")) + [Path(__file__)]:
+    for f in sorted(NATIVE.glob("*.[ch]")) + sorted(NATIVE.glob("*.py")):
         h.update(f.name.encode())
         h.update(f.read_bytes())
     return h.hexdigest()
 
 
-def build_one(name, build_dir=BUILD_DIR, force=False):
+def _stage_sources(folder: Path, name: str, xml: str, fmi: int) -> list[str]:
+    """The FMU's sources/ folder; returns its files. A vehicle's plant is the plant's C,
+    including its own <id>_vars.h."""
+    units, headers = source_files(name, fmi)
+    folder.mkdir(parents=True)
+    base = template(name)
+    (folder / units[0]).write_text((NATIVE / f"{base}.c").read_text().replace(f'"{base}_vars.h"', f'"{name}_vars.h"'))
+    (folder / headers[0]).write_text(descriptions.vars_header(xml))
+    for f in units[1:] + headers[1:]:
+        shutil.copy2(NATIVE / f, folder / f)
+    return units + headers
+
+
+def _write_fmu(path: Path, members: dict[str, Path | str]) -> None:
+    """The FMU at ``path``, written whole or not at all: {member: file, or text}."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    staged = path.with_name(f".{path.name}.part")
+    with zipfile.ZipFile(staged, "w", zipfile.ZIP_DEFLATED) as z:
+        for member, content in members.items():
+            if isinstance(content, Path):
+                z.write(content, member)
+            else:
+                z.writestr(member, content)
+    os.replace(staged, path)  # never a half-written FMU
+
+
+def build_one(name: str, build_dir: Path | str = BUILD_DIR, force: bool = False) -> tuple[Path, list[str]]:
     """(path, platforms built) of the native FMU ``name``; rebuilt only when stale."""
     build_dir = Path(build_dir)
     build_dir.mkdir(parents=True, exist_ok=True)
     xml = _twin_description(name)
     targets = platforms()
     stamp, path = build_dir / f".{name}.sha256", fmu_path(name, build_dir)
-    d = digest(name, xml, targets)
-    if not force and path.exists() and fmu_path(name, build_dir / "fmi3").exists() and stamp.exists() \
-            and stamp.read_text().strip() == d:
+    digest = _digest(xml, targets)
+    if not force and path.exists() and fmu_path(name, build_dir, 3).exists() and stamp.exists() \
+            and stamp.read_text().strip() == digest:
         return path, targets
-    units, headers = source_files(name)
-    with tempfile.TemporaryDirectory(prefix=f"native_{name}_") as tmp:
-        src = Path(tmp, "sources")
-        src.mkdir()
-        for f in units[1:] + headers[1:]:
-            shutil.copy2(NATIVE / f, src / f)
-        base = template(name)  # a vehicle's plant: the plant's C, including its own <id>_vars.h
-        (src / units[0]).write_text((NATIVE / f"{base}.c").read_text().replace(f'"{base}_vars.h"', f'"{name}_vars.h"'))
-        (src / headers[0]).write_text(vars_header(xml))
-        binaries = {}
-        for platform in targets:
-            ext = PLATFORMS[platform][1]
-            out = Path(tmp, platform + ext)
-            compile_binary(src, name, platform, out)
-            binaries[f"binaries/{platform}/{name}{ext}"] = out
-        binaries3 = {}
-        for platform in targets:
-            ext = PLATFORMS[platform][1]
-            out = Path(tmp, platform + "-fmi3" + ext)
-            compile_binary(src, name, platform, out, ["-DFMI3"])
-            binaries3[f"binaries/{PLATFORMS_FMI3[platform]}/{name}{ext}"] = out
-        for fmu, description, bins, extra in (
-                (path, model_description(xml, units), binaries, {}),
-                (fmu_path(name, build_dir / "fmi3"), model_description_fmi3(xml), binaries3,
-                 {"sources/buildDescription.xml": build_description(name, units)})):
-            fmu.parent.mkdir(parents=True, exist_ok=True)
-            staged = Path(tmp, "staged.fmu")
-            with zipfile.ZipFile(staged, "w", zipfile.ZIP_DEFLATED) as z:
-                z.writestr("modelDescription.xml", description)
-                for member, f in bins.items():
-                    z.write(f, member)
-                for f in units + headers:
-                    z.write(src / f, f"sources/{f}")
-                for member, text in extra.items():
-                    z.writestr(member, text)
-            os.replace(staged, fmu)  # never a half-written FMU
-    stamp.write_text(d + "\n")
+    with tempfile.TemporaryDirectory(prefix="native_") as tmp:
+        for fmi in (2, 3):
+            src = Path(tmp, f"fmi{fmi}", "sources")
+            files = _stage_sources(src, name, xml, fmi)
+            units, _ = source_files(name, fmi)
+            members: dict[str, Path | str] = {}
+            if fmi == 2:
+                members["modelDescription.xml"] = descriptions.model_description(xml, units)
+            else:
+                members["modelDescription.xml"] = descriptions.model_description_fmi3(xml)
+                members["sources/buildDescription.xml"] = descriptions.build_description(name, units)
+            for platform in targets:
+                binary = src.parent / binary_member(name, platform, fmi).replace("/", "_")
+                compile_binary(src, name, platform, binary, fmi)
+                members[binary_member(name, platform, fmi)] = binary
+            members.update({f"sources/{f}": src / f for f in files})
+            _write_fmu(fmu_path(name, build_dir, fmi), members)
+    stamp.write_text(digest + "\n")
     return path, targets
 
 
-def build(names_=None, force=False, build_dir=BUILD_DIR, log=None):
-    """Build the named native FMUs (default: all); return name -> path."""
+def build(names_: Iterable[str] | None = None, force: bool = False, build_dir: Path | str = BUILD_DIR,
+          log: Callable[[str], None] | None = None) -> dict[str, Path]:
+    """Build the named native FMUs (default: all); return name -> path of the FMI 2.0 FMU."""
     wanted = list(names_ or names())
     unknown = [n for n in wanted if n not in names()]
     if unknown:
@@ -268,32 +141,7 @@ def build(names_=None, force=False, build_dir=BUILD_DIR, log=None):
     return out
 
 
-def native_twin(path):
-    """The native twin of an FMU path in build/fmus/, or None."""
-    try:
-        rel = Path(path).resolve().relative_to(python_build.BUILD_DIR.resolve())
-    except ValueError:
-        return None
-    if rel.suffix != ".fmu" or len(rel.parts) != 1 or rel.stem not in names():
-        return None
-    return fmu_path(rel.stem)
-
-
-def use_native(data):
-    """A scenario's components (scenario data) switched to the native twins of our FMUs,
-    built if needed; other FMUs are left as they are."""
-    swapped = {}
-    for comp in data.get("components", {}).values():
-        if isinstance(comp, dict) and "fmu" in comp and native_twin(comp["fmu"]) is not None:
-            swapped[Path(comp["fmu"]).stem] = comp
-    if swapped:
-        paths = build(list(swapped))
-        for name, comp in swapped.items():
-            comp["fmu"] = str(paths[name])
-    return data
-
-
-def main(argv=None):
+def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m fmus.native.build", description=__doc__.split("\n\n")[0])
     parser.add_argument("names", nargs="*", help="ModelIdentifiers to build (default: all)")
     parser.add_argument("--force", action="store_true", help="rebuild even when up to date")

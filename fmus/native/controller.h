@@ -1,7 +1,7 @@
-/* The FMI hooks the three controllers share (fmus/common/controller_slave.py): the
+/* The model.h hooks the three controllers share (fmus/common/controller_slave.py): the
  * standard ports of docs/interfaces.md, the checks of sample_period, Kp, Kd and tau_max,
  * the sample-period check of doStep and the zero-order hold of tau. A controller file
- * defines make_law(), initial_output() and update() and includes this after instance.h. */
+ * defines make_law(), initial_output() and update() and includes this after model.h. */
 #include <math.h>
 #include <string.h>
 
@@ -44,7 +44,7 @@ static int checked_inertia_estimate(Instance *in, double M_bar[6])
 }
 #endif
 
-static int setup(Instance *in)
+int model_setup(Instance *in)
 {
     double lam = *R(in, sample_period);
     if (!(lam > 0.0)) {
@@ -59,13 +59,13 @@ static int setup(Instance *in)
     return 0;
 }
 
-static int before_first_step(Instance *in)
+int model_before_first_step(Instance *in)
 {
     (void)in;
     return 0;
 }
 
-static int step(Instance *in, double t, double H)
+int model_step(Instance *in, double t, double H)
 {
     (void)t;
     if (before_update(in))

@@ -1,16 +1,49 @@
-/* The FMI 2.0 co-simulation functions of a native FMU, over the hooks of the component
- * file that includes this one last (instance.h says how). They behave as the pythonfmu
- * twins' (fmus/common/slavebase.py): a failing hook is logged as
+/* The FMI 2.0 co-simulation functions of a native FMU, over the hooks of model.h. They
+ * behave as the pythonfmu twins' (fmus/common/slavebase.py): a failing hook is logged as
  * "<model> '<instance>', <where>: <reason>" with status error; exitInitializationMode then
  * returns fmi2Fatal (as pythonfmu does for the exception) and doStep fmi2Discard. Reading
  * a value in initialization mode runs setup() first, so that initial outputs follow the
  * values set so far; setting a Real between initialization and the first step runs
- * before_first_step(). */
+ * before_first_step().
+ *
+ * Each function begins with its allowed-state check, the table of FMI 2.0.4 section 4.2.4
+ * ("State Machine of Calling Sequence from Master to Slave"): a call the table does not
+ * allow is fmi2Error and leaves the instance in state error. The table's conditions on
+ * single variables (1, 3, 6: which variables may be set in which state) are not checked:
+ * the pythonfmu twins do not check them either. */
 #include <stdarg.h>
+#include <string.h>
 
 #include "fmi2.h"
+#include "shell.h"
 
-static void log_status(const Instance *in, int status, const char *fmt, ...)
+/* the columns of the table that this FMU reaches (stepInProgress and stepCanceled need
+ * asynchronous steps) */
+#define AFTER_INIT (ST_STEP_COMPLETE | ST_STEP_FAILED | ST_TERMINATED | ST_ERROR)
+#define ANY_BUT_FATAL (ST_INSTANTIATED | ST_INITIALIZATION | AFTER_INIT)
+#define MASK_SetDebugLogging ANY_BUT_FATAL
+#define MASK_SetupExperiment ST_INSTANTIATED
+#define MASK_EnterInitializationMode ST_INSTANTIATED
+#define MASK_ExitInitializationMode ST_INITIALIZATION
+#define MASK_Terminate (ST_STEP_COMPLETE | ST_STEP_FAILED)
+#define MASK_Reset ANY_BUT_FATAL
+#define MASK_Get (ST_INITIALIZATION | AFTER_INIT)
+#define MASK_Set (ST_INSTANTIATED | ST_INITIALIZATION | ST_STEP_COMPLETE)
+#define MASK_FMUstate ANY_BUT_FATAL
+#define MASK_GetDirectionalDerivative (ST_INITIALIZATION | AFTER_INIT)
+#define MASK_SetRealInputDerivatives (ST_INSTANTIATED | ST_INITIALIZATION | ST_STEP_COMPLETE)
+#define MASK_GetRealOutputDerivatives AFTER_INIT
+#define MASK_DoStep ST_STEP_COMPLETE
+#define MASK_CancelStep ST_NONE
+#define MASK_GetStatus (ST_STEP_COMPLETE | ST_STEP_FAILED | ST_TERMINATED)
+
+/* the first statement of every function that takes an instance */
+#define BEGIN(mask)                                                                                          \
+    Instance *in = c;                                                                                        \
+    if (!allowed_state(in, MASK_##mask, __func__))                                                           \
+        return fmi2Error;
+
+void log_status(const Instance *in, int status, const char *fmt, ...)
 {
     char text[1400];
     va_list ap;
@@ -30,8 +63,6 @@ static void log_status(const Instance *in, int status, const char *fmt, ...)
         logger(in->env, in->name, (fmi2Status)status, status >= fmi2Error ? "logStatusError" : "logAll", message);
 }
 
-#include "shell_common.h"
-
 FMI2_EXPORT const char *fmi2GetTypesPlatform(void) { return "default"; }
 FMI2_EXPORT const char *fmi2GetVersion(void) { return "2.0"; }
 
@@ -46,47 +77,58 @@ FMI2_EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2St
         tmp.env = functions->componentEnvironment;
         tmp.logger = (void (*)(void))functions->logger;
     }
+    tmp.error_mode = ST_ERROR;
     snprintf(tmp.name, sizeof tmp.name, "%s", name ? name : "");
     if (type != fmi2CoSimulation) {
-        log_status(&tmp, fmi2Error, "%s is a co-simulation FMU; it has no model-exchange interface", MODEL_NAME);
+        log_status(&tmp, fmi2Error, "%s is a co-simulation FMU; it has no model-exchange interface", MODEL_INFO.name);
         return NULL;
     }
     return new_instance(&tmp, guid, "GUID");
 }
 
+/* the table leaves freeing after fmi2Fatal undefined; freeing is the one safe answer */
 FMI2_EXPORT void fmi2FreeInstance(fmi2Component c) { free_instance(c); }
 
 FMI2_EXPORT fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n, const fmi2String cat[])
 {
-    (void)c, (void)on, (void)n, (void)cat;
+    BEGIN(SetDebugLogging)
+    (void)in, (void)on, (void)n, (void)cat;
     return fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tolDefined, fmi2Real tol, fmi2Real start,
                                            fmi2Boolean stopDefined, fmi2Real stop)
 {
+    BEGIN(SetupExperiment)
     (void)tolDefined, (void)tol, (void)stopDefined, (void)stop;
-    ((Instance *)c)->start_time = start;
+    in->start_time = start;
     return fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component c)
 {
-    ((Instance *)c)->mode = ST_INITIALIZATION;
+    BEGIN(EnterInitializationMode)
+    in->mode = ST_INITIALIZATION;
     return fmi2OK;
 }
 
-FMI2_EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c) { return (fmi2Status)exit_initialization(c); }
+FMI2_EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c)
+{
+    BEGIN(ExitInitializationMode)
+    return (fmi2Status)exit_initialization(in);
+}
 
 FMI2_EXPORT fmi2Status fmi2Terminate(fmi2Component c)
 {
-    ((Instance *)c)->mode = ST_TERMINATED;
+    BEGIN(Terminate)
+    in->mode = ST_TERMINATED;
     return fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component c)
 {
-    reset_instance(c);
+    BEGIN(Reset)
+    reset_instance(in);
     return fmi2OK;
 }
 
@@ -95,11 +137,11 @@ FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component c)
 
 FMI2_EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Real v[])
 {
-    Instance *in = c;
+    BEGIN(Get)
     refresh_in_initialization(in);
     for (size_t k = 0; k < n; k++) {
         if (bad_vr(in, vr[k], REAL))
-            return fmi2Error;
+            return (fmi2Status)returned(in, fmi2Error);
         v[k] = in->r[vr[k]];
     }
     return fmi2OK;
@@ -107,10 +149,10 @@ FMI2_EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[
 
 FMI2_EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real v[])
 {
-    Instance *in = c;
+    BEGIN(Set)
     for (size_t k = 0; k < n; k++) {
         if (bad_vr(in, vr[k], REAL))
-            return fmi2Error;
+            return (fmi2Status)returned(in, fmi2Error);
         in->r[vr[k]] = v[k];
     }
     reals_set(in, "setReal");
@@ -119,11 +161,11 @@ FMI2_EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[
 
 FMI2_EXPORT fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Integer v[])
 {
-    Instance *in = c;
+    BEGIN(Get)
     refresh_in_initialization(in);
     for (size_t k = 0; k < n; k++) {
         if (bad_vr(in, vr[k], INTEGER))
-            return fmi2Error;
+            return (fmi2Status)returned(in, fmi2Error);
         v[k] = in->i[vr[k]];
     }
     return fmi2OK;
@@ -132,125 +174,149 @@ FMI2_EXPORT fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference 
 FMI2_EXPORT fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                       const fmi2Integer v[])
 {
-    Instance *in = c;
+    BEGIN(Set)
     for (size_t k = 0; k < n; k++) {
         if (bad_vr(in, vr[k], INTEGER))
-            return fmi2Error;
+            return (fmi2Status)returned(in, fmi2Error);
         in->i[vr[k]] = v[k];
     }
     return fmi2OK;
 }
 
+/* no Boolean or String variables: any value reference of theirs is wrong (section 2.1.2) */
 FMI2_EXPORT fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2Boolean v[])
 {
+    BEGIN(Get)
     (void)v;
-    return n && bad_vr(c, vr[0], 'B', "a Boolean") ? fmi2Error : fmi2OK;
+    return n && bad_vr(in, vr[0], 'B', "a Boolean") ? (fmi2Status)returned(in, fmi2Error) : fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                       const fmi2Boolean v[])
 {
+    BEGIN(Set)
     (void)v;
-    return n && bad_vr(c, vr[0], 'B', "a Boolean") ? fmi2Error : fmi2OK;
+    return n && bad_vr(in, vr[0], 'B', "a Boolean") ? (fmi2Status)returned(in, fmi2Error) : fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2String v[])
 {
+    BEGIN(Get)
     (void)v;
-    return n && bad_vr(c, vr[0], 'S', "a String") ? fmi2Error : fmi2OK;
+    return n && bad_vr(in, vr[0], 'S', "a String") ? (fmi2Status)returned(in, fmi2Error) : fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2String v[])
 {
+    BEGIN(Set)
     (void)v;
-    return n && bad_vr(c, vr[0], 'S', "a String") ? fmi2Error : fmi2OK;
+    return n && bad_vr(in, vr[0], 'S', "a String") ? (fmi2Status)returned(in, fmi2Error) : fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real H, fmi2Boolean noSetFMUStatePriorToCurrentPoint)
 {
+    BEGIN(DoStep)
     (void)noSetFMUStatePriorToCurrentPoint;
-    return (fmi2Status)step_instance(c, t, H);
+    int status = step_instance(in, t, H);
+    if (status == S_DISCARD)
+        in->mode = ST_STEP_FAILED;
+    return (fmi2Status)status;
 }
 
-static fmi2Status unsupported(fmi2Component c, const char *what)
+/* what the model description does not declare (canGetAndSetFMUstate, providesDirectionalDerivative,
+ * canInterpolateInputs, maxOutputDerivativeOrder, asynchronous steps are all false): after
+ * the state check, fmi2Error */
+
+FMI2_EXPORT fmi2Status fmi2CancelStep(fmi2Component c)
 {
-    Instance *in = c;
-    log_status(in, fmi2Error, "%s '%s': %s is not supported", MODEL_NAME, in->name, what);
-    return fmi2Error;
+    BEGIN(CancelStep)
+    return (fmi2Status)unsupported(in, __func__);
 }
-
-FMI2_EXPORT fmi2Status fmi2CancelStep(fmi2Component c) { return unsupported(c, "fmi2CancelStep"); }
 FMI2_EXPORT fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                                    const fmi2Integer order[], const fmi2Real v[])
 {
+    BEGIN(SetRealInputDerivatives)
     (void)vr, (void)n, (void)order, (void)v;
-    return unsupported(c, "fmi2SetRealInputDerivatives");
+    return (fmi2Status)unsupported(in, __func__);
 }
 FMI2_EXPORT fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                                     const fmi2Integer order[], fmi2Real v[])
 {
+    BEGIN(GetRealOutputDerivatives)
     (void)vr, (void)n, (void)order, (void)v;
-    return unsupported(c, "fmi2GetRealOutputDerivatives");
+    return (fmi2Status)unsupported(in, __func__);
 }
 FMI2_EXPORT fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *v)
 {
+    BEGIN(GetStatus)
     (void)s, (void)v;
-    return unsupported(c, "fmi2GetStatus");
+    return (fmi2Status)unsupported(in, __func__);
 }
 FMI2_EXPORT fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *v)
 {
+    BEGIN(GetStatus)
     (void)s, (void)v;
-    return unsupported(c, "fmi2GetRealStatus");
+    return (fmi2Status)unsupported(in, __func__);
 }
 FMI2_EXPORT fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *v)
 {
+    BEGIN(GetStatus)
     (void)s, (void)v;
-    return unsupported(c, "fmi2GetIntegerStatus");
+    return (fmi2Status)unsupported(in, __func__);
 }
 FMI2_EXPORT fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *v)
 {
+    BEGIN(GetStatus)
     (void)s, (void)v;
-    return unsupported(c, "fmi2GetBooleanStatus");
+    return (fmi2Status)unsupported(in, __func__);
 }
 FMI2_EXPORT fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *v)
 {
+    BEGIN(GetStatus)
     (void)s, (void)v;
-    return unsupported(c, "fmi2GetStringStatus");
+    return (fmi2Status)unsupported(in, __func__);
 }
 FMI2_EXPORT fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s)
 {
+    BEGIN(FMUstate)
     (void)s;
-    return unsupported(c, "fmi2GetFMUstate");
+    return (fmi2Status)unsupported(in, __func__);
 }
 FMI2_EXPORT fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s)
 {
+    BEGIN(FMUstate)
     (void)s;
-    return unsupported(c, "fmi2SetFMUstate");
+    return (fmi2Status)unsupported(in, __func__);
 }
 FMI2_EXPORT fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s)
 {
+    BEGIN(FMUstate)
     (void)s;
-    return unsupported(c, "fmi2FreeFMUstate");
+    return (fmi2Status)unsupported(in, __func__);
 }
 FMI2_EXPORT fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *n)
 {
+    BEGIN(FMUstate)
     (void)s, (void)n;
-    return unsupported(c, "fmi2SerializedFMUstateSize");
+    return (fmi2Status)unsupported(in, __func__);
 }
 FMI2_EXPORT fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte b[], size_t n)
 {
+    BEGIN(FMUstate)
     (void)s, (void)b, (void)n;
-    return unsupported(c, "fmi2SerializeFMUstate");
+    return (fmi2Status)unsupported(in, __func__);
 }
 FMI2_EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b[], size_t n, fmi2FMUstate *s)
 {
+    BEGIN(FMUstate)
     (void)s, (void)b, (void)n;
-    return unsupported(c, "fmi2DeSerializeFMUstate");
+    return (fmi2Status)unsupported(in, __func__);
 }
 FMI2_EXPORT fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference u[], size_t nu,
                                                     const fmi2ValueReference z[], size_t nz, const fmi2Real dv[],
                                                     fmi2Real dz[])
 {
+    BEGIN(GetDirectionalDerivative)
     (void)u, (void)nu, (void)z, (void)nz, (void)dv, (void)dz;
-    return unsupported(c, "fmi2GetDirectionalDerivative");
+    return (fmi2Status)unsupported(in, __func__);
 }

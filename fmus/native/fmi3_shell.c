@@ -1,17 +1,53 @@
-/* The FMI 3.0 co-simulation functions of a native FMU (compiled with -DFMI3), over the same
- * hooks and instance as the FMI 2.0 shell, with the same behaviour: its variables are
- * scalars with the same names and value references (Float64 for Real, Int32 for Integer);
- * a failing hook is logged as "<model> '<instance>', <where>: <reason>"; a bad parameter
- * fails fmi3ExitInitializationMode with fmi3Fatal and a failing step returns fmi3Discard.
+/* The FMI 3.0 co-simulation functions of a native FMU, over the hooks of model.h, with the
+ * behaviour of the FMI 2.0 shell: its variables are scalars with the same names and value
+ * references (Float64 for Real, Int32 for Integer); a failing hook is logged as
+ * "<model> '<instance>', <where>: <reason>"; a bad parameter fails
+ * fmi3ExitInitializationMode with fmi3Fatal and a failing step returns fmi3Discard.
  * Model exchange, scheduled execution, clocks, FMU states and derivatives are absent from
- * the model description; their functions exist, as the standard wants, and return fmi3Error. */
+ * the model description; their functions exist, as the standard wants, and return fmi3Error.
+ *
+ * Each function begins with its allowed-state check, from the state descriptions of FMI 3.0
+ * section 2.3 ("Allowed Function Calls" of Instantiated, Initialization Mode, Initialized,
+ * Terminated) and section 4.2 (Step Mode). A call out of sequence is fmi3Error (section
+ * 2.2.3), and an error leaves the instance Terminated ("If any function called in super
+ * state FMU State Settable returns fmi3Error, the FMU enters state Terminated"). A
+ * discarded step leaves it in Step Mode ("the FMU is in the same state as before the call").
+ * Functions of Model Exchange, of Event Mode and of Configuration Mode are never allowed:
+ * this FMU has none of those states. */
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "fmi3.h"
+#include "shell.h"
 
-static void log_status(const Instance *in, int status, const char *fmt, ...)
+/* the states this FMU reaches: Instantiated, Initialization Mode, Step Mode
+ * (ST_STEP_COMPLETE) and Terminated, the super state FMU State Settable */
+#define SETTABLE (ST_INSTANTIATED | ST_INITIALIZATION | ST_STEP_COMPLETE | ST_TERMINATED)
+#define MASK_SetDebugLogging SETTABLE
+#define MASK_Reset SETTABLE
+#define MASK_FMUState SETTABLE
+#define MASK_Dependencies SETTABLE
+#define MASK_EnterInitializationMode ST_INSTANTIATED
+#define MASK_ExitInitializationMode ST_INITIALIZATION
+#define MASK_Terminate ST_STEP_COMPLETE  /* the super state Initialized */
+#define MASK_Get (ST_INITIALIZATION | ST_STEP_COMPLETE | ST_TERMINATED)
+#define MASK_Set (ST_INSTANTIATED | ST_INITIALIZATION | ST_STEP_COMPLETE)
+#define MASK_DoStep ST_STEP_COMPLETE
+#define MASK_EnterEventMode ST_STEP_COMPLETE
+#define MASK_EnterConfigurationMode (ST_INSTANTIATED | ST_STEP_COMPLETE)
+#define MASK_Derivatives (ST_INITIALIZATION | ST_STEP_COMPLETE | ST_TERMINATED)
+#define MASK_GetOutputDerivatives (ST_STEP_COMPLETE | ST_TERMINATED)
+#define MASK_IntervalsAndShifts ST_INITIALIZATION
+#define MASK_Never ST_NONE  /* Model Exchange, Event Mode, Configuration Mode */
+
+/* the first statement of every function that takes an instance */
+#define BEGIN(mask)                                                                                          \
+    Instance *in = c;                                                                                        \
+    if (!allowed_state(in, MASK_##mask, __func__))                                                           \
+        return fmi3Error;
+
+void log_status(const Instance *in, int status, const char *fmt, ...)
 {
     char text[1400];
     va_list ap;
@@ -23,13 +59,12 @@ static void log_status(const Instance *in, int status, const char *fmt, ...)
         logger(in->env, (fmi3Status)status, status >= fmi3Error ? "logStatusError" : "logAll", text);
 }
 
-#include "shell_common.h"
-
 FMI3_EXPORT const char *fmi3GetVersion(void) { return "3.0"; }
 
 FMI3_EXPORT fmi3Status fmi3SetDebugLogging(fmi3Instance c, fmi3Boolean on, size_t n, const fmi3String cat[])
 {
-    (void)c, (void)on, (void)n, (void)cat;
+    BEGIN(SetDebugLogging)
+    (void)in, (void)on, (void)n, (void)cat;
     return fmi3OK;
 }
 
@@ -46,14 +81,16 @@ FMI3_EXPORT fmi3Instance fmi3InstantiateCoSimulation(fmi3String name, fmi3String
     memset(&tmp, 0, sizeof tmp);
     tmp.env = env;
     tmp.logger = (void (*)(void))logger;
+    tmp.error_mode = ST_TERMINATED;
     snprintf(tmp.name, sizeof tmp.name, "%s", name ? name : "");
     if (eventModeUsed) {
-        log_status(&tmp, fmi3Error, "%s has no event mode", MODEL_NAME);
+        log_status(&tmp, fmi3Error, "%s has no event mode", MODEL_INFO.name);
         return NULL;
     }
     return new_instance(&tmp, token, "instantiation token");
 }
 
+/* the interface types the model description does not declare: no instance */
 FMI3_EXPORT fmi3Instance fmi3InstantiateModelExchange(fmi3String name, fmi3String token, fmi3String resources,
                                                       fmi3Boolean visible, fmi3Boolean loggingOn,
                                                       fmi3InstanceEnvironment env, fmi3LogMessageCallback logger)
@@ -74,57 +111,67 @@ FMI3_EXPORT fmi3Instance fmi3InstantiateScheduledExecution(fmi3String name, fmi3
     return NULL;
 }
 
+/* allowed in every state (a NULL instance is ignored, section 2.3.1); after fmi3Fatal the
+ * standard wants no call at all, and freeing is the one safe answer */
 FMI3_EXPORT void fmi3FreeInstance(fmi3Instance c) { free_instance(c); }
 
 FMI3_EXPORT fmi3Status fmi3EnterInitializationMode(fmi3Instance c, fmi3Boolean tolDefined, fmi3Float64 tol,
                                                    fmi3Float64 start, fmi3Boolean stopDefined, fmi3Float64 stop)
 {
+    BEGIN(EnterInitializationMode)
     (void)tolDefined, (void)tol, (void)stopDefined, (void)stop;
-    Instance *in = c;
     in->start_time = in->time = start;
     in->mode = ST_INITIALIZATION;
     return fmi3OK;
 }
 
-FMI3_EXPORT fmi3Status fmi3ExitInitializationMode(fmi3Instance c) { return (fmi3Status)exit_initialization(c); }
+FMI3_EXPORT fmi3Status fmi3ExitInitializationMode(fmi3Instance c)
+{
+    BEGIN(ExitInitializationMode)
+    return (fmi3Status)exit_initialization(in);
+}
 
 FMI3_EXPORT fmi3Status fmi3Terminate(fmi3Instance c)
 {
-    ((Instance *)c)->mode = ST_TERMINATED;
+    BEGIN(Terminate)
+    in->mode = ST_TERMINATED;
     return fmi3OK;
 }
 
 FMI3_EXPORT fmi3Status fmi3Reset(fmi3Instance c)
 {
-    reset_instance(c);
+    BEGIN(Reset)
+    reset_instance(in);
     return fmi3OK;
 }
 
 #define FLOAT64 'R', "a Float64"
 #define INT32 'I', "an Int32"
 
+/* an illegal argument (section 2.2.3): as many values as scalar variables */
 static int bad_count(const Instance *in, size_t nvr, size_t nValues)
 {
     if (nvr == nValues)
         return 0;
-    log_status(in, fmi3Error, "%s '%s': %zu values for %zu scalar variables", MODEL_NAME, in->name, nValues, nvr);
+    log_status(in, fmi3Error, "%s '%s': %zu values for %zu scalar variables", MODEL_INFO.name, in->name, nValues,
+               nvr);
     return 1;
 }
 
 FMI3_EXPORT fmi3Status fmi3GetFloat64(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr, fmi3Float64 v[],
                                       size_t nValues)
 {
-    Instance *in = c;
+    BEGIN(Get)
     if (bad_count(in, nvr, nValues))
-        return fmi3Error;
+        return (fmi3Status)returned(in, fmi3Error);
     refresh_in_initialization(in);
     for (size_t k = 0; k < nvr; k++) {
-        if (vr[k] == NV) {  /* the independent variable, time */
+        if (vr[k] == (fmi3ValueReference)MODEL_INFO.nv) {  /* the independent variable, time */
             v[k] = in->time;
             continue;
         }
         if (bad_vr(in, vr[k], FLOAT64))
-            return fmi3Error;
+            return (fmi3Status)returned(in, fmi3Error);
         v[k] = in->r[vr[k]];
     }
     return fmi3OK;
@@ -133,12 +180,12 @@ FMI3_EXPORT fmi3Status fmi3GetFloat64(fmi3Instance c, const fmi3ValueReference v
 FMI3_EXPORT fmi3Status fmi3SetFloat64(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
                                       const fmi3Float64 v[], size_t nValues)
 {
-    Instance *in = c;
+    BEGIN(Set)
     if (bad_count(in, nvr, nValues))
-        return fmi3Error;
+        return (fmi3Status)returned(in, fmi3Error);
     for (size_t k = 0; k < nvr; k++) {
         if (bad_vr(in, vr[k], FLOAT64))
-            return fmi3Error;
+            return (fmi3Status)returned(in, fmi3Error);
         in->r[vr[k]] = v[k];
     }
     reals_set(in, "setFloat64");
@@ -148,12 +195,12 @@ FMI3_EXPORT fmi3Status fmi3SetFloat64(fmi3Instance c, const fmi3ValueReference v
 FMI3_EXPORT fmi3Status fmi3GetInt32(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr, fmi3Int32 v[],
                                     size_t nValues)
 {
-    Instance *in = c;
+    BEGIN(Get)
     if (bad_count(in, nvr, nValues))
-        return fmi3Error;
+        return (fmi3Status)returned(in, fmi3Error);
     for (size_t k = 0; k < nvr; k++) {
         if (bad_vr(in, vr[k], INT32))
-            return fmi3Error;
+            return (fmi3Status)returned(in, fmi3Error);
         v[k] = in->i[vr[k]];
     }
     return fmi3OK;
@@ -162,12 +209,12 @@ FMI3_EXPORT fmi3Status fmi3GetInt32(fmi3Instance c, const fmi3ValueReference vr[
 FMI3_EXPORT fmi3Status fmi3SetInt32(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr, const fmi3Int32 v[],
                                     size_t nValues)
 {
-    Instance *in = c;
+    BEGIN(Set)
     if (bad_count(in, nvr, nValues))
-        return fmi3Error;
+        return (fmi3Status)returned(in, fmi3Error);
     for (size_t k = 0; k < nvr; k++) {
         if (bad_vr(in, vr[k], INT32))
-            return fmi3Error;
+            return (fmi3Status)returned(in, fmi3Error);
         in->i[vr[k]] = v[k];
     }
     return fmi3OK;
@@ -177,8 +224,8 @@ FMI3_EXPORT fmi3Status fmi3DoStep(fmi3Instance c, fmi3Float64 t, fmi3Float64 H, 
                                   fmi3Boolean *eventHandlingNeeded, fmi3Boolean *terminateSimulation,
                                   fmi3Boolean *earlyReturn, fmi3Float64 *lastSuccessfulTime)
 {
+    BEGIN(DoStep)
     (void)noSetFMUStatePrior;
-    Instance *in = c;
     *eventHandlingNeeded = false;
     *terminateSimulation = false;
     *earlyReturn = false;
@@ -189,26 +236,21 @@ FMI3_EXPORT fmi3Status fmi3DoStep(fmi3Instance c, fmi3Float64 t, fmi3Float64 H, 
     return (fmi3Status)status;
 }
 
-static fmi3Status unsupported(fmi3Instance c, const char *what)
-{
-    Instance *in = c;
-    log_status(in, fmi3Error, "%s '%s': %s is not supported", MODEL_NAME, in->name, what);
-    return fmi3Error;
-}
-
-/* the other typed accessors: no variable of these types */
+/* the other typed accessors: no variable of these types, so any value reference is wrong */
 #define NO_VARIABLES(T, ctype)                                                                                 \
     FMI3_EXPORT fmi3Status fmi3Get##T(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr, ctype v[],     \
                                       size_t n)                                                                \
     {                                                                                                          \
+        BEGIN(Get)                                                                                 \
         (void)vr, (void)nvr, (void)v, (void)n;                                                                 \
-        return unsupported(c, "fmi3Get" #T " (no " #T " variables)");                                          \
+        return (fmi3Status)unsupported(in, "fmi3Get" #T " (no " #T " variables)");                            \
     }                                                                                                          \
     FMI3_EXPORT fmi3Status fmi3Set##T(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr, const ctype v[], \
                                       size_t n)                                                                \
     {                                                                                                          \
+        BEGIN(Set)                                                                                 \
         (void)vr, (void)nvr, (void)v, (void)n;                                                                 \
-        return unsupported(c, "fmi3Set" #T " (no " #T " variables)");                                          \
+        return (fmi3Status)unsupported(in, "fmi3Set" #T " (no " #T " variables)");                            \
     }
 NO_VARIABLES(Float32, fmi3Float32)
 NO_VARIABLES(Int8, fmi3Int8)
@@ -224,196 +266,234 @@ NO_VARIABLES(String, fmi3String)
 FMI3_EXPORT fmi3Status fmi3GetBinary(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr, size_t sizes[],
                                      fmi3Binary v[], size_t n)
 {
+    BEGIN(Get)
     (void)vr, (void)nvr, (void)sizes, (void)v, (void)n;
-    return unsupported(c, "fmi3GetBinary (no Binary variables)");
+    return (fmi3Status)unsupported(in, "fmi3GetBinary (no Binary variables)");
 }
 FMI3_EXPORT fmi3Status fmi3SetBinary(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
                                      const size_t sizes[], const fmi3Binary v[], size_t n)
 {
+    BEGIN(Set)
     (void)vr, (void)nvr, (void)sizes, (void)v, (void)n;
-    return unsupported(c, "fmi3SetBinary (no Binary variables)");
+    return (fmi3Status)unsupported(in, "fmi3SetBinary (no Binary variables)");
 }
 FMI3_EXPORT fmi3Status fmi3GetClock(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr, fmi3Clock v[])
 {
+    BEGIN(Never)
     (void)vr, (void)nvr, (void)v;
-    return unsupported(c, "fmi3GetClock");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3SetClock(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr, const fmi3Clock v[])
 {
+    BEGIN(Never)
     (void)vr, (void)nvr, (void)v;
-    return unsupported(c, "fmi3SetClock");
+    return (fmi3Status)unsupported(in, __func__);
 }
-FMI3_EXPORT fmi3Status fmi3EnterConfigurationMode(fmi3Instance c) { return unsupported(c, "fmi3EnterConfigurationMode"); }
-FMI3_EXPORT fmi3Status fmi3ExitConfigurationMode(fmi3Instance c) { return unsupported(c, "fmi3ExitConfigurationMode"); }
-FMI3_EXPORT fmi3Status fmi3EnterEventMode(fmi3Instance c) { return unsupported(c, "fmi3EnterEventMode"); }
-FMI3_EXPORT fmi3Status fmi3EnterStepMode(fmi3Instance c) { return unsupported(c, "fmi3EnterStepMode"); }
-FMI3_EXPORT fmi3Status fmi3EnterContinuousTimeMode(fmi3Instance c)
-{
-    return unsupported(c, "fmi3EnterContinuousTimeMode");
-}
-FMI3_EXPORT fmi3Status fmi3EvaluateDiscreteStates(fmi3Instance c) { return unsupported(c, "fmi3EvaluateDiscreteStates"); }
+/* a call of no arguments but the instance, for what this FMU does not have */
+#define UNSUPPORTED_CALL(f, mask)                                                                            \
+    FMI3_EXPORT fmi3Status f(fmi3Instance c)                                                                 \
+    {                                                                                                        \
+        BEGIN(mask)                                                                                          \
+        return (fmi3Status)unsupported(in, __func__);                                                        \
+    }
+UNSUPPORTED_CALL(fmi3EnterConfigurationMode, EnterConfigurationMode)
+UNSUPPORTED_CALL(fmi3ExitConfigurationMode, Never)
+UNSUPPORTED_CALL(fmi3EnterEventMode, EnterEventMode)
+UNSUPPORTED_CALL(fmi3EnterStepMode, Never)
+UNSUPPORTED_CALL(fmi3EnterContinuousTimeMode, Never)
+UNSUPPORTED_CALL(fmi3EvaluateDiscreteStates, Never)
 FMI3_EXPORT fmi3Status fmi3UpdateDiscreteStates(fmi3Instance c, fmi3Boolean *a, fmi3Boolean *b, fmi3Boolean *d,
                                                 fmi3Boolean *e, fmi3Boolean *f, fmi3Float64 *g)
 {
+    BEGIN(Never)
     (void)a, (void)b, (void)d, (void)e, (void)f, (void)g;
-    return unsupported(c, "fmi3UpdateDiscreteStates");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3GetNumberOfVariableDependencies(fmi3Instance c, fmi3ValueReference vr, size_t *n)
 {
+    BEGIN(Dependencies)
     (void)vr, (void)n;
-    return unsupported(c, "fmi3GetNumberOfVariableDependencies");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3GetVariableDependencies(fmi3Instance c, fmi3ValueReference dependent, size_t e[],
                                                    fmi3ValueReference i[], size_t k[], fmi3DependencyKind d[],
                                                    size_t n)
 {
+    BEGIN(Dependencies)
     (void)dependent, (void)e, (void)i, (void)k, (void)d, (void)n;
-    return unsupported(c, "fmi3GetVariableDependencies");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3GetFMUState(fmi3Instance c, fmi3FMUState *s)
 {
+    BEGIN(FMUState)
     (void)s;
-    return unsupported(c, "fmi3GetFMUState");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3SetFMUState(fmi3Instance c, fmi3FMUState s)
 {
+    BEGIN(FMUState)
     (void)s;
-    return unsupported(c, "fmi3SetFMUState");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3FreeFMUState(fmi3Instance c, fmi3FMUState *s)
 {
+    BEGIN(FMUState)
     (void)s;
-    return unsupported(c, "fmi3FreeFMUState");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3SerializedFMUStateSize(fmi3Instance c, fmi3FMUState s, size_t *n)
 {
+    BEGIN(FMUState)
     (void)s, (void)n;
-    return unsupported(c, "fmi3SerializedFMUStateSize");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3SerializeFMUState(fmi3Instance c, fmi3FMUState s, fmi3Byte b[], size_t n)
 {
+    BEGIN(FMUState)
     (void)s, (void)b, (void)n;
-    return unsupported(c, "fmi3SerializeFMUState");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3DeserializeFMUState(fmi3Instance c, const fmi3Byte b[], size_t n, fmi3FMUState *s)
 {
+    BEGIN(FMUState)
     (void)b, (void)n, (void)s;
-    return unsupported(c, "fmi3DeserializeFMUState");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3GetDirectionalDerivative(fmi3Instance c, const fmi3ValueReference u[], size_t nu,
                                                     const fmi3ValueReference k[], size_t nk, const fmi3Float64 s[],
                                                     size_t ns, fmi3Float64 r[], size_t nr)
 {
+    BEGIN(Derivatives)
     (void)u, (void)nu, (void)k, (void)nk, (void)s, (void)ns, (void)r, (void)nr;
-    return unsupported(c, "fmi3GetDirectionalDerivative");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3GetAdjointDerivative(fmi3Instance c, const fmi3ValueReference u[], size_t nu,
                                                 const fmi3ValueReference k[], size_t nk, const fmi3Float64 s[],
                                                 size_t ns, fmi3Float64 r[], size_t nr)
 {
+    BEGIN(Derivatives)
     (void)u, (void)nu, (void)k, (void)nk, (void)s, (void)ns, (void)r, (void)nr;
-    return unsupported(c, "fmi3GetAdjointDerivative");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3GetIntervalDecimal(fmi3Instance c, const fmi3ValueReference vr[], size_t n,
                                               fmi3Float64 v[], fmi3IntervalQualifier q[])
 {
+    BEGIN(IntervalsAndShifts)
     (void)vr, (void)n, (void)v, (void)q;
-    return unsupported(c, "fmi3GetIntervalDecimal");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3GetIntervalFraction(fmi3Instance c, const fmi3ValueReference vr[], size_t n,
                                                fmi3UInt64 a[], fmi3UInt64 b[], fmi3IntervalQualifier q[])
 {
+    BEGIN(IntervalsAndShifts)
     (void)vr, (void)n, (void)a, (void)b, (void)q;
-    return unsupported(c, "fmi3GetIntervalFraction");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3GetShiftDecimal(fmi3Instance c, const fmi3ValueReference vr[], size_t n, fmi3Float64 v[])
 {
+    BEGIN(IntervalsAndShifts)
     (void)vr, (void)n, (void)v;
-    return unsupported(c, "fmi3GetShiftDecimal");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3GetShiftFraction(fmi3Instance c, const fmi3ValueReference vr[], size_t n, fmi3UInt64 a[],
                                             fmi3UInt64 b[])
 {
+    BEGIN(IntervalsAndShifts)
     (void)vr, (void)n, (void)a, (void)b;
-    return unsupported(c, "fmi3GetShiftFraction");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3SetIntervalDecimal(fmi3Instance c, const fmi3ValueReference vr[], size_t n,
                                               const fmi3Float64 v[])
 {
+    BEGIN(IntervalsAndShifts)
     (void)vr, (void)n, (void)v;
-    return unsupported(c, "fmi3SetIntervalDecimal");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3SetIntervalFraction(fmi3Instance c, const fmi3ValueReference vr[], size_t n,
                                                const fmi3UInt64 a[], const fmi3UInt64 b[])
 {
+    BEGIN(IntervalsAndShifts)
     (void)vr, (void)n, (void)a, (void)b;
-    return unsupported(c, "fmi3SetIntervalFraction");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3SetShiftDecimal(fmi3Instance c, const fmi3ValueReference vr[], size_t n,
                                            const fmi3Float64 v[])
 {
+    BEGIN(IntervalsAndShifts)
     (void)vr, (void)n, (void)v;
-    return unsupported(c, "fmi3SetShiftDecimal");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3SetShiftFraction(fmi3Instance c, const fmi3ValueReference vr[], size_t n,
                                             const fmi3UInt64 a[], const fmi3UInt64 b[])
 {
+    BEGIN(IntervalsAndShifts)
     (void)vr, (void)n, (void)a, (void)b;
-    return unsupported(c, "fmi3SetShiftFraction");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3GetOutputDerivatives(fmi3Instance c, const fmi3ValueReference vr[], size_t n,
                                                 const fmi3Int32 order[], fmi3Float64 v[], size_t nv)
 {
+    BEGIN(GetOutputDerivatives)
     (void)vr, (void)n, (void)order, (void)v, (void)nv;
-    return unsupported(c, "fmi3GetOutputDerivatives");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3ActivateModelPartition(fmi3Instance c, fmi3ValueReference clock, fmi3Float64 t)
 {
+    BEGIN(Never)
     (void)clock, (void)t;
-    return unsupported(c, "fmi3ActivateModelPartition");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3CompletedIntegratorStep(fmi3Instance c, fmi3Boolean a, fmi3Boolean *b, fmi3Boolean *d)
 {
+    BEGIN(Never)
     (void)a, (void)b, (void)d;
-    return unsupported(c, "fmi3CompletedIntegratorStep");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3SetTime(fmi3Instance c, fmi3Float64 t)
 {
+    BEGIN(Never)
     (void)t;
-    return unsupported(c, "fmi3SetTime");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3SetContinuousStates(fmi3Instance c, const fmi3Float64 x[], size_t n)
 {
+    BEGIN(Never)
     (void)x, (void)n;
-    return unsupported(c, "fmi3SetContinuousStates");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3GetContinuousStateDerivatives(fmi3Instance c, fmi3Float64 d[], size_t n)
 {
+    BEGIN(Never)
     (void)d, (void)n;
-    return unsupported(c, "fmi3GetContinuousStateDerivatives");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3GetEventIndicators(fmi3Instance c, fmi3Float64 z[], size_t n)
 {
+    BEGIN(Never)
     (void)z, (void)n;
-    return unsupported(c, "fmi3GetEventIndicators");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3GetContinuousStates(fmi3Instance c, fmi3Float64 x[], size_t n)
 {
+    BEGIN(Never)
     (void)x, (void)n;
-    return unsupported(c, "fmi3GetContinuousStates");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3GetNominalsOfContinuousStates(fmi3Instance c, fmi3Float64 x[], size_t n)
 {
+    BEGIN(Never)
     (void)x, (void)n;
-    return unsupported(c, "fmi3GetNominalsOfContinuousStates");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3GetNumberOfEventIndicators(fmi3Instance c, size_t *n)
 {
+    BEGIN(Never)
     (void)n;
-    return unsupported(c, "fmi3GetNumberOfEventIndicators");
+    return (fmi3Status)unsupported(in, __func__);
 }
 FMI3_EXPORT fmi3Status fmi3GetNumberOfContinuousStates(fmi3Instance c, size_t *n)
 {
+    BEGIN(Never)
     (void)n;
-    return unsupported(c, "fmi3GetNumberOfContinuousStates");
+    return (fmi3Status)unsupported(in, __func__);
 }

@@ -1,6 +1,6 @@
 /* vehicle_parameters.py: the vehicle's parameters from the FMI variables of a component
  * that declares them (the plant, the computed-torque controller's nominal model).
- * Included after instance.h. */
+ * Included after model.h. */
 #include <string.h>
 
 static void read_vehicle_parameters(Instance *in, VehicleParameters *p)
