@@ -226,7 +226,6 @@ FMI2_EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real H, fmi2B
 /* what the model description does not declare (canGetAndSetFMUstate, providesDirectionalDerivative,
  * canInterpolateInputs, maxOutputDerivativeOrder, asynchronous steps are all false): after
  * the state check, fmi2Error */
-
 FMI2_EXPORT fmi2Status fmi2CancelStep(fmi2Component c)
 {
     BEGIN(CancelStep)
