@@ -5,7 +5,7 @@
 Runs the paper's lambda = 0.01 s loop (32 s, 3200 macro steps, four FMUs: helix,
 sensors, TDC, vehicle) through the master (FMU loading and initialization included),
 and the same closed loop in-process: the FMUs' maths called directly
-(orchestration/inprocess.py). Prints wall time (best of N), real-time factor and the
+(study/inprocess.py). Prints wall time (best of N), real-time factor and the
 master/in-process ratio, both measured in this run.
 """
 import argparse

@@ -1,6 +1,6 @@
 """Reports over a folder of scenarios: ``orchestrate.py report FOLDER --out DIR``.
 
-The scenarios run in parallel processes (orchestration/campaign.py); the folder's
+The scenarios run on the one run engine (orchestration/campaign: local processes or Dask); the folder's
 ``_report.yaml`` says which report it is and what it measures: ``kind: paper`` (one
 figure per paper figure, a results table and a verdict on each claim of the paper's
 text, study/claims.py), ``kind: robustness`` (controllers x plants x lambda), ``kind:
