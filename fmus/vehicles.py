@@ -9,17 +9,19 @@ starboard, z down) or ROS/Gazebo's (``x-forward-y-left-z-up``), turned here into
 Fossen's. Added mass and damping are the positive numbers of M_A, D_L and D_Q (SNAME's
 derivatives negated); each may be a diagonal (6 numbers) or a full 6 x 6 matrix.
 """
+import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
 
 from orchestration.errors import BadInput
-from orchestration.yamlio import parse_yaml, read_text
+from orchestration.yamlio import load_checked
 
 from .common.kinetics import MRB
 
 ROOT = Path(__file__).resolve().parent.parent
 VEHICLES = ROOT / "vehicles"
+SCHEMA = json.loads(Path(__file__).with_name("vehicle_schema.json").read_text())  # a vehicle file's keys and types
 
 SIZES = {"m": 1, "volume": 1, "I": 3, "I_prod": 3, "r_g": 3, "r_b": 3, "added_mass": 6, "D_lin": 6, "D_quad": 6}
 UNITS = {  # coefficient -> unit (one for all elements) or per element
@@ -78,11 +80,9 @@ def raw(name):
 
 def read(path, where):
     """A vehicle file's data, read by the master's hardened YAML reader (a regular UTF-8
-    file, bounded, a key given twice refused), its errors one line naming ``where``."""
-    try:
-        return parse_yaml(read_text(path, "vehicle file"), where)
-    except BadInput as e:
-        raise VehicleFileError(str(e)) from None
+    file, bounded, a key given twice refused) and checked against vehicle_schema.json, its
+    errors one line naming ``where``, the line and the key."""
+    return load_checked(path, SCHEMA, "vehicle file", VehicleFileError, shown=where)
 
 
 def load(name_or_path):
@@ -90,11 +90,7 @@ def load(name_or_path):
     where = str(path.relative_to(ROOT)) if path.resolve().is_relative_to(ROOT) else str(path)
     data = read(path, where)
     r = _Reader(where, data)
-    frame = r.get("frame", str)
-    if frame not in FRAMES:
-        raise VehicleFileError(f"{where}: frame = {frame!r}: expected one of {sorted(FRAMES)}")
-    flip = FRAMES[frame]
-    r.dict("sources")
+    flip = FRAMES[data["frame"]]
     env = {k: r.coefficient(f"environment.{k}", u, 1)[0] for k, u in ENVIRONMENT.items()}
     c = {k: r.coefficient(f"coefficients.{k}", u, SIZES[k], matrix=SIZES[k] == 6) for k, u in UNITS.items()}
     vec = lambda v: [s * x + 0.0 for s, x in zip(flip, v)]  # + 0.0: no -0.0
@@ -111,23 +107,15 @@ def load(name_or_path):
         params[k] = [M[i][i] for i in range(6)]
         params[{"added_mass": "added_mass_coupling", "D_lin": "D_lin_coupling", "D_quad": "D_quad_coupling"}[k]] = \
             [[0.0 if i == j else M[i][j] for j in range(6)] for i in range(6)]
-    thrusters = None
-    if "thrusters" in data:
-        thrusters = _thrusters(r, vec)
-    r.no_other_keys()
-    return VehicleFile(path.stem, r.get("title", str), path, params, thrusters)
+    thrusters = _thrusters(r, vec) if "thrusters" in data else None
+    return VehicleFile(path.stem, data["title"], path, params, thrusters)
 
 
 def _thrusters(r, vec):
-    units = r.get("thrusters.units", list)
-    if not units:
-        raise VehicleFileError(f"{r.where}: thrusters.units: expected a list of thrusters")
+    units = r.data["thrusters"]["units"]
     pos, dirs = [], []
     for k, u in enumerate(units, 1):
         key = f"thrusters.units[{k}]"
-        if not isinstance(u, dict) or set(u) not in ({"position", "direction"}, {"position", "rpy_deg"}):
-            raise VehicleFileError(f"{r.where}: {key}: expected {{position: [x, y, z], direction: [x, y, z]}} "
-                                   f"or {{position: [x, y, z], rpy_deg: [roll, pitch, yaw]}}")
         p = r.numbers(f"{key}.position", u["position"], 3)
         if "rpy_deg" in u:  # thrust along the x axis of Rz(yaw) Ry(pitch) Rx(roll), URDF's joint origin
             _, pitch, yaw = (math.radians(a) for a in r.numbers(f"{key}.rpy_deg", u["rpy_deg"], 3))
@@ -139,9 +127,6 @@ def _thrusters(r, vec):
             raise VehicleFileError(f"{r.where}: {key}.direction: a zero vector")
         pos.append(vec(p))
         dirs.append(vec([x / norm for x in d]))
-    layout = r.get("thrusters.layout", dict)
-    if not (isinstance(layout.get("source"), str) or isinstance(layout.get("estimated"), str)):
-        raise VehicleFileError(f"{r.where}: thrusters.layout: say where the layout comes from: 'source' or 'estimated'")
     f_max = r.coefficient("thrusters.max_forward", "N", 1)[0]
     f_rev = r.coefficient("thrusters.max_reverse", "N", 1)[0]
     tc = r.coefficient("thrusters.time_constant", "s", 1)[0]
@@ -154,33 +139,17 @@ def _thrusters(r, vec):
 
 
 class _Reader:
-    """Reads a vehicle file's keys, each error naming the file and the key."""
+    """Reads the coefficients of a vehicle file whose structure the schema checked: their
+    sizes, units and finiteness, each error naming the file and the key."""
 
     def __init__(self, where, data):
-        if not isinstance(data, dict):
-            raise VehicleFileError(f"{where}: expected a mapping of keys (name, title, frame, sources, ...)")
-        self.where, self.data, self.seen = where, data, set()
+        self.where, self.data = where, data
 
     def _lookup(self, key):
         node = self.data
         for part in key.split("."):
-            if not isinstance(node, dict) or part not in node:
-                raise VehicleFileError(f"{self.where}: {key}: missing")
             node = node[part]
-        self.seen.add(key.split(".")[0])
         return node
-
-    def get(self, key, kind):
-        v = self._lookup(key)
-        if not isinstance(v, kind):
-            raise VehicleFileError(f"{self.where}: {key}: expected a {kind.__name__}, got {v!r}")
-        return v
-
-    def dict(self, key):
-        v = self.get(key, dict)
-        if not v:
-            raise VehicleFileError(f"{self.where}: {key}: expected the sources the coefficients cite")
-        return v
 
     def numbers(self, key, v, n):
         if not isinstance(v, list) or len(v) != n or not all(isinstance(x, (int, float)) and
@@ -192,14 +161,7 @@ class _Reader:
 
     def coefficient(self, key, unit, n, matrix=False):
         """{value, unit, source or estimated}: the value (a list; 6 x 6 nested when full)."""
-        node = self.get(key, dict)
-        extra = set(node) - {"value", "unit", "source", "estimated", "note"}
-        if extra or "value" not in node or "unit" not in node:
-            raise VehicleFileError(f"{self.where}: {key}: expected {{value, unit, source or estimated}}"
-                                   + (f", not {sorted(extra)}" if extra else ""))
-        if not (isinstance(node.get("source"), str) or isinstance(node.get("estimated"), str)):
-            raise VehicleFileError(f"{self.where}: {key}: say where the value comes from: 'source' "
-                                   f"(paper, table, page) or 'estimated' (how)")
+        node = self._lookup(key)
         v = node["value"]
         if matrix and isinstance(v, list) and v and isinstance(v[0], list):
             if node["unit"] != MATRIX_UNIT:
@@ -217,12 +179,3 @@ class _Reader:
         if matrix:  # a diagonal
             return [[values[i] if i == j else 0.0 for j in range(6)] for i in range(6)]
         return values
-
-    def no_other_keys(self):
-        known = {"name", "title", "frame", "sources", "environment", "coefficients", "thrusters", "notes"}
-        extra = set(self.data) - known
-        if extra:
-            raise VehicleFileError(f"{self.where}: unknown key(s) {sorted(extra)}; expected {sorted(known)}")
-        coeffs = set(self.data.get("coefficients") or {}) - set(UNITS)
-        if coeffs:
-            raise VehicleFileError(f"{self.where}: coefficients: unknown {sorted(coeffs)}; expected {sorted(UNITS)}")

@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any, Iterable
 
 from .errors import ScenarioError
-from .yamlio import close, load_yaml, missing, parse_yaml
+from .yamlio import check, close, load_yaml, missing, parse_yaml
 
 SCHEMA = json.loads((Path(__file__).with_name("scenario_schema.json")).read_text())
 TOP_KEYS = list(SCHEMA["properties"])
@@ -70,26 +70,9 @@ class Source:
 
 
 def check_schema(data: dict, file: Path | str, source: Source) -> None:
-    import jsonschema  # here: its start-up is paid by the commands that load scenarios
-    validator = jsonschema.Draft202012Validator(SCHEMA)
-    errors = sorted(validator.iter_errors(data), key=lambda e: list(e.absolute_path))
-    if not errors:
-        return
-    e = errors[0]
-    path = list(e.absolute_path)
-    key = ".".join(str(p) for p in path) or "(top level)"
-    if e.validator == "additionalProperties":
-        known = list(e.schema.get("properties", {}))
-        extra = [k for k in e.instance if k not in known]
-        key = ".".join(map(str, path + extra[:1]))
-        raise ScenarioError(f"{source.where(path + extra[:1], file)}: unknown key '{key}'"
-                            f"{close(extra[0], known)}; expected one of {known}")
-    if e.validator == "required":
-        raise ScenarioError(f"{source.where(path, file)}: {key}: {e.message}")
-    if e.validator == "oneOf" and path and path[0] == "connections":
-        raise ScenarioError(f"{source.where(path, file)}: {key}: a connection is 'comp.output -> comp.input' "
-                            f"or {{from: comp.output, to: comp.input, factor: .., offset: ..}}, not {e.instance!r}")
-    raise ScenarioError(f"{source.where(path, file)}: {key}: {e.message}")
+    """The merged scenario against ``scenario_schema.json``; a key's line is where the file
+    that gave it (or its ``extends`` parent) has it."""
+    check(data, SCHEMA, lambda path: source.where(path, file))
 
 
 def _load_merged(path: Path, seen: list, cache: dict, swap: Swap) -> tuple[dict, Source]:

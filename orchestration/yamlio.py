@@ -1,23 +1,26 @@
-"""The hardened YAML reader every configuration format of the project shares (scenarios,
-campaigns, reports, vehicle files, validation maps and suites): a small regular UTF-8 file,
-PyYAML's safe loader with YAML 1.2 floats, bounds on aliases, depth and digits, a key given
-twice refused, and every problem a ``ScenarioError`` of one line naming the file and line.
-It imports nothing of the master: ``fmus/`` and ``study/`` read their files with it.
+"""The hardened YAML reader and the one checker every configuration format of the project
+shares (scenarios, campaigns, reports, vehicle files, validation maps and suites): a small
+regular UTF-8 file, PyYAML's safe loader with YAML 1.2 floats, bounds on aliases, depth and
+digits, a key given twice refused; then the format's JSON schema. Every problem is one line
+naming the file, the line and the key. It imports nothing of the master: ``fmus/`` and
+``study/`` read their files with it.
 
-    data = parse_yaml(read_text(path, "map"), path)
     data, lines = load_yaml(path, "campaign")     # and {key path: line number}
+    check(data, SCHEMA, located(path, lines))     # the format's schema, one-line errors
+    data = load_checked(path, SCHEMA, "map")      # both
 """
 from __future__ import annotations
 
 import difflib
+import functools
 import re
 import stat
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any, Callable, Iterable
 
 import yaml
 
-from .errors import ScenarioError
+from .errors import BadInput, ScenarioError
 
 
 def close(word: str, options: Iterable[str], n: int = 1) -> str:
@@ -124,3 +127,79 @@ def _parse(text: str, where: Path | str, text_keys: bool = True) -> tuple[Any, d
 def load_yaml(path: Path | str, what: str = "scenario") -> tuple[Any, dict]:
     """(data, lines): plain Python data and {key path tuple: line number}."""
     return _parse(read_text(path, what), path)
+
+
+# -- the one checker: a JSON schema per format ------------------------------------
+
+def located(file: Path | str, lines: dict) -> Callable[[Iterable], str]:
+    """where(key path) -> 'file:line' of the deepest key of the path that the file has."""
+    def where(path: Iterable) -> str:
+        path = tuple(path)
+        while path and path not in lines:
+            path = path[:-1]
+        return f"{file}:{lines[path]}" if path in lines else str(file)
+    return where
+
+
+def check(data: Any, schema: dict, where: Callable[[Iterable], str], error: type[BadInput] = ScenarioError) -> None:
+    """``data`` against a JSON schema (draft 2020-12), the first problem one line naming the
+    file, line and key: an unknown key (with the closest known one), a missing one, or a
+    value that is not what the schema wants. A subschema says in ``expected`` what its
+    value is in words ("a non-empty list of values"): 'key: expected <that>, not <value>'."""
+    import jsonschema  # here: its start-up is paid by the commands that read configuration files
+    errors = sorted(jsonschema.Draft202012Validator(schema).iter_errors(data), key=lambda e: list(e.absolute_path))
+    if not errors:
+        return
+    e = errors[0]
+    path = list(e.absolute_path)
+    key = ".".join(str(p) for p in path) or "(top level)"
+    if e.validator == "additionalProperties":
+        known = list(e.schema.get("properties", {}))
+        extra = [k for k in e.instance if k not in known]
+        key = ".".join(map(str, path + extra[:1]))
+        raise error(f"{where(path + extra[:1])}: unknown key '{key}'{close(str(extra[0]), known)}; "
+                    f"expected one of {known}")
+    expected = _expected(schema, list(e.schema_path)[:-1])
+    if expected and e.validator != "required":
+        raise error(f"{where(path)}: {key}: expected {expected}, not {e.instance!r}")
+    raise error(f"{where(path)}: {key}: {e.message}")
+
+
+# keywords that lead from a value's schema into the schema of one of its parts (a key that
+# propertyNames refuses is the mapping's fault: its words stay)
+_INTO_PARTS = {"properties", "patternProperties", "additionalProperties", "items", "prefixItems", "contains"}
+
+
+def _expected(schema: dict, schema_path: list) -> str | None:
+    """The ``expected`` words of the innermost schema along ``schema_path`` that is about
+    the failing value itself (not about the mapping or list it is in)."""
+    node: Any = schema
+    found = node.get("expected")
+    for part in schema_path:
+        if part in _INTO_PARTS and isinstance(node, dict):
+            found = None
+        try:
+            node = node[part]
+            if isinstance(node, dict) and isinstance(node.get("$ref"), str):  # "#/$defs/name": what it names
+                node = {**functools.reduce(lambda n, p: n[p], node["$ref"].removeprefix("#/").split("/"), schema),
+                        **node}
+        except (KeyError, IndexError, TypeError):
+            break
+        if isinstance(node, dict) and "expected" in node:
+            found = node["expected"]
+    return found
+
+
+def load_checked(path: Path | str, schema: dict, what: str, error: type[BadInput] = ScenarioError,
+                 text_keys: bool = True, empty: Any = None, shown: str | None = None) -> Any:
+    """A configuration file's data, read by the hardened reader and checked against its
+    format's schema; ``empty``: what a file with no content means (else it is checked as
+    null); ``shown``: the file's name in messages (default: its path)."""
+    shown = shown or str(path)
+    try:
+        data, lines = _parse(read_text(path, what), shown, text_keys)
+    except ScenarioError as e:
+        raise error(str(e)) from None
+    data = empty if data is None and empty is not None else data
+    check(data, schema, located(shown, lines), error)
+    return data

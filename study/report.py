@@ -10,6 +10,7 @@ same bytes (no timings in them).
 """
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Any
 
@@ -20,11 +21,13 @@ from orchestration import plots
 from orchestration.campaign import run_many, scenario_files
 from orchestration.errors import BadInput
 from orchestration.runfolder import DEFAULT_ROOT, RunFolder
-from orchestration.yamlio import parse_yaml, read_text
+from orchestration.yamlio import load_checked
 
 from . import condition26, vehicles
 from .claims import paper_claims
 from .tracking import AXES, summarize, tracking_errors
+
+SCHEMA = json.loads(Path(__file__).with_name("report_schema.json").read_text())  # _report.yaml's keys by kind
 
 
 class Run:
@@ -52,11 +55,7 @@ def read_spec(folder: Path | str) -> dict:
     path = Path(folder) / "_report.yaml"
     if not path.exists():
         return {}
-    spec = parse_yaml(read_text(path, "report"), path, text_keys=False) or {}  # figures are numbered
-    if not isinstance(spec, dict):
-        raise BadInput(f"{path}: a report file is a mapping of keys, not {type(spec).__name__}")
-    if spec.get("kind") not in ("paper", "robustness", "vehicles"):
-        raise BadInput(f"{path}: kind: expected 'paper', 'robustness' or 'vehicles', not {spec.get('kind')!r}")
+    spec = load_checked(path, SCHEMA, "report", BadInput, text_keys=False, empty={})  # figures are numbered
     return vehicles.check(spec, path) if spec["kind"] == "vehicles" else spec
 
 

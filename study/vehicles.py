@@ -27,10 +27,7 @@ from orchestration.errors import BadInput
 from orchestration.scenario import load_data
 
 from . import condition26
-from .validation.suite import mapping, substitute_vehicle
-
-FED_BACK = ("tau_limited", "tau")  # the Thrusters outputs a TDC may be fed in place of its command
-KEYS = {"kind", "description", "base", "set", "controllers", "lambdas", "vehicles", "lambda_ratio", "saturation"}
+from .validation.suite import substitute_vehicle
 
 
 @dataclass(frozen=True)
@@ -50,57 +47,30 @@ class Case:
 
 
 def check(spec: dict, path: Path) -> dict:
-    """The spec's keys and types, with one-line errors naming ``path`` and the key."""
-    unknown = set(spec) - KEYS
-    if unknown:
-        raise BadInput(f"{path}: unknown key {min(unknown)!r}; known: {', '.join(sorted(KEYS))}")
-    for key in ("base", "controllers", "lambdas", "vehicles"):
-        if key not in spec:
-            raise BadInput(f"{path}: {key}: missing")
-    for label, c in mapping(spec["controllers"], f"{path}: controllers").items():
-        c = mapping(c, f"{path}: controllers.{label}")
-        if "extends" not in c:
-            raise BadInput(f"{path}: controllers.{label}.extends: missing (the partial that sets the controller)")
-        if set(c) - {"extends", "inertia_parameter", "model_per_vehicle"}:
-            raise BadInput(f"{path}: controllers.{label}: expected extends, inertia_parameter, model_per_vehicle")
-    for name, v in mapping(spec["vehicles"], f"{path}: vehicles").items():
+    """What a spec that passed study/report_schema.json means: its vehicles exist, the
+    saturation study's are of this file and have thrusters, the studies' controllers are
+    the file's; one-line errors naming ``path`` and the key."""
+    for name in spec["vehicles"]:
         if name not in vehicles.names():
             raise BadInput(f"{path}: vehicles.{name}: no vehicle file vehicles/{name}.yaml; vehicles: {vehicles.names()}")
-        _positive(mapping(v, f"{path}: vehicles.{name}").get("speed_scale"), f"{path}: vehicles.{name}.speed_scale")
-    for lam in _list(spec["lambdas"], f"{path}: lambdas"):
-        _positive(lam, f"{path}: lambdas")
-    sat = mapping(spec.get("saturation"), f"{path}: saturation")
+    numbers = [("lambdas", lam) for lam in spec["lambdas"]] + [
+        (f"vehicles.{n}.speed_scale", v["speed_scale"]) for n, v in spec["vehicles"].items()]
+    sat = spec.get("saturation") or {}
     if sat:
-        if sat.get("controller") not in spec["controllers"]:
-            raise BadInput(f"{path}: saturation.controller = {sat.get('controller')!r}: expected one of the controllers")
-        _positive(sat.get("lambda"), f"{path}: saturation.lambda")
-        for name, ks in mapping(sat.get("speed_scales"), f"{path}: saturation.speed_scales").items():
+        if sat["controller"] not in spec["controllers"]:
+            raise BadInput(f"{path}: saturation.controller = {sat['controller']!r}: expected one of the controllers")
+        for name, ks in sat["speed_scales"].items():
             if name not in spec["vehicles"] or vehicles.load(name).thrusters is None:
                 raise BadInput(f"{path}: saturation.speed_scales.{name}: expected a vehicle of this file with thrusters")
-            for k in _list(ks, f"{path}: saturation.speed_scales.{name}"):
-                _positive(k, f"{path}: saturation.speed_scales.{name}")
-        unknown = set(sat) - {"controller", "lambda", "speed_scales", "feed_back"}
-        if unknown:
-            raise BadInput(f"{path}: saturation.{min(unknown)}: unknown; known: controller, lambda, "
-                           f"speed_scales, feed_back")
-        for f in sat.get("feed_back") or []:
-            if f not in FED_BACK:
-                raise BadInput(f"{path}: saturation.feed_back: {f!r}: expected thrusters outputs, of {', '.join(FED_BACK)}")
-    ratio = mapping(spec.get("lambda_ratio"), f"{path}: lambda_ratio")
-    if ratio and (ratio.get("controller") not in spec["controllers"] or len(spec["lambdas"]) != 2):
+            numbers += [(f"saturation.speed_scales.{name}", k) for k in ks]
+        numbers.append(("saturation.lambda", sat["lambda"]))
+    for key, x in numbers:  # the schema wants them positive; finite, here
+        if not x < math.inf:
+            raise BadInput(f"{path}: {key} = {x!r}: expected a finite positive number")
+    ratio = spec.get("lambda_ratio") or {}
+    if ratio and (ratio["controller"] not in spec["controllers"] or len(spec["lambdas"]) != 2):
         raise BadInput(f"{path}: lambda_ratio: expected a controller of this file and exactly two lambdas")
     return spec
-
-
-def _list(x: Any, where: str) -> list:
-    if not isinstance(x, list) or not x:
-        raise BadInput(f"{where} = {x!r}: expected a non-empty list")
-    return x
-
-
-def _positive(x: Any, where: str) -> None:
-    if isinstance(x, bool) or not isinstance(x, (int, float)) or not 0 < x < math.inf:
-        raise BadInput(f"{where} = {x!r}: expected a positive number")
 
 
 def plan(spec: dict) -> list[Case]:

@@ -316,7 +316,16 @@ def test_a_draw_does_not_depend_on_the_number_of_runs(fmus, tmp_path):
     ("monte_carlo: {samples: 2, draws: {a: {uniform: [2, 1]}}}", "may not be below the first"),
     ("derive: {plant.tau_max: 'b * 2'}", "reads b, which is neither a grid axis nor a draw"),
     ("derive: {plant: '1'}", "derive.plant: expected a scenario key"),
-    ("sed: 1", "sed: not a campaign key (did you mean 'seed'?)"),
+    ("sed: 1", "unknown key 'sed' (did you mean 'seed'?)"),
+    ("seed: -1", "seed: expected an integer >= 0, not -1"),
+    ("seed: true", "seed: expected an integer >= 0, not True"),
+    ("set: plant.m=1", "set: expected a list of KEY=VALUE strings, as --set takes, not 'plant.m=1'"),
+    ("keep_runs: 'yes'", "keep_runs: expected true or false, not 'yes'"),
+    ("timeout: 0", "timeout: expected seconds > 0, not 0"),
+    ("timeout: .inf", "timeout: expected finite seconds > 0, not inf"),
+    ("monte_carlo: {draws: {a: {uniform: [0, 1]}}}", "monte_carlo: 'samples' is a required property"),
+    ("monte_carlo: {samples: 2, draws: {a: {integers: [0, 1.5]}}}", "monte_carlo.draws.a.integers.1: 1.5 is not of type 'integer'"),
+    ("pass: {position_error_max_m: .nan}", "pass.position_error_max_m: expected a finite number, not nan"),
     ("grid: {plant.no_such_parameter: [1.0]}", "run run0"),
 ])
 def test_a_bad_campaign_file_is_one_line_naming_file_line_and_key(fmus, tmp_path, capsys, text, says):

@@ -191,7 +191,7 @@ MAP = {"ports": {"eta": {"variable": "y", "factor": [1000, 1000, 1000, 1, 1, 1]}
                  "eta_ref": {"variable": "r", "factor": [1000, 1000, 1000, 1, 1, 1]}, "eta_ref_dot": "rd",
                  "eta_ref_ddot": "rdd", "tau": {"variable": "F", "factor": 1000}},
        "parameters": {"use_estimate": 1, "dt": 0.01}, "inertia_parameter": "mass"}  # test_validation's vendor map
-SUITE = {"description": "d", "plant_step": 0.01, "defaults": {"timeout_s": 30, "reference_wall_time_s": 1.0},
+SUITE = {"description": "d", "defaults": {"timeout_s": 30, "reference_cpu_time_s": 1.0},
          "cases": {"a": {"scenario": str(ROOT / "scenarios" / "validation" / "helix_nominal.yaml"),
                          "set": ["stop_time=1.0"], "criteria": {"final_position_error_m": 1.0}}}}
 

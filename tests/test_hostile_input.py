@@ -412,3 +412,58 @@ def test_a_nan_in_an_input_file_is_the_files_error_not_the_fmus(fmus, tmp_path, 
     s.write_text(f"extends: {BASE}\nname: n\nstop_time: 1.0\nconnections: []\n"
                  f"components:\n  plant:\n    input_file: in.csv\n")
     assert words in one_line_error(capsys, [str(s)])
+
+
+SCHEMAS = {  # each configuration format's schema, and the shipped files of that format
+    "orchestration/scenario_schema.json": [],  # scenarios are merged over extends first: test_master checks them
+    "orchestration/campaign/campaign_schema.json": ["scenarios/campaigns/*.yaml"],
+    "study/validation/suite_schema.json": ["scenarios/validation/suite.yaml"],
+    "study/validation/map_schema.json": ["docs/validation.md#The map file"],  # no map ships: the doc's
+    "fmus/vehicle_schema.json": ["vehicles/*.yaml"],
+    "study/report_schema.json": ["scenarios/*/_report.yaml"],
+}
+
+
+@pytest.mark.parametrize("schema", SCHEMAS)
+def test_every_format_has_a_valid_schema_that_its_shipped_files_pass(tmp_path, schema):
+    """One reader and one checker for every configuration format (orchestration/yamlio.py):
+    each schema is a valid JSON Schema (draft 2020-12, jsonschema's own meta-schema check),
+    and every shipped file of the format passes it."""
+    import json
+
+    import jsonschema
+
+    from orchestration.yamlio import load_checked
+    s = json.loads((ROOT / schema).read_text())
+    jsonschema.Draft202012Validator.check_schema(s)
+    files = []
+    for pattern in SCHEMAS[schema]:
+        page, _, heading = pattern.partition("#")
+        if heading:  # the first YAML block under a heading of a page
+            text = (ROOT / page).read_text().split(f"## {heading}\n", 1)[1]
+            files.append(tmp_path / "from-the-doc.yaml")
+            files[-1].write_text(text.split("```yaml\n", 1)[1].split("```", 1)[0])
+        else:
+            files += sorted(ROOT.glob(pattern))
+    assert files or not SCHEMAS[schema], f"no shipped files for {schema}"
+    for f in files:
+        load_checked(f, s, "file", text_keys=not f.name == "_report.yaml")
+
+
+@pytest.mark.parametrize("folder, edit, words", [
+    ("paper", lambda s: s["claims"]["noise"].pop("small"), "claims.noise: 'small' is a required property"),
+    ("paper", lambda s: s.update(figurs={}), "unknown key 'figurs' (did you mean 'figures'?)"),
+    ("robustness", lambda s: s["claims"]["spread"].update(within=0), "claims.spread.within: expected a positive number"),
+    ("robustness", lambda s: s.update(plants="x"), "plants: expected a list of {label, short, added_mass_scale}"),
+])
+def test_a_bad_report_file_is_one_line_naming_the_key(tmp_path, folder, edit, words):
+    import yaml
+
+    from orchestration.errors import BadInput
+    from study.report import read_spec
+    spec = yaml.safe_load((ROOT / "scenarios" / folder / "_report.yaml").read_text())
+    edit(spec)
+    (tmp_path / "_report.yaml").write_text(yaml.safe_dump(spec))
+    with pytest.raises(BadInput) as e:
+        read_spec(tmp_path)
+    assert words in str(e.value) and str(tmp_path / "_report.yaml") in str(e.value) and "\n" not in str(e.value)

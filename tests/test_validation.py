@@ -85,7 +85,6 @@ def test_vendor_controller_with_its_own_names_and_units_passes_with_a_map(fmus, 
 
 
 MISBEHAVING_SUITE = """description: two short cases, the first of which makes the controller misbehave
-plant_step: 0.01
 defaults: {timeout_s: 8}
 cases:
   helix_short: {scenario: VALIDATION/helix_nominal.yaml, set: ["stop_time=4.0"]}
@@ -217,7 +216,13 @@ def test_a_controller_input_the_master_cannot_drive_is_refused_as_the_master_wou
 
 @pytest.mark.parametrize("kind, text, words", [
     ("map", "ports:\n  eta: {variable: y, factor: .nan}\n", "ports.eta.factor = nan: expected a finite number"),
-    ("suite", "cases:\n  a: {scenario: VALIDATION/helix_nominal.yaml, timeout_s: -1}\n", "cases.a.timeout_s = -1"),
+    ("suite", "cases:\n  a: {scenario: VALIDATION/helix_nominal.yaml, timeout_s: -1}\n",
+     "suite.yaml:2: cases.a.timeout_s: expected a positive number of seconds, not -1"),
+    ("suite", "description: d\ncasess: {}\n", "suite.yaml:2: unknown key 'casess' (did you mean 'cases'?)"),
+    ("suite", "cases:\n  a: {scenario: VALIDATION/helix_nominal.yaml, critera: {}}\n",
+     "suite.yaml:2: unknown key 'cases.a.critera' (did you mean 'criteria'?)"),
+    ("map", "ports:\n  eta: 3\n", "map.yaml:2: ports.eta: expected the FMU's variable name, a mapping with 'variable'"),
+    ("map", "port: {}\n", "map.yaml:1: unknown key 'port' (did you mean 'ports'?)"),
     ("suite", "cases:\n  a: {scenario: /etc/passwd}\n", "/etc/passwd: a scenario is a YAML mapping"),
 ])
 def test_a_bad_map_or_suite_is_bad_input_not_the_fmus_fault(fmus, third_party, tmp_path, capsys, kind, text, words):

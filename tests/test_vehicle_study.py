@@ -219,12 +219,15 @@ def report_case(tmp, name):
 
 
 @pytest.mark.parametrize("edit, words", [
-    (lambda s: s.update(lambdas=[0.01, -1]), "lambdas = -1: expected a positive number"),
+    (lambda s: s.update(lambdas=[0.01, -1]), "lambdas.1: expected a positive number, not -1"),
     (lambda s: s["vehicles"].update(nautilus={"speed_scale": 1}), "vehicles.nautilus: no vehicle file"),
     (lambda s: s["saturation"]["speed_scales"].update(spheroid=[1.0]), "saturation.speed_scales.spheroid"),
-    (lambda s: s["saturation"].update(feed_back=["u"]), "saturation.feed_back: 'u'"),
+    (lambda s: s["saturation"].update(feed_back=["u"]),
+     "saturation.feed_back.0: expected a Thrusters output: tau_limited or tau, not 'u'"),
     (lambda s: s.update(vehicle={}), "unknown key 'vehicle'"),
-    (lambda s: s["controllers"]["TDC"].pop("extends"), "controllers.TDC.extends: missing"),
+    (lambda s: s["controllers"]["TDC"].pop("extends"), "controllers.TDC: 'extends' is a required property"),
+    (lambda s: s["vehicles"]["rexrov"].update(speed_scale=float("inf")), "vehicles.rexrov.speed_scale = inf"),
+    (lambda s: s.update(kind="vehicle"), "kind: expected 'paper', 'robustness' or 'vehicles', not 'vehicle'"),
 ])
 def test_a_bad_spec_is_one_line_naming_the_key(tmp_path, edit, words):
     spec = yaml.safe_load(SPEC.read_text())
@@ -234,4 +237,4 @@ def test_a_bad_spec_is_one_line_naming_the_key(tmp_path, edit, words):
     with pytest.raises(BadInput) as e:
         report.read_spec(tmp_path / "vehicles")
     assert words in str(e.value) and "_report.yaml" in str(e.value) and "\n" not in str(e.value)
-    assert re.search(r"_report\.yaml: ", str(e.value))
+    assert re.search(r"_report\.yaml(:\d+)?: ", str(e.value))

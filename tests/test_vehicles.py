@@ -200,11 +200,16 @@ def test_rexrov_allocation_matrix_is_the_uuv_simulators():
 
 
 @pytest.mark.parametrize("edit,words", [
-    (lambda d: d["coefficients"]["m"].pop("source"), "coefficients.m: say where the value comes from"),
+    (lambda d: d["coefficients"]["m"].pop("source"),
+     "coefficients.m: expected {value, unit, and source (paper, table, page) or estimated (how)}"),
     (lambda d: d["coefficients"]["I"].__setitem__("unit", "g.cm2"), "coefficients.I.unit: expected 'kg.m2'"),
     (lambda d: d["coefficients"]["D_lin"].__setitem__("value", [1, 2]), "coefficients.D_lin.value: expected 6 numbers"),
-    (lambda d: d.__setitem__("frame", "enu"), "frame = 'enu': expected one of"),
-    (lambda d: d["coefficients"].__setitem__("mass", {}), "coefficients: unknown ['mass']"),
+    (lambda d: d.__setitem__("frame", "enu"), "frame: expected one of ['fossen', 'x-forward-y-left-z-up'], not 'enu'"),
+    (lambda d: d["coefficients"].__setitem__("mass", {}), "unknown key 'coefficients.mass'"),
+    (lambda d: d["coefficients"].pop("D_quad"), "coefficients: 'D_quad' is a required property"),
+    (lambda d: d["thrusters"]["units"][0].__setitem__("rpy_deg", [0, 0, 0]),
+     "thrusters.units.0: expected {position: [x, y, z], direction: [x, y, z]} or"),
+    (lambda d: d["thrusters"]["layout"].clear(), "thrusters.layout: expected where the layout comes from"),
     (lambda d: d["thrusters"]["units"][0].__setitem__("direction", [0, 0, 0]), "thrusters.units[1].direction: a zero vector"),
 ])
 def test_a_bad_vehicle_file_gets_one_line_naming_file_and_key(tmp_path, edit, words):

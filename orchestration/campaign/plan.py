@@ -27,17 +27,10 @@ from .. import analysis
 from ..errors import BadInput, CampaignError
 from ..resolve import INDEXED
 from ..scenario import COMPONENT_KEYS, TOP_KEYS, Scenario, apply_value, check_schema, load, load_mapping
-from ..yamlio import close, missing
+from ..yamlio import check, located, missing
 from . import expressions
 
-KEYS = {"description": "what the campaign shows", "base": "the base scenario file, relative to this file",
-        "set": "KEY=VALUE overrides of the base, in every run", "seed": "the master seed (an integer)",
-        "grid": "KEY: [values], every combination", "monte_carlo": "samples: N and draws: {NAME: distribution}",
-        "derive": "KEY: expression over the grid axes and draws", "pass": "METRIC: the largest value that passes",
-        "timeout": "seconds of wall time a run may take", "keep_runs": "true: write each run's results folder",
-        "rank_by": "the metric by which summary.md ranks the worst runs"}
-DISTRIBUTIONS = {"uniform": "[low, high]", "normal": "[mean, standard deviation]",
-                 "integers": "[low, high] (both included)"}
+SCHEMA = json.loads(Path(__file__).with_name("campaign_schema.json").read_text())  # the file's keys and types
 MAX_RUNS = 1_000_000
 DEFAULT_TIMEOUT = 3600.0
 
@@ -103,58 +96,31 @@ def read(path: Path | str, overrides: Iterable[str] = (), swap: dict | None = No
     path = Path(path).resolve()
     data, lines = load_mapping(path, "campaign")
 
-    def where(*keys: Any) -> str:
-        while keys and keys not in lines:
-            keys = keys[:-1]
-        return f"{path}:{lines[keys]}" if keys in lines else str(path)
+    where = located(path, lines)
 
     def fail(keys: tuple, message: str) -> NoReturn:
-        raise CampaignError(f"{where(*keys)}: {'.'.join(map(str, keys))}: {message}")
+        raise CampaignError(f"{where(keys)}: {'.'.join(map(str, keys))}: {message}")
 
-    for k in data:
-        if k not in KEYS:
-            fail((k,), f"not a campaign key{close(str(k), KEYS)} (the keys: {', '.join(KEYS)})")
-    if not isinstance(data.get("base"), str):
-        fail(("base",), "expected the base scenario's file name")
+    check(data, SCHEMA, where, CampaignError)  # the structure; what it means, below
     base_file = (path.parent / data["base"]).resolve()
     if missing(base_file):
         fail(("base",), f"no file {base_file}")
     sets = data.get("set") or []
-    if not isinstance(sets, list) or not all(isinstance(s, str) for s in sets):
-        fail(("set",), "expected a list of KEY=VALUE strings, as --set takes")
     base = load(base_file, [*sets, *overrides], swap)
     seed = data.get("seed", 0)
-    if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
-        fail(("seed",), f"expected an integer >= 0, not {seed!r}")
-
     grid = data.get("grid") or {}
-    if not isinstance(grid, dict):
-        fail(("grid",), "expected a mapping KEY: [values]")
-    for k, v in grid.items():
-        if not isinstance(v, list) or not v:
-            fail(("grid", k), f"expected a non-empty list of values, not {v!r}")
-
     mc = data.get("monte_carlo") or {}
-    if not isinstance(mc, dict) or set(mc) - {"samples", "draws"}:
-        fail(("monte_carlo",), "expected samples: N and draws: {NAME: {uniform: [low, high]}, ...}")
-    samples = mc.get("samples", 1 if not mc else None)
-    if not isinstance(samples, int) or isinstance(samples, bool) or samples < 1:
-        fail(("monte_carlo", "samples"), f"expected an integer >= 1, not {samples!r}")
+    samples = mc.get("samples", 1)
     draws = {}
     for name, d in (mc.get("draws") or {}).items():
-        if not (isinstance(d, dict) and len(d) == 1 and next(iter(d)) in DISTRIBUTIONS):
-            fail(("monte_carlo", "draws", name), "expected one of " +
-                 ", ".join(f"{{{k}: {v}}}" for k, v in DISTRIBUTIONS.items()))
         (kind, args), = d.items()
-        if isinstance(args, list) and kind != "integers":  # a bound may be an expression: -pi
+        if kind != "integers":  # a bound may be an expression: -pi
             try:
                 args = [expressions.value(a, {}) if isinstance(a, str) else a for a in args]
             except expressions.ExpressionError as err:
                 fail(("monte_carlo", "draws", name, kind), str(err))
-        if not (isinstance(args, list) and len(args) == 2 and all(_is_number(a) for a in args)):
-            fail(("monte_carlo", "draws", name, kind), f"expected {DISTRIBUTIONS[kind]}, not {args!r}")
-        if kind == "integers" and not all(isinstance(a, int) for a in args):
-            fail(("monte_carlo", "draws", name, kind), f"expected integers, not {args!r}")
+        if not all(_is_number(a) for a in args):
+            fail(("monte_carlo", "draws", name, kind), f"expected finite numbers, not {args!r}")
         if (kind == "normal" and args[1] < 0) or (kind != "normal" and args[1] < args[0]):
             fail(("monte_carlo", "draws", name, kind), f"{args!r}: the second number may not be below the "
                  f"{'zero' if kind == 'normal' else 'first'}")
@@ -163,8 +129,6 @@ def read(path: Path | str, overrides: Iterable[str] = (), swap: dict | None = No
         draws[name] = (kind, args)
 
     derive = data.get("derive") or {}
-    if not isinstance(derive, dict):
-        fail(("derive",), "expected a mapping KEY: expression")
     variables = set(grid) | set(draws)
     used = set()
     for key, ex in derive.items():
@@ -173,8 +137,6 @@ def read(path: Path | str, overrides: Iterable[str] = (), swap: dict | None = No
         if key in variables:
             fail(("derive", key), "is a grid axis or a draw too")
         for e in (ex if isinstance(ex, list) else [ex]):
-            if not isinstance(e, (str, int, float)) or isinstance(e, bool):
-                fail(("derive", key), f"expected an expression or a list of them, not {e!r}")
             try:
                 names = expressions.names_in(str(e))
             except expressions.ExpressionError as err:
@@ -190,14 +152,13 @@ def read(path: Path | str, overrides: Iterable[str] = (), swap: dict | None = No
                  "read by any derive expression")
 
     passes = data.get("pass") or {}
-    if not isinstance(passes, dict) or not all(_is_number(v) for v in passes.values()):
-        fail(("pass",), "expected a mapping METRIC: the largest value that passes")
+    for metric, bound in passes.items():
+        if not _is_number(bound):
+            fail(("pass", metric), f"expected a finite number, not {bound!r}")
     timeout = data.get("timeout", DEFAULT_TIMEOUT)
-    if not _is_number(timeout) or timeout <= 0:
-        fail(("timeout",), f"expected seconds > 0, not {timeout!r}")
+    if not _is_number(timeout):
+        fail(("timeout",), f"expected finite seconds > 0, not {timeout!r}")
     keep = data.get("keep_runs", False)
-    if not isinstance(keep, bool):
-        fail(("keep_runs",), f"expected true or false, not {keep!r}")
     rank_by = data.get("rank_by", analysis.default_rank())
 
     n_grid = math.prod(len(v) for v in grid.values())  # Python integers: numpy's product wraps at 2**63

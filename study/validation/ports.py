@@ -3,6 +3,7 @@ units, and the static checks made before anything runs."""
 from __future__ import annotations
 
 import difflib
+import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -13,12 +14,13 @@ from fmpy.validation import validate_fmu
 
 from orchestration.errors import BadInput, ScenarioError
 from orchestration.fmi.types import connectable, typed
-from orchestration.yamlio import missing, parse_yaml, read_text
+from orchestration.yamlio import load_checked, missing
 
 INPUTS = {"eta": ("m", "rad"), "eta_dot": ("m/s", "rad/s"), "eta_ddot": ("m/s2", "rad/s2"),
           "eta_ref": ("m", "rad"), "eta_ref_dot": ("m/s", "rad/s"), "eta_ref_ddot": ("m/s2", "rad/s2")}
 OUTPUTS = {"tau": ("N", "N.m")}
 STANDARD = {**INPUTS, **OUTPUTS}
+MAP_SCHEMA = json.loads(Path(__file__).with_name("map_schema.json").read_text())  # a map file's keys and types
 # spellings of the same unit that tools write
 ALIASES = {"N.m": {"N.m", "N*m", "Nm", "N m"}, "m/s2": {"m/s2", "m/s^2", "m/(s*s)", "m/s**2"},
            "rad/s2": {"rad/s2", "rad/s^2", "rad/s**2"}}
@@ -66,18 +68,8 @@ class ControllerSpec:
 def load_map(path: Path | str) -> tuple[dict, dict, str | None, str | bool | None]:
     """The map file (docs/validation.md) -> (ports {standard: Port}, parameters, inertia_parameter)."""
     path = Path(path)
-    data = parse_yaml(read_text(path, "map"), path) or {}
-    if not isinstance(data, dict):
-        raise BadInput(f"{path}: a map is a YAML mapping with 'ports' and 'parameters'")
-    keys = ["ports", "parameters", "inertia_parameter", "sample_period_parameter", "description"]
-    unknown = set(data) - set(keys)
-    if unknown:
-        k = sorted(unknown)[0]
-        near = difflib.get_close_matches(k, keys, 1)
-        raise BadInput(f"{path}: unknown key '{k}'" + (f" (did you mean '{near[0]}'?)" if near else ""))
+    data = load_checked(path, MAP_SCHEMA, "map", BadInput, empty={})  # the structure; what it means, below
     ports = {}
-    if not isinstance(data.get("ports") or {}, dict):
-        raise BadInput(f"{path}: ports: expected a mapping of standard port names to the FMU's names")
     for key, spec in (data.get("ports") or {}).items():
         key = str(key)
         base = key.split("[")[0]
@@ -91,14 +83,8 @@ def load_map(path: Path | str) -> tuple[dict, dict, str | None, str | bool | Non
             if spec is None:
                 ports[std] = Port(std, None)
                 continue
-            if not isinstance(spec, (str, dict)):
-                raise BadInput(f"{path}: ports.{key} = {spec!r}: expected the FMU's variable name, a mapping with "
-                               "'variable' (and 'factor', 'offset'), or null")
             s = {"variable": spec} if isinstance(spec, str) else dict(spec)
-            var = s.get("variable")
-            if not isinstance(var, str) or not var:
-                raise BadInput(f"{path}: ports.{key}: give 'variable' (the FMU's name), or null for a port the FMU "
-                               f"does not use")
+            var = s["variable"]
             for k in ("factor", "offset"):
                 if isinstance(s.get(k), list) and len(s[k]) != len(targets):
                     raise BadInput(f"{path}: ports.{key}.{k}: {len(s[k])} values; expected {len(targets)} (one per "
@@ -108,13 +94,7 @@ def load_map(path: Path | str) -> tuple[dict, dict, str | None, str | bool | Non
             pick = lambda v: v[n - 1] if isinstance(v, list) else v
             ports[std] = Port(std, var, _number(pick(s.get("factor", 1.0)), f"{path}: ports.{key}.factor"),
                               _number(pick(s.get("offset", 0.0)), f"{path}: ports.{key}.offset"))
-    params = data.get("parameters") or {}
-    if not isinstance(params, dict):
-        raise BadInput(f"{path}: parameters: expected a mapping of the FMU's parameter names to values")
-    period = data.get("sample_period_parameter")
-    if period is not None and not isinstance(period, str) and period is not False:
-        raise BadInput(f"{path}: sample_period_parameter: expected the FMU's parameter name, or false")
-    return ports, params, data.get("inertia_parameter"), period
+    return ports, data.get("parameters") or {}, data.get("inertia_parameter"), data.get("sample_period_parameter")
 
 
 def _number(x: Any, where: str) -> float:

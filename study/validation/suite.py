@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import difflib
+import json
 import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -13,9 +14,11 @@ from fmpy import read_model_description
 from fmus import build, vehicles
 from orchestration.errors import BadInput
 from orchestration.scenario import load
-from orchestration.yamlio import missing, parse_yaml, read_text
+from orchestration.yamlio import load_checked, missing
 
 from .criteria import CRITERIA
+
+SCHEMA = json.loads(Path(__file__).with_name("suite_schema.json").read_text())  # a suite file's keys and types
 
 
 @dataclass
@@ -59,31 +62,24 @@ class Suite:
 
 def load_suite(path: Path | str) -> Suite:
     path = Path(path)
-    data = parse_yaml(read_text(path, "suite"), path)
-    if not isinstance(data, dict) or not isinstance(data.get("cases"), dict) or not data["cases"]:
-        raise BadInput(f"{path}: a suite has 'cases', a mapping of case names to {{scenario, criteria}}")
-    defaults = mapping(data.get("defaults"), f"{path}: defaults")
+    data = load_checked(path, SCHEMA, "suite", BadInput)  # the structure; what it means, below
+    defaults = data.get("defaults") or {}
     cases = []
     for name, c in data["cases"].items():
-        if not isinstance(c, dict) or not isinstance(c.get("scenario"), str):
-            raise BadInput(f"{path}: cases.{name}: give 'scenario', a scenario file relative to the suite")
         sets = c.get("set") or []
-        if not isinstance(sets, list) or not all(isinstance(x, str) for x in sets):
-            raise BadInput(f"{path}: cases.{name}.set: expected a list of KEY=VALUE texts")
-        criteria = {**mapping(defaults.get("criteria"), f"{path}: defaults.criteria"),
-                    **mapping(c.get("criteria"), f"{path}: cases.{name}.criteria")}
+        criteria = {**(defaults.get("criteria") or {}), **(c.get("criteria") or {})}
         _check_criteria(f"{path}: cases.{name}.criteria", criteria)
         scenario = (path.parent / c["scenario"]).resolve()
         if missing(scenario):
             raise BadInput(f"{path}: cases.{name}.scenario: no file {scenario}")
         timeout = c.get("timeout_s", defaults.get("timeout_s", _derived_timeout(defaults, path)))
-        if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not 0 < timeout < math.inf:
-            raise BadInput(f"{path}: cases.{name}.timeout_s = {timeout!r}: expected a positive number of seconds")
+        if not timeout < math.inf:
+            raise BadInput(f"{path}: cases.{name}.timeout_s = {timeout!r}: expected a finite number of seconds")
         cases.append(Case(str(name), scenario, sets, criteria, str(c.get("description", "")),
                           float(timeout), _plant_step(scenario)))
     base = {c.name: c for c in cases}
-    for vehicle, entry in mapping(data.get("vehicles"), f"{path}: vehicles").items():
-        cases += _vehicle_cases(path, str(vehicle), mapping(entry, f"{path}: vehicles.{vehicle}"), base)
+    for vehicle, entry in (data.get("vehicles") or {}).items():
+        cases += _vehicle_cases(path, str(vehicle), entry or {}, base)
     return Suite(path, str(data.get("description", "")), cases)
 
 
@@ -104,13 +100,13 @@ def _vehicle_cases(path: Path, vehicle: str, entry: dict, base: dict) -> list[Ca
     common = entry.get("set") or []
     out = []
     for group, thrusters in (("cases", False), ("thrusters", True)):
-        for name, c in mapping(entry.get(group), f"{where}.{group}").items():
-            c = mapping(c, f"{where}.{group}.{name}")
+        for name, c in (entry.get(group) or {}).items():
+            c = c or {}
             if name not in base:
                 raise BadInput(f"{where}.{group}.{name}: no such case; cases: {', '.join(base)}")
             if thrusters and v.thrusters is None:
                 raise BadInput(f"{where}.thrusters: vehicles/{vehicle}.yaml has no thrusters")
-            criteria = mapping(c.get("criteria"), f"{where}.{group}.{name}.criteria")
+            criteria = c.get("criteria") or {}
             _check_criteria(f"{where}.{group}.{name}.criteria", criteria)
             b = base[name]
             out.append(replace(
@@ -129,17 +125,8 @@ def _check_criteria(where: str, criteria: dict) -> None:
             near = difflib.get_close_matches(k, list(CRITERIA), 1)
             raise BadInput(f"{where}.{k}: unknown criterion"
                            + (f" (did you mean '{near[0]}'?)" if near else f"; known: {', '.join(CRITERIA)}"))
-        if not isinstance(v, (int, float)) or isinstance(v, bool) or math.isnan(v):
+        if math.isnan(v):
             raise BadInput(f"{where}.{k} = {v!r}: expected a number")
-
-
-def mapping(x: Any, where: str) -> dict:
-    """``x`` if a mapping, {} if absent; else a one-line error naming ``where``."""
-    if x is None:
-        return {}
-    if not isinstance(x, dict):
-        raise BadInput(f"{where} = {x!r}: expected a mapping")
-    return x
 
 
 TIMEOUT_MULTIPLE, TIMEOUT_FLOOR = 20, 60.0  # a case's budget: 20 times what the reference needs, 60 s at least
@@ -155,7 +142,7 @@ def _derived_timeout(defaults: dict, path: Path) -> float:
         raise BadInput(f"{path}: defaults.reference_wall_time_s: renamed reference_cpu_time_s (a case's budget is "
                        f"on the controller's CPU time now, which the machine's load does not change)")
     ref = defaults.get("reference_cpu_time_s", 0.0)
-    if isinstance(ref, bool) or not isinstance(ref, (int, float)) or not 0 <= ref < math.inf:
+    if not ref < math.inf:
         raise BadInput(f"{path}: defaults.reference_cpu_time_s = {ref!r}: expected a number of seconds")
     return max(TIMEOUT_FLOOR, TIMEOUT_MULTIPLE * ref)
 
