@@ -58,7 +58,7 @@ def run_local_slaves(resolved: Any, signals: list) -> tuple[np.ndarray | None, n
     ex = CosimExecution.from_step_size(round(resolved.step * 1e9))
     index, refs = {}, {}
     for name, spec in resolved.components.items():
-        index[name] = ex.add_local_slave(CosimLocalSlave(fmu_path=str(spec.fmu), instance_name=name))
+        index[name] = ex.add_local_slave(CosimLocalSlave(fmu_path=str(spec.runnable), instance_name=name))
         refs[name] = {v.name.decode(): v.reference for v in ex.slave_variables(index[name])}
     for name, spec in resolved.components.items():
         types = {v.name: v.type for v in spec.model_description.modelVariables}

@@ -22,7 +22,7 @@ from fmpy import read_model_description
 from . import archive
 from .algorithm import OrderError, derive_order
 from .errors import BadInput, ScenarioError
-from .fmi import arrays
+from .fmi import arrays, binaries
 from .fmi.types import INTERFACES, TEXT, connectable, direct_inputs, interface_element, is_real, typed
 from .structure import ComponentSpec, Connection, SystemStructure
 from .text import printable
@@ -137,6 +137,10 @@ def _component(cname: str, comp: dict, n: int, where: Where) -> ComponentSpec:
     except Exception as e:
         raise ScenarioError(f"{w}: components.{cname}.fmu: {path} is not a readable FMU: {e}")
     interface = _interface(cname, comp, path, md, where)
+    try:  # how it runs here, decided before any run: its binary, compiled from its sources, or not
+        runnable = binaries.runnable(path, md, interface)
+    except BadInput as e:
+        raise ScenarioError(f"{w}: components.{cname}.fmu: {e}")
     try:
         shape_of = arrays.shapes(md, comp.get("parameters") or {})
     except (TypeError, ValueError) as e:
@@ -153,7 +157,8 @@ def _component(cname: str, comp: dict, n: int, where: Where) -> ComponentSpec:
     feedthrough = {e: deps for out, deps in direct_inputs(md).items() for e in names.expand(out) or []}
     return ComponentSpec(cname, path, md, interface, _solver(cname, comp, interface, where), sm,
                          bool(comp.get("sampled", declares_sampled(path))), feedthrough, shape_of,
-                         runs_in=comp.get("runs_in", "master"), names=names)
+                         runs_in=comp.get("runs_in", "master"), names=names,
+                         compiled=runnable if runnable != path else None)
 
 
 SAMPLED_TOOL = "org.tdc-cosim"  # the vendor annotation by which this project's FMUs say they are sampled

@@ -55,7 +55,7 @@ def build_execution(structure: SystemStructure, on_log: Callable | None = None, 
             if c.runs_in not in loaders:
                 hosts = hosts_for(hosts)
                 loaders[c.runs_in] = remote.loader(hosts[c.runs_in])
-            slave = loaders[c.runs_in](c.fmu, c.name, on_log, c.interface, c.solver, c.shapes, c.model_description)
+            slave = loaders[c.runs_in](c.runnable, c.name, on_log, c.interface, c.solver, c.shapes, c.model_description)
             ex.add_component(c.name, slave, c.step_multiple, c.sampled, bool(c.feedthrough), c.values)
     except Exception:
         ex.close()

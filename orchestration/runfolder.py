@@ -217,7 +217,8 @@ def resolved_yaml(resolved: Any, wall_time: float) -> str:
     data["provenance"] = {
         "scenario_file": resolved.file,
         "fmus": {c.name: {"path": str(c.fmu), "sha256": sha256(c.fmu), "guid": c.model_description.guid,
-                          "generation_tool": c.model_description.generationTool}
+                          "generation_tool": c.model_description.generationTool,
+                          **({"compiled_here": str(c.compiled)} if c.compiled else {})}
                  for c in resolved.components.values()},
         "versions": versions,
         "seed": resolved.seed,

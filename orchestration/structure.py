@@ -32,7 +32,8 @@ class ComponentSpec:
     by variable (array elements by element), typed; ``feedthrough``: {output element: [the
     inputs it depends on directly]}; ``shapes``: FMI 3.0 array sizes; ``input_table``: (input
     names, values at every tick) from an input file; ``runs_in``: master, sandbox or process
-    (orchestration/remote); ``names``: the FMU's variables with vector shorthand (resolve.py)."""
+    (orchestration/remote); ``names``: the FMU's variables with vector shorthand (resolve.py);
+    ``compiled``: for a source-code FMU, its copy with a binary compiled here (fmi/binaries.py)."""
     name: str
     fmu: Path
     model_description: Any = field(repr=False)
@@ -46,6 +47,12 @@ class ComponentSpec:
     input_table: tuple | None = None
     runs_in: str = "master"
     names: Any = field(default=None, repr=False)
+    compiled: Path | None = None
+
+    @property
+    def runnable(self) -> Path:
+        """The file its slave loads."""
+        return self.compiled or self.fmu
 
     @property
     def interface_element(self) -> Any:

@@ -13,6 +13,7 @@ from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
 from orchestration.errors import BadInput, ScenarioError
+from orchestration.fmi import binaries
 from orchestration.fmi.types import connectable, typed
 from orchestration.yamlio import load_checked, missing
 
@@ -136,6 +137,15 @@ def static_checks(spec: ControllerSpec, sample_period: float, plant_steps: list[
     if not md.fmiVersion.startswith(("2.", "3.")):
         return out + [Finding("FMI version", False, f"FMI {md.fmiVersion}; 2.0 or 3.0 expected", True)]
     out.append(Finding("FMI version", True, f"FMI {md.fmiVersion} co-simulation"))
+    how = binaries.how_it_runs(spec.fmu, md)
+    try:  # a source-code FMU compiled once here, before its cases (they find it in the cache)
+        if how.way == "sources":
+            binaries.runnable(spec.fmu, md)
+    except BadInput as e:
+        return out + [Finding("runs here", False, str(e), True)]
+    if how.way == "none":
+        return out + [Finding("runs here", False, how.line, True)]
+    out.append(Finding("runs here", True, how.line))
     variables = {v.name: v for v in md.modelVariables}
     for std, port in spec.ports.items():
         causality = "output" if std.startswith("tau") else "input"

@@ -1,6 +1,8 @@
 """Build the test FMUs of this folder: each <Model>.c with its <Model>.xml becomes
 <Model>.fmu (binaries/linux64/<Model>.so, the model description) with the system
-compiler, C99 and warning-free under -Wall -Wextra -Werror."""
+compiler, C99 and warning-free under -Wall -Wextra -Werror. A folder <Model>/ with its
+modelDescription.xml is a source-code FMU: packed with its files (and the shell) under
+sources/, no binary, for the importer to compile (source_fmu)."""
 import subprocess
 import zipfile
 from pathlib import Path
@@ -23,6 +25,21 @@ def build(name, out, extra_flags=()):
     with zipfile.ZipFile(fmu, "w") as z:
         z.write(HERE / f"{name}.xml", "modelDescription.xml")
         z.write(so, f"binaries/{'x86_64-linux' if fmi3 else 'linux64'}/{name}.so")
+    return fmu
+
+
+def source_fmu(name, out, drop=()):
+    """The source-code FMU of folder <name>/: its model description, and every other file of
+    the folder with fmi3_shell.c under sources/, but those in ``drop``."""
+    folder = HERE / name
+    fmu = Path(out) / f"{name}.fmu"
+    with zipfile.ZipFile(fmu, "w") as z:
+        z.write(folder / "modelDescription.xml", "modelDescription.xml")
+        z.write(HERE / "fmi3_shell.c", "sources/fmi3_shell.c")
+        for f in sorted(folder.rglob("*")):
+            rel = f.relative_to(folder).as_posix()
+            if f.is_file() and rel != "modelDescription.xml" and rel not in drop:
+                z.write(f, f"sources/{rel}")
     return fmu
 
 
