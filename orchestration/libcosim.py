@@ -14,6 +14,8 @@ from typing import Any
 
 import numpy as np
 
+from .errors import BadInput
+
 
 def quiet() -> None:
     """libcosim logs every FMU load at debug level; keep its warnings and errors only."""
@@ -58,6 +60,9 @@ def run_local_slaves(resolved: Any, signals: list) -> tuple[np.ndarray | None, n
     ex = CosimExecution.from_step_size(round(resolved.step * 1e9))
     index, refs = {}, {}
     for name, spec in resolved.components.items():
+        if spec.way == "wine":
+            raise BadInput(f"component '{name}': {spec.fmu}: its win64 binary runs here only under wine, in "
+                           f"this project's remote slave; libcosim loads binaries for this platform")
         index[name] = ex.add_local_slave(CosimLocalSlave(fmu_path=str(spec.runnable), instance_name=name))
         refs[name] = {v.name.decode(): v.reference for v in ex.slave_variables(index[name])}
     for name, spec in resolved.components.items():

@@ -24,6 +24,7 @@ from .algorithm import OrderError, derive_order
 from .errors import BadInput, ScenarioError
 from .fmi import arrays, binaries
 from .fmi.types import INTERFACES, TEXT, connectable, direct_inputs, interface_element, is_real, typed
+from .remote import wine
 from .structure import ComponentSpec, Connection, SystemStructure
 from .text import printable
 from .yamlio import close, missing, read_text
@@ -137,8 +138,11 @@ def _component(cname: str, comp: dict, n: int, where: Where) -> ComponentSpec:
     except Exception as e:
         raise ScenarioError(f"{w}: components.{cname}.fmu: {path} is not a readable FMU: {e}")
     interface = _interface(cname, comp, path, md, where)
-    try:  # how it runs here, decided before any run: its binary, compiled from its sources, or not
+    try:  # how it runs here, decided before any run: its binary, compiled from its sources, under wine, or not
         runnable = binaries.runnable(path, md, interface)
+        way = binaries.how_it_runs(path, md, interface).way
+        if way == "wine":
+            wine.prepare()
     except BadInput as e:
         raise ScenarioError(f"{w}: components.{cname}.fmu: {e}")
     try:
@@ -158,7 +162,7 @@ def _component(cname: str, comp: dict, n: int, where: Where) -> ComponentSpec:
     return ComponentSpec(cname, path, md, interface, _solver(cname, comp, interface, where), sm,
                          bool(comp.get("sampled", declares_sampled(path))), feedthrough, shape_of,
                          runs_in=comp.get("runs_in", "master"), names=names,
-                         compiled=runnable if runnable != path else None)
+                         compiled=runnable if runnable != path else None, way=way)
 
 
 SAMPLED_TOOL = "org.tdc-cosim"  # the vendor annotation by which this project's FMUs say they are sampled

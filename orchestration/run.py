@@ -20,6 +20,7 @@ from .analysis import compute
 from .execution import Execution
 from .observer import TimeSeries
 from .plots import Painter
+from .remote import wine
 from .runfolder import RunFolder
 from .structure import SystemStructure
 
@@ -47,15 +48,17 @@ def build_execution(structure: SystemStructure, on_log: Callable | None = None, 
     """``loader``: fmi.load's signature, for the components that run in the master's process
     (fmi.Reuse().load keeps the FMUs loaded between runs); ``hosts``: remote.Host by
     ``runs_in`` for the others (hosts_for)."""
-    loaders = {"master": loader or fmi.load}
+    loaders: dict = {("master", False): loader or fmi.load}
     algorithm = ALGORITHMS[structure.algorithm](structure.order)
     ex = Execution(structure.start_time, structure.step, structure.n_steps, algorithm)
     try:
         for c in structure.components.values():
-            if c.runs_in not in loaders:
+            # a Windows binary cannot load here: its own process, under wine, wherever it was to run
+            key = ("process" if c.runs_in == "master" and c.way == "wine" else c.runs_in, c.way == "wine")
+            if key not in loaders:
                 hosts = hosts_for(hosts)
-                loaders[c.runs_in] = remote.loader(hosts[c.runs_in])
-            slave = loaders[c.runs_in](c.runnable, c.name, on_log, c.interface, c.solver, c.shapes, c.model_description)
+                loaders[key] = (wine.loader if key[1] else remote.loader)(hosts[key[0]])
+            slave = loaders[key](c.runnable, c.name, on_log, c.interface, c.solver, c.shapes, c.model_description)
             ex.add_component(c.name, slave, c.step_multiple, c.sampled, bool(c.feedthrough), c.values)
     except Exception:
         ex.close()

@@ -387,9 +387,10 @@ class Sandbox:
         return env
 
     def start(self, argv: Sequence[str], timeout: float | None = None, cwd: Path | str | None = None,
-              pass_fds: Sequence[int] = ()) -> Running:
+              pass_fds: Sequence[int] = (), stdio: int | None = None) -> Running:
         """Start ``argv`` in the sandbox; its stdout and stderr go to stdout.log and
-        stderr.log in the folder. ``timeout`` sets the CPU limit when Limits.cpu_s is None."""
+        stderr.log in the folder (``stdio``: a descriptor that is its stdin and stdout instead,
+        a server's connection). ``timeout`` sets the CPU limit when Limits.cpu_s is None."""
         self.folder.mkdir(parents=True, exist_ok=True)
         if self.layer == "bwrap":
             tmp = Path("/tmp")  # its private tmpfs
@@ -405,7 +406,8 @@ class Sandbox:
         out = err = -1
         try:
             out, err = create_log(self.folder / "stdout.log"), create_log(self.folder / "stderr.log")
-            proc = subprocess.Popen(prefix + list(argv), stdin=subprocess.DEVNULL, stdout=out, stderr=err,
+            proc = subprocess.Popen(prefix + list(argv), stdin=subprocess.DEVNULL if stdio is None else stdio,
+                                    stdout=out if stdio is None else stdio, stderr=err,
                                     cwd=str(cwd) if self.layer != "bwrap" else "/", env=self.environment(tmp),
                                     start_new_session=True, pass_fds=tuple(pass_fds),
                                     preexec_fn=_limit(self.limits, cpu, cgroup))

@@ -33,7 +33,8 @@ class ComponentSpec:
     inputs it depends on directly]}; ``shapes``: FMI 3.0 array sizes; ``input_table``: (input
     names, values at every tick) from an input file; ``runs_in``: master, sandbox or process
     (orchestration/remote); ``names``: the FMU's variables with vector shorthand (resolve.py);
-    ``compiled``: for a source-code FMU, its copy with a binary compiled here (fmi/binaries.py)."""
+    ``compiled``: for a source-code FMU, its copy with a binary compiled here; ``way``: how it
+    runs here (fmi/binaries.py: binary, sources, or wine: then always in a process of its own)."""
     name: str
     fmu: Path
     model_description: Any = field(repr=False)
@@ -48,6 +49,7 @@ class ComponentSpec:
     runs_in: str = "master"
     names: Any = field(default=None, repr=False)
     compiled: Path | None = None
+    way: str = "binary"
 
     @property
     def runnable(self) -> Path:

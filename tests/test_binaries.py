@@ -161,17 +161,6 @@ def test_without_a_compiler_a_source_fmu_is_refused_saying_so(c_fmu_builder, tmp
                                           f"install gcc to compile it")
 
 
-def test_a_windows_only_fmu_is_refused_before_any_run_naming_its_platforms(fmus, tmp_path):
-    native.build(["TDCController"])
-    win = without(without(native.fmu_path("TDCController"), tmp_path / "a.fmu", "sources/"), tmp_path / "TDCwin64.fmu",
-                  "binaries/linux64/")
-    h = how(win)
-    assert h.way == "none" and h.platforms == ("win64",)
-    code, err = _refusal(tmp_path, win)
-    assert code == 2 and len(err.splitlines()) == 1, err
-    assert "binaries for win64 and no sources: it cannot run on linux64" in err and "Windows" in err
-
-
 def _fmi1(tmp_path, kind):
     """An FMI 1.0 FMU's model description (the standard's 1.0 layout), with a binary."""
     element = '<Implementation><CoSimulation_StandAlone><Capabilities/></CoSimulation_StandAlone></Implementation>' \

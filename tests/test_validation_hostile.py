@@ -273,7 +273,7 @@ def test_one_ctrl_c_ends_the_validation_at_once_with_its_report(c_fmus, tmp_path
     t0 = time.perf_counter()
     child.send_signal(signal.SIGINT)
     out, err = child.communicate(timeout=60)
-    assert child.returncode == 130 and time.perf_counter() - t0 < 10, err
+    assert child.returncode == 130 and time.perf_counter() - t0 < 10, out + err
     report = json.loads((tmp_path / "out" / "report.json").read_text())
     assert report["interrupted"] and report["smoke"]["result"] == "fail"
     assert [c["reason"] for c in report["cases"]] == ["interrupted (Ctrl-C)"] * 2

@@ -1,8 +1,10 @@
 """How an FMU runs on this machine, decided once before any run: from its own binary for
-this platform, from a binary compiled here from its ``sources/``, or not at all (with the
-platforms it has and what would run it, in one line).
+this platform, from a binary compiled here from its ``sources/``, from its win64 binary
+under wine (orchestration/remote/wine.py), or not at all (with the platforms it has and
+what would run it, in one line). In that order: a binary for this platform is the FMU's
+own; one compiled here is native and exact; wine is the last resort.
 
-    how = how_it_runs(path, md, interface)     # how.way: "binary", "sources" or "none"; how.line
+    how = how_it_runs(path, md, interface)     # how.way: "binary", "sources", "wine" or "none"; how.line
     path_to_load = runnable(path, md, interface)   # the FMU itself, or a copy with the compiled binary
 
 A source-code FMU is compiled as the FMI standard asks of an importer: the importer
@@ -62,7 +64,7 @@ class CompileError(BadInput):
 
 @dataclass(frozen=True)
 class HowItRuns:
-    way: str                  # "binary", "sources" or "none"
+    way: str                  # "binary", "sources", "wine" or "none"
     line: str                 # one line saying so (naming the FMU)
     platforms: tuple[str, ...]  # the binaries' platforms the FMU has
 
@@ -206,10 +208,27 @@ def how_it_runs(path: Path | str, md: Any, interface: str = "co-simulation") -> 
                                      f"gcc to compile it", have)
         return HowItRuns("sources", f"{path}: {listed}; compiled here from its sources for {mine}", have)
     windows = [p for p in have if SYSTEMS.get(p, p.split("-")[-1]) == "windows"]
-    hint = ("; a Windows-only FMU needs a Windows machine, or its exporter's source-code FMU (Simulink: "
-            "'source code' FMU; OpenModelica: --fmiSources)") if windows else \
-        f"; ask its exporter for a {mine} binary or a source-code FMU"
+    if "win64" in windows and md.fmiVersion.startswith("2.") and interface == "co-simulation":
+        lacking = wine_missing()
+        if lacking is None:
+            return HowItRuns("wine", f"{path}: {listed}; its win64 binary runs under wine, in a process of its "
+                                     f"own", have)
+        hint = f"; to run its win64 binary under wine, install the Debian packages {lacking}"
+    elif windows:
+        hint = (f"; a Windows binary runs here under wine for FMI 2.0 co-simulation only, not FMI {md.fmiVersion} "
+                f"{interface}; or ask for its exporter's source-code FMU (Simulink: 'source code' FMU; "
+                f"OpenModelica: --fmiSources)")
+    else:
+        hint = f"; ask its exporter for a {mine} binary or a source-code FMU"
     return HowItRuns("none", f"{path}: {listed} and no sources: it cannot run on {mine}{hint}", have)
+
+
+def wine_missing() -> str | None:
+    """The Debian packages this machine lacks to run a win64 FMU under wine (wine, and
+    mingw-w64 to compile the server), or None."""
+    lacking = [pkg for prog, pkg in (("wine", "wine64 wine"), ("x86_64-w64-mingw32-gcc", "gcc-mingw-w64-x86-64"))
+               if shutil.which(prog) is None]
+    return " and ".join(lacking) or None
 
 
 def cache_folder() -> Path:
@@ -232,12 +251,12 @@ def _sha256(path: Path) -> str:
 
 
 def runnable(path: Path | str, md: Any, interface: str = "co-simulation") -> Path:
-    """The FMU file to load: ``path`` when it has a binary for this platform; for a
-    source-code FMU, a copy with the binary compiled here (cached); else CompileError with
-    the one line of how_it_runs."""
+    """The FMU file to load: ``path`` when it has a binary for this platform or runs under
+    wine; for a source-code FMU, a copy with the binary compiled here (cached); else
+    CompileError with the one line of how_it_runs."""
     path = Path(path)
     how = how_it_runs(path, md, interface)
-    if how.way == "binary":
+    if how.way in ("binary", "wine"):
         return path
     if how.way == "none":
         raise CompileError(how.line)

@@ -50,7 +50,8 @@ class Host:
     temporary one each, removed when the slave closes). ``stats`` collects what each
     remote slave measured, by component name, when it closes; ``server``: the command that
     serves one FMU on the socket whose descriptor it is given last (wire.py), and ``readable``
-    more files it needs to read there (the FMU file always is)."""
+    more files it needs to read there (the FMU file always is), ``env`` more variables it
+    gets, and ``stdio``: it speaks on its standard input and output instead (fmi2server.c)."""
     namespaces: str = "bwrap"
     limits: Limits = field(default_factory=Limits)
     budget: Budget = field(default_factory=Budget)
@@ -58,6 +59,8 @@ class Host:
     stats: dict = field(default_factory=dict)
     server: list = field(default_factory=lambda: [sys.executable, "-m", "orchestration.remote.server"])
     readable: list = field(default_factory=list)
+    env: dict = field(default_factory=dict)
+    stdio: bool = False
 
 
 class RemoteFailure(fmi.FMIError):
@@ -199,11 +202,14 @@ class RemoteSlave(fmi.Slave):
     def _start(self) -> None:
         h = self.host
         limits = Limits(**{**h.limits.__dict__, "cpu_s": h.budget.cpu_s if h.budget.cpu_s else h.limits.cpu_s})
-        box = Sandbox(self.folder, limits, h.namespaces, readable=[self.path.resolve(), *h.readable])
+        box = Sandbox(self.folder, limits, h.namespaces, readable=[self.path.resolve(), *h.readable], env=h.env)
         self.layer, self.clamped = box.layer, box.clamped
         mine, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
         try:
-            self.running = box.start([*h.server, str(theirs.fileno())], pass_fds=[theirs.fileno()])
+            if h.stdio:
+                self.running = box.start(h.server, stdio=theirs.fileno())
+            else:
+                self.running = box.start([*h.server, str(theirs.fileno())], pass_fds=[theirs.fileno()])
         finally:
             theirs.close()
         self.channel = wire.Channel(mine, slice_s=0.5)

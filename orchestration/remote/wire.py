@@ -26,6 +26,7 @@ import struct
 from typing import Any, Callable
 
 CALL, DEFINE, STEP, SET_GET, BYE = 1, 2, 3, 4, 5
+NCALL, NDEFINE = 6, 7     # the C server's CALL and DEFINE, with value references (fmi2server.c, wine.py)
 DONE, LOG, STEPPED, FAILED, READY = 10, 11, 12, 13, 14
 MAX_FRAME = 64 << 20      # bytes: far more than any port set, far less than the master's memory
 MAX_TEXT = 1 << 20        # bytes of one string value

@@ -15,6 +15,7 @@ from fmpy.validation import validate_fmu
 from orchestration.errors import BadInput, ScenarioError
 from orchestration.fmi import binaries
 from orchestration.fmi.types import connectable, typed
+from orchestration.remote import wine
 from orchestration.yamlio import load_checked, missing
 
 INPUTS = {"eta": ("m", "rad"), "eta_dot": ("m/s", "rad/s"), "eta_ddot": ("m/s2", "rad/s2"),
@@ -138,9 +139,11 @@ def static_checks(spec: ControllerSpec, sample_period: float, plant_steps: list[
         return out + [Finding("FMI version", False, f"FMI {md.fmiVersion}; 2.0 or 3.0 expected", True)]
     out.append(Finding("FMI version", True, f"FMI {md.fmiVersion} co-simulation"))
     how = binaries.how_it_runs(spec.fmu, md)
-    try:  # a source-code FMU compiled once here, before its cases (they find it in the cache)
+    try:  # a source-code FMU compiled, wine's server and prefix made, once here, before the cases
         if how.way == "sources":
             binaries.runnable(spec.fmu, md)
+        elif how.way == "wine":
+            wine.prepare()
     except BadInput as e:
         return out + [Finding("runs here", False, str(e), True)]
     if how.way == "none":

@@ -8,23 +8,31 @@ import zipfile
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-CFLAGS = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-O1", "-fPIC", "-shared", "-fvisibility=hidden"]
+CFLAGS = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-O1", "-shared"]
 
 
 def models():
     return sorted(p.stem for p in HERE.glob("*.xml"))
 
 
-def build(name, out, extra_flags=()):
+# the compiler, the binary's extension, the binaries folders (FMI 2.0, 3.0) of each platform
+PLATFORMS = {"linux64": (["gcc", "-fPIC", "-fvisibility=hidden"], ".so", "linux64", "x86_64-linux"),
+             "win64": (["x86_64-w64-mingw32-gcc"], ".dll", "win64", "x86_64-windows")}
+
+
+def build(name, out, extra_flags=(), platform="linux64"):
+    """<name>.fmu in ``out`` with the binary of ``platform`` only (win64: a Windows-only FMU,
+    as Simulink Coder on Windows exports them)."""
     out = Path(out)
-    so = out / f"{name}.so"
-    subprocess.run(["gcc", *CFLAGS, *extra_flags, f"-I{HERE}", "-o", str(so), str(HERE / f"{name}.c"), "-lm"],
+    cc, ext, folder2, folder3 = PLATFORMS[platform]
+    lib = out / f"{name}{ext}"
+    subprocess.run([*cc, *CFLAGS, *extra_flags, f"-I{HERE}", "-o", str(lib), str(HERE / f"{name}.c"), "-lm"],
                    check=True, capture_output=True, text=True)
     fmu = out / f"{name}.fmu"
     fmi3 = 'fmiVersion="3.0"' in (HERE / f"{name}.xml").read_text()
     with zipfile.ZipFile(fmu, "w") as z:
         z.write(HERE / f"{name}.xml", "modelDescription.xml")
-        z.write(so, f"binaries/{'x86_64-linux' if fmi3 else 'linux64'}/{name}.so")
+        z.write(lib, f"binaries/{folder3 if fmi3 else folder2}/{name}{ext}")
     return fmu
 
 
