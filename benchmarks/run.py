@@ -26,6 +26,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import zipfile
 from importlib import metadata
 from pathlib import Path
 
@@ -38,6 +39,7 @@ sys.path.insert(0, str(ROOT))
 from fmus import build  # noqa: E402
 from fmus.native import build as native  # noqa: E402
 from orchestration import fmi, libcosim, ssp  # noqa: E402
+from orchestration.fmi import binaries  # noqa: E402
 from orchestration.analysis import compute  # noqa: E402
 from orchestration.observer import TimeSeries  # noqa: E402
 from orchestration.resolve import resolve  # noqa: E402
@@ -84,6 +86,17 @@ def master(sets, native_fmus=False, remote=()):
         return t2 - t0, r.n_steps, compute(series, r.metrics, 1.0, 1.0)["tracking"]["position_error_max_m"]
     once.stepping = []
     return once
+
+
+def windows_only(fmu, folder):
+    """A copy of the native ``fmu`` with its win64 DLL alone, as Simulink Coder on Windows exports."""
+    out = Path(folder) / "win64" / Path(fmu).name
+    out.parent.mkdir()
+    with zipfile.ZipFile(fmu) as src, zipfile.ZipFile(out, "w") as dst:
+        for info in src.infolist():
+            if not info.filename.startswith(("binaries/linux64/", "sources/")):
+                dst.writestr(info, src.read(info))
+    return out
 
 
 SWAP = {}  # our FMUs' native twins (main() fills it): the master's FMU-swap map
@@ -293,6 +306,7 @@ def main():
         tmp = Path(tmp)
         cbin = build_c_loop(tmp)
         params = c_parameters()
+        win = windows_only(twins["TDCController"], tmp) if binaries.wine_missing() is None else None
         cases = []
         for lam in (0.01, 0.1):
             s = sets + [f"step={lam}"]
@@ -306,6 +320,9 @@ def main():
                            f"lambda = {lam}", master(s, False, ["controller"]), f"loop{lam}"),
                       Case(f"our master, Gauss-Seidel, native FMUs, the controller a remote slave (bwrap), "
                            f"lambda = {lam}", master(s, True, ["controller"]), f"loop{lam}"),
+                      *([Case(f"our master, Gauss-Seidel, native FMUs, the controller its win64 DLL under wine "
+                              f"(bwrap), lambda = {lam}", master(s + [f"components.controller.fmu={win}"], True,
+                                                                 ["controller"]), f"loop{lam}")] if win else []),
                       Case(f"in-process (no FMI), lambda = {lam}", in_process(lam, stop), f"loop{lam}"),
                       Case(f"plain C program, lambda = {lam}", c_loop(cbin, lam, stop, params), f"loop{lam}")]
         for native_fmus in (False, True):

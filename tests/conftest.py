@@ -58,6 +58,8 @@ SLOW = (
     "test_reference_loop.py::test_the_robustness_runs_agree_with_the_independent_loop[tdc_hydro1.5_lambda0.01]",
     "test_reference_loop.py::test_with_table_1_noise_the_error_statistics_agree_with_the_independent_loop",
     "test_remote.py::test_a_server_that_breaks_the_protocol_ends_its_run_in_one_line[a ",
+    "test_wine.py::test_validate_runs_a_windows_only_controller_under_wine_in_its_sandbox",
+    "test_wine.py::test_a_campaign_runs_a_windows_only_controller_locally_and_on_dask",
     "test_remote.py::test_a_server_that_breaks_the_protocol_ends_its_run_in_one_line[values",
     "test_remote.py::test_remote_slaves_give_the_in_process_run_bit_for_bit[model",
     "test_sandbox.py::test_an_isolated_run_writes_only_its_run_folder",

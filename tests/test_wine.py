@@ -5,6 +5,7 @@ strings along connections, feedthrough, a stop request, a failure in initializat
 its log), the native TDC in the paper loop and in a validation; the same server compiled
 for linux64 gives the in-process run bit for bit, also under ASan and UBSan; and what
 cannot run says so in one line before any run."""
+import io
 import json
 import os
 import resource
@@ -159,3 +160,28 @@ def test_validate_runs_a_windows_only_controller_under_wine_in_its_sandbox(tdc_w
     assert code == 0, err + report
     assert "PASS: 12 of 12 cases passed" in err or "12 of 12" in report
     assert "its win64 binary runs under wine" in report
+
+
+def test_a_campaign_runs_a_windows_only_controller_locally_and_on_dask(fmus, tdc_win64, tmp_path):
+    """Each run's worker process routes the win64 controller through wine as a plain run does:
+    two local workers, and a Dask cluster's two (started here on 127.0.0.1), give the same
+    bytes; both are the linux64 TDC's campaign within 1e-12."""
+    from dask_cluster import LocalCluster
+    cases = [str(HELIX), str(HELIX.with_name("helix_lambda0.1.yaml"))]
+    common = ["--set", "stop_time=2.0", "--quiet"]
+
+    def campaign(out, fmu, *where):
+        code = cli.main(["campaign", *cases, "--out", str(out), "--set", f"components.controller.fmu={fmu}",
+                         *common, *where])
+        assert code == 0
+        return {Path(c).stem: (out / Path(c).stem / "results.csv").read_bytes() for c in cases}
+    native.build(["TDCController"])
+    linux = campaign(tmp_path / "linux", native.fmu_path("TDCController"), "--jobs", "2")
+    local = campaign(tmp_path / "local", tdc_win64, "--jobs", "2")
+    (tmp_path / "dask").mkdir()
+    with LocalCluster(tmp_path / "dask", cwd=ROOT) as cluster:
+        on_dask = campaign(tmp_path / "dask_out", tdc_win64, "--scheduler", cluster.address)
+    assert on_dask == local
+    for name in linux:
+        a, b = (np.loadtxt(io.BytesIO(x[name]), delimiter=",", skiprows=1) for x in (linux, local))
+        assert a.shape == b.shape and np.abs(a - b).max() <= 1e-12, name
