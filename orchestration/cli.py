@@ -29,6 +29,7 @@ USAGE = """orchestrate.py SCENARIO.yaml [--set KEY=VALUE ...] [--out DIR] [--mat
        orchestrate.py campaign CAMPAIGN.yaml --out DIR [--workers N | --scheduler tcp://HOST:PORT]
                               [--resume | --overwrite]
        orchestrate.py export-ssp SCENARIO.yaml -o SYSTEM.ssp
+       orchestrate.py export-fmu SCENARIO.yaml -o LOOP.fmu
        (any command) --fmu-map MAP.yaml: the FMUs a scenario names as its keys run as its values
 {extra_usage}
 Co-simulate FMI co-simulation FMUs as a scenario describes (docs/scenarios.md).
@@ -43,6 +44,8 @@ commands:
                   Dask cluster; runs.csv and summary.md (or campaign.csv) in --out
   export-ssp      write a scenario as an SSP 1.0 archive (SystemStructure.ssd and the FMUs),
                   which libcosim and other SSP tools run (docs/interop.md)
+  export-fmu      write a scenario as one co-simulation FMU (fmpy's container FMU), for a tool
+                  that wants the loop as one block: a Simulink FMU Import block (docs/interop.md)
 {extra_help}"""
 
 
@@ -71,7 +74,8 @@ class Cli:
         self.prepare = prepare or (lambda scenario: None)
         self.swap: dict[str, str] = {}  # FMU files swapped for others wherever a scenario names them (--fmu-map)
         self.commands = {"run": cmd_run, "describe": cmd_describe, "campaign": cmd_campaign,
-                         "export-ssp": cmd_export_ssp, **{k: v[0] for k, v in self.extra.items()}}
+                         "export-ssp": cmd_export_ssp, "export-fmu": cmd_export_fmu,
+                         **{k: v[0] for k, v in self.extra.items()}}
 
     def usage(self) -> str:
         return USAGE.format(extra_usage="".join(f"       {u}\n" for _, u, _ in self.extra.values()),
@@ -303,31 +307,56 @@ def campaign_file(cli: Cli, args: argparse.Namespace, argv: list[str]) -> int:
     return 0  # every run recorded: one that failed is a result of the campaign (runs.csv says why)
 
 
-def cmd_export_ssp(cli: Cli, argv: list[str]) -> int:
-    p = argparse.ArgumentParser(prog="orchestrate.py export-ssp", description="Export a scenario as SSP 1.0.")
+def _export_parser(command: str, what: str, output: str, master: str) -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog=f"orchestrate.py {command}", description=what)
     p.add_argument("scenario")
-    p.add_argument("-o", "--output", required=True, help="the .ssp archive to write")
+    p.add_argument("-o", "--output", required=True, help=output)
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     p.add_argument("--for", dest="master", choices=("jacobi", "as-is"), default="jacobi",
-                   help="jacobi (default): for an SSP master that steps Jacobi-like, as libcosim does, with the "
-                        "scenario's for_jacobi overrides; as-is: the scenario as it runs here")
+                   help=f"jacobi (default): for {master}, with the scenario's for_jacobi overrides; as-is: the "
+                        f"scenario as it runs here")
     p.add_argument("--debug", action="store_true")
-    args = p.parse_args(argv)
-    from . import ssp  # here: start-up time (as above)
+    return p
+
+
+def _for_jacobi(cli: Cli, args: argparse.Namespace, master: str) -> tuple[Any, Any, str | None]:
+    """(scenario, resolved, note): with --for jacobi, the scenario with its for_jacobi
+    overrides, for a master that steps Jacobi-like; the note says what was done."""
     scenario, resolved = cli.load(args.scenario, args.set)
-    note = None
-    if args.master == "jacobi" and resolved.algorithm != "jacobi":
-        extra = list(resolved.data.get("for_jacobi") or [])
-        if extra:
-            scenario.close()
-            scenario, resolved = cli.load(args.scenario, [*args.set, *extra])
-            note = (f"exported for a Jacobi master (SSP masters such as libcosim step that way) with the scenario's "
-                    f"for_jacobi: {', '.join(extra)}; --for as-is exports it as it runs here")
-        else:
-            note = (f"this scenario runs {resolved.algorithm} here, and an SSP master such as libcosim steps it "
-                    "Jacobi-like, with the delays that adds; give the scenario for_jacobi overrides if it needs any")
+    if args.master != "jacobi" or resolved.algorithm == "jacobi":
+        return scenario, resolved, None
+    extra = list(resolved.data.get("for_jacobi") or [])
+    if not extra:
+        return scenario, resolved, (f"this scenario runs {resolved.algorithm} here, and {master} steps it "
+                                    "Jacobi-like, with the delays that adds; give the scenario for_jacobi "
+                                    "overrides if it needs any")
+    scenario.close()
+    scenario, resolved = cli.load(args.scenario, [*args.set, *extra])
+    return scenario, resolved, (f"exported for a Jacobi master ({master} steps that way) with the scenario's "
+                                f"for_jacobi: {', '.join(extra)}; --for as-is exports it as it runs here")
+
+
+def cmd_export_ssp(cli: Cli, argv: list[str]) -> int:
+    args = _export_parser("export-ssp", "Export a scenario as SSP 1.0.", "the .ssp archive to write",
+                          "an SSP master that steps Jacobi-like, as libcosim does").parse_args(argv)
+    from . import ssp  # here: start-up time (as above)
+    scenario, resolved, note = _for_jacobi(cli, args, "an SSP master such as libcosim")
     with scenario:
         print(f"wrote {ssp.export(resolved, args.output)}")
+    if note:
+        print(f"note: {note}", file=sys.stderr)
+    return 0
+
+
+def cmd_export_fmu(cli: Cli, argv: list[str]) -> int:
+    args = _export_parser("export-fmu", "Export a scenario as one co-simulation FMU (fmpy's container FMU).",
+                          "the .fmu to write", "fmpy's container, which steps Jacobi-like").parse_args(argv)
+    from . import container  # here: start-up time (as above)
+    scenario, resolved, note = _for_jacobi(cli, args, "fmpy's container FMU")
+    with scenario:
+        path = container.export(resolved, args.output)
+    print(f"wrote {path} (FMI 2.0 co-simulation; runs where its components have binaries: "
+          f"{', '.join(container.platforms(resolved)) or 'nowhere'})")
     if note:
         print(f"note: {note}", file=sys.stderr)
     return 0
