@@ -39,8 +39,8 @@ sys.path.insert(0, str(ROOT))
 from fmus import build  # noqa: E402
 from fmus.native import build as native  # noqa: E402
 from orchestration import fmi, libcosim, ssp  # noqa: E402
-from orchestration.fmi import binaries  # noqa: E402
 from orchestration.analysis import compute  # noqa: E402
+from orchestration.fmi import binaries  # noqa: E402
 from orchestration.observer import TimeSeries  # noqa: E402
 from orchestration.resolve import resolve  # noqa: E402
 from orchestration.run import build_execution  # noqa: E402

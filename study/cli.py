@@ -98,6 +98,26 @@ def cmd_validate(cli: Cli, argv: list[str]) -> int:
     return code
 
 
+def cmd_cross_check(cli: Cli, argv: list[str]) -> int:
+    p = argparse.ArgumentParser(prog="orchestrate.py cross-check",
+                                description="The FMI cross-check: export our native FMUs with their references "
+                                            "and import every other tool's FMU of the repository "
+                                            "(docs/interop.md).")
+    p.add_argument("--out", required=True, help="the cross-check repository (its fmus/ and results/)")
+    p.add_argument("--debug", action="store_true")
+    args = p.parse_args(argv)
+    from . import crosscheck  # here: start-up time (as above)
+    exported, imported = crosscheck.cross_check(Path(args.out), native_swap())
+    for f in exported:
+        print(f"exported {f}")
+    for r in imported:
+        print(f"{r.verdict:<9} {r.kind} {r.tool} {r.tool_version} {r.model}" + (f": {r.why}" if r.why else ""))
+    counts = {v: sum(r.verdict == v for r in imported) for v in ("passed", "failed", "rejected")}
+    print(f"{len(exported)} FMUs exported; imported {len(imported)}: " + ", ".join(f"{n} {v}" for v, n in
+                                                                                  counts.items()))
+    return 0
+
+
 COMMANDS = {
     "build": (cmd_build, "orchestrate.py build [--native] [--force] [NAME ...]",
               "build this project's FMUs that are missing or stale into build/fmus/ (python -m fmus.build);\n"
@@ -106,6 +126,9 @@ COMMANDS = {
     "report": (cmd_report, "orchestrate.py report FOLDER --out DIR [--jobs N | --scheduler tcp://HOST:PORT]",
                "run every scenario of a folder in parallel processes and write its report\n"
                "                  (the folder's _report.yaml: the paper's figures and claims, robustness)"),
+    "cross-check": (cmd_cross_check, "orchestrate.py cross-check --out REPO",
+                    "the FMI cross-check: our native FMUs with references into REPO/fmus/, our master's\n"
+                    "                  results over every other tool's FMU of REPO into REPO/results/"),
     "validate": (cmd_validate,
                  "orchestrate.py validate CONTROLLER.fmu [--map MAP.yaml] [--suite SUITE.yaml] [--out DIR]",
                  "check a controller FMU and run it against the reference plants\n"
