@@ -168,8 +168,9 @@ class WineSlave(RemoteSlave):
             command.insert(0, "wine")
             # bwrap: the prefix itself, read-only, and wine's server in the sandbox's private
             # /tmp; elsewhere a prefix of this slave's own (its wine server is its own)
-            own = layer(h.namespaces) == "bwrap"
-            env.update(WINE_ENV, WINEPREFIX=str(prefix() if own else own_prefix(self.folder / f"wine_{self.name}")))
+            in_bwrap = layer(h.namespaces) == "bwrap"
+            wine_prefix = prefix() if in_bwrap else own_prefix(self.folder / f"wine_{self.name}")
+            env.update(WINE_ENV, WINEPREFIX=str(wine_prefix))
             readable.append(prefix())
         self.host = dataclasses.replace(h, server=command, stdio=True, env=env, readable=readable)
         super()._start()
