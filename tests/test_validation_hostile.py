@@ -6,6 +6,7 @@ import errno
 import json
 import os
 import resource
+import signal
 import socket
 import subprocess
 import sys
@@ -262,13 +263,16 @@ def test_one_ctrl_c_ends_the_validation_at_once_with_its_report(c_fmus, tmp_path
     """6.10: one Ctrl-C waited silently for the running cases' timeouts. Now the running
     cases are killed at once, the report is written with the rest not run, exit 130. (The
     signal goes to the validate process alone, this test's own child.)"""
-    import signal
     (tmp_path / "suite.yaml").write_text(SUITE)
     (tmp_path / "map.yaml").write_text("parameters: {mode: 5}\n")
     child = subprocess.Popen([sys.executable, str(ROOT / "orchestrate.py"), "validate", str(c_fmus["Hostile"]),
                               "--map", str(tmp_path / "map.yaml"), "--suite", str(tmp_path / "suite.yaml"),
                               "--out", str(tmp_path / "out"), "--keep-going"],
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                             # SIGINT as a terminal leaves it: a suite started in the background by a
+                             # shell without job control inherits SIGINT ignored, and Python then
+                             # installs no KeyboardInterrupt handler (CI saw exit 1 after the timeouts)
+                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     time.sleep(12)  # the smoke case has timed out (8 s); the cases hang
     t0 = time.perf_counter()
     child.send_signal(signal.SIGINT)
