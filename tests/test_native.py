@@ -285,7 +285,10 @@ def test_the_sources_alone_compile_into_the_same_fmu(twins, tmp_path, sanitize):
     folders = {}
     for name in LOOP:
         folder = folders[name] = _unzip(twins[name][1], tmp_path / name)
-        units = [f.get("name") for f in ET.parse(folder / "modelDescription.xml").getroot().iter("File")]
+        root = ET.parse(folder / "modelDescription.xml").getroot()
+        units = [f.get("name") for f in root.find("CoSimulation").iter("File")]
+        me = root.find("ModelExchange")  # the plant's: the same binary, so the same units
+        assert me is None or [f.get("name") for f in me.iter("File")] == units
         assert units == [f"{name}.c", *MATHS, "shell_common.c", "fmi2_shell.c"]
         so = folder / "binaries" / "linux64" / f"{name}.so"
         so.unlink()

@@ -61,4 +61,34 @@ int model_step(Instance *in, double t, double H)
 
 void model_release(Instance *in) { (void)in; }
 
-MODEL(State);
+/* model exchange: the state x = (eta, nu) of eqs. (5) and (35), its derivative the outputs
+ * eta_dot and nu_dot; the importer's integrator takes the place of RK4 (and of h) */
+static void get_states(Instance *in, double *x) { copy(x, STATE(in)->sim.x, 12); }
+
+static int set_states(Instance *in, const double *x)
+{
+    if (simulation_set_state(&STATE(in)->sim, x, in->msg, sizeof in->msg))
+        return -1;
+    publish(in);
+    return 0;
+}
+
+static int inputs_set(Instance *in)
+{
+    VehicleSimulation *s = &STATE(in)->sim;
+    if (simulation_set_inputs(s, R(in, tau), R(in, current), in->msg, sizeof in->msg))
+        return -1;
+    simulation_update_outputs(s);
+    publish(in);
+    return 0;
+}
+
+static void derivatives(Instance *in, double *dx)
+{
+    copy(dx, R(in, eta_dot), 6);
+    copy(dx + 6, R(in, nu_dot), 6);
+}
+
+static const Continuous CONTINUOUS = {12, get_states, set_states, inputs_set, derivatives};
+
+MODEL_ME(State, CONTINUOUS);

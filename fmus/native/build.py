@@ -112,7 +112,8 @@ def build_one(name: str, build_dir: Path | str = BUILD_DIR, force: bool = False)
             units, _ = source_files(name, fmi)
             members: dict[str, Path | str] = {}
             if fmi == 2:
-                members["modelDescription.xml"] = descriptions.model_description(xml, units)
+                members["modelDescription.xml"] = descriptions.model_description(
+                    xml, units, descriptions.CONTINUOUS_STATES.get(template(name)))
             else:
                 members["modelDescription.xml"] = descriptions.model_description_fmi3(xml)
                 members["sources/buildDescription.xml"] = descriptions.build_description(name, units)

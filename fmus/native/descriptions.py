@@ -60,9 +60,15 @@ def vars_header(xml: str) -> str:
         ""])
 
 
-def model_description(xml: str, units: list[str]) -> str:
+# the components whose C offers model exchange (MODEL_ME): each state vector, and the
+# output vector that is its derivative
+CONTINUOUS_STATES = {"UnderwaterVehicle": {"eta": "eta_dot", "nu": "nu_dot"}}
+
+
+def model_description(xml: str, units: list[str], states: dict[str, str] | None = None) -> str:
     """The twin's FMI 2.0 model description, for a binary that needs no tool and whose
-    compilation units are listed in <SourceFiles> (FMI 2.0.4 section 4.3.1)."""
+    compilation units are listed in <SourceFiles> (FMI 2.0.4 section 4.3.1); with
+    ``states`` (CONTINUOUS_STATES), also model exchange (chapter 3)."""
     root = ET.fromstring(xml)
     co = _find(root, "CoSimulation")
     if co.get("needsExecutionTool") != "true":
@@ -72,8 +78,43 @@ def model_description(xml: str, units: list[str]) -> str:
     files = ET.SubElement(co, "SourceFiles")
     for unit in units:
         ET.SubElement(files, "File", {"name": unit})
+    if states:
+        _add_model_exchange(root, co, states)
     ET.indent(root, "\t")
     return XML_HEAD + ET.tostring(root, encoding="unicode") + "\n"
+
+
+def _add_model_exchange(root: ET.Element, co: ET.Element, states: dict[str, str]) -> None:
+    """<ModelExchange> beside <CoSimulation> (the schema's order puts it first; the same
+    binary and sources), each state's derivative="<its index>" on the output that is its
+    derivative (FMI 2.0.4 section 2.2.7), and those outputs as <Derivatives> (section 2.2.8)."""
+    me = ET.Element("ModelExchange", {"modelIdentifier": _get(co, "modelIdentifier"), "needsExecutionTool": "false",
+                                      "completedIntegratorStepNotNeeded": "true"})
+    files = ET.SubElement(me, "SourceFiles")
+    for f in _find(co, "SourceFiles"):
+        ET.SubElement(files, "File", dict(f.attrib))
+    root.insert(list(root).index(co), me)
+    variables = {sv.get("name"): (k + 1, sv) for k, sv in enumerate(root.iter("ScalarVariable"))}
+    derivatives = []
+    for state, derivative in states.items():
+        k = 1
+        while f"{state}[{k}]" in variables:
+            index, sv = variables[f"{derivative}[{k}]"]
+            _find(sv, "Real").set("derivative", str(variables[f"{state}[{k}]"][0]))
+            derivatives.append(index)
+            k += 1
+    structure = _find(root, "ModelStructure")
+    element = ET.Element("Derivatives")
+    for index in sorted(derivatives):
+        ET.SubElement(element, "Unknown", {"index": str(index)})
+    outputs = structure.find("Outputs")
+    structure.insert(list(structure).index(outputs) + 1 if outputs is not None else 0, element)
+    initial = structure.find("InitialUnknowns")
+    if initial is not None:
+        listed = {int(_get(u, "index")) for u in initial.findall("Unknown")}
+        missing = sorted(set(derivatives) - listed)
+        if missing:
+            raise NativeBuildError(f"the derivatives {missing} are not among the twin's InitialUnknowns")
 
 
 def model_description_fmi3(xml: str) -> str:

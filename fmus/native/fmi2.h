@@ -1,5 +1,5 @@
-/* FMI 2.0 co-simulation types, written from the FMI 2.0 specification (section 2.1) for
- * the native FMUs; not the Modelica Association's headers. */
+/* FMI 2.0 types, written from the FMI 2.0 specification (sections 2.1, 3.2.2) for the
+ * native FMUs; not the Modelica Association's headers. */
 #ifndef TDC_FMI2_H
 #define TDC_FMI2_H
 
@@ -15,6 +15,8 @@ typedef int fmi2Boolean;
 typedef char fmi2Char;
 typedef const fmi2Char *fmi2String;
 typedef char fmi2Byte;
+#define fmi2True 1
+#define fmi2False 0
 
 typedef enum { fmi2OK, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal, fmi2Pending } fmi2Status;
 typedef enum { fmi2ModelExchange, fmi2CoSimulation } fmi2Type;
@@ -32,6 +34,16 @@ typedef struct {
     fmi2StepFinished stepFinished;
     fmi2ComponentEnvironment componentEnvironment;
 } fmi2CallbackFunctions;
+
+/* what fmi2NewDiscreteStates returns (model exchange, section 3.2.2) */
+typedef struct {
+    fmi2Boolean newDiscreteStatesNeeded;
+    fmi2Boolean terminateSimulation;
+    fmi2Boolean nominalsOfContinuousStatesChanged;
+    fmi2Boolean valuesOfContinuousStatesChanged;
+    fmi2Boolean nextEventTimeDefined;
+    fmi2Real nextEventTime;
+} fmi2EventInfo;
 
 #if defined(_WIN32)
 #define FMI2_EXPORT __declspec(dllexport)

@@ -1,4 +1,5 @@
-/* The FMI 2.0 co-simulation functions of a native FMU, over the hooks of model.h. They
+/* The FMI 2.0 functions of a native FMU, over the hooks of model.h: co-simulation, and
+ * model exchange for a component with continuous states (MODEL_ME). They
  * behave as the pythonfmu twins' (fmus/common/slavebase.py): a failing hook is logged as
  * "<model> '<instance>', <where>: <reason>" with status error; exitInitializationMode then
  * returns fmi2Fatal (as pythonfmu does for the exception) and doStep fmi2Discard. Reading
@@ -6,11 +7,15 @@
  * values set so far; setting a Real between initialization and the first step runs
  * before_first_step().
  *
- * Each function begins with its allowed-state check, the table of FMI 2.0.4 section 4.2.4
- * ("State Machine of Calling Sequence from Master to Slave"): a call the table does not
- * allow is fmi2Error and leaves the instance in state error. The table's conditions on
- * single variables (1, 3, 6: which variables may be set in which state) are not checked:
- * the pythonfmu twins do not check them either. */
+ * Each function begins with its allowed-state check, the tables of FMI 2.0.4 section 4.2.4
+ * ("State Machine of Calling Sequence from Master to Slave") and, for model exchange,
+ * section 3.2.3 ("State Machine of Calling Sequence"): a call the table does not allow is
+ * fmi2Error and leaves the instance in state error. An instance is of one interface, so the
+ * masks are the union of the two tables: a co-simulation instance never reaches Event or
+ * Continuous-Time Mode, a model-exchange one never Step Complete. The tables' conditions on
+ * single variables (which variables may be set in which state) are not checked: the
+ * pythonfmu twins do not check them either. Model exchange has no events here: no event
+ * indicators, no time events, and inputs and states change the outputs at once. */
 #include <stdarg.h>
 #include <string.h>
 
@@ -20,22 +25,32 @@
 /* the columns of the table that this FMU reaches (stepInProgress and stepCanceled need
  * asynchronous steps) */
 #define AFTER_INIT (ST_STEP_COMPLETE | ST_STEP_FAILED | ST_TERMINATED | ST_ERROR)
-#define ANY_BUT_FATAL (ST_INSTANTIATED | ST_INITIALIZATION | AFTER_INIT)
+#define ME_MODES (ST_EVENT | ST_CONTINUOUS)
+#define ANY_BUT_FATAL (ST_INSTANTIATED | ST_INITIALIZATION | AFTER_INIT | ME_MODES)
 #define MASK_SetDebugLogging ANY_BUT_FATAL
 #define MASK_SetupExperiment ST_INSTANTIATED
 #define MASK_EnterInitializationMode ST_INSTANTIATED
 #define MASK_ExitInitializationMode ST_INITIALIZATION
-#define MASK_Terminate (ST_STEP_COMPLETE | ST_STEP_FAILED)
+#define MASK_Terminate (ST_STEP_COMPLETE | ST_STEP_FAILED | ME_MODES)
 #define MASK_Reset ANY_BUT_FATAL
-#define MASK_Get (ST_INITIALIZATION | AFTER_INIT)
-#define MASK_Set (ST_INSTANTIATED | ST_INITIALIZATION | ST_STEP_COMPLETE)
+#define MASK_Get (ST_INITIALIZATION | AFTER_INIT | ME_MODES)
+#define MASK_SetReal (ST_INSTANTIATED | ST_INITIALIZATION | ST_STEP_COMPLETE | ME_MODES)
+#define MASK_Set (ST_INSTANTIATED | ST_INITIALIZATION | ST_STEP_COMPLETE | ST_EVENT)
 #define MASK_FMUstate ANY_BUT_FATAL
-#define MASK_GetDirectionalDerivative (ST_INITIALIZATION | AFTER_INIT)
+#define MASK_GetDirectionalDerivative (ST_INITIALIZATION | AFTER_INIT | ME_MODES)
 #define MASK_SetRealInputDerivatives (ST_INSTANTIATED | ST_INITIALIZATION | ST_STEP_COMPLETE)
 #define MASK_GetRealOutputDerivatives AFTER_INIT
 #define MASK_DoStep ST_STEP_COMPLETE
 #define MASK_CancelStep ST_NONE
 #define MASK_GetStatus (ST_STEP_COMPLETE | ST_STEP_FAILED | ST_TERMINATED)
+#define MASK_EnterEventMode ME_MODES
+#define MASK_NewDiscreteStates ST_EVENT
+#define MASK_EnterContinuousTimeMode ST_EVENT
+#define MASK_CompletedIntegratorStep ST_CONTINUOUS
+#define MASK_SetTime ST_CONTINUOUS  /* and Event Mode for a pure discrete-time FMU only: not this one */
+#define MASK_SetContinuousStates ST_CONTINUOUS
+#define MASK_GetStates (ST_INITIALIZATION | ST_TERMINATED | ST_ERROR | ME_MODES)
+#define MASK_GetNominals (ST_INSTANTIATED | ST_INITIALIZATION | ST_TERMINATED | ST_ERROR | ME_MODES)
 
 /* the first statement of every function that takes an instance */
 #define BEGIN(mask)                                                                                          \
@@ -79,10 +94,15 @@ FMI2_EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2St
     }
     tmp.error_mode = ST_ERROR;
     snprintf(tmp.name, sizeof tmp.name, "%s", name ? name : "");
-    if (type != fmi2CoSimulation) {
+    if (type == fmi2ModelExchange && !MODEL_INFO.me) {
         log_status(&tmp, fmi2Error, "%s is a co-simulation FMU; it has no model-exchange interface", MODEL_INFO.name);
         return NULL;
     }
+    if (type != fmi2CoSimulation && type != fmi2ModelExchange) {
+        log_status(&tmp, fmi2Error, "%s: fmi2Instantiate with an unknown fmi2Type %d", MODEL_INFO.name, (int)type);
+        return NULL;
+    }
+    tmp.model_exchange = type == fmi2ModelExchange;
     return new_instance(&tmp, guid, "GUID");
 }
 
@@ -149,12 +169,14 @@ FMI2_EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[
 
 FMI2_EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real v[])
 {
-    BEGIN(Set)
+    BEGIN(SetReal)
     for (size_t k = 0; k < n; k++) {
         if (bad_vr(in, vr[k], REAL))
             return (fmi2Status)returned(in, fmi2Error);
         in->r[vr[k]] = v[k];
     }
+    if (in->model_exchange && in->initialized)  /* the outputs and derivatives follow the inputs at once */
+        return MODEL_INFO.me->inputs_set(in) ? (fmi2Status)hook_failed(in, "setReal") : fmi2OK;
     reals_set(in, "setReal");
     return fmi2OK;
 }
@@ -318,4 +340,108 @@ FMI2_EXPORT fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2V
     BEGIN(GetDirectionalDerivative)
     (void)u, (void)nu, (void)z, (void)nz, (void)dv, (void)dz;
     return (fmi2Status)unsupported(in, __func__);
+}
+
+/* -- model exchange (FMI 2.0.4 chapter 3), for a component with MODEL_ME ---------------- */
+
+/* 1 if `nx` is the component's number of states; else logged, and the instance in error */
+static int states_of(Instance *in, size_t nx, const char *fn)
+{
+    if (in->model_exchange && nx == (size_t)MODEL_INFO.me->nx)
+        return 1;
+    if (!in->model_exchange)
+        log_status(in, fmi2Error, "%s '%s': %s: a co-simulation instance has no continuous states",
+                   MODEL_INFO.name, in->name, fn);
+    else
+        log_status(in, fmi2Error, "%s '%s': %s with nx = %zu; it has %d continuous states", MODEL_INFO.name,
+                   in->name, fn, nx, MODEL_INFO.me->nx);
+    returned(in, fmi2Error);
+    return 0;
+}
+
+FMI2_EXPORT fmi2Status fmi2EnterEventMode(fmi2Component c)
+{
+    BEGIN(EnterEventMode)
+    in->mode = ST_EVENT;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info)
+{
+    BEGIN(NewDiscreteStates)
+    memset(info, 0, sizeof *info);  /* no discrete states, no next time event, nothing changed */
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c)
+{
+    BEGIN(EnterContinuousTimeMode)
+    in->mode = ST_CONTINUOUS;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean noSetFMUStatePriorToCurrentPoint,
+                                                   fmi2Boolean *enterEventMode, fmi2Boolean *terminateSimulation)
+{
+    BEGIN(CompletedIntegratorStep)
+    (void)noSetFMUStatePriorToCurrentPoint;
+    *enterEventMode = fmi2False;
+    *terminateSimulation = fmi2False;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2SetTime(fmi2Component c, fmi2Real time)
+{
+    BEGIN(SetTime)
+    in->time = time;  /* the model is autonomous: its derivatives do not depend on time */
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t nx)
+{
+    BEGIN(SetContinuousStates)
+    if (!states_of(in, nx, __func__))
+        return fmi2Error;
+    return MODEL_INFO.me->set_states(in, x) ? (fmi2Status)hook_failed(in, "setContinuousStates") : fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real z[], size_t nz)
+{
+    BEGIN(GetStates)
+    (void)z;
+    if (nz == 0)
+        return fmi2OK;
+    log_status(in, fmi2Error, "%s '%s': fmi2GetEventIndicators with nz = %zu; it has none", MODEL_INFO.name,
+               in->name, nz);
+    return (fmi2Status)returned(in, fmi2Error);
+}
+
+FMI2_EXPORT fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx)
+{
+    BEGIN(GetStates)
+    if (!states_of(in, nx, __func__))
+        return fmi2Error;
+    refresh_in_initialization(in);
+    MODEL_INFO.me->get_states(in, x);
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real dx[], size_t nx)
+{
+    BEGIN(GetStates)
+    if (!states_of(in, nx, __func__))
+        return fmi2Error;
+    refresh_in_initialization(in);
+    MODEL_INFO.me->derivatives(in, dx);
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x_nominal[], size_t nx)
+{
+    BEGIN(GetNominals)
+    if (!states_of(in, nx, __func__))
+        return fmi2Error;
+    for (size_t k = 0; k < nx; k++)
+        x_nominal[k] = 1.0;  /* metres, radians, m/s, rad/s: all of order one */
+    return fmi2OK;
 }

@@ -74,6 +74,8 @@ int simulation_init(VehicleSimulation *s, const double eta0[6], const double nu0
 int simulation_set_inputs(VehicleSimulation *s, const double tau[6], const double v_c[3], char *msg, size_t size);
 int simulation_step(VehicleSimulation *s, double H, char *msg, size_t size);
 void simulation_update_outputs(VehicleSimulation *s);
+/* model exchange: the state (eta, nu) set by an integrator, checked as after a step, and the outputs */
+int simulation_set_state(VehicleSimulation *s, const double x[12], char *msg, size_t size);
 
 /* control.py: eqs. (11), (33) */
 void tracking_acceleration(const double eta[6], const double eta_dot[6], const double eta_ref[6],

@@ -30,12 +30,23 @@ typedef struct {
     unsigned mode;        /* the FMI state the shell is in (shell.h) */
     unsigned error_mode;  /* where an error status leaves it: FMI 2.0 error, FMI 3.0 Terminated */
     int initialized, stepped;
+    int model_exchange;   /* instantiated for model exchange (FMI 2.0 chapter 3) */
     double start_time, time;
     void *env;            /* the host's environment and logger, as its FMI version has them */
     void (*logger)(void);
     char name[256];
     char msg[1024];       /* the reason of a failing hook, as the twin words it */
 } Instance;
+
+/* model exchange, for a component with continuous states (FMI 2.0.4 chapter 3): its
+ * hooks, given by MODEL_ME; a co-simulation-only component gives none (MODEL) */
+typedef struct {
+    int nx;                                            /* continuous states */
+    void (*get_states)(Instance *in, double *x);
+    int (*set_states)(Instance *in, const double *x);  /* and the outputs that follow: 0, or -1 */
+    int (*inputs_set)(Instance *in);                   /* the outputs that follow new inputs: 0, or -1 */
+    void (*derivatives)(Instance *in, double *dx);     /* of the states as set, with the inputs as set */
+} Continuous;
 
 /* what the shells know of the component: its model description in brief */
 typedef struct {
@@ -45,6 +56,7 @@ typedef struct {
     const double *start_r;
     const int *start_i;
     size_t state_size;
+    const Continuous *me;     /* NULL: co-simulation only */
 } ModelInfo;
 
 extern INTERNAL const ModelInfo MODEL_INFO;
@@ -57,7 +69,10 @@ INTERNAL void model_release(Instance *in);                  /* free what setup a
 
 /* the end of a component file: its ModelInfo */
 #define MODEL(StateType) \
-    INTERNAL const ModelInfo MODEL_INFO = {MODEL_NAME, GUID, NV, VTYPE, START_R, START_I, sizeof(StateType)}
+    INTERNAL const ModelInfo MODEL_INFO = {MODEL_NAME, GUID, NV, VTYPE, START_R, START_I, sizeof(StateType), NULL}
+/* ... of a component that also offers model exchange, with its Continuous hooks */
+#define MODEL_ME(StateType, hooks) \
+    INTERNAL const ModelInfo MODEL_INFO = {MODEL_NAME, GUID, NV, VTYPE, START_R, START_I, sizeof(StateType), &(hooks)}
 
 /* the component's State of an instance */
 #define STATE(in) ((State *)(in)->state)

@@ -11,7 +11,9 @@ enum { S_OK = 0, S_DISCARD = 2, S_ERROR = 3, S_FATAL = 4 };
 
 /* the states of the FMI 2.0 (section 4.2.4) and FMI 3.0 (sections 2.3, 4.2) co-simulation
  * state machines that a synchronous FMU without events reaches, as bits of a mask: FMI 3.0's
- * Step Mode is ST_STEP_COMPLETE; stepInProgress and stepCanceled need asynchronous steps */
+ * Step Mode is ST_STEP_COMPLETE; stepInProgress and stepCanceled need asynchronous steps.
+ * ST_EVENT and ST_CONTINUOUS are FMI 2.0 model exchange's Event Mode and Continuous-Time
+ * Mode (section 3.2.3); the other states are the same in both interfaces. */
 enum {
     ST_INSTANTIATED = 1u << 0,
     ST_INITIALIZATION = 1u << 1,
@@ -20,6 +22,8 @@ enum {
     ST_TERMINATED = 1u << 4,
     ST_ERROR = 1u << 5,
     ST_FATAL = 1u << 6,
+    ST_EVENT = 1u << 7,
+    ST_CONTINUOUS = 1u << 8,
     ST_NONE = 0u
 };
 
@@ -44,5 +48,6 @@ INTERNAL int bad_vr(const Instance *in, unsigned vr, char type, const char *type
 INTERNAL void refresh_in_initialization(Instance *in);   /* a read in initialization mode: setup() first */
 INTERNAL void reals_set(Instance *in, const char *call);  /* Reals set before the first step */
 INTERNAL int unsupported(Instance *in, const char *what); /* S_ERROR, logged */
+INTERNAL int hook_failed(Instance *in, const char *where); /* S_ERROR, the hook's reason logged */
 
 #endif

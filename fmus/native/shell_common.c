@@ -16,6 +16,8 @@ static const char *state_name(unsigned mode)
     case ST_TERMINATED: return "terminated";
     case ST_ERROR: return "error";
     case ST_FATAL: return "fatal";
+    case ST_EVENT: return "event mode";
+    case ST_CONTINUOUS: return "continuous-time mode";
     default: return "unknown";
     }
 }
@@ -107,7 +109,7 @@ int exit_initialization(Instance *in)
         return returned(in, S_FATAL);
     }
     in->initialized = 1;
-    in->mode = ST_STEP_COMPLETE;
+    in->mode = in->model_exchange ? ST_EVENT : ST_STEP_COMPLETE;  /* FMI 2.0: model exchange enters Event Mode */
     return S_OK;
 }
 
@@ -147,6 +149,12 @@ void reals_set(Instance *in, const char *call)
         snprintf(where, sizeof where, "%s before the first step", call);
         log_failure(in, where);
     }
+}
+
+int hook_failed(Instance *in, const char *where)
+{
+    log_failure(in, where);
+    return returned(in, S_ERROR);
 }
 
 int unsupported(Instance *in, const char *what)

@@ -266,6 +266,15 @@ int simulation_step(VehicleSimulation *s, double H, char *msg, size_t size)
     return 0;
 }
 
+int simulation_set_state(VehicleSimulation *s, const double x[12], char *msg, size_t size)
+{
+    memcpy(s->x, x, sizeof s->x);
+    if (check_state(s, msg, size))
+        return -1;
+    simulation_update_outputs(s);
+    return 0;
+}
+
 void simulation_update_outputs(VehicleSimulation *s)
 {
     double jd[6], jn[6];

@@ -9,15 +9,7 @@
  */
 #ifndef FMI2_SHELL_H
 #define FMI2_SHELL_H
-#include "../../fmus/native/fmi2.h" /* the types, as the native FMUs have them */
+#include "../../fmus/native/fmi2.h" /* the types, as the native FMUs have them (fmi2EventInfo too) */
 
-typedef struct {
-    fmi2Boolean newDiscreteStatesNeeded;
-    fmi2Boolean terminateSimulation;
-    fmi2Boolean nominalsOfContinuousStatesChanged;
-    fmi2Boolean valuesOfContinuousStatesChanged;
-    fmi2Boolean nextEventTimeDefined;
-    fmi2Real nextEventTime;
-} fmi2EventInfo;
 
 #endif

@@ -1,0 +1,145 @@
+"""Model exchange in the native plant (fmus/native: MODEL_ME, fmi2_shell.c's chapter 3
+functions): one FMU, <ModelExchange> beside <CoSimulation>, its states eta and nu with
+the outputs eta_dot and nu_dot as their derivatives. Checked against the co-simulation
+RK4 run of the same FMU: fmpy's own model-exchange simulation (CVode) of the plant on a
+constant command, and our master's model-exchange path (CVode) of the plant in the
+paper's loop under the TDC; and the calls that FMI 2.0.4's table (section 3.2.3) does not
+allow are refused."""
+import ctypes
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+from fmpy import read_model_description, simulate_fmu
+from fmpy.fmi2 import FMU2Model, FMU2Slave, fmi2EventInfo
+from fmpy.validation import validate_fmu
+
+from fmus.native import build as native
+from orchestration.resolve import resolve
+from orchestration.run import simulate
+from orchestration.scenario import load
+from study.cli import native_swap
+
+ROOT = Path(__file__).resolve().parent.parent
+HELIX = ROOT / "scenarios" / "paper" / "helix_lambda0.01.yaml"
+TAU = [80.0, -40.0, 30.0, 2.0, -8.0, 10.0]
+
+
+@pytest.fixture(scope="module")
+def plant(fmus):
+    native.build(["UnderwaterVehicle"])
+    return native.fmu_path("UnderwaterVehicle")
+
+
+def test_the_plant_describes_both_interfaces_and_passes_fmpy_validate(plant):
+    md = read_model_description(str(plant))
+    assert md.modelExchange is not None and md.coSimulation is not None
+    assert md.modelExchange.modelIdentifier == md.coSimulation.modelIdentifier  # one binary
+    assert md.numberOfContinuousStates == 12 and md.numberOfEventIndicators == 0
+    names = [(d.variable.name, d.variable.derivative.name) for d in md.derivatives]
+    assert names == [(f"eta_dot[{k}]", f"eta[{k}]") for k in range(1, 7)] + \
+        [(f"nu_dot[{k}]", f"nu[{k}]") for k in range(1, 7)]
+    assert validate_fmu(str(plant)) == []
+
+
+def test_fmpys_model_exchange_run_converges_to_the_co_simulation_rk4_run(plant):
+    """The plant alone on a constant command, 20 s: fmpy's CVode on the model-exchange
+    interface against the FMU's own RK4 at h = 0.0025 s (whose error is below 3e-9 here:
+    h = 0.01 s differs from it by 2.2e-9). The gap is CVode's and shrinks with its
+    tolerance (seen: 3.7e-6, 2.8e-8, 3.0e-9 at rtol 1e-8, 1e-10, 1e-12)."""
+    signal = np.array([(0.0, *TAU)], dtype=[("time", float)] + [(f"tau[{k}]", float) for k in range(1, 7)])
+    outputs = [f"eta[{k}]" for k in range(1, 7)] + [f"nu[{k}]" for k in range(1, 7)]
+    kw = dict(stop_time=20.0, output_interval=0.1, input=signal, output=outputs)
+    cs = simulate_fmu(str(plant), fmi_type="CoSimulation", start_values={"h": 0.0025}, **kw)
+    gaps = []
+    for rtol in (1e-8, 1e-12):
+        me = simulate_fmu(str(plant), fmi_type="ModelExchange", relative_tolerance=rtol, **kw)
+        assert np.allclose(me["time"], cs["time"], rtol=0, atol=1e-12)
+        gaps.append(max(np.abs(me[n] - cs[n]).max() for n in outputs))
+    assert gaps[1] < 1e-8 and gaps[1] < gaps[0] / 100, gaps
+    assert np.abs(cs["eta[1]"][-1] - cs["eta[1]"][0]) > 1.0  # it moved: the comparison is not of rest
+
+
+def test_our_masters_model_exchange_path_in_the_paper_loop_is_the_rk4_run_within_the_tolerances(fmus, plant):
+    """The paper's loop, native, lambda = 0.01 s, 10 s: the plant integrated by the master's
+    CVode (rtol 1e-10) between macro steps instead of its RK4 (seen: 6.3e-7 m at most)."""
+    sets = ["stop_time=10"]
+    cs = resolve(load(HELIX, sets, native_swap()))
+    me = resolve(load(HELIX, sets + ["components.plant.interface=model-exchange",
+                                     "components.plant.solver={tolerance: 1.0e-10}"], native_swap()))
+    assert me.components["plant"].interface == "model-exchange"
+    a, ea = simulate(cs)
+    b, eb = simulate(me)
+    assert ea is None and eb is None
+    (ta, va), (tb, vb) = a.recorded(), b.recorded()
+    assert np.array_equal(ta, tb)
+    names = [f"{c}.{v}" for c, v in cs.record]
+    eta = [names.index(f"plant.eta[{k}]") for k in range(1, 7)]
+    worst = np.abs(va[:, eta] - vb[:, eta]).max()
+    assert worst < 1e-6, worst
+
+
+def _in_mode(plant, tmp_path, mode):
+    """An instance of the plant for model exchange, brought to "event" or "continuous"
+    (FMI 2.0.4 section 3.2.3: exitInitializationMode leaves it in Event Mode)."""
+    d = tmp_path / mode
+    zipfile.ZipFile(plant).extractall(d)
+    md = read_model_description(str(plant))
+    fmu = FMU2Model(guid=md.guid, unzipDirectory=str(d), modelIdentifier=md.modelExchange.modelIdentifier,
+                    instanceName=mode)
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    if mode == "continuous":
+        fmu.newDiscreteStates()
+        fmu.enterContinuousTimeMode()
+    fmu.dll.fmi2DoStep.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int]
+    return fmu, fmu.dll, ctypes.c_void_p(fmu.component)
+
+
+def test_the_derivatives_follow_the_states_set_as_the_kinematics_says(plant, tmp_path):
+    """At eta = 0 the transformation J(eta) of eq. (5) is the identity: eta_dot = nu."""
+    fmu, dll, c = _in_mode(plant, tmp_path, "continuous")
+    x, dx = (ctypes.c_double * 12)(), (ctypes.c_double * 12)()
+    assert dll.fmi2GetContinuousStates(c, x, 12) == 0 and list(x) == [0.0] * 12
+    nu = [0.3, -0.2, 0.1, 0.05, -0.04, 0.02]
+    x[6:12] = nu
+    assert dll.fmi2SetTime(c, ctypes.c_double(0.5)) == 0
+    assert dll.fmi2SetContinuousStates(c, x, 12) == 0
+    assert dll.fmi2GetDerivatives(c, dx, 12) == 0
+    assert list(dx[0:6]) == nu
+    assert np.abs(dx[6:12]).max() > 0  # damping and restoring act on the moving vehicle
+    assert fmu.getReal([v.valueReference for v in read_model_description(str(plant)).modelVariables
+                        if v.name == "eta_dot[1]"]) == [nu[0]]  # the outputs follow at once
+
+
+@pytest.mark.parametrize("mode, call", [
+    ("event", lambda dll, c, x: dll.fmi2SetContinuousStates(c, x, 12)),  # Continuous-Time Mode only
+    ("event", lambda dll, c, x: dll.fmi2CompletedIntegratorStep(c, 1, ctypes.byref(ctypes.c_int()),
+                                                                ctypes.byref(ctypes.c_int()))),
+    ("continuous", lambda dll, c, x: dll.fmi2GetContinuousStates(c, x, 11)),  # nx is 12
+    ("continuous", lambda dll, c, x: dll.fmi2DoStep(c, 0.0, 0.1, 1)),  # a co-simulation call
+    ("continuous", lambda dll, c, x: dll.fmi2NewDiscreteStates(c, ctypes.byref(fmi2EventInfo()))),
+])
+def test_a_call_the_state_machine_does_not_allow_is_an_error(plant, tmp_path, mode, call):
+    fmu, dll, c = _in_mode(plant, tmp_path, mode)
+    assert call(dll, c, (ctypes.c_double * 12)()) == 3  # fmi2Error
+    assert dll.fmi2EnterContinuousTimeMode(c) == 3  # and the instance is in its error state
+
+
+def test_a_co_simulation_instance_has_no_continuous_states(plant, tmp_path):
+    d = tmp_path / "cs"
+    zipfile.ZipFile(plant).extractall(d)
+    md = read_model_description(str(plant))
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=str(d), modelIdentifier=md.coSimulation.modelIdentifier,
+                    instanceName="cs")
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    dll, c = fmu.dll, ctypes.c_void_p(fmu.component)
+    dll.fmi2GetContinuousStates.argtypes = [ctypes.c_void_p, ctypes.POINTER(ctypes.c_double), ctypes.c_size_t]
+    assert dll.fmi2GetContinuousStates(c, (ctypes.c_double * 12)(), 12) == 3
+    assert dll.fmi2EnterEventMode(c) == 3
