@@ -101,10 +101,11 @@ def model_folder(root: Path, kind: str, *parts: str) -> Path:
 
 
 def export(out: Path, model: str, fmu: Path, opt: Opt, outputs: list[str], inputs: np.ndarray | None = None,
-           readme: str = "") -> Path:
+           readme: str = "", kind: str = "cs") -> Path:
     """``fmu`` in the layout with its reference: our master's run of it alone on ``inputs``
-    (a table, "time" first), ``outputs`` recorded."""
-    d = model_folder(out, "fmus", "cs", fmpy.platform, TOOL, version(), model)
+    (a table, "time" first), ``outputs`` recorded; ``kind`` "me": under fmus/2.0/me/, the
+    reference integrated by our master at the tolerance of ``opt``."""
+    d = model_folder(out, "fmus", kind, fmpy.platform, TOOL, version(), model)
     d.mkdir(parents=True, exist_ok=True)
     shutil.copyfile(fmu, d / f"{model}.fmu")
     inputs_csv = None
@@ -112,7 +113,8 @@ def export(out: Path, model: str, fmu: Path, opt: Opt, outputs: list[str], input
         inputs_csv = d / f"{model}_in.csv"
         write_csv(inputs_csv, inputs)
     (d / f"{model}_ref.opt").write_text(opt.text())
-    write_csv(d / f"{model}_ref.csv", run(d / f"{model}.fmu", model, opt, outputs, inputs_csv))
+    write_csv(d / f"{model}_ref.csv", run(d / f"{model}.fmu", model, opt, outputs, inputs_csv,
+                                          "model-exchange" if kind == "me" else "co-simulation"))
     (d / "ReadMe.md").write_text(f"# {model}\n\nExported by {TOOL} {version()}; {model}_ref.csv is {TOOL}'s "
                                  f"master running it alone on {model}_in.csv (or without inputs) over "
                                  f"{model}_ref.opt.\n\n{readme}\n")

@@ -1,6 +1,7 @@
 """This project in the FMI cross-check (orchestration/crosscheck.py): the native FMUs of the
-paper's loop exported with their references, and our master's results over every other
-tool's FMU in the same repository.
+paper's loop exported with their references (for co-simulation, and for model exchange
+where they have it), and our master's results over every other tool's FMU in the same
+repository.
 
     orchestrate.py cross-check --out REPO      # REPO: a cross-check repository (its fmus/, results/)
 
@@ -20,6 +21,32 @@ from orchestration.crosscheck import Imported, Opt
 ROOT = Path(__file__).resolve().parents[1]
 LOOP = ROOT / "scenarios" / "paper" / "helix_lambda0.01.yaml"
 STOP = 10.0
+# Model exchange: integrated by the importer's solver; the reference our master's CVode at
+# the tolerance of its _ref.opt (restarted at every communication point, where the held
+# inputs change: seen 1.5e-6 m from the RK4 run at 1e-10, 1.3e-4 m at 1e-8). The plant not
+# on the loop's commands, on which the vehicle alone drifts apart with the integrator
+# (seen: CVode at 1e-8 and RK4 3e-6 m apart at 5 s, 0.12 rad in yaw at 10 s: the reference
+# would judge the solver, not the FMU), but on a constant command; every 0.02 s, so that
+# its _ref.csv stays under the rules' 1 MB.
+ME_TOLERANCE = 1e-10
+PLANT_ME_OPT = Opt(0.0, 20.0, 0.02, tolerance=ME_TOLERANCE)
+PLANT_COMMAND = [80.0, -40.0, 30.0, 2.0, -8.0, 10.0]  # tau: N and N m
+
+
+def _constant_command() -> np.ndarray:
+    table = np.empty(2, dtype=[("time", float)] + [(f"tau[{k}]", float) for k in range(1, 7)])
+    table["time"] = [PLANT_ME_OPT.start, PLANT_ME_OPT.stop]
+    for k, value in enumerate(PLANT_COMMAND, 1):
+        table[f"tau[{k}]"] = value
+    return table
+
+
+def _model_exchange(model: str, opt: Opt, inputs: np.ndarray | None) -> tuple[Opt, np.ndarray | None, str]:
+    """The experiment of a model-exchange reference, and what its ReadMe says of it."""
+    if model.startswith("UnderwaterVehicle"):
+        return PLANT_ME_OPT, _constant_command(), (f" For model exchange its input is a constant command tau = "
+                                                   f"{PLANT_COMMAND} over {PLANT_ME_OPT.stop:g} s.")
+    return Opt(opt.start, opt.stop, opt.step, ME_TOLERANCE), inputs, ""
 
 
 def export_ours(repo: Path, swap: dict) -> list[Path]:
@@ -41,8 +68,14 @@ def export_ours(repo: Path, swap: dict) -> list[Path]:
             for dst, src in feeds[name]:
                 inputs[dst] = loop[src]
         outputs = [v.name for v in md.modelVariables if v.causality == "output"]
+        readme = f"In the paper's loop it is the component '{name}' (docs/interfaces.md)."
         written.append(crosscheck.export(repo, md.coSimulation.modelIdentifier, c.runnable, opt, outputs, inputs,
-                                         f"In the paper's loop it is the component '{name}' (docs/interfaces.md)."))
+                                         readme))
+        if md.modelExchange is not None:
+            model = md.modelExchange.modelIdentifier
+            me_opt, me_inputs, why = _model_exchange(model, opt, inputs)
+            written.append(crosscheck.export(repo, model, c.runnable, me_opt, outputs, me_inputs, readme + why,
+                                             kind="me"))
     return written
 
 

@@ -79,7 +79,7 @@ def test_our_verdicts_are_the_ones_the_fmus_call_for(repo):
         assert sorted(p.name for p in d.iterdir() if p.suffix != ".md" and p.suffix != ".csv") == [verdict], d
         assert f"{verdict:<9} {kind} tests-c 1.0 {model}" in stdout
     assert "VanDerPol.fmu has no co-simulation interface" in stdout and "fmi2ExitInitializationMode" in stdout
-    assert "4 FMUs exported; imported 6: 4 passed, 1 failed, 1 rejected" in stdout
+    assert "6 FMUs exported; imported 6: 4 passed, 1 failed, 1 rejected" in stdout
     me = read_xc_csv(base / "me" / "linux64" / "tdc-cosim" / "0.1.0" / "tests-c" / "1.0" / "Dahlquist" /
                      "Dahlquist_out.csv")
     assert np.abs(me["x"] - np.exp(-me["time"])).max() < 1e-4  # CVode at the _ref.opt's tolerance, not just the band
@@ -90,16 +90,35 @@ def test_fmpys_checker_of_vendor_repositories_passes_on_the_whole(repo):
     fmu_count, result_count, problems = validate_repo(str(repo[0]))
     planted = repo[0] / "fmus/2.0/cs/linux64/tests-c/1.0/VanDerPol/VanDerPol.fmu"
     assert problems == [f"{planted} does not support co-simulation"]
-    assert fmu_count == 4 + len(EXPECTED) and result_count == len(EXPECTED)
+    assert fmu_count == 6 + len(EXPECTED) and result_count == len(EXPECTED)
 
 
-@pytest.mark.parametrize("model", ["HelixTrajectory", "NavigationSensors", "TDCController", "UnderwaterVehicle"])
-def test_fmpy_as_importer_passes_our_fmus_against_our_references(repo, model):
-    d = repo[0] / "fmus" / "2.0" / "cs" / "linux64" / "tdc-cosim" / "0.1.0" / model
+@pytest.mark.parametrize("kind, model", [("cs", "HelixTrajectory"), ("cs", "NavigationSensors"), ("cs", "TDCController"),
+                                         ("cs", "UnderwaterVehicle"), ("me", "HelixTrajectory"),
+                                         ("me", "UnderwaterVehicle")])
+def test_fmpy_as_importer_passes_our_fmus_against_our_references(repo, kind, model):
+    d = repo[0] / "fmus" / "2.0" / kind / "linux64" / "tdc-cosim" / "0.1.0" / model
     opt = Opt.read(d / f"{model}_ref.opt")
     inputs = d / f"{model}_in.csv"
     reference = read_csv(str(d / f"{model}_ref.csv"))
     res = simulate_fmu(str(d / f"{model}.fmu"), start_time=opt.start, stop_time=opt.stop, output_interval=opt.step,
                        input=read_csv(str(inputs)) if inputs.exists() else None,
-                       output=list(reference.dtype.names[1:]))
+                       output=list(reference.dtype.names[1:]),
+                       fmi_type="ModelExchange" if kind == "me" else "CoSimulation", relative_tolerance=opt.tolerance)
     assert validate_result(result=res, reference=reference, t_start=opt.start, t_stop=opt.stop) is None
+
+
+def test_the_plants_model_exchange_reference_is_its_rk4_run_within_cvodes_tolerance(repo):
+    """The exported model-exchange reference (our master's CVode at rtol 1e-10 on its
+    constant command) against fmpy's co-simulation run of the same FMU, RK4 at h = 0.0025 s
+    (seen: 1.5e-6 m apart)."""
+    d = repo[0] / "fmus/2.0/me/linux64/tdc-cosim/0.1.0/UnderwaterVehicle"
+    me = read_csv(str(d / "UnderwaterVehicle_ref.csv"))
+    opt = Opt.read(d / "UnderwaterVehicle_ref.opt")
+    assert opt.tolerance == 1e-10
+    eta = [f"eta[{k}]" for k in range(1, 7)]
+    cs = simulate_fmu(str(d / "UnderwaterVehicle.fmu"), stop_time=opt.stop, output_interval=opt.step, output=eta,
+                      input=read_csv(str(d / "UnderwaterVehicle_in.csv")), start_values={"h": 0.0025})
+    assert np.allclose(me["time"], cs["time"], rtol=0, atol=1e-9)
+    assert max(np.abs(me[n] - cs[n]).max() for n in eta) < 1e-5
+    assert np.ptp(me["eta[4]"]) > 0.01  # the command rolls it: the comparison is not of noise

@@ -178,3 +178,47 @@ def test_a_c_hosts_rk4_over_the_derivatives_is_the_fmus_own_rk4_bit_for_bit(plan
     outputs = [f"eta[{k}]" for k in range(1, 7)] + [f"nu[{k}]" for k in range(1, 7)]
     cs = simulate_fmu(str(plant), stop_time=20.0, output_interval=20.0, input=signal, output=outputs)
     assert np.array_equal(x, np.array([cs[n][-1] for n in outputs])), x - np.array([cs[n][-1] for n in outputs])
+
+
+# -- the references: outputs of time alone (HelixTrajectory) and a time event (StepTrajectory)
+
+@pytest.fixture(scope="module")
+def references(fmus):
+    native.build(["HelixTrajectory", "StepTrajectory"])
+    return {n: native.fmu_path(n) for n in ("HelixTrajectory", "StepTrajectory")}
+
+
+@pytest.mark.parametrize("name", ["HelixTrajectory", "StepTrajectory"])
+def test_the_references_describe_model_exchange_without_states_and_pass_fmpy_validate(references, name):
+    md = read_model_description(str(references[name]))
+    assert md.modelExchange is not None and md.coSimulation is not None
+    assert md.numberOfContinuousStates == 0 and md.numberOfEventIndicators == 0 and md.derivatives == []
+    assert validate_fmu(str(references[name])) == []
+
+
+def test_the_helix_for_model_exchange_is_the_papers_helix_at_every_time_the_importer_sets(references):
+    """fmpy's model-exchange run, outputs at 0.013 s apart (not the co-simulation's grid),
+    against fmus/common/trajectory.py's helix (the Python twin's maths) at the same times."""
+    from fmus.common.trajectory import helix
+    names = [f"eta_ref[{k}]" for k in range(1, 7)] + [f"eta_ref_dot[{k}]" for k in range(1, 7)]
+    res = simulate_fmu(str(references["HelixTrajectory"]), fmi_type="ModelExchange", stop_time=30.0,
+                       output_interval=0.013, output=names)
+    assert len(res) > 2000
+    expected = np.array([[*eta, *eta_dot] for eta, eta_dot, _ in (helix(t) for t in res["time"])])
+    got = np.column_stack([res[n] for n in names])
+    assert np.allclose(got, expected, rtol=0, atol=1e-12), np.abs(got - expected).max()
+
+
+def test_the_step_for_model_exchange_is_a_time_event_at_t_step(references):
+    """t_step = 0.505 s between output points: fmpy's run stops at the time event, and the
+    output is the initial value before it, initial + amplitude from it on (the FMU's text)."""
+    start = {"t_step": 0.505, "initial[1]": 1.0, "amplitude[1]": 0.5, "amplitude[6]": -0.25}
+    res = simulate_fmu(str(references["StepTrajectory"]), fmi_type="ModelExchange", stop_time=1.0,
+                       output_interval=0.1, start_values=start, output=["eta_ref[1]", "eta_ref[6]"])
+    t = res["time"]
+    assert 0.505 in t  # the importer was told of the event
+    before, after = t < 0.505, t > 0.505
+    assert np.all(res["eta_ref[1]"][before] == 1.0) and np.all(res["eta_ref[6]"][before] == 0.0)
+    assert np.all(res["eta_ref[1]"][after] == 1.5) and np.all(res["eta_ref[6]"][after] == -0.25)
+    at = np.nonzero(t == 0.505)[0]
+    assert len(at) == 2 and res["eta_ref[1]"][at[0]] == 1.0 and res["eta_ref[1]"][at[1]] == 1.5  # left, right limit

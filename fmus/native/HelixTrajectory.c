@@ -1,5 +1,6 @@
 /* The paper's helical reference (fmus/reference/HelixTrajectory.py, trajectory.c):
- * outputs for t_k, held over [t_k, t_k + H). */
+ * in co-simulation the outputs for t_k, held over [t_k, t_k + H); in model exchange the
+ * outputs at the time the importer sets. */
 #include <math.h>
 #include <string.h>
 
@@ -54,4 +55,8 @@ int model_step(Instance *in, double t, double H)
 
 void model_release(Instance *in) { (void)in; }
 
-MODEL(State);
+static void time_set(Instance *in) { sample(in, in->time); }
+
+static const Continuous CONTINUOUS = {0, NULL, NULL, NULL, NULL, time_set, NULL};
+
+MODEL_ME(State, CONTINUOUS);

@@ -1,5 +1,7 @@
 /* A step reference for validation (fmus/reference/StepTrajectory.py): eta_ref = initial
- * before t_step, initial + amplitude from t_step on; rates zero. */
+ * before t_step, initial + amplitude from t_step on; rates zero. In model exchange the
+ * step is a time event at t_step. */
+#include <math.h>
 #include <string.h>
 
 #include "StepTrajectory_vars.h"
@@ -44,4 +46,13 @@ int model_step(Instance *in, double t, double H)
 
 void model_release(Instance *in) { (void)in; }
 
-MODEL(State);
+/* Event Mode: the outputs at in->time; the step's time while it is ahead */
+static double event(Instance *in)
+{
+    sample(in, in->time);
+    return in->time < *R(in, t_step) - 1e-12 ? *R(in, t_step) : INFINITY;
+}
+
+static const Continuous CONTINUOUS = {0, NULL, NULL, NULL, NULL, NULL, event};
+
+MODEL_ME(State, CONTINUOUS);

@@ -89,6 +89,6 @@ static void derivatives(Instance *in, double *dx)
     copy(dx + 6, R(in, nu_dot), 6);
 }
 
-static const Continuous CONTINUOUS = {12, get_states, set_states, inputs_set, derivatives};
+static const Continuous CONTINUOUS = {12, get_states, set_states, inputs_set, derivatives, NULL, NULL};
 
 MODEL_ME(State, CONTINUOUS);

@@ -60,9 +60,10 @@ def vars_header(xml: str) -> str:
         ""])
 
 
-# the components whose C offers model exchange (MODEL_ME): each state vector, and the
-# output vector that is its derivative
-CONTINUOUS_STATES = {"UnderwaterVehicle": {"eta": "eta_dot", "nu": "nu_dot"}}
+# the components whose C offers model exchange (MODEL_ME): each state vector and the output
+# vector that is its derivative (none: outputs of time alone)
+CONTINUOUS_STATES: dict[str, dict[str, str]] = {"UnderwaterVehicle": {"eta": "eta_dot", "nu": "nu_dot"},
+                                                "HelixTrajectory": {}, "StepTrajectory": {}}
 
 
 def model_description(xml: str, units: list[str], states: dict[str, str] | None = None) -> str:
@@ -78,7 +79,7 @@ def model_description(xml: str, units: list[str], states: dict[str, str] | None 
     files = ET.SubElement(co, "SourceFiles")
     for unit in units:
         ET.SubElement(files, "File", {"name": unit})
-    if states:
+    if states is not None:
         _add_model_exchange(root, co, states)
     ET.indent(root, "\t")
     return XML_HEAD + ET.tostring(root, encoding="unicode") + "\n"
@@ -103,6 +104,8 @@ def _add_model_exchange(root: ET.Element, co: ET.Element, states: dict[str, str]
             _find(sv, "Real").set("derivative", str(variables[f"{state}[{k}]"][0]))
             derivatives.append(index)
             k += 1
+    if not derivatives:
+        return
     structure = _find(root, "ModelStructure")
     element = ET.Element("Derivatives")
     for index in sorted(derivatives):

@@ -14,8 +14,10 @@
  * masks are the union of the two tables: a co-simulation instance never reaches Event or
  * Continuous-Time Mode, a model-exchange one never Step Complete. The tables' conditions on
  * single variables (which variables may be set in which state) are not checked: the
- * pythonfmu twins do not check them either. Model exchange has no events here: no event
- * indicators, no time events, and inputs and states change the outputs at once. */
+ * pythonfmu twins do not check them either. Model exchange has time events (a component's
+ * event hook) and no state events (no event indicators); inputs, states and time change
+ * the outputs at once. */
+#include <math.h>
 #include <stdarg.h>
 #include <string.h>
 
@@ -121,7 +123,7 @@ FMI2_EXPORT fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tolDefin
 {
     BEGIN(SetupExperiment)
     (void)tolDefined, (void)tol, (void)stopDefined, (void)stop;
-    in->start_time = start;
+    in->start_time = in->time = start;
     return fmi2OK;
 }
 
@@ -175,7 +177,7 @@ FMI2_EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[
             return (fmi2Status)returned(in, fmi2Error);
         in->r[vr[k]] = v[k];
     }
-    if (in->model_exchange && in->initialized)  /* the outputs and derivatives follow the inputs at once */
+    if (in->model_exchange && in->initialized && MODEL_INFO.me->inputs_set)  /* the outputs follow at once */
         return MODEL_INFO.me->inputs_set(in) ? (fmi2Status)hook_failed(in, "setReal") : fmi2OK;
     reals_set(in, "setReal");
     return fmi2OK;
@@ -369,7 +371,12 @@ FMI2_EXPORT fmi2Status fmi2EnterEventMode(fmi2Component c)
 FMI2_EXPORT fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info)
 {
     BEGIN(NewDiscreteStates)
-    memset(info, 0, sizeof *info);  /* no discrete states, no next time event, nothing changed */
+    memset(info, 0, sizeof *info);  /* one pass: no discrete states to iterate on, no states changed */
+    double next = MODEL_INFO.me->event ? MODEL_INFO.me->event(in) : INFINITY;
+    if (isfinite(next)) {
+        info->nextEventTimeDefined = fmi2True;
+        info->nextEventTime = next;
+    }
     return fmi2OK;
 }
 
@@ -393,7 +400,9 @@ FMI2_EXPORT fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean 
 FMI2_EXPORT fmi2Status fmi2SetTime(fmi2Component c, fmi2Real time)
 {
     BEGIN(SetTime)
-    in->time = time;  /* the model is autonomous: its derivatives do not depend on time */
+    in->time = time;
+    if (MODEL_INFO.me->time_set)
+        MODEL_INFO.me->time_set(in);
     return fmi2OK;
 }
 
@@ -402,6 +411,8 @@ FMI2_EXPORT fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x
     BEGIN(SetContinuousStates)
     if (!states_of(in, nx, __func__))
         return fmi2Error;
+    if (nx == 0)
+        return fmi2OK;
     return MODEL_INFO.me->set_states(in, x) ? (fmi2Status)hook_failed(in, "setContinuousStates") : fmi2OK;
 }
 
@@ -422,7 +433,8 @@ FMI2_EXPORT fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], si
     if (!states_of(in, nx, __func__))
         return fmi2Error;
     refresh_in_initialization(in);
-    MODEL_INFO.me->get_states(in, x);
+    if (nx)
+        MODEL_INFO.me->get_states(in, x);
     return fmi2OK;
 }
 
@@ -432,7 +444,8 @@ FMI2_EXPORT fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real dx[], size_t
     if (!states_of(in, nx, __func__))
         return fmi2Error;
     refresh_in_initialization(in);
-    MODEL_INFO.me->derivatives(in, dx);
+    if (nx)
+        MODEL_INFO.me->derivatives(in, dx);
     return fmi2OK;
 }
 

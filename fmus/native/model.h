@@ -38,14 +38,19 @@ typedef struct {
     char msg[1024];       /* the reason of a failing hook, as the twin words it */
 } Instance;
 
-/* model exchange, for a component with continuous states (FMI 2.0.4 chapter 3): its
- * hooks, given by MODEL_ME; a co-simulation-only component gives none (MODEL) */
+/* model exchange (FMI 2.0.4 chapter 3): a component's hooks, given by MODEL_ME; a
+ * co-simulation-only component gives none (MODEL). A hook a component does not need is
+ * NULL: the states' four without states (nx = 0), inputs_set without inputs, time_set if
+ * no output follows time between events, event without time events. */
 typedef struct {
     int nx;                                            /* continuous states */
     void (*get_states)(Instance *in, double *x);
     int (*set_states)(Instance *in, const double *x);  /* and the outputs that follow: 0, or -1 */
     int (*inputs_set)(Instance *in);                   /* the outputs that follow new inputs: 0, or -1 */
     void (*derivatives)(Instance *in, double *dx);     /* of the states as set, with the inputs as set */
+    void (*time_set)(Instance *in);                    /* the outputs at in->time */
+    double (*event)(Instance *in);                     /* Event Mode at in->time: the outputs that jump
+                                                          there; the next time event, or INFINITY */
 } Continuous;
 
 /* what the shells know of the component: its model description in brief */
