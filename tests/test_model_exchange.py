@@ -34,7 +34,15 @@ def plant(fmus):
     return native.fmu_path("UnderwaterVehicle")
 
 
-def test_the_plant_describes_both_interfaces_and_passes_fmpy_validate(plant):
+@pytest.fixture(scope="module", params=[2, 3], ids=["fmi2", "fmi3"])
+def plants(fmus, request):
+    """The plant's FMI 2.0 and its FMI 3.0 FMU."""
+    native.build(["UnderwaterVehicle"])
+    return native.fmu_path("UnderwaterVehicle", fmi=request.param)
+
+
+def test_the_plant_describes_both_interfaces_and_passes_fmpy_validate(plants):
+    plant = plants
     md = read_model_description(str(plant))
     assert md.modelExchange is not None and md.coSimulation is not None
     assert md.modelExchange.modelIdentifier == md.coSimulation.modelIdentifier  # one binary
@@ -45,7 +53,7 @@ def test_the_plant_describes_both_interfaces_and_passes_fmpy_validate(plant):
     assert validate_fmu(str(plant)) == []
 
 
-def test_fmpys_model_exchange_run_converges_to_the_co_simulation_rk4_run(plant):
+def test_fmpys_model_exchange_run_converges_to_the_co_simulation_rk4_run(plants):
     """The plant alone on a constant command, 20 s: fmpy's CVode on the model-exchange
     interface against the FMU's own RK4 at h = 0.0025 s (whose error is below 3e-9 here:
     h = 0.01 s differs from it by 2.2e-9). The gap is CVode's and shrinks with its
@@ -53,24 +61,30 @@ def test_fmpys_model_exchange_run_converges_to_the_co_simulation_rk4_run(plant):
     signal = np.array([(0.0, *TAU)], dtype=[("time", float)] + [(f"tau[{k}]", float) for k in range(1, 7)])
     outputs = [f"eta[{k}]" for k in range(1, 7)] + [f"nu[{k}]" for k in range(1, 7)]
     kw = dict(stop_time=20.0, output_interval=0.1, input=signal, output=outputs)
-    cs = simulate_fmu(str(plant), fmi_type="CoSimulation", start_values={"h": 0.0025}, **kw)
+    cs = simulate_fmu(str(plants), fmi_type="CoSimulation", start_values={"h": 0.0025}, **kw)
     gaps = []
     for rtol in (1e-8, 1e-12):
-        me = simulate_fmu(str(plant), fmi_type="ModelExchange", relative_tolerance=rtol, **kw)
+        me = simulate_fmu(str(plants), fmi_type="ModelExchange", relative_tolerance=rtol, **kw)
         assert np.allclose(me["time"], cs["time"], rtol=0, atol=1e-12)
         gaps.append(max(np.abs(me[n] - cs[n]).max() for n in outputs))
     assert gaps[1] < 1e-8 and gaps[1] < gaps[0] / 100, gaps
     assert np.abs(cs["eta[1]"][-1] - cs["eta[1]"][0]) > 1.0  # it moved: the comparison is not of rest
 
 
-def test_our_masters_model_exchange_path_in_the_paper_loop_is_the_rk4_run_within_the_tolerances(fmus, plant):
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_our_masters_model_exchange_path_in_the_paper_loop_is_the_rk4_run_within_the_tolerances(fmus, plant, fmi):
     """The paper's loop, native, lambda = 0.01 s, 10 s: the plant integrated by the master's
-    CVode (rtol 1e-10) between macro steps instead of its RK4 (seen: 6.3e-7 m at most)."""
+    CVode (rtol 1e-10) between macro steps instead of its RK4 (seen: 6.3e-7 m at most), the
+    plant's FMI 2.0 or its FMI 3.0 FMU."""
     sets = ["stop_time=10"]
-    cs = resolve(load(HELIX, sets, native_swap()))
+    swap = {k: (str(native.fmu_path("UnderwaterVehicle", fmi=fmi)) if v == str(plant) else v)
+            for k, v in native_swap().items()}
+    assert str(native.fmu_path("UnderwaterVehicle", fmi=fmi)) in swap.values()
+    cs = resolve(load(HELIX, sets, swap))
     me = resolve(load(HELIX, sets + ["components.plant.interface=model-exchange",
-                                     "components.plant.solver={tolerance: 1.0e-10}"], native_swap()))
+                                     "components.plant.solver={tolerance: 1.0e-10}"], swap))
     assert me.components["plant"].interface == "model-exchange"
+    assert me.components["plant"].model_description.fmiVersion == f"{fmi}.0"
     a, ea = simulate(cs)
     b, eb = simulate(me)
     assert ea is None and eb is None
@@ -182,10 +196,10 @@ def test_a_c_hosts_rk4_over_the_derivatives_is_the_fmus_own_rk4_bit_for_bit(plan
 
 # -- the references: outputs of time alone (HelixTrajectory) and a time event (StepTrajectory)
 
-@pytest.fixture(scope="module")
-def references(fmus):
+@pytest.fixture(scope="module", params=[2, 3], ids=["fmi2", "fmi3"])
+def references(fmus, request):
     native.build(["HelixTrajectory", "StepTrajectory"])
-    return {n: native.fmu_path(n) for n in ("HelixTrajectory", "StepTrajectory")}
+    return {n: native.fmu_path(n, fmi=request.param) for n in ("HelixTrajectory", "StepTrajectory")}
 
 
 @pytest.mark.parametrize("name", ["HelixTrajectory", "StepTrajectory"])
@@ -222,3 +236,53 @@ def test_the_step_for_model_exchange_is_a_time_event_at_t_step(references):
     assert np.all(res["eta_ref[1]"][after] == 1.5) and np.all(res["eta_ref[6]"][after] == -0.25)
     at = np.nonzero(t == 0.505)[0]
     assert len(at) == 2 and res["eta_ref[1]"][at[0]] == 1.0 and res["eta_ref[1]"][at[1]] == 1.5  # left, right limit
+
+
+def _fmi3_in_mode(tmp_path, mode):
+    """The plant's FMI 3.0 FMU instantiated for model exchange, brought to "instantiated",
+    "event" or "continuous" (FMI 3.0 section 2.3: exitInitializationMode leaves a
+    model-exchange instance in Event Mode); its raw library and instance."""
+    from fmpy.fmi3 import FMU3Model
+    path = native.fmu_path("UnderwaterVehicle", fmi=3)
+    d = tmp_path / mode
+    zipfile.ZipFile(path).extractall(d)
+    md = read_model_description(str(path))
+    fmu = FMU3Model(guid=md.guid, unzipDirectory=str(d), modelIdentifier=md.modelExchange.modelIdentifier,
+                    instanceName=mode)
+    fmu.instantiate()
+    if mode != "instantiated":
+        fmu.enterInitializationMode(startTime=0.0)
+        fmu.exitInitializationMode()
+    if mode == "continuous":
+        fmu.updateDiscreteStates()
+        fmu.enterContinuousTimeMode()
+    return fmu.dll, ctypes.c_void_p(fmu.component)
+
+
+B = ctypes.c_bool
+
+
+@pytest.mark.parametrize("mode, call, allowed", [
+    # FMI 3.0 section 2.3, Instantiated and Event Mode: the numbers of states and indicators
+    ("instantiated", lambda dll, c: dll.fmi3GetNumberOfContinuousStates(c, ctypes.byref(ctypes.c_size_t())), True),
+    ("event", lambda dll, c: dll.fmi3GetNumberOfEventIndicators(c, ctypes.byref(ctypes.c_size_t())), True),
+    ("continuous", lambda dll, c: dll.fmi3GetNumberOfContinuousStates(c, ctypes.byref(ctypes.c_size_t())), False),
+    # section 3.2, Continuous-Time Mode only
+    ("event", lambda dll, c: dll.fmi3SetContinuousStates(c, (ctypes.c_double * 12)(), ctypes.c_size_t(12)), False),
+    ("event", lambda dll, c: dll.fmi3SetTime(c, ctypes.c_double(0.1)), False),
+    ("continuous", lambda dll, c: dll.fmi3SetTime(c, ctypes.c_double(0.1)), True),
+    ("continuous", lambda dll, c: dll.fmi3CompletedIntegratorStep(c, B(True), ctypes.byref(B()), ctypes.byref(B())),
+     True),
+    # section 2.3, Event Mode only
+    ("continuous", lambda dll, c: dll.fmi3UpdateDiscreteStates(c, *[ctypes.byref(B()) for _ in range(5)],
+                                                               ctypes.byref(ctypes.c_double())), False),
+    ("continuous", lambda dll, c: dll.fmi3EnterContinuousTimeMode(c), False),
+    # the wrong number of states, in a state that allows the call
+    ("continuous", lambda dll, c: dll.fmi3GetContinuousStates(c, (ctypes.c_double * 12)(), ctypes.c_size_t(11)),
+     False),
+])
+def test_the_fmi3_model_exchange_state_machine_is_the_standards(tmp_path, mode, call, allowed):
+    dll, c = _fmi3_in_mode(tmp_path, mode)
+    assert call(dll, c) == (0 if allowed else 3)  # fmi3OK, or fmi3Error
+    if not allowed:  # an error leaves the instance Terminated (section 2.3): Event Mode is no longer reachable
+        assert dll.fmi3EnterContinuousTimeMode(c) == 3

@@ -111,11 +111,11 @@ def build_one(name: str, build_dir: Path | str = BUILD_DIR, force: bool = False)
             files = _stage_sources(src, name, xml, fmi)
             units, _ = source_files(name, fmi)
             members: dict[str, Path | str] = {}
+            fmi2_xml = descriptions.model_description(xml, units, descriptions.CONTINUOUS_STATES.get(template(name)))
             if fmi == 2:
-                members["modelDescription.xml"] = descriptions.model_description(
-                    xml, units, descriptions.CONTINUOUS_STATES.get(template(name)))
+                members["modelDescription.xml"] = fmi2_xml
             else:
-                members["modelDescription.xml"] = descriptions.model_description_fmi3(xml)
+                members["modelDescription.xml"] = descriptions.model_description_fmi3(fmi2_xml)
                 members["sources/buildDescription.xml"] = descriptions.build_description(name, units)
             for platform in targets:
                 binary = src.parent / binary_member(name, platform, fmi).replace("/", "_")

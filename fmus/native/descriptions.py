@@ -121,16 +121,23 @@ def _add_model_exchange(root: ET.Element, co: ET.Element, states: dict[str, str]
 
 
 def model_description_fmi3(xml: str) -> str:
-    """The FMI 3.0 model description of the same component: the same scalar variables
-    (Real as Float64, Integer as Int32) with the same names, value references, units and
-    defaults; the instantiation token is the twin's GUID; dependencies by value reference."""
+    """The FMI 3.0 model description of the same component, from its FMI 2.0 one: the same
+    scalar variables (Real as Float64, Integer as Int32) with the same names, value
+    references, units and defaults; the instantiation token is the twin's GUID;
+    dependencies and derivatives by value reference; <ModelExchange> if it has one, its
+    derivatives as <ContinuousStateDerivative> (FMI 3.0 section 2.4.8)."""
     root = ET.fromstring(xml)
-    co = _find(root, "CoSimulation")
+    co, me = _find(root, "CoSimulation"), root.find("ModelExchange")
     out = ET.Element("fmiModelDescription", {
         "fmiVersion": "3.0", "modelName": _get(root, "modelName"), "instantiationToken": _get(root, "guid"),
         "description": root.get("description", ""), "author": root.get("author", ""),
         "generationTool": f"{GENERATION_TOOL}, from {root.get('generationTool')}",
         "generationDateAndTime": root.get("generationDateAndTime", ""), "variableNamingConvention": "structured"})
+    if me is not None:  # the schema's order: ModelExchange, CoSimulation
+        ET.SubElement(out, "ModelExchange", {
+            "modelIdentifier": _get(me, "modelIdentifier"), "needsExecutionTool": "false",
+            "canBeInstantiatedOnlyOncePerProcess": "false", "canGetAndSetFMUState": "false",
+            "canSerializeFMUState": "false", "needsCompletedIntegratorStep": "false"})
     ET.SubElement(out, "CoSimulation", {
         "modelIdentifier": _get(co, "modelIdentifier"), "needsExecutionTool": "false",
         "canBeInstantiatedOnlyOncePerProcess": "false", "canHandleVariableCommunicationStepSize": "true",
@@ -139,20 +146,23 @@ def model_description_fmi3(xml: str) -> str:
     for tag in ("UnitDefinitions", "DefaultExperiment"):
         if (element := root.find(tag)) is not None:
             out.append(element)
-    variables, vr_of_index = ET.SubElement(out, "ModelVariables"), {}
+    variables = ET.SubElement(out, "ModelVariables")
+    vr_of_index = {str(index): _get(sv, "valueReference") for index, sv in enumerate(_find(root, "ModelVariables"), 1)}
     nv = max(int(_get(sv, "valueReference")) for sv in _find(root, "ModelVariables")) + 1
     ET.SubElement(variables, "Float64", {"name": "time", "valueReference": str(nv), "causality": "independent",
                                          "variability": "continuous",
                                          "description": "simulation time, s"})  # FMI 3.0 wants one; NV in the shell
-    for index, sv in enumerate(_find(root, "ModelVariables"), 1):
+    for sv in _find(root, "ModelVariables"):
         kind = next(iter(sv))
         attrs = {k: v for k, v in sv.attrib.items() if k in ("name", "valueReference", "description", "causality",
                                                              "variability", "initial")}
         attrs.update({k: v for k, v in kind.attrib.items() if k in ("start", "unit")})
+        if (state := kind.get("derivative")) is not None:
+            attrs["derivative"] = vr_of_index[state]
         ET.SubElement(variables, {"Real": "Float64", "Integer": "Int32"}[kind.tag], attrs)
-        vr_of_index[str(index)] = _get(sv, "valueReference")
     structure = ET.SubElement(out, "ModelStructure")
-    for tag, new in (("Outputs", "Output"), ("InitialUnknowns", "InitialUnknown")):
+    for tag, new in (("Outputs", "Output"), ("Derivatives", "ContinuousStateDerivative"),
+                     ("InitialUnknowns", "InitialUnknown")):
         for unknown in root.findall(f"ModelStructure/{tag}/Unknown"):
             attrs = {"valueReference": vr_of_index[_get(unknown, "index")]}
             if (dependencies := unknown.get("dependencies")) is not None:

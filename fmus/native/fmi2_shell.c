@@ -59,6 +59,12 @@
     Instance *in = c;                                                                                        \
     if (!allowed_state(in, MASK_##mask, __func__))                                                           \
         return fmi2Error;
+/* ... of a model-exchange function: a co-simulation instance is never in a state that
+ * allows it ("Model Exchange only") */
+#define BEGIN_ME(mask)                                                                                       \
+    Instance *in = c;                                                                                        \
+    if (!allowed_state(in, in && in->model_exchange ? MASK_##mask : ST_NONE, __func__))                      \
+        return fmi2Error;
 
 void log_status(const Instance *in, int status, const char *fmt, ...)
 {
@@ -349,28 +355,24 @@ FMI2_EXPORT fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2V
 /* 1 if `nx` is the component's number of states; else logged, and the instance in error */
 static int states_of(Instance *in, size_t nx, const char *fn)
 {
-    if (in->model_exchange && nx == (size_t)MODEL_INFO.me->nx)
+    if (nx == (size_t)MODEL_INFO.me->nx)
         return 1;
-    if (!in->model_exchange)
-        log_status(in, fmi2Error, "%s '%s': %s: a co-simulation instance has no continuous states",
-                   MODEL_INFO.name, in->name, fn);
-    else
-        log_status(in, fmi2Error, "%s '%s': %s with nx = %zu; it has %d continuous states", MODEL_INFO.name,
-                   in->name, fn, nx, MODEL_INFO.me->nx);
+    log_status(in, fmi2Error, "%s '%s': %s with nx = %zu; it has %d continuous states", MODEL_INFO.name, in->name,
+               fn, nx, MODEL_INFO.me->nx);
     returned(in, fmi2Error);
     return 0;
 }
 
 FMI2_EXPORT fmi2Status fmi2EnterEventMode(fmi2Component c)
 {
-    BEGIN(EnterEventMode)
+    BEGIN_ME(EnterEventMode)
     in->mode = ST_EVENT;
     return fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info)
 {
-    BEGIN(NewDiscreteStates)
+    BEGIN_ME(NewDiscreteStates)
     memset(info, 0, sizeof *info);  /* one pass: no discrete states to iterate on, no states changed */
     double next = MODEL_INFO.me->event ? MODEL_INFO.me->event(in) : INFINITY;
     if (isfinite(next)) {
@@ -382,7 +384,7 @@ FMI2_EXPORT fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *inf
 
 FMI2_EXPORT fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c)
 {
-    BEGIN(EnterContinuousTimeMode)
+    BEGIN_ME(EnterContinuousTimeMode)
     in->mode = ST_CONTINUOUS;
     return fmi2OK;
 }
@@ -390,7 +392,7 @@ FMI2_EXPORT fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c)
 FMI2_EXPORT fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean noSetFMUStatePriorToCurrentPoint,
                                                    fmi2Boolean *enterEventMode, fmi2Boolean *terminateSimulation)
 {
-    BEGIN(CompletedIntegratorStep)
+    BEGIN_ME(CompletedIntegratorStep)
     (void)noSetFMUStatePriorToCurrentPoint;
     *enterEventMode = fmi2False;
     *terminateSimulation = fmi2False;
@@ -399,7 +401,7 @@ FMI2_EXPORT fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean 
 
 FMI2_EXPORT fmi2Status fmi2SetTime(fmi2Component c, fmi2Real time)
 {
-    BEGIN(SetTime)
+    BEGIN_ME(SetTime)
     in->time = time;
     if (MODEL_INFO.me->time_set)
         MODEL_INFO.me->time_set(in);
@@ -408,7 +410,7 @@ FMI2_EXPORT fmi2Status fmi2SetTime(fmi2Component c, fmi2Real time)
 
 FMI2_EXPORT fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t nx)
 {
-    BEGIN(SetContinuousStates)
+    BEGIN_ME(SetContinuousStates)
     if (!states_of(in, nx, __func__))
         return fmi2Error;
     if (nx == 0)
@@ -418,7 +420,7 @@ FMI2_EXPORT fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x
 
 FMI2_EXPORT fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real z[], size_t nz)
 {
-    BEGIN(GetStates)
+    BEGIN_ME(GetStates)
     (void)z;
     if (nz == 0)
         return fmi2OK;
@@ -429,7 +431,7 @@ FMI2_EXPORT fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real z[], siz
 
 FMI2_EXPORT fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx)
 {
-    BEGIN(GetStates)
+    BEGIN_ME(GetStates)
     if (!states_of(in, nx, __func__))
         return fmi2Error;
     refresh_in_initialization(in);
@@ -440,7 +442,7 @@ FMI2_EXPORT fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], si
 
 FMI2_EXPORT fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real dx[], size_t nx)
 {
-    BEGIN(GetStates)
+    BEGIN_ME(GetStates)
     if (!states_of(in, nx, __func__))
         return fmi2Error;
     refresh_in_initialization(in);
@@ -451,7 +453,7 @@ FMI2_EXPORT fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real dx[], size_t
 
 FMI2_EXPORT fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x_nominal[], size_t nx)
 {
-    BEGIN(GetNominals)
+    BEGIN_ME(GetNominals)
     if (!states_of(in, nx, __func__))
         return fmi2Error;
     for (size_t k = 0; k < nx; k++)

@@ -3,17 +3,21 @@
  * references (Float64 for Real, Int32 for Integer); a failing hook is logged as
  * "<model> '<instance>', <where>: <reason>"; a bad parameter fails
  * fmi3ExitInitializationMode with fmi3Fatal and a failing step returns fmi3Discard.
- * Model exchange, scheduled execution, clocks, FMU states and derivatives are absent from
- * the model description; their functions exist, as the standard wants, and return fmi3Error.
+ * Model exchange for a component that gives its hooks (MODEL_ME), as in the FMI 2.0 shell:
+ * time events, no event indicators. Scheduled execution, clocks, FMU states and
+ * derivatives are absent from the model description; their functions exist, as the
+ * standard wants, and return fmi3Error.
  *
  * Each function begins with its allowed-state check, from the state descriptions of FMI 3.0
  * section 2.3 ("Allowed Function Calls" of Instantiated, Initialization Mode, Initialized,
- * Terminated) and section 4.2 (Step Mode). A call out of sequence is fmi3Error (section
+ * Terminated, Event Mode), section 3.2 (Continuous-Time Mode) and section 4.2 (Step Mode);
+ * an instance is of one interface, so the masks are the union. A call out of sequence is fmi3Error (section
  * 2.2.3), and an error leaves the instance Terminated ("If any function called in super
  * state FMU State Settable returns fmi3Error, the FMU enters state Terminated"). A
  * discarded step leaves it in Step Mode ("the FMU is in the same state as before the call").
- * Functions of Model Exchange, of Event Mode and of Configuration Mode are never allowed:
- * this FMU has none of those states. */
+ * A co-simulation instance never reaches Event Mode (it has no event mode), nor any
+ * instance Configuration Mode. */
+#include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -22,29 +26,45 @@
 #include "shell.h"
 
 /* the states this FMU reaches: Instantiated, Initialization Mode, Step Mode
- * (ST_STEP_COMPLETE) and Terminated, the super state FMU State Settable */
-#define SETTABLE (ST_INSTANTIATED | ST_INITIALIZATION | ST_STEP_COMPLETE | ST_TERMINATED)
+ * (ST_STEP_COMPLETE), for model exchange Event and Continuous-Time Mode, and Terminated:
+ * the super state FMU State Settable */
+#define ME_MODES (ST_EVENT | ST_CONTINUOUS)
+#define SETTABLE (ST_INSTANTIATED | ST_INITIALIZATION | ST_STEP_COMPLETE | ME_MODES | ST_TERMINATED)
 #define MASK_SetDebugLogging SETTABLE
 #define MASK_Reset SETTABLE
 #define MASK_FMUState SETTABLE
 #define MASK_Dependencies SETTABLE
 #define MASK_EnterInitializationMode ST_INSTANTIATED
 #define MASK_ExitInitializationMode ST_INITIALIZATION
-#define MASK_Terminate ST_STEP_COMPLETE  /* the super state Initialized */
-#define MASK_Get (ST_INITIALIZATION | ST_STEP_COMPLETE | ST_TERMINATED)
-#define MASK_Set (ST_INSTANTIATED | ST_INITIALIZATION | ST_STEP_COMPLETE)
+#define MASK_Terminate (ST_STEP_COMPLETE | ME_MODES)  /* the super state Initialized */
+#define MASK_Get (ST_INITIALIZATION | ST_STEP_COMPLETE | ME_MODES | ST_TERMINATED)
+#define MASK_Set (ST_INSTANTIATED | ST_INITIALIZATION | ST_STEP_COMPLETE | ME_MODES)
 #define MASK_DoStep ST_STEP_COMPLETE
-#define MASK_EnterEventMode ST_STEP_COMPLETE
+#define MASK_EnterEventMode (ST_STEP_COMPLETE | ST_CONTINUOUS)
 #define MASK_EnterConfigurationMode (ST_INSTANTIATED | ST_STEP_COMPLETE)
-#define MASK_Derivatives (ST_INITIALIZATION | ST_STEP_COMPLETE | ST_TERMINATED)
+#define MASK_Derivatives (ST_INITIALIZATION | ST_STEP_COMPLETE | ME_MODES | ST_TERMINATED)
+#define MASK_UpdateDiscreteStates ST_EVENT
+#define MASK_EnterContinuousTimeMode ST_EVENT
+#define MASK_CompletedIntegratorStep ST_CONTINUOUS
+#define MASK_SetTime ST_CONTINUOUS
+#define MASK_SetContinuousStates ST_CONTINUOUS
+#define MASK_GetStates (ST_INITIALIZATION | ME_MODES | ST_TERMINATED)  /* and derivatives, event indicators */
+#define MASK_GetNominals (ST_INITIALIZATION | ME_MODES | ST_TERMINATED)
+#define MASK_GetNumbers (ST_INSTANTIATED | ST_EVENT)
 #define MASK_GetOutputDerivatives (ST_STEP_COMPLETE | ST_TERMINATED)
 #define MASK_IntervalsAndShifts ST_INITIALIZATION
-#define MASK_Never ST_NONE  /* Model Exchange, Event Mode, Configuration Mode */
+#define MASK_Never ST_NONE  /* Configuration Mode, clocks, scheduled execution */
 
 /* the first statement of every function that takes an instance */
 #define BEGIN(mask)                                                                                          \
     Instance *in = c;                                                                                        \
     if (!allowed_state(in, MASK_##mask, __func__))                                                           \
+        return fmi3Error;
+/* ... of a model-exchange function: a co-simulation instance is never in a state that
+ * allows it ("Model Exchange only") */
+#define BEGIN_ME(mask)                                                                                       \
+    Instance *in = c;                                                                                        \
+    if (!allowed_state(in, in && in->model_exchange ? MASK_##mask : ST_NONE, __func__))                      \
         return fmi3Error;
 
 void log_status(const Instance *in, int status, const char *fmt, ...)
@@ -90,14 +110,26 @@ FMI3_EXPORT fmi3Instance fmi3InstantiateCoSimulation(fmi3String name, fmi3String
     return new_instance(&tmp, token, "instantiation token");
 }
 
-/* the interface types the model description does not declare: no instance */
 FMI3_EXPORT fmi3Instance fmi3InstantiateModelExchange(fmi3String name, fmi3String token, fmi3String resources,
                                                       fmi3Boolean visible, fmi3Boolean loggingOn,
                                                       fmi3InstanceEnvironment env, fmi3LogMessageCallback logger)
 {
-    (void)name, (void)token, (void)resources, (void)visible, (void)loggingOn, (void)env, (void)logger;
-    return NULL;
+    (void)resources, (void)visible, (void)loggingOn;
+    Instance tmp;
+    memset(&tmp, 0, sizeof tmp);
+    tmp.env = env;
+    tmp.logger = (void (*)(void))logger;
+    tmp.error_mode = ST_TERMINATED;
+    snprintf(tmp.name, sizeof tmp.name, "%s", name ? name : "");
+    if (!MODEL_INFO.me) {
+        log_status(&tmp, fmi3Error, "%s is a co-simulation FMU; it has no model-exchange interface", MODEL_INFO.name);
+        return NULL;
+    }
+    tmp.model_exchange = 1;
+    return new_instance(&tmp, token, "instantiation token");
 }
+
+/* the interface type the model description does not declare: no instance */
 
 FMI3_EXPORT fmi3Instance fmi3InstantiateScheduledExecution(fmi3String name, fmi3String token, fmi3String resources,
                                                            fmi3Boolean visible, fmi3Boolean loggingOn,
@@ -188,6 +220,8 @@ FMI3_EXPORT fmi3Status fmi3SetFloat64(fmi3Instance c, const fmi3ValueReference v
             return (fmi3Status)returned(in, fmi3Error);
         in->r[vr[k]] = v[k];
     }
+    if (in->model_exchange && in->initialized && MODEL_INFO.me->inputs_set)  /* the outputs follow at once */
+        return MODEL_INFO.me->inputs_set(in) ? (fmi3Status)hook_failed(in, "setFloat64") : fmi3OK;
     reals_set(in, "setFloat64");
     return fmi3OK;
 }
@@ -298,17 +332,8 @@ FMI3_EXPORT fmi3Status fmi3SetClock(fmi3Instance c, const fmi3ValueReference vr[
     }
 UNSUPPORTED_CALL(fmi3EnterConfigurationMode, EnterConfigurationMode)
 UNSUPPORTED_CALL(fmi3ExitConfigurationMode, Never)
-UNSUPPORTED_CALL(fmi3EnterEventMode, EnterEventMode)
 UNSUPPORTED_CALL(fmi3EnterStepMode, Never)
-UNSUPPORTED_CALL(fmi3EnterContinuousTimeMode, Never)
 UNSUPPORTED_CALL(fmi3EvaluateDiscreteStates, Never)
-FMI3_EXPORT fmi3Status fmi3UpdateDiscreteStates(fmi3Instance c, fmi3Boolean *a, fmi3Boolean *b, fmi3Boolean *d,
-                                                fmi3Boolean *e, fmi3Boolean *f, fmi3Float64 *g)
-{
-    BEGIN(Never)
-    (void)a, (void)b, (void)d, (void)e, (void)f, (void)g;
-    return (fmi3Status)unsupported(in, __func__);
-}
 FMI3_EXPORT fmi3Status fmi3GetNumberOfVariableDependencies(fmi3Instance c, fmi3ValueReference vr, size_t *n)
 {
     BEGIN(Dependencies)
@@ -443,57 +468,132 @@ FMI3_EXPORT fmi3Status fmi3ActivateModelPartition(fmi3Instance c, fmi3ValueRefer
     (void)clock, (void)t;
     return (fmi3Status)unsupported(in, __func__);
 }
-FMI3_EXPORT fmi3Status fmi3CompletedIntegratorStep(fmi3Instance c, fmi3Boolean a, fmi3Boolean *b, fmi3Boolean *d)
+
+/* -- model exchange (FMI 3.0 chapter 3), for a component with MODEL_ME ------------------- */
+
+/* 1 if `n` is the component's number of states; else logged, and the instance terminated */
+static int states_of(Instance *in, size_t n, const char *fn)
 {
-    BEGIN(Never)
-    (void)a, (void)b, (void)d;
-    return (fmi3Status)unsupported(in, __func__);
+    if (n == (size_t)MODEL_INFO.me->nx)
+        return 1;
+    log_status(in, fmi3Error, "%s '%s': %s with %zu values; it has %d continuous states", MODEL_INFO.name, in->name,
+               fn, n, MODEL_INFO.me->nx);
+    returned(in, fmi3Error);
+    return 0;
 }
+
+FMI3_EXPORT fmi3Status fmi3EnterEventMode(fmi3Instance c)
+{
+    BEGIN(EnterEventMode)
+    if (!in->model_exchange)  /* Step Mode: a co-simulation instance has no event mode */
+        return (fmi3Status)unsupported(in, __func__);
+    in->mode = ST_EVENT;
+    return fmi3OK;
+}
+
+FMI3_EXPORT fmi3Status fmi3UpdateDiscreteStates(fmi3Instance c, fmi3Boolean *discreteStatesNeedUpdate,
+                                                fmi3Boolean *terminateSimulation,
+                                                fmi3Boolean *nominalsOfContinuousStatesChanged,
+                                                fmi3Boolean *valuesOfContinuousStatesChanged,
+                                                fmi3Boolean *nextEventTimeDefined, fmi3Float64 *nextEventTime)
+{
+    BEGIN_ME(UpdateDiscreteStates)
+    double next = MODEL_INFO.me->event ? MODEL_INFO.me->event(in) : INFINITY;
+    *discreteStatesNeedUpdate = *terminateSimulation = false;  /* one pass: nothing to iterate on */
+    *nominalsOfContinuousStatesChanged = *valuesOfContinuousStatesChanged = false;
+    *nextEventTimeDefined = isfinite(next);
+    *nextEventTime = isfinite(next) ? next : 0.0;
+    return fmi3OK;
+}
+
+FMI3_EXPORT fmi3Status fmi3EnterContinuousTimeMode(fmi3Instance c)
+{
+    BEGIN_ME(EnterContinuousTimeMode)
+    in->mode = ST_CONTINUOUS;
+    return fmi3OK;
+}
+
+FMI3_EXPORT fmi3Status fmi3CompletedIntegratorStep(fmi3Instance c, fmi3Boolean noSetFMUStatePriorToCurrentPoint,
+                                                   fmi3Boolean *enterEventMode, fmi3Boolean *terminateSimulation)
+{
+    BEGIN_ME(CompletedIntegratorStep)
+    (void)noSetFMUStatePriorToCurrentPoint;
+    *enterEventMode = *terminateSimulation = false;
+    return fmi3OK;
+}
+
 FMI3_EXPORT fmi3Status fmi3SetTime(fmi3Instance c, fmi3Float64 t)
 {
-    BEGIN(Never)
-    (void)t;
-    return (fmi3Status)unsupported(in, __func__);
+    BEGIN_ME(SetTime)
+    in->time = t;
+    if (MODEL_INFO.me->time_set)
+        MODEL_INFO.me->time_set(in);
+    return fmi3OK;
 }
+
 FMI3_EXPORT fmi3Status fmi3SetContinuousStates(fmi3Instance c, const fmi3Float64 x[], size_t n)
 {
-    BEGIN(Never)
-    (void)x, (void)n;
-    return (fmi3Status)unsupported(in, __func__);
+    BEGIN_ME(SetContinuousStates)
+    if (!states_of(in, n, __func__))
+        return fmi3Error;
+    if (n == 0)
+        return fmi3OK;
+    return MODEL_INFO.me->set_states(in, x) ? (fmi3Status)hook_failed(in, "setContinuousStates") : fmi3OK;
 }
+
 FMI3_EXPORT fmi3Status fmi3GetContinuousStateDerivatives(fmi3Instance c, fmi3Float64 d[], size_t n)
 {
-    BEGIN(Never)
-    (void)d, (void)n;
-    return (fmi3Status)unsupported(in, __func__);
+    BEGIN_ME(GetStates)
+    if (!states_of(in, n, __func__))
+        return fmi3Error;
+    refresh_in_initialization(in);
+    if (n)
+        MODEL_INFO.me->derivatives(in, d);
+    return fmi3OK;
 }
+
 FMI3_EXPORT fmi3Status fmi3GetEventIndicators(fmi3Instance c, fmi3Float64 z[], size_t n)
 {
-    BEGIN(Never)
-    (void)z, (void)n;
-    return (fmi3Status)unsupported(in, __func__);
+    BEGIN_ME(GetStates)
+    (void)z;
+    if (n == 0)
+        return fmi3OK;
+    log_status(in, fmi3Error, "%s '%s': fmi3GetEventIndicators with %zu values; it has none", MODEL_INFO.name,
+               in->name, n);
+    return (fmi3Status)returned(in, fmi3Error);
 }
+
 FMI3_EXPORT fmi3Status fmi3GetContinuousStates(fmi3Instance c, fmi3Float64 x[], size_t n)
 {
-    BEGIN(Never)
-    (void)x, (void)n;
-    return (fmi3Status)unsupported(in, __func__);
+    BEGIN_ME(GetStates)
+    if (!states_of(in, n, __func__))
+        return fmi3Error;
+    refresh_in_initialization(in);
+    if (n)
+        MODEL_INFO.me->get_states(in, x);
+    return fmi3OK;
 }
+
 FMI3_EXPORT fmi3Status fmi3GetNominalsOfContinuousStates(fmi3Instance c, fmi3Float64 x[], size_t n)
 {
-    BEGIN(Never)
-    (void)x, (void)n;
-    return (fmi3Status)unsupported(in, __func__);
+    BEGIN_ME(GetNominals)
+    if (!states_of(in, n, __func__))
+        return fmi3Error;
+    for (size_t k = 0; k < n; k++)
+        x[k] = 1.0;  /* metres, radians, m/s, rad/s: all of order one */
+    return fmi3OK;
 }
+
 FMI3_EXPORT fmi3Status fmi3GetNumberOfEventIndicators(fmi3Instance c, size_t *n)
 {
-    BEGIN(Never)
-    (void)n;
-    return (fmi3Status)unsupported(in, __func__);
+    BEGIN_ME(GetNumbers)
+    *n = 0;
+    return fmi3OK;
 }
+
 FMI3_EXPORT fmi3Status fmi3GetNumberOfContinuousStates(fmi3Instance c, size_t *n)
 {
-    BEGIN(Never)
-    (void)n;
-    return (fmi3Status)unsupported(in, __func__);
+    BEGIN_ME(GetNumbers)
+    *n = (size_t)MODEL_INFO.me->nx;
+    return fmi3OK;
 }
