@@ -152,8 +152,61 @@ def test_each_fmu_alone_equals_its_twin_over_random_inputs_and_parameters(twins,
             assert np.array_equal(py.outputs(), c.outputs()), f"trial {trial}, step {k}"
 
 
+def _off_diagonal(name, rng, scale, symmetric=False):
+    """A random 6 x 6 ``name`` with a zero diagonal, as FMU parameters ``name[i,j]``."""
+    out = {}
+    for i in range(1, 7):
+        for j in range(1, 7):
+            if i != j and (not symmetric or i < j):
+                out[f"{name}[{i},{j}]"] = rng.uniform(-1.0, 1.0) * scale
+                if symmetric:
+                    out[f"{name}[{j},{i}]"] = out[f"{name}[{i},{j}]"]
+    return out
+
+
+# Each branch of the native plant's maths that the shipped vehicles leave off, switched on
+# alone by a random vehicle (docs/plant.md: the general vehicle)
+BRANCHES = {
+    "linear damping coupling only": lambda rng: _off_diagonal("D_lin_coupling", rng, 2.0),
+    "quadratic damping coupling only": lambda rng: _off_diagonal("D_quad_coupling", rng, 5.0),
+    "added-mass coupling": lambda rng: _off_diagonal("added_mass_coupling", rng, 0.5, symmetric=True),
+    "products of inertia": lambda rng: {f"I_prod[{k}]": rng.uniform(-0.2, 0.2) for k in range(1, 4)},
+    "CG and CB offsets": lambda rng: {**{f"r_g[{k}]": rng.uniform(-0.05, 0.05) for k in range(1, 4)},
+                                     **{f"r_b[{k}]": rng.uniform(-0.05, 0.05) for k in range(1, 4)}},
+    "W different from B": lambda rng: {"W": 2632.4582941673975 * rng.uniform(0.9, 1.1)},
+}
+
+
+@pytest.mark.parametrize("H, h", [(0.01, 0.01), (0.3, 0.1), (0.05, 0.02)], ids=["H=h", "H=3h", "H=2.5h"])
+@pytest.mark.parametrize("branch", list(BRANCHES))
+def test_the_plant_equals_its_twin_on_random_vehicles_that_switch_on_each_branch(twins, tmp_path, branch, H, h):
+    """Bit for bit, 30 steps of random commands and currents. H = 0.3 s with h = 0.1 s: H/h is
+    2.9999999999999996 in binary, three RK4 steps as integrators.substeps counts them (within
+    1e-9 of an integer), not two and a remainder; H = 0.05 s with h = 0.02 s: two steps and
+    a remainder of 0.01 s."""
+    rng = random.Random(zlib.crc32(f"{branch} {H} {h}".encode()))
+    py, c = (Alone(p, tmp_path / k) for k, p in zip(("py", "c"), twins["UnderwaterVehicle"]))
+    params = {**BRANCHES[branch](rng), "h": h}
+    assert py.initialize(params) == c.initialize(params) == 0, py.log[-3:]
+    t = 0.0
+    for k in range(30):
+        values = {**{f"tau[{j}]": rng.uniform(-1, 1) * (100.0 if j <= 3 else 20.0) for j in range(1, 7)},
+                  **{f"current[{j}]": rng.uniform(-0.3, 0.3) for j in range(1, 4)}}
+        for f in (py, c):
+            f.set(values)
+        assert py.step(t, H) == c.step(t, H) == 0
+        t += H
+        assert np.array_equal(py.outputs(), c.outputs()), f"{branch}, step {k}"
+    assert np.abs(py.outputs()).max() > 0.1  # it moved
+
+
 BAD = [
     ("UnderwaterVehicle", {"h": 0.0}, "h = 0.0 s: the RK4 step must be at least 1e-06 s"),
+    ("UnderwaterVehicle", {"added_mass_coupling[6,6]": 1.0}, "added_mass_coupling[6,6] = 1.0 must be 0: the "
+                                                              "diagonal is in added_mass"),
+    ("UnderwaterVehicle", {"D_lin_coupling[1,1]": 2.0}, "D_lin_coupling[1,1] = 2.0 must be 0"),
+    ("UnderwaterVehicle", {"D_quad_coupling[3,3]": -1.0}, "D_quad_coupling[3,3] = -1.0 must be 0"),
+    ("UnderwaterVehicle", {"D_quad_coupling[6,5]": float("inf")}, "D_quad_coupling[6,5] = inf is not finite"),
     ("UnderwaterVehicle", {"m": -1.0}, "m = -1.0 must be positive"),
     ("UnderwaterVehicle", {"D_lin[2]": -3.5}, "D_lin[2] = -3.5 must not be negative"),
     ("UnderwaterVehicle", {"eta0[5]": float("nan")}, "eta0[5] = nan is not finite"),
