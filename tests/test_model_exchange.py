@@ -7,10 +7,10 @@ paper's loop under the TDC; and the calls that FMI 2.0.4's table (section 3.2.3)
 allow are refused."""
 import ctypes
 import subprocess
-import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
 
+import c_build
 import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
@@ -168,25 +168,15 @@ def test_a_c_hosts_rk4_over_the_derivatives_is_the_fmus_own_rk4_bit_for_bit(plan
     the co-simulation's RK4 (vehicle.c), so the same bits as fmpy's co-simulation run. The
     plant is compiled from its sources/ (and with -fsanitize=address,undefined, the host so
     too: nothing reported)."""
-    flags = ["-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-g"] if sanitize else []
-    folder = tmp_path / "plant"
-    zipfile.ZipFile(plant).extractall(folder)
+    flags = c_build.SANITIZE if sanitize else []
+    folder = c_build.unpack_from_sources(plant, tmp_path / "plant", "ModelExchange", flags)
+    exe = c_build.host("fmi2_me_host", tmp_path, flags)
     md = read_model_description(str(plant))
-    units = [f.get("name") for f in ET.parse(folder / "modelDescription.xml").getroot().find("ModelExchange")
-             .iter("File")]
-    so = folder / "binaries" / "linux64" / f"{md.modelExchange.modelIdentifier}.so"
-    subprocess.run(["gcc", "-std=c99", "-O2", "-ffp-contract=off", "-Wall", "-Wextra", "-Werror", "-fPIC", "-shared",
-                    *flags, *units, "-o", str(so), "-lm"], check=True, cwd=folder / "sources")
-    host = tmp_path / "fmi2_me_host"
-    subprocess.run(["gcc", "-std=c99", "-O1", "-Wall", "-Wextra", "-Werror", "-pedantic", *flags, "-o", str(host),
-                    str(ROOT / "tests" / "c_host" / "fmi2_me_host.c"), "-ldl"], check=True)
     vr = {v.name: v.valueReference for v in md.modelVariables}
     inputs = [f"{vr[f'tau[{k}]']}={t!r}" for k, t in enumerate(TAU, 1)]
-    env = {"PATH": "/usr/bin:/bin", "ASAN_OPTIONS": "detect_leaks=1:abort_on_error=0",
-           "UBSAN_OPTIONS": "print_stacktrace=1"}
-    run = subprocess.run([str(host), str(folder), md.modelExchange.modelIdentifier, md.guid, "12", "0.01", "2000",
-                          *inputs], capture_output=True, text=True, env=env, timeout=300)
-    assert run.returncode == 0 and "runtime error" not in run.stderr and "ERROR" not in run.stderr, run.stderr[-3000:]
+    run = subprocess.run([str(exe), str(folder), md.modelExchange.modelIdentifier, md.guid, "12", "0.01", "2000",
+                          *inputs], capture_output=True, text=True, env=c_build.SANITIZED_ENV, timeout=300)
+    assert c_build.clean(run), run.stderr[-3000:]
     x = np.array([float(v) for v in run.stdout.split()])
     signal = np.array([(0.0, *TAU)], dtype=[("time", float)] + [(f"tau[{k}]", float) for k in range(1, 7)])
     outputs = [f"eta[{k}]" for k in range(1, 7)] + [f"nu[{k}]" for k in range(1, 7)]

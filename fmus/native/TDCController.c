@@ -99,4 +99,29 @@ static void update(Instance *in, const double *const sig[6], double tau[6])
     memcpy(tau, s->tau, sizeof s->tau);
 }
 
-MODEL(State);
+/* FMU state: the ring of delayed commands the State points to */
+static size_t heap_size(const Instance *in)
+{
+    return STATE(in)->history ? (size_t)STATE(in)->d * sizeof *STATE(in)->history : 0;
+}
+
+static void heap_save(const Instance *in, unsigned char *out) { memcpy(out, STATE(in)->history, heap_size(in)); }
+
+static int heap_load(Instance *in, const unsigned char *bytes, size_t n)
+{
+    State *s = STATE(in);
+    s->history = NULL;  /* the saved pointer: not this instance's memory */
+    if (n == 0)
+        return 0;
+    if (n != (size_t)s->d * sizeof *s->history)
+        return FAIL(in, "the FMU state holds %zu bytes of delayed commands for delay_samples = %d", n, s->d);
+    s->history = malloc(n);
+    if (!s->history)
+        return FAIL(in, "no memory for %d samples of tau", s->d);
+    memcpy(s->history, bytes, n);
+    return 0;
+}
+
+static const HeapState HEAP = {heap_size, heap_save, heap_load};
+
+MODEL_WITH(State, .heap = &HEAP);

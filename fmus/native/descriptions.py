@@ -75,6 +75,8 @@ def model_description(xml: str, units: list[str], states: dict[str, str] | None 
     if co.get("needsExecutionTool") != "true":
         raise NativeBuildError('the twin\'s model description has no <CoSimulation needsExecutionTool="true"/>')
     co.set("needsExecutionTool", "false")
+    co.set("canGetAndSetFMUstate", "true")  # the shells' FMU state (shell.h), section 2.1.8
+    co.set("canSerializeFMUstate", "true")
     root.set("generationTool", f"{GENERATION_TOOL}, from {root.get('generationTool')}")
     files = ET.SubElement(co, "SourceFiles")
     for unit in units:
@@ -90,7 +92,8 @@ def _add_model_exchange(root: ET.Element, co: ET.Element, states: dict[str, str]
     binary and sources), each state's derivative="<its index>" on the output that is its
     derivative (FMI 2.0.4 section 2.2.7), and those outputs as <Derivatives> (section 2.2.8)."""
     me = ET.Element("ModelExchange", {"modelIdentifier": _get(co, "modelIdentifier"), "needsExecutionTool": "false",
-                                      "completedIntegratorStepNotNeeded": "true"})
+                                      "completedIntegratorStepNotNeeded": "true", "canGetAndSetFMUstate": "true",
+                                      "canSerializeFMUstate": "true"})
     files = ET.SubElement(me, "SourceFiles")
     for f in _find(co, "SourceFiles"):
         ET.SubElement(files, "File", dict(f.attrib))
@@ -136,12 +139,12 @@ def model_description_fmi3(xml: str) -> str:
     if me is not None:  # the schema's order: ModelExchange, CoSimulation
         ET.SubElement(out, "ModelExchange", {
             "modelIdentifier": _get(me, "modelIdentifier"), "needsExecutionTool": "false",
-            "canBeInstantiatedOnlyOncePerProcess": "false", "canGetAndSetFMUState": "false",
-            "canSerializeFMUState": "false", "needsCompletedIntegratorStep": "false"})
+            "canBeInstantiatedOnlyOncePerProcess": "false", "canGetAndSetFMUState": "true",
+            "canSerializeFMUState": "true", "needsCompletedIntegratorStep": "false"})
     ET.SubElement(out, "CoSimulation", {
         "modelIdentifier": _get(co, "modelIdentifier"), "needsExecutionTool": "false",
         "canBeInstantiatedOnlyOncePerProcess": "false", "canHandleVariableCommunicationStepSize": "true",
-        "canGetAndSetFMUState": "false", "canSerializeFMUState": "false", "providesIntermediateUpdate": "false",
+        "canGetAndSetFMUState": "true", "canSerializeFMUState": "true", "providesIntermediateUpdate": "false",
         "hasEventMode": "false", "canReturnEarlyAfterIntermediateUpdate": "false"})
     for tag in ("UnitDefinitions", "DefaultExperiment"):
         if (element := root.find(tag)) is not None:

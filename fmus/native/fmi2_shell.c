@@ -253,8 +253,7 @@ FMI2_EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real H, fmi2B
     return (fmi2Status)status;
 }
 
-/* what the model description does not declare (canGetAndSetFMUstate, providesDirectionalDerivative,
- * canInterpolateInputs, maxOutputDerivativeOrder, asynchronous steps are all false): after
+/* what the model description does not declare (providesDirectionalDerivative, canInterpolateInputs, maxOutputDerivativeOrder, asynchronous steps are all false): after
  * the state check, fmi2Error */
 FMI2_EXPORT fmi2Status fmi2CancelStep(fmi2Component c)
 {
@@ -305,41 +304,43 @@ FMI2_EXPORT fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind
     (void)s, (void)v;
     return (fmi2Status)unsupported(in, __func__);
 }
+
+/* FMU state (section 2.1.8): the shells' FmuState (shell.h) */
 FMI2_EXPORT fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s)
 {
     BEGIN(FMUstate)
-    (void)s;
-    return (fmi2Status)unsupported(in, __func__);
+    return (fmi2Status)state_get(in, (FmuState **)s);
 }
 FMI2_EXPORT fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s)
 {
     BEGIN(FMUstate)
-    (void)s;
-    return (fmi2Status)unsupported(in, __func__);
+    return (fmi2Status)state_set(in, (const FmuState *)s);
 }
 FMI2_EXPORT fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s)
 {
     BEGIN(FMUstate)
-    (void)s;
-    return (fmi2Status)unsupported(in, __func__);
+    state_free((FmuState **)s);
+    return fmi2OK;
 }
 FMI2_EXPORT fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *n)
 {
     BEGIN(FMUstate)
-    (void)s, (void)n;
-    return (fmi2Status)unsupported(in, __func__);
+    if (!s) {
+        log_status(in, fmi2Error, "%s '%s': %s of no FMU state (NULL)", MODEL_INFO.name, in->name, __func__);
+        return (fmi2Status)returned(in, fmi2Error);
+    }
+    *n = ((const FmuState *)s)->size;
+    return fmi2OK;
 }
 FMI2_EXPORT fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte b[], size_t n)
 {
     BEGIN(FMUstate)
-    (void)s, (void)b, (void)n;
-    return (fmi2Status)unsupported(in, __func__);
+    return (fmi2Status)state_serialize(in, (const FmuState *)s, (unsigned char *)b, n);
 }
 FMI2_EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b[], size_t n, fmi2FMUstate *s)
 {
     BEGIN(FMUstate)
-    (void)s, (void)b, (void)n;
-    return (fmi2Status)unsupported(in, __func__);
+    return (fmi2Status)state_deserialize(in, (const unsigned char *)b, n, (FmuState **)s);
 }
 FMI2_EXPORT fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference u[], size_t nu,
                                                     const fmi2ValueReference z[], size_t nz, const fmi2Real dv[],

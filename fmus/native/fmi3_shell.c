@@ -4,8 +4,8 @@
  * "<model> '<instance>', <where>: <reason>"; a bad parameter fails
  * fmi3ExitInitializationMode with fmi3Fatal and a failing step returns fmi3Discard.
  * Model exchange for a component that gives its hooks (MODEL_ME), as in the FMI 2.0 shell:
- * time events, no event indicators. Scheduled execution, clocks, FMU states and
- * derivatives are absent from the model description; their functions exist, as the
+ * time events, no event indicators. FMU state: get, set and serialize (shell.h).
+ * Scheduled execution, clocks and derivatives are absent from the model description; their functions exist, as the
  * standard wants, and return fmi3Error.
  *
  * Each function begins with its allowed-state check, from the state descriptions of FMI 3.0
@@ -348,41 +348,42 @@ FMI3_EXPORT fmi3Status fmi3GetVariableDependencies(fmi3Instance c, fmi3ValueRefe
     (void)dependent, (void)e, (void)i, (void)k, (void)d, (void)n;
     return (fmi3Status)unsupported(in, __func__);
 }
+/* FMU state (section 2.2.6): the shells' FmuState (shell.h) */
 FMI3_EXPORT fmi3Status fmi3GetFMUState(fmi3Instance c, fmi3FMUState *s)
 {
     BEGIN(FMUState)
-    (void)s;
-    return (fmi3Status)unsupported(in, __func__);
+    return (fmi3Status)state_get(in, (FmuState **)s);
 }
 FMI3_EXPORT fmi3Status fmi3SetFMUState(fmi3Instance c, fmi3FMUState s)
 {
     BEGIN(FMUState)
-    (void)s;
-    return (fmi3Status)unsupported(in, __func__);
+    return (fmi3Status)state_set(in, (const FmuState *)s);
 }
 FMI3_EXPORT fmi3Status fmi3FreeFMUState(fmi3Instance c, fmi3FMUState *s)
 {
     BEGIN(FMUState)
-    (void)s;
-    return (fmi3Status)unsupported(in, __func__);
+    state_free((FmuState **)s);
+    return fmi3OK;
 }
 FMI3_EXPORT fmi3Status fmi3SerializedFMUStateSize(fmi3Instance c, fmi3FMUState s, size_t *n)
 {
     BEGIN(FMUState)
-    (void)s, (void)n;
-    return (fmi3Status)unsupported(in, __func__);
+    if (!s) {
+        log_status(in, fmi3Error, "%s '%s': %s of no FMU state (NULL)", MODEL_INFO.name, in->name, __func__);
+        return (fmi3Status)returned(in, fmi3Error);
+    }
+    *n = ((const FmuState *)s)->size;
+    return fmi3OK;
 }
 FMI3_EXPORT fmi3Status fmi3SerializeFMUState(fmi3Instance c, fmi3FMUState s, fmi3Byte b[], size_t n)
 {
     BEGIN(FMUState)
-    (void)s, (void)b, (void)n;
-    return (fmi3Status)unsupported(in, __func__);
+    return (fmi3Status)state_serialize(in, (const FmuState *)s, (unsigned char *)b, n);
 }
 FMI3_EXPORT fmi3Status fmi3DeserializeFMUState(fmi3Instance c, const fmi3Byte b[], size_t n, fmi3FMUState *s)
 {
     BEGIN(FMUState)
-    (void)b, (void)n, (void)s;
-    return (fmi3Status)unsupported(in, __func__);
+    return (fmi3Status)state_deserialize(in, (const unsigned char *)b, n, (FmuState **)s);
 }
 FMI3_EXPORT fmi3Status fmi3GetDirectionalDerivative(fmi3Instance c, const fmi3ValueReference u[], size_t nu,
                                                     const fmi3ValueReference k[], size_t nk, const fmi3Float64 s[],

@@ -53,6 +53,16 @@ typedef struct {
                                                           there; the next time event, or INFINITY */
 } Continuous;
 
+/* FMU state (FMI 2.0.4 section 2.1.8, FMI 3.0 section 2.2.6) of a component whose State
+ * points to memory of its own (MODEL_WITH(State, .heap = &hooks)): the shells copy the
+ * State itself, and these the memory it points to. load() is given the State as saved,
+ * its pointers stale, after model_release(): 0, or -1 with the reason in in->msg. */
+typedef struct {
+    size_t (*size)(const Instance *in);
+    void (*save)(const Instance *in, unsigned char *out);
+    int (*load)(Instance *in, const unsigned char *bytes, size_t n);
+} HeapState;
+
 /* what the shells know of the component: its model description in brief */
 typedef struct {
     const char *name, *guid;  /* modelName, the GUID (FMI 2.0) or instantiation token (FMI 3.0) */
@@ -62,6 +72,7 @@ typedef struct {
     const int *start_i;
     size_t state_size;
     const Continuous *me;     /* NULL: co-simulation only */
+    const HeapState *heap;    /* NULL: the State is all there is */
 } ModelInfo;
 
 extern INTERNAL const ModelInfo MODEL_INFO;
@@ -72,12 +83,13 @@ INTERNAL int model_before_first_step(Instance *in);         /* inputs set after 
 INTERNAL int model_step(Instance *in, double t, double H);  /* one communication step */
 INTERNAL void model_release(Instance *in);                  /* free what setup allocated */
 
-/* the end of a component file: its ModelInfo */
-#define MODEL(StateType) \
-    INTERNAL const ModelInfo MODEL_INFO = {MODEL_NAME, GUID, NV, VTYPE, START_R, START_I, sizeof(StateType), NULL}
+/* the end of a component file: its ModelInfo, with the optional hooks by name
+ * (MODEL_WITH(State, .me = &CONTINUOUS)) */
+#define MODEL_WITH(StateType, ...) \
+    INTERNAL const ModelInfo MODEL_INFO = {MODEL_NAME, GUID, NV, VTYPE, START_R, START_I, sizeof(StateType), __VA_ARGS__}
+#define MODEL(StateType) MODEL_WITH(StateType, .me = NULL)
 /* ... of a component that also offers model exchange, with its Continuous hooks */
-#define MODEL_ME(StateType, hooks) \
-    INTERNAL const ModelInfo MODEL_INFO = {MODEL_NAME, GUID, NV, VTYPE, START_R, START_I, sizeof(StateType), &(hooks)}
+#define MODEL_ME(StateType, hooks) MODEL_WITH(StateType, .me = &(hooks))
 
 /* the component's State of an instance */
 #define STATE(in) ((State *)(in)->state)

@@ -50,4 +50,23 @@ INTERNAL void reals_set(Instance *in, const char *call);  /* Reals set before th
 INTERNAL int unsupported(Instance *in, const char *what); /* S_ERROR, logged */
 INTERNAL int hook_failed(Instance *in, const char *where); /* S_ERROR, the hook's reason logged */
 
+/* FMU state: a copy of everything an instance is (its state-machine state, its variables,
+ * its State and what that points to), kept as its serialized bytes: a header (a magic
+ * with the format's version, this binary's GUID, the sizes), then the contents in this
+ * binary's layout; read back only by the same binary, checked before it is used. */
+typedef struct {
+    size_t size;
+    unsigned char bytes[];
+} FmuState;
+
+/* the instance's state into *s (a new one, or the one given, reused): S_OK or S_ERROR */
+INTERNAL int state_get(Instance *in, FmuState **s);
+/* the instance put back to s, after checking s: S_OK, or S_ERROR with the reason logged */
+INTERNAL int state_set(Instance *in, const FmuState *s);
+INTERNAL void state_free(FmuState **s);
+/* bytes of a serialized state into a new *s, checked as state_set checks */
+INTERNAL int state_deserialize(Instance *in, const unsigned char *bytes, size_t n, FmuState **s);
+/* s serialized into bytes[n]: S_OK, or S_ERROR (logged) if n is not s->size */
+INTERNAL int state_serialize(Instance *in, const FmuState *s, unsigned char *bytes, size_t n);
+
 #endif

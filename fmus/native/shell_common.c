@@ -162,3 +162,139 @@ int unsupported(Instance *in, const char *what)
     log_status(in, S_ERROR, "%s '%s': %s is not supported", MODEL_INFO.name, in->name, what);
     return returned(in, S_ERROR);
 }
+
+/* -- FMU state ---------------------------------------------------------------------------- */
+
+#define STATE_MAGIC "tdc-cosim native FMU state, format 1"  /* the format's version is in it */
+#define GUID_BYTES 64
+
+typedef struct {
+    char magic[sizeof STATE_MAGIC];
+    char guid[GUID_BYTES];
+    size_t nv, state_size, heap_size;
+    unsigned mode;
+    int initialized, stepped, model_exchange;
+    double start_time, time;
+} StateHeader;
+
+static size_t state_bytes(size_t heap_size)
+{
+    return sizeof(StateHeader) + (size_t)MODEL_INFO.nv * (sizeof(double) + sizeof(int)) + MODEL_INFO.state_size +
+           heap_size;
+}
+
+int state_get(Instance *in, FmuState **s)
+{
+    size_t heap = MODEL_INFO.heap ? MODEL_INFO.heap->size(in) : 0, size = state_bytes(heap);
+    FmuState *out = *s;
+    if (!out || out->size != size) {  /* a state given to reuse, of another size: made anew */
+        out = malloc(sizeof *out + size);
+        if (!out) {
+            log_status(in, S_ERROR, "%s '%s': no memory for an FMU state of %zu bytes", MODEL_INFO.name, in->name,
+                       size);
+            return returned(in, S_ERROR);
+        }
+        state_free(s);
+    }
+    StateHeader h;
+    memset(&h, 0, sizeof h);
+    memcpy(h.magic, STATE_MAGIC, sizeof STATE_MAGIC);
+    snprintf(h.guid, sizeof h.guid, "%s", MODEL_INFO.guid);
+    h.nv = (size_t)MODEL_INFO.nv, h.state_size = MODEL_INFO.state_size, h.heap_size = heap;
+    h.mode = in->mode, h.initialized = in->initialized, h.stepped = in->stepped;
+    h.model_exchange = in->model_exchange, h.start_time = in->start_time, h.time = in->time;
+    unsigned char *p = out->bytes;
+    memcpy(p, &h, sizeof h), p += sizeof h;
+    memcpy(p, in->r, h.nv * sizeof(double)), p += h.nv * sizeof(double);
+    memcpy(p, in->i, h.nv * sizeof(int)), p += h.nv * sizeof(int);
+    memcpy(p, in->state, h.state_size), p += h.state_size;
+    if (heap)
+        MODEL_INFO.heap->save(in, p);
+    out->size = size;
+    *s = out;
+    return S_OK;
+}
+
+/* the header of `bytes`, if they are a state of this binary for this kind of instance;
+ * else 0, and the reason logged (the instance left as it is) */
+static int state_check(Instance *in, const unsigned char *bytes, size_t n, StateHeader *h)
+{
+    const char *why = NULL;
+    char guid[GUID_BYTES + 1] = "";
+    if (n < sizeof *h || memcmp(bytes, STATE_MAGIC, sizeof STATE_MAGIC) != 0)
+        why = "is not a state of a tdc-cosim native FMU of this format (" STATE_MAGIC ")";
+    else {
+        memcpy(h, bytes, sizeof *h);
+        memcpy(guid, h->guid, GUID_BYTES);
+        if (strcmp(guid, MODEL_INFO.guid) != 0)
+            why = "is a state of another FMU or version";
+        else if (h->nv != (size_t)MODEL_INFO.nv || h->state_size != MODEL_INFO.state_size ||
+                 n != state_bytes(h->heap_size))
+            why = "has the wrong size: it is cut short or not of this binary";
+        else if (h->model_exchange != in->model_exchange)
+            why = in->model_exchange ? "is of a co-simulation instance" : "is of a model-exchange instance";
+    }
+    if (!why)
+        return 1;
+    log_status(in, S_ERROR, "%s '%s': the FMU state (%zu bytes%s%s) %s; this FMU's GUID is %s", MODEL_INFO.name,
+               in->name, n, guid[0] ? ", GUID " : "", guid, why, MODEL_INFO.guid);
+    return 0;
+}
+
+int state_set(Instance *in, const FmuState *s)
+{
+    StateHeader h;
+    if (!s) {
+        log_status(in, S_ERROR, "%s '%s': no FMU state given (NULL)", MODEL_INFO.name, in->name);
+        return returned(in, S_ERROR);
+    }
+    if (!state_check(in, s->bytes, s->size, &h))
+        return returned(in, S_ERROR);
+    const unsigned char *p = s->bytes + sizeof h;
+    model_release(in);  /* what the State points to now: the saved State brings its own */
+    memcpy(in->r, p, h.nv * sizeof(double)), p += h.nv * sizeof(double);
+    memcpy(in->i, p, h.nv * sizeof(int)), p += h.nv * sizeof(int);
+    memcpy(in->state, p, h.state_size), p += h.state_size;
+    in->mode = h.mode, in->initialized = h.initialized, in->stepped = h.stepped;
+    in->start_time = h.start_time, in->time = h.time;
+    if (MODEL_INFO.heap && MODEL_INFO.heap->load(in, p, h.heap_size)) {
+        log_failure(in, "setFMUstate");
+        return returned(in, S_ERROR);  /* in its error state: a reset is the way on */
+    }
+    return S_OK;
+}
+
+void state_free(FmuState **s)
+{
+    if (s) {
+        free(*s);
+        *s = NULL;
+    }
+}
+
+int state_deserialize(Instance *in, const unsigned char *bytes, size_t n, FmuState **s)
+{
+    StateHeader h;
+    if (!bytes || !state_check(in, bytes, n, &h))
+        return returned(in, S_ERROR);
+    FmuState *out = malloc(sizeof *out + n);
+    if (!out) {
+        log_status(in, S_ERROR, "%s '%s': no memory for an FMU state of %zu bytes", MODEL_INFO.name, in->name, n);
+        return returned(in, S_ERROR);
+    }
+    out->size = n;
+    memcpy(out->bytes, bytes, n);
+    *s = out;
+    return S_OK;
+}
+
+int state_serialize(Instance *in, const FmuState *s, unsigned char *bytes, size_t n)
+{
+    if (!s || n != s->size) {
+        log_status(in, S_ERROR, "%s '%s': a buffer of %zu bytes for a serialized FMU state of %zu", MODEL_INFO.name,
+                   in->name, n, s ? s->size : (size_t)0);
+        return returned(in, S_ERROR);
+    }
+    memcpy(bytes, s->bytes, n);
+    return S_OK;
+}

@@ -9,21 +9,9 @@
  *
  * Build: gcc -std=c99 -O1 -o fmi2_me_host fmi2_me_host.c -ldl
  */
-#include <dlfcn.h>
-#include <stdarg.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
+#define HOST_NAME "fmi2_me_host"
+#include "fmi2_host_util.h"
 
-typedef void *fmi2Component;
-typedef unsigned int fmi2ValueReference;
-typedef struct {
-    void (*logger)(void *, const char *, int, const char *, const char *, ...);
-    void *(*allocateMemory)(size_t, size_t);
-    void (*freeMemory)(void *);
-    void (*stepFinished)(void *, int);
-    void *componentEnvironment;
-} fmi2CallbackFunctions;
 typedef struct {
     int newDiscreteStatesNeeded, terminateSimulation, nominalsOfContinuousStatesChanged,
         valuesOfContinuousStatesChanged, nextEventTimeDefined;
@@ -47,41 +35,12 @@ typedef struct {
     int (*completed)(fmi2Component, int, int *, int *);
 } Fmu;
 
-static void logger(void *env, const char *name, int status, const char *category, const char *message, ...)
-{
-    va_list ap;
-    (void)env, (void)category;
-    fprintf(stderr, "[%s %d] ", name, status);
-    va_start(ap, message);
-    vfprintf(stderr, message, ap);
-    va_end(ap);
-    fputc('\n', stderr);
-}
-
-static int fail(const char *what)
-{
-    fprintf(stderr, "fmi2_me_host: %s\n", what);
-    return 1;
-}
-
-static void *sym(void *lib, const char *name, int *missing)
-{
-    void *f = dlsym(lib, name);
-    if (!f) {
-        fprintf(stderr, "fmi2_me_host: no %s\n", name);
-        *missing = 1;
-    }
-    return f;
-}
-
 static int load(Fmu *f, const char *dir, const char *id)
 {
-    char path[4096];
     int missing = 0;
-    snprintf(path, sizeof path, "%s/binaries/linux64/%s.so", dir, id);
-    f->lib = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    f->lib = open_binary(dir, id);
     if (!f->lib)
-        return fail(dlerror());
+        return 1;
     /* function pointers from dlsym: POSIX allows this conversion */
     *(void **)&f->instantiate = sym(f->lib, "fmi2Instantiate", &missing);
     *(void **)&f->free_instance = sym(f->lib, "fmi2FreeInstance", &missing);
