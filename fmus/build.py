@@ -138,8 +138,8 @@ def build_one(name, build_dir=BUILD_DIR):
         staged.write_text(re.sub(r"\bfmus\.common\b", package, script_text(name, script)))
         for f in _common_files():  # relative imports inside: they work under any package name
             shutil.copy2(f, stage / package / f.name)
-        cmd = [sys.executable, "-m", "pythonfmu", "build", "-f", str(staged),
-               "-d", str(out), str(stage / package)]
+        cmd = [sys.executable, "-m", "pythonfmu", "build", "-f", str(staged), "--handle-state",
+               "--serialize-state", "-d", str(out), str(stage / package)]  # FMU state: slavebase.py
         env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
         run = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True, env=env)
         built = out / f"{name}.fmu"

@@ -1,5 +1,6 @@
-"""FMU state in the native FMUs (shell.h's FmuState; FMI 2.0.4 section 2.1.8, FMI 3.0
-section 2.2.6), through fmpy's own state functions. For each FMU and FMI version: step N,
+"""FMU state in every FMU we ship: the native ones (shell.h's FmuState; FMI 2.0.4 section
+2.1.8, FMI 3.0 section 2.2.6) and the pythonfmu ones (slavebase.py), through fmpy's own
+state functions. For each FMU, its FMI version and kind: step N,
 save, step M, restore, step the same M again: the same bits; the state serialized and
 deserialized into a fresh instance steps on with the same bits; a state of another FMU,
 of another format or cut short is refused with one line, the instance left as it was
@@ -15,6 +16,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave, defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 from fmpy.fmi3 import FMU3Slave
 
+from fmus import build as python_build
 from fmus.native import build as native
 
 NAMES = ["UnderwaterVehicle", "TDCController", "ComputedTorqueController", "PDController", "HelixTrajectory",
@@ -27,7 +29,8 @@ class Fmu:
     """One native FMU, FMI 2.0 or 3.0, through fmpy's wrappers (which raise on an error)."""
 
     def __init__(self, name, fmi, tmp, instance="s"):
-        path = native.fmu_path(name, fmi=fmi)
+        path = python_build.fmu_path(name) if fmi == "py" else native.fmu_path(name, fmi=fmi)
+        fmi = 2 if fmi == "py" else fmi
         self.md = read_model_description(str(path))
         self.fmi = fmi
         self.inputs = [v for v in self.md.modelVariables if v.causality == "input" and v.type in ("Real", "Float64")]
@@ -91,13 +94,18 @@ class Fmu:
         return self.fmu.deSerializeFMUstate(b) if self.fmi == 2 else self.fmu.deserializeFMUState(b)
 
 
+KINDS = [2, 3, "py"]  # the native FMI 2.0 and 3.0 FMUs, the pythonfmu ones (FMI 2.0)
+THRUSTERS = "Thrusters_bluerov2_heavy"  # pythonfmu only: no native twin
+CASES = [(n, k) for n in NAMES for k in KINDS] + [(THRUSTERS, "py")]
+
+
 @pytest.fixture(scope="module")
 def built(fmus):
     native.build(NAMES)
+    python_build.build(NAMES + [THRUSTERS])
 
 
-@pytest.mark.parametrize("fmi", [2, 3])
-@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("name, fmi", CASES)
 def test_restoring_a_state_repeats_the_same_steps_bit_for_bit(built, tmp_path, name, fmi):
     seed = zlib.crc32(f"{name} {fmi}".encode())
     f = Fmu(name, fmi, tmp_path)
@@ -105,19 +113,18 @@ def test_restoring_a_state_repeats_the_same_steps_bit_for_bit(built, tmp_path, n
     f.steps(seed, 20)
     s, t, at_save = f.get_state(), f.t, f.read()
     first = f.steps(seed + 1, 15)
-    f.set_state(s)
-    f.t = t
-    assert np.array_equal(f.read(), at_save)  # the variables too: what a master reads at once
-    again = f.steps(seed + 1, 15)
-    assert np.array_equal(first, again)
+    for _ in range(2):  # a state set twice: setting it, and stepping on, leaves it as it was
+        f.set_state(s)
+        f.t = t
+        assert np.array_equal(f.read(), at_save)  # the variables too: what a master reads at once
+        assert np.array_equal(f.steps(seed + 1, 15), first)
     if f.inputs:  # the comparison has teeth: other inputs from the same state, other outputs
         f.set_state(s)
         f.t = t
         assert not np.array_equal(f.steps(seed + 2, 15), first)
 
 
-@pytest.mark.parametrize("fmi", [2, 3])
-@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("name, fmi", CASES)
 def test_a_serialized_state_continues_in_a_fresh_instance_bit_for_bit(built, tmp_path, name, fmi):
     seed = zlib.crc32(f"{name} {fmi} serialized".encode())
     f = Fmu(name, fmi, tmp_path / "a")
@@ -135,7 +142,8 @@ def test_the_model_descriptions_say_they_can(built):
     for name in NAMES:
         md2 = read_model_description(str(native.fmu_path(name)))
         md3 = read_model_description(str(native.fmu_path(name, fmi=3)))
-        for interface in (md2.coSimulation, md2.modelExchange, md3.coSimulation, md3.modelExchange):
+        py = read_model_description(str(python_build.fmu_path(name)))
+        for interface in (md2.coSimulation, md2.modelExchange, md3.coSimulation, md3.modelExchange, py.coSimulation):
             if interface is not None:
                 assert interface.canGetAndSetFMUstate and interface.canSerializeFMUstate, (name, interface)
 
@@ -182,3 +190,24 @@ def test_a_c_host_continues_from_a_serialized_state_clean_under_asan_and_ubsan(b
     assert c_build.clean(run), run.stdout + run.stderr[-3000:]
     first, again = run.stdout.split("\n")[:2]
     assert first == again and len(first.split()) == len(outs)
+
+
+@pytest.mark.parametrize("case", ["another FMU", "another format", "cut short"])
+def test_a_pythonfmu_fmu_refuses_a_state_not_its_own_in_one_line(built, tmp_path, case):
+    """pythonfmu reports an exception in its state functions as fmi2Fatal; the one line is
+    slavebase.py's reason."""
+    tdc = Fmu("TDCController", "py", tmp_path / "tdc")
+    tdc.initialize()
+    tdc.steps(1, 3)
+    blob = bytes(tdc.serialize(tdc.get_state()))
+    name, data, words = {
+        "another FMU": ("UnderwaterVehicle", blob, "the FMU state is one of TDCController of _TDCController_"),
+        "another format": ("TDCController", b"X" + blob[1:], "the bytes are not a serialized state of this format"),
+        "cut short": ("TDCController", blob[:-8], "the serialized FMU state cannot be read"),
+    }[case]
+    f = Fmu(name, "py", tmp_path / "f")
+    f.initialize()
+    with pytest.raises(Exception):
+        f.set_state(f.deserialize(data))
+    errors = [m for status, m in f.log if status >= 3]
+    assert len(errors) == 1 and words in errors[0], errors

@@ -4,10 +4,15 @@ It gives vectors as FMI structured names (``eta[1]`` .. ``eta[6]``), units and
 descriptions in the modelDescription, fast value access, and error reporting
 through the FMI logger (pythonfmu turns an uncaught exception into "unknown
 error"): a bad parameter is logged and fails ``exitInitializationMode``; a
-failure during a step is logged and ``doStep`` returns fmi2Discard.
+failure during a step is logged and ``doStep`` returns fmi2Discard. FMU state
+(FMI 2.0.4 section 2.1.8) is the whole slave: every attribute but pythonfmu's own and the
+static tables, serialized with a header naming the format and the FMU's build.
 The maths lives in the other modules of this package, free of FMI.
 """
+import copy
 import functools
+import io
+import pickle
 import traceback
 
 from pythonfmu import Fmi2Causality, Fmi2Initial, Fmi2Slave, Fmi2Variability, Integer, Real
@@ -23,6 +28,23 @@ WRENCH_UNITS = ["N", "N", "N", "N.m", "N.m", "N.m"]
 INERTIA_UNITS = ["kg", "kg", "kg", "kg.m2", "kg.m2", "kg.m2"]
 POSE_NAMES = ["x (north)", "y (east)", "z (down)", "phi (roll)", "theta (pitch)", "psi (yaw)"]
 BODY_NAMES = ["surge", "sway", "heave", "roll", "pitch", "yaw"]
+
+# pythonfmu's own attributes and the slave's static tables: all else is the FMU's state
+_NOT_STATE = frozenset({"vars", "instance_name", "resources", "visible", "log_queue", "guid", "author", "license",
+                        "version", "copyright", "modelName", "description", "default_experiment", "_units", "_where",
+                        "_plans"})
+STATE_MAGIC = b"tdc-cosim pythonfmu FMU state, format 1\n"
+# what a state may hold besides built-in values: this package's classes (its name, in an
+# FMU, carries the build's source digest) and these; anything else is refused on reading
+_STATE_GLOBALS = {("collections", "deque"), ("random", "Random")}
+
+
+class _StateUnpickler(pickle.Unpickler):
+    def find_class(self, module, name):
+        if module.split(".")[0] == __package__.split(".")[0] or (module, name) in _STATE_GLOBALS:
+            return super().find_class(module, name)
+        raise pickle.UnpicklingError(f"an FMU state holds no {module}.{name}")
+
 
 _CAUSALITY = {"parameter": Fmi2Causality.parameter, "input": Fmi2Causality.input,
               "output": Fmi2Causality.output}
@@ -190,6 +212,42 @@ class Slave(Fmi2Slave):
                 self.inputs_set_before_first_step()
             except Exception as e:
                 self.log(self._describe(e, "setReal before the first step"), Fmi2Status.error)
+
+    # -- FMU state (pythonfmu calls these for fmi2GetFMUstate and the others) --
+    def _identity(self):
+        """The FMU this state belongs to: its class and the package it was built with."""
+        return f"{type(self).__name__} of {__package__}"
+
+    def _get_fmu_state(self):
+        attributes = {k: v for k, v in vars(self).items() if k not in _NOT_STATE}
+        return {"identity": self._identity(), "attributes": copy.deepcopy(attributes)}
+
+    def _set_fmu_state(self, state):
+        """A state of _get_fmu_state, or of _fmu_state_from_bytes (its attributes still
+        pickled: read only once the state is known to be this FMU's)."""
+        identity = state.get("identity") if isinstance(state, dict) else None
+        if identity != self._identity():  # pythonfmu reports the exception as fmi2Fatal, in one line
+            raise SlaveError(f"the FMU state is one of {identity or 'something else'}, not of {self._identity()}")
+        if "attributes" in state:
+            attributes = copy.deepcopy(state["attributes"])  # a copy: the state can be set again
+        else:
+            try:
+                attributes = _StateUnpickler(io.BytesIO(state["pickled"])).load()
+            except Exception as e:  # cut short or altered
+                raise SlaveError(f"the serialized FMU state cannot be read: {e}") from None
+        for k, v in attributes.items():
+            setattr(self, k, v)
+
+    @staticmethod
+    def _fmu_state_to_bytes(state):
+        return STATE_MAGIC + state["identity"].encode() + b"\n" + pickle.dumps(state["attributes"], protocol=4)
+
+    @staticmethod
+    def _fmu_state_from_bytes(data):
+        identity, sep, pickled = data[len(STATE_MAGIC):].partition(b"\n")
+        if not data.startswith(STATE_MAGIC) or not sep:
+            raise SlaveError(f"the bytes are not a serialized state of this format ({STATE_MAGIC.decode().strip()})")
+        return {"identity": identity.decode(errors="replace"), "pickled": pickled}
 
     # -- modelDescription ----------------------------------------------------
     def to_xml(self, model_options=dict()):
