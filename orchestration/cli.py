@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import time
 from pathlib import Path
 from typing import Any, Callable, Iterable
 
@@ -50,15 +51,21 @@ commands:
 
 
 class Progress:
-    """A tqdm bar on the terminal, updated every 50 steps."""
+    """A tqdm bar on the terminal, updated every 50 steps, with the live real-time factor
+    (simulated seconds per wall-clock second since the first step)."""
 
-    def __init__(self, total: int, name: str):
+    def __init__(self, total: int, name: str, step: float):
         from tqdm import tqdm  # here: only with a terminal
         self.bar = tqdm(total=total, unit="step", desc=name, leave=False, file=sys.stderr)
-        self.total, self.shown = total, 0
+        self.total, self.shown, self.step = total, 0, step
+        self.t0: float | None = None
 
     def __call__(self, k: int) -> None:
+        now = time.perf_counter()
+        if self.t0 is None:
+            self.t0 = now - 1e-9
         if k - self.shown >= 50 or k == self.total:
+            self.bar.set_postfix_str(f"real-time factor {k * self.step / (now - self.t0):.2f}", refresh=False)
             self.bar.update(k - self.shown)
             self.shown = k
 
@@ -180,7 +187,8 @@ def execute(resolved: Any, out: Path, args: argparse.Namespace) -> int:
         if status == 1:
             print(f"warning: component '{slave.name}': {message.strip()}", file=sys.stderr)
 
-    progress = None if args.quiet or not sys.stderr.isatty() else Progress(resolved.n_steps, resolved.name)
+    progress = None if args.quiet or not sys.stderr.isatty() else Progress(resolved.n_steps, resolved.name,
+                                                                            resolved.step)
     tool = [c.name for c in resolved.components.values() if c.interface_element.needsExecutionTool]
     if tool and not args.quiet:
         print(f"note: {', '.join(tool)} declare needsExecutionTool (pythonfmu FMUs need a Python runtime); "
@@ -211,8 +219,11 @@ def execute(resolved: Any, out: Path, args: argparse.Namespace) -> int:
 
 def summary(resolved: Any, result: Any) -> str:
     m = result.metrics
+    paced = m.get("real_time")
+    pacing = "" if not paced else (f"; paced at {paced['target_factor']:g}: {paced['achieved_factor']:.3f} achieved, "
+                                   f"{paced['late_steps']} late steps (the latest by {paced['max_lateness_s']:.4f} s)")
     lines = [f"{resolved.name}: {resolved.n_steps} steps of {resolved.step:g} s in {m['wall_time_s']:.2f} s "
-             f"wall time (real-time factor {m['real_time_factor']:.1f}); results in {result.out_dir}/"]
+             f"wall time (real-time factor {m['real_time_factor']:.1f}{pacing}); results in {result.out_dir}/"]
     return "\n".join(lines + analysis.summary_lines(m))
 
 

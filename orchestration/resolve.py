@@ -116,7 +116,17 @@ def resolve(scenario: Any) -> SystemStructure:
     return SystemStructure(name=str(data["name"]), file=str(scenario.file), data=data, start_time=start, step=step,
                            n_steps=n, algorithm=algorithm, order=_order(data, algorithm, connections, comps, where),
                            components=comps, connections=connections, record=record, metrics=metrics,
-                           seed=data.get("seed"))
+                           seed=data.get("seed"), real_time=_real_time(data, where))
+
+
+def _real_time(data: dict, where: Where) -> float | None:
+    factor = data.get("real_time")
+    if factor is None:
+        return None
+    if not (math.isfinite(factor) and factor > 0):
+        raise ScenarioError(f"{where('real_time')}: real_time = {factor}: expected a factor > 0 (1.0: the simulation "
+                            f"runs as fast as the wall clock)")
+    return float(factor)
 
 
 def _component(cname: str, comp: dict, n: int, where: Where) -> ComponentSpec:

@@ -20,6 +20,7 @@ from .analysis import compute
 from .execution import Execution
 from .observer import TimeSeries
 from .plots import Painter
+from .realtime import Pacer, chained
 from .remote import wine
 from .runfolder import RunFolder
 from .structure import SystemStructure
@@ -111,11 +112,16 @@ class Interrupt:
 
 def step_through(resolved: SystemStructure, progress: Callable | None = None, on_log: Callable | None = None,
                  interrupt: Interrupt | None = None, loader: Callable | None = None,
-                 hosts: dict | None = None) -> tuple[TimeSeries, str | None, str | None]:
-    """(series, error or None, why the run stopped early or None)."""
+                 hosts: dict | None = None, pacer: Pacer | None = None) -> tuple[TimeSeries, str | None, str | None]:
+    """(series, error or None, why the run stopped early or None). A scenario with
+    ``real_time`` is paced (by ``pacer``, if given, to read its figures after)."""
     ex = build_execution(resolved, on_log, loader, hosts)
     series = TimeSeries(resolved.record)
     ex.add_observer(series)
+    if resolved.real_time is not None:
+        pacer = pacer or Pacer(resolved.real_time)
+        ex.add_observer(pacer)
+        progress = chained(pacer, progress)
     if interrupt:
         interrupt.stops = ex.stops
     error = stopped = None
@@ -158,11 +164,14 @@ def run(resolved: SystemStructure, out_dir: Path | str, mat: bool = False, plots
     painter = Painter() if plots != "none" else None  # matplotlib loads while the run steps
     try:
         t0 = time.perf_counter()
+        pacer = Pacer(resolved.real_time) if resolved.real_time is not None else None
         with Interrupt() as interrupt:
-            series, error, stopped = step_through(resolved, progress, on_log, interrupt, loader, hosts)
+            series, error, stopped = step_through(resolved, progress, on_log, interrupt, loader, hosts, pacer)
         wall = time.perf_counter() - t0
         simulated = series.time[series.rows - 1] - resolved.start_time if series.rows else 0.0
         metrics = compute(series, resolved.metrics, wall, simulated, series.rows - 1 if series.rows else 0)
+        if pacer:
+            metrics["real_time"] = pacer.metrics()
         if error:
             metrics["error"] = error
         early = interrupt.signal if stopped else None  # a signal that came once the run was done ended nothing

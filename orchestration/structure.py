@@ -81,6 +81,7 @@ class SystemStructure:
     record: list
     metrics: dict
     seed: int | None = None
+    real_time: float | None = None  # pace the run to the wall clock at this factor (realtime.py)
 
     def time(self, k: int) -> float:
         return self.start_time + k * self.step
