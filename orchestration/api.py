@@ -12,11 +12,12 @@ from __future__ import annotations
 import csv
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any, Iterable, Sequence
 
 import numpy as np
 
 from . import campaign as engine
+from . import checkpoint
 from .analysis import compute
 from .errors import BadInput, RunFailure
 from .resolve import resolve
@@ -60,11 +61,16 @@ def scenario_of(source: Path | str | dict | Scenario, set: Iterable[str] = (), s
 
 
 def simulate(scenario: Path | str | dict | Scenario, set: Iterable[str] = (), out: Path | str | None = None,
-             swap: dict | None = None, isolate: bool = False, plots: str = "none", prepare: Any = None) -> Result:
+             swap: dict | None = None, isolate: bool = False, plots: str = "none", prepare: Any = None,
+             checkpoint_at: Sequence[float] = (), from_checkpoint: Path | str | None = None) -> Result:
     """Run a scenario. ``out``: also write the run folder there; ``swap``: FMU files swapped
     for others; ``isolate``: every FMU alone in a sandbox (orchestration/remote);
-    ``prepare``: a hook called with the loaded scenario before it is resolved. Bad input
-    raises BadInput, with the one-line message orchestrate.py prints."""
+    ``prepare``: a hook called with the loaded scenario before it is resolved;
+    ``checkpoint_at``: times to write checkpoints at, into ``out``; ``from_checkpoint``: one
+    to go on from (orchestration/checkpoint.py). Bad input raises BadInput, with the
+    one-line message orchestrate.py prints."""
+    if checkpoint_at and out is None:
+        raise BadInput("checkpoint_at: the checkpoints are written into the run folder: give out as well")
     loaded = scenario_of(scenario, set, swap)
     with loaded:
         if prepare:
@@ -74,10 +80,11 @@ def simulate(scenario: Path | str | dict | Scenario, set: Iterable[str] = (), ou
             for c in structure.components.values():
                 c.runs_in = "sandbox"
         if out is not None:
-            r = run(structure, out, plots=plots)
+            r = run(structure, out, plots=plots, checkpoint_at=checkpoint_at, from_checkpoint=from_checkpoint)
             series, metrics, error, stopped, folder = r.series, r.metrics, r.error, r.stopped, Path(out)
         else:
-            series, error, stopped = step_through(structure)
+            start = checkpoint.read(from_checkpoint, structure) if from_checkpoint is not None else None
+            series, error, stopped = step_through(structure, start=start)
             metrics = compute(series, structure.metrics, float("nan"), 0.0, max(series.rows - 1, 0))
             folder = None
     t, values = series.recorded()

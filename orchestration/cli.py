@@ -24,6 +24,7 @@ from .scenario import load
 from .yamlio import missing, parse_yaml, read_text
 
 USAGE = """orchestrate.py SCENARIO.yaml [--set KEY=VALUE ...] [--out DIR] [--mat] [--plots none|summary|all] [--quiet]
+                             [--checkpoint-at T ...] [--from-checkpoint FILE]
        orchestrate.py SYSTEM.ssp [--set KEY=VALUE ...]
        orchestrate.py describe FMU ...
        orchestrate.py campaign SCENARIO_OR_FOLDER ... --out DIR [--jobs N | --scheduler tcp://HOST:PORT]
@@ -59,13 +60,15 @@ class Progress:
         self.bar = tqdm(total=total, unit="step", desc=name, leave=False, file=sys.stderr)
         self.total, self.shown, self.step = total, 0, step
         self.t0: float | None = None
+        self.k0 = 0  # the tick the run started from (a checkpoint's)
 
     def __call__(self, k: int) -> None:
         now = time.perf_counter()
         if self.t0 is None:
-            self.t0 = now - 1e-9
+            self.t0, self.k0 = now - 1e-9, k - 1
         if k - self.shown >= 50 or k == self.total:
-            self.bar.set_postfix_str(f"real-time factor {k * self.step / (now - self.t0):.2f}", refresh=False)
+            factor = (k - self.k0) * self.step / (now - self.t0)
+            self.bar.set_postfix_str(f"real-time factor {factor:.2f}", refresh=False)
             self.bar.update(k - self.shown)
             self.shown = k
 
@@ -160,6 +163,11 @@ def _run_parser() -> argparse.ArgumentParser:
     p.add_argument("--isolate", action="store_true",
                    help="run every FMU alone in a sandboxed process (bubblewrap: no network, no writable host "
                         "folder), the master and the run folder in this one (docs/security.md)")
+    p.add_argument("--checkpoint-at", action="append", type=float, default=[], metavar="T",
+                   help="write OUT/checkpoint-T.bin at communication point T (s): every FMU's state, the master's "
+                        "and the rows so far (repeatable)")
+    p.add_argument("--from-checkpoint", metavar="FILE",
+                   help="go on from a checkpoint of this scenario: the same results as the run without a break")
     p.add_argument("--debug", action="store_true", help="show tracebacks")
     return p
 
@@ -195,7 +203,8 @@ def execute(resolved: Any, out: Path, args: argparse.Namespace) -> int:
               f"it is present here", file=sys.stderr)
     try:
         result = run.run(resolved, out, mat=args.mat, plots=args.plots, progress=progress, on_log=on_log,
-                         keep_interrupted=args.out is not None)
+                         keep_interrupted=args.out is not None, checkpoint_at=args.checkpoint_at,
+                         from_checkpoint=args.from_checkpoint)
     finally:
         if progress:
             progress.close()
@@ -206,6 +215,8 @@ def execute(resolved: Any, out: Path, args: argparse.Namespace) -> int:
         return 130 if result.interrupted == "SIGINT" else 143
     if result.stopped and not args.quiet:
         print(f"note: {result.stopped}", file=sys.stderr)
+    if result.checkpoints and not args.quiet:
+        print(f"note: checkpoints written: {', '.join(map(str, result.checkpoints))}", file=sys.stderr)
     if result.figures_error:
         print(f"warning: the figures were not drawn: {result.figures_error}", file=sys.stderr)
     if result.error:

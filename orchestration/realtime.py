@@ -25,6 +25,7 @@ class Pacer:
         self.late_steps, self.max_lateness = 0, 0.0
         self.wall0 = self.step = 0.0
         self.ticks = 0
+        self.first: int | None = None  # the tick stepping began at (0, or a checkpoint's)
         self.stops: list = []
 
     def started(self, execution: Any) -> None:
@@ -35,8 +36,10 @@ class Pacer:
         pass
 
     def tick(self, k: int) -> None:
-        self.ticks = k
-        target = self.wall0 + k * self.step / self.factor
+        if self.first is None:
+            self.first = k - 1
+        self.ticks = k - self.first
+        target = self.wall0 + self.ticks * self.step / self.factor
         lateness = self.clock() - target
         if lateness > 0.0:
             self.late_steps += 1

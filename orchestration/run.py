@@ -12,9 +12,9 @@ import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, Sequence
 
-from . import fmi, remote
+from . import checkpoint, fmi, remote
 from .algorithm import ALGORITHMS
 from .analysis import compute
 from .execution import Execution
@@ -36,6 +36,8 @@ class RunResult:
     figures_error: str | None = None  # why the figures asked for are missing
     stopped: str | None = None        # which FMU asked to end the run, or which signal, and when
     interrupted: str | None = None    # the signal that ended the run early (SIGINT, SIGTERM), if one did
+    checkpoints: list[Path] | None = None  # the checkpoints written (--checkpoint-at)
+    from_checkpoint: Path | None = None    # the checkpoint the run went on from (--from-checkpoint)
 
 
 def hosts_for(hosts: dict | None = None) -> dict:
@@ -112,12 +114,19 @@ class Interrupt:
 
 def step_through(resolved: SystemStructure, progress: Callable | None = None, on_log: Callable | None = None,
                  interrupt: Interrupt | None = None, loader: Callable | None = None,
-                 hosts: dict | None = None, pacer: Pacer | None = None) -> tuple[TimeSeries, str | None, str | None]:
+                 hosts: dict | None = None, pacer: Pacer | None = None, saver: checkpoint.Saver | None = None,
+                 start: checkpoint.Checkpoint | None = None) -> tuple[TimeSeries, str | None, str | None]:
     """(series, error or None, why the run stopped early or None). A scenario with
-    ``real_time`` is paced (by ``pacer``, if given, to read its figures after)."""
+    ``real_time`` is paced (by ``pacer``, if given, to read its figures after); ``saver``
+    writes checkpoints (checkpoint.Saver, its series this run's); ``start``: the checkpoint
+    to go on from."""
+    if saver or start:
+        checkpoint.check_savable(resolved, "--checkpoint-at" if saver else "--from-checkpoint")
     ex = build_execution(resolved, on_log, loader, hosts)
-    series = TimeSeries(resolved.record)
+    series = saver.series if saver else TimeSeries(resolved.record)
     ex.add_observer(series)
+    if saver:
+        ex.add_observer(saver)
     if resolved.real_time is not None:
         pacer = pacer or Pacer(resolved.real_time)
         ex.add_observer(pacer)
@@ -127,7 +136,7 @@ def step_through(resolved: SystemStructure, progress: Callable | None = None, on
     error = stopped = None
     try:
         ex.initialize()
-        last = ex.run(progress)
+        last = ex.run(progress, start.restore(ex, series) if start else 0)
         signal_after_the_end = ex.stops and ex.stops[0][0] is None and last == ex.n_steps
         if ex.stops and not signal_after_the_end:  # a signal once every step is done ends nothing
             name, when = ex.stops[0]
@@ -156,19 +165,31 @@ def _non_finite_outputs(ex: Execution) -> str:
 
 def run(resolved: SystemStructure, out_dir: Path | str, mat: bool = False, plots: str = "summary",
         progress: Callable | None = None, on_log: Callable | None = None, keep_interrupted: bool = True,
-        loader: Callable | None = None, hosts: dict | None = None) -> RunResult:
+        loader: Callable | None = None, hosts: dict | None = None, checkpoint_at: Sequence[float] = (),
+        from_checkpoint: Path | str | None = None) -> RunResult:
     """Run and write the run folder. An interrupted run (Ctrl-C, SIGTERM) is written, marked
     ``interrupted`` in metrics.json, only if ``keep_interrupted`` (the user named the folder);
-    else the folder, and any complete earlier result in it, is left as it was."""
+    else the folder, and any complete earlier result in it, is left as it was. A checkpoint
+    is written into the folder at each time of ``checkpoint_at``; the run goes on from
+    ``from_checkpoint`` if given (checkpoint.py)."""
+    saver = start = None
+    if checkpoint_at:  # a bad time refused before anything runs
+        at = {checkpoint.tick_at(resolved, t): t for t in checkpoint_at}
+        saver = checkpoint.Saver({k: Path(out_dir) / checkpoint.file_name(resolved, k) for k in at},
+                                 checkpoint.identity(resolved), TimeSeries(resolved.record))
+    if from_checkpoint is not None:
+        start = checkpoint.read(from_checkpoint, resolved)
     folder = RunFolder(out_dir).lock()
     painter = Painter() if plots != "none" else None  # matplotlib loads while the run steps
     try:
         t0 = time.perf_counter()
         pacer = Pacer(resolved.real_time) if resolved.real_time is not None else None
         with Interrupt() as interrupt:
-            series, error, stopped = step_through(resolved, progress, on_log, interrupt, loader, hosts, pacer)
+            series, error, stopped = step_through(resolved, progress, on_log, interrupt, loader, hosts, pacer,
+                                                  saver, start)
         wall = time.perf_counter() - t0
-        simulated = series.time[series.rows - 1] - resolved.start_time if series.rows else 0.0
+        began = resolved.time(start.tick) if start else resolved.start_time  # what this run stepped
+        simulated = series.time[series.rows - 1] - began if series.rows else 0.0
         metrics = compute(series, resolved.metrics, wall, simulated, series.rows - 1 if series.rows else 0)
         if pacer:
             metrics["real_time"] = pacer.metrics()
@@ -177,7 +198,9 @@ def run(resolved: SystemStructure, out_dir: Path | str, mat: bool = False, plots
         early = interrupt.signal if stopped else None  # a signal that came once the run was done ended nothing
         if stopped:
             metrics["interrupted" if early else "stopped"] = stopped
-        result = RunResult(series, metrics, Path(out_dir), error, wall, stopped=stopped, interrupted=early)
+        result = RunResult(series, metrics, Path(out_dir), error, wall, stopped=stopped, interrupted=early,
+                           checkpoints=saver.written if saver else None,
+                           from_checkpoint=Path(from_checkpoint) if from_checkpoint is not None else None)
         if (error and not series.rows) or (early and not keep_interrupted):
             return result  # nothing, or nothing asked for, to write: an earlier result stays intact
         result.figures_error = folder.write(result, resolved, mat=mat, plots=plots, painter=painter)

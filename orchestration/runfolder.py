@@ -164,7 +164,7 @@ class RunFolder:
             if mat:
                 staged.write("results.mat", lambda p: write_mat(p, result.series))
             staged.text("metrics.json", json.dumps(result.metrics, indent=2) + "\n")
-            staged.text("scenario.resolved.yaml", resolved_yaml(resolved, result.wall_time))
+            staged.text("scenario.resolved.yaml", resolved_yaml(resolved, result.wall_time, result.from_checkpoint))
         except OSError as e:
             staged.discard()
             raise RunFailure(f"{out}: cannot write the run's files: {e.strerror or e}; nothing of this run was "
@@ -210,8 +210,9 @@ def sha256(path: Path | str) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
-def resolved_yaml(resolved: Any, wall_time: float) -> str:
-    """The scenario after extends and --set, with provenance."""
+def resolved_yaml(resolved: Any, wall_time: float, from_checkpoint: Path | None = None) -> str:
+    """The scenario after extends and --set, with provenance (and the checkpoint the run
+    went on from)."""
     data = dict(resolved.data)
     versions = {"python": platform.python_version(), "fmpy": fmpy.__version__, "numpy": np.__version__}
     data["provenance"] = {
@@ -226,4 +227,6 @@ def resolved_yaml(resolved: Any, wall_time: float) -> str:
         "platform": platform.platform(),
         "command": " ".join(sys.argv),
     }
+    if from_checkpoint is not None:
+        data["provenance"]["from_checkpoint"] = {"path": str(from_checkpoint), "sha256": sha256(from_checkpoint)}
     return yaml.safe_dump(data, sort_keys=False)

@@ -59,6 +59,11 @@ SLOW = (
     "test_reference_loop.py::test_with_table_1_noise_the_error_statistics_agree_with_the_independent_loop",
     "test_remote.py::test_a_server_that_breaks_the_protocol_ends_its_run_in_one_line[a ",
     "test_wine.py::test_validate_runs_a_windows_only_controller_under_wine_in_its_sandbox",
+    "test_wine.py::test_windows_only_fmus_under_wine_give_the_linux_run_bit_for_bit[every FMI 2.0 type]",
+    "test_campaign.py::test_the_same_campaign_on_a_dask_cluster_gives_the_same_results",
+    # a compile under the sanitizers each (the full tier runs them)
+    "test_fmu_state.py::test_a_c_host_continues_from_a_serialized_state_clean_under_asan_and_ubsan",
+    "test_model_exchange.py::test_a_c_hosts_rk4_over_the_derivatives_is_the_fmus_own_rk4_bit_for_bit[asan",
     "test_wine.py::test_a_campaign_runs_a_windows_only_controller_locally_and_on_dask",
     "test_remote.py::test_a_server_that_breaks_the_protocol_ends_its_run_in_one_line[values",
     "test_remote.py::test_remote_slaves_give_the_in_process_run_bit_for_bit[model",

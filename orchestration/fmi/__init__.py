@@ -290,6 +290,28 @@ class BaseSlave(Slave):
         if self.keeper:
             self.keeper(self)
 
+    # fmpy's names of the FMU state calls, by version: get, set, free, serialize, deserialize
+    STATE_CALLS: tuple[str, ...] = ()
+
+    def save_state(self) -> bytes:
+        """The instance's whole state, serialized (FMI 2.0.4 section 2.1.8, FMI 3.0 section 2.2.6: get,
+        serialize, free); for an FMU that declares canSerializeFMUstate."""
+        get, _, free, serialize, _ = (getattr(self.fmu, n) for n in self.STATE_CALLS)
+        state = self._call("GetFMUstate", get)
+        try:
+            return bytes(self._call("SerializeFMUstate", serialize, state))
+        finally:
+            self._call("FreeFMUstate", free, state)
+
+    def restore_state(self, data: bytes) -> None:
+        """The instance put into a state save_state gave (deserialize, set, free)."""
+        _, set_, free, _, deserialize = (getattr(self.fmu, n) for n in self.STATE_CALLS)
+        state = self._call("DeSerializeFMUstate", deserialize, data)
+        try:
+            self._call("SetFMUstate", set_, state)
+        finally:
+            self._call("FreeFMUstate", free, state)
+
     def reset_or_instantiate(self, instantiate: Callable[[], Any]) -> None:
         """``instantiate()`` for a new slave; fmi2Reset / fmi3Reset for one kept by Reuse."""
         if self.kept_instance:

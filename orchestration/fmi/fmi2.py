@@ -32,6 +32,7 @@ class Fmi2Slave(BaseSlave):
              "Boolean": Kind("Boolean", fmi2Boolean, "fmi2GetBoolean", "fmi2SetBoolean"),
              "String": Kind("String", fmi2String, "fmi2GetString", "fmi2SetString", text=True)}
     SAME_FUNCTIONS = {"Enumeration": "Integer"}
+    STATE_CALLS = ("getFMUstate", "setFMUstate", "freeFMUstate", "serializeFMUstate", "deSerializeFMUstate")
 
     def __init__(self, path: Any, name: str, md: Any, on_log: Callable | None = None):
         super().__init__(path, name, md, on_log)

@@ -18,6 +18,7 @@ class Fmi3Slave(BaseSlave):
     KINDS = {**{t: Kind(t, getattr(fmi3, f"fmi3{t}"), f"fmi3Get{t}", f"fmi3Set{t}", sized=True) for t in NUMBERS},
              "String": Kind("String", fmi3.fmi3String, "fmi3GetString", "fmi3SetString", sized=True, text=True)}
     SAME_FUNCTIONS = {"Enumeration": "Int64"}
+    STATE_CALLS = ("getFMUState", "setFMUState", "freeFMUState", "serializeFMUState", "deserializeFMUState")
 
     def __init__(self, path: Any, name: str, md: Any, on_log: Callable | None = None, shapes: dict | None = None):
         super().__init__(path, name, md, on_log, shapes)

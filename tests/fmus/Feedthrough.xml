@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="Feedthrough" guid="{tests-feedthrough}" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="Feedthrough" canHandleVariableCommunicationStepSize="true"/>
+  <CoSimulation modelIdentifier="Feedthrough" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
   <TypeDefinitions>
     <SimpleType name="Option"><Enumeration><Item name="first" value="1"/><Item name="second" value="2"/><Item name="third" value="3"/></Enumeration></SimpleType>
   </TypeDefinitions>

@@ -173,20 +173,61 @@ FMI2_EXPORT fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference v
     return fmi2OK;
 }
 
-FMI2_EXPORT fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s) { (void)s; return fail(c, "no FMU state"); }
-FMI2_EXPORT fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s) { (void)s; return fail(c, "no FMU state"); }
-FMI2_EXPORT fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s) { (void)s; return fail(c, "no FMU state"); }
+/* FMU state (FMI 2.0.4 section 2.1.8): a copy of the instance but for what belongs to the
+ * instance that takes it back (its callbacks, its name). Serialized: the magic, then the
+ * copy's bytes; anything else is refused. Every test FMU has it; those that declare
+ * canGetAndSetFMUstate false in their XML stand for the FMUs that have none. */
+static const char STATE_MAGIC[] = "tests shell state 1";
+
+FMI2_EXPORT fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s) {
+    Instance *m = c, *copy = *s ? *s : malloc(sizeof(Instance));
+    if (!copy)
+        return fail(m, "out of memory");
+    memcpy(copy, m, sizeof(Instance));
+    *s = copy;
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s) {
+    Instance *m = c, keep = *m;
+    if (!s)
+        return fail(m, "fmi2SetFMUstate: no state");
+    memcpy(m, s, sizeof(Instance));
+    m->cb = keep.cb;
+    memcpy(m->name, keep.name, sizeof m->name);
+    return fmi2OK;
+}
+
+FMI2_EXPORT fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s) {
+    (void)c;
+    free(*s);
+    *s = NULL;
+    return fmi2OK;
+}
+
 FMI2_EXPORT fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *n) {
-    (void)s, (void)n;
-    return fail(c, "no FMU state");
+    (void)c, (void)s;
+    *n = sizeof STATE_MAGIC + sizeof(Instance);
+    return fmi2OK;
 }
+
 FMI2_EXPORT fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte b[], size_t n) {
-    (void)s, (void)b, (void)n;
-    return fail(c, "no FMU state");
+    if (n != sizeof STATE_MAGIC + sizeof(Instance))
+        return fail(c, "fmi2SerializeFMUstate: a buffer of the wrong size");
+    memcpy(b, STATE_MAGIC, sizeof STATE_MAGIC);
+    memcpy(b + sizeof STATE_MAGIC, s, sizeof(Instance));
+    return fmi2OK;
 }
+
 FMI2_EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b[], size_t n, fmi2FMUstate *s) {
-    (void)s, (void)b, (void)n;
-    return fail(c, "no FMU state");
+    if (n != sizeof STATE_MAGIC + sizeof(Instance) || memcmp(b, STATE_MAGIC, sizeof STATE_MAGIC) != 0)
+        return fail(c, "fmi2DeSerializeFMUstate: not a state of this FMU");
+    Instance *copy = *s ? *s : malloc(sizeof(Instance));
+    if (!copy)
+        return fail(c, "out of memory");
+    memcpy(copy, b + sizeof STATE_MAGIC, sizeof(Instance));
+    *s = copy;
+    return fmi2OK;
 }
 FMI2_EXPORT fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference u[], size_t nu,
                                                     const fmi2ValueReference z[], size_t nz, const fmi2Real dv[],
