@@ -11,6 +11,8 @@ one's outputs are read again. Then the others step from t_k. So every component 
 with its sources' values of t_k, whatever the order the components are listed in: with
 docs/interfaces.md's convention this is the paper's sampled-data loop with no extra delay,
 and a feedthrough chain is consistent at every communication point.
+Components that feed each other directly (an algebraic loop) are solved together at each
+communication point (loops.py), under Gauss-Seidel with the derived order.
 ``Jacobi``: every component steps with the outputs of the previous communication point,
 like libcosim's fixed-step algorithm and every parallel master: one macro step of delay
 on each connection that Gauss-Seidel would have passed on within the step.
@@ -21,53 +23,19 @@ It also says, once per component, which of its outputs belong to a communication
 """
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Sequence
 
-from .errors import BadInput
 from .fmi import STOP
-
-
-class OrderError(BadInput):
-    pass
-
-
-def derive_order(names: list[str], constraints: list[tuple[str, str, str]]) -> list[str]:
-    """A topological order of ``constraints`` [(source, destination, 'src.out -> dst.in')]:
-    each destination after its source; ties keep the order of ``names``. A cycle is an
-    OrderError naming its connections."""
-    order, placed = [], set()
-    while len(order) < len(names):
-        ready = [n for n in names if n not in placed and all(s in placed for s, d, _ in constraints if d == n)]
-        if not ready:
-            left = {n for n in names if n not in placed}
-            raise OrderError(f"the connections {', '.join(_cycle(left, constraints))} form a loop of sampled or "
-                             f"direct-feedthrough components (an algebraic loop where every one is feedthrough): "
-                             f"no order gives each its inputs of the same time; break it with a continuous "
-                             f"component, or give the order with 'order:' if a delay is meant")
-        order.append(ready[0])
-        placed.add(ready[0])
-    return order
-
-
-def _cycle(left: set[str], constraints: list[tuple[str, str, str]]) -> list[str]:
-    """The connections of one cycle among the components ``left``."""
-    into = {}
-    for s, d, label in constraints:
-        if s in left and d in left:
-            into.setdefault(d, (s, label))
-    node, seen = next(iter(sorted(into))), []
-    while node not in [n for n, _ in seen]:
-        seen.append((node, into[node][1]))
-        node = into[node][0]
-    start = [n for n, _ in seen].index(node)
-    return [label for _, label in reversed(seen[start:])]
+from .loops import Loop
 
 
 class GaussSeidel:
     name = "gauss-seidel"
 
-    def __init__(self, order: list[str] | None = None):
+    def __init__(self, order: list[str] | None = None, loops: Sequence[list[str]] = (),
+                 loop_settings: dict | None = None):
         self.given_order = order
+        self.loop_members, self.loop_settings = list(loops), dict(loop_settings or {})
         self.plain: Any = None
 
     def attach(self, execution: Any) -> None:
@@ -75,6 +43,9 @@ class GaussSeidel:
         self.plain = None
         comps = execution.components
         self.order = [comps[n] for n in (self.given_order or list(comps))]
+        self.loops = [Loop([comps[n] for n in members], self.loop_settings) for members in self.loop_members]
+        self.loop_at = {loop.members[0].name: loop for loop in self.loops}  # solved where its first member comes
+        self.in_loop = {c.name for loop in self.loops for c in loop.members}
         self.after = [c for c in self.order if not c.sampled]  # step from t_k once all have their inputs
         for c in self.order:
             # a row holds the values of its time t_k: a sampled component's outputs after its
@@ -91,6 +62,10 @@ class GaussSeidel:
         t, H = ex.time(k), ex.step
         for c in self.order:
             if c.step_multiple == 1 or c.due(k):
+                if c.name in self.in_loop:
+                    if c.name in self.loop_at:
+                        self.loop_at[c.name].solve(k, t)
+                    continue
                 c.gather(k)
                 if c.sampled:
                     c.advance(t, H)
@@ -136,16 +111,23 @@ class GaussSeidel:
         """At the last communication point k, where nothing steps: feedthrough outputs follow
         their inputs there."""
         for c in self.order:
-            if c.feedthrough and not c.sampled:
+            if c.name in self.loop_at:
+                self.loop_at[c.name].solve(k, self.execution.time(k))
+            elif c.feedthrough and not c.sampled and c.name not in self.in_loop:
                 c.gather(k)
                 c.outputs.read()
+
+    def report(self) -> list[dict]:
+        """Each loop's figures (Loop.report), for metrics.json."""
+        return [loop.report() for loop in self.loops]
 
 
 class Jacobi:
     name = "jacobi"
 
-    def __init__(self, order: list[str] | None = None):
-        self.given_order = order
+    def __init__(self, order: list[str] | None = None, loops: Sequence[list[str]] = (),
+                 loop_settings: dict | None = None):
+        self.given_order = order  # no loop within a communication point: every input is of the last one
 
     def attach(self, execution: Any) -> None:
         self.execution = execution
@@ -164,6 +146,9 @@ class Jacobi:
 
     def finish(self, k: int) -> None:
         pass
+
+    def report(self) -> list[dict]:
+        return []
 
 
 ALGORITHMS = {"gauss-seidel": GaussSeidel, "jacobi": Jacobi}

@@ -127,8 +127,9 @@ class Checkpoint:
     recorded before the tick."""
 
     def __init__(self, tick: int, states: dict, buffers: dict, time: np.ndarray, data: np.ndarray,
-                 path: Path | None = None):
+                 loops: list | None = None, path: Path | None = None):
         self.tick, self.states, self.buffers, self.time, self.data, self.path = tick, states, buffers, time, data, path
+        self.loops = loops or []  # each algebraic loop's iterations and largest residual so far
 
     def restore(self, execution: Any, series: Any) -> int:
         """Into an initialized execution: every FMU's state, the master's buffers, the rows
@@ -143,6 +144,8 @@ class Checkpoint:
                 a[...] = s
         series.time[:self.tick], series.data[:self.tick] = self.time, self.data
         series.rows = self.tick
+        for loop, figures in zip(getattr(execution.algorithm, "loops", []), self.loops):
+            loop.iterations, loop.residual_max = list(figures["iterations"]), figures["residual_max"]
         return self.tick
 
 
@@ -150,7 +153,9 @@ def take(execution: Any, series: Any, tick: int) -> Checkpoint:
     """The execution between macro steps, at ``tick``."""
     states = {name: c.slave.save_state() for name, c in execution.components.items()}
     buffers = {name: [a.copy() for a in arrays] for name, arrays in execution.buffers().items()}
-    return Checkpoint(tick, states, buffers, series.time[:tick].copy(), series.data[:tick].copy())
+    loops = [{"iterations": list(loop.iterations), "residual_max": loop.residual_max}
+             for loop in getattr(execution.algorithm, "loops", [])]
+    return Checkpoint(tick, states, buffers, series.time[:tick].copy(), series.data[:tick].copy(), loops)
 
 
 def write(path: Path, point: Checkpoint, ident: dict) -> None:
@@ -169,7 +174,7 @@ def write(path: Path, point: Checkpoint, ident: dict) -> None:
                                    [a.dtype.str, list(a.shape), blob(a.tobytes())] for a in arrays]
     layout["series"] = [list(point.data.shape), blob(point.time.astype("<f8").tobytes()),
                         blob(point.data.astype("<f8").tobytes())]
-    header = {"tick": point.tick, "identity": ident, "layout": layout}
+    header = {"tick": point.tick, "identity": ident, "layout": layout, "loops": point.loops}
     tmp = path.with_name(f".{path.name}.partial")
     try:
         with open(tmp, "wb") as f:
@@ -212,6 +217,7 @@ def read(path: Path | str, structure: SystemStructure) -> Checkpoint:
         time = np.frombuffer(blob(layout["series"][1]), "<f8")
         rows = np.frombuffer(blob(layout["series"][2]), "<f8").reshape(shape)
         tick = int(header["tick"])
+        loops = list(header.get("loops", []))
     except (ValueError, KeyError, TypeError, IndexError) as e:
         raise BadInput(f"--from-checkpoint {path}: a damaged checkpoint ({e})") from None
     ours = identity(structure)
@@ -220,7 +226,7 @@ def read(path: Path | str, structure: SystemStructure) -> Checkpoint:
     if tick >= structure.n_steps:
         raise BadInput(f"--from-checkpoint {path}: taken at {structure.time(tick):g} s, not before this run's stop "
                        f"time {structure.stop_time:g} s")
-    return Checkpoint(tick, states, buffers, time, rows, path)
+    return Checkpoint(tick, states, buffers, time, rows, loops, path)
 
 
 class Saver:

@@ -235,6 +235,9 @@ def summary(resolved: Any, result: Any) -> str:
                                    f"{paced['late_steps']} late steps (the latest by {paced['max_lateness_s']:.4f} s)")
     lines = [f"{resolved.name}: {resolved.n_steps} steps of {resolved.step:g} s in {m['wall_time_s']:.2f} s "
              f"wall time (real-time factor {m['real_time_factor']:.1f}{pacing}); results in {result.out_dir}/"]
+    lines += [f"algebraic loop of {', '.join(loop['components'])}: {loop['iterations_mean']:.2f} {loop['solver']} "
+              f"iterations per communication point (at most {loop['iterations_max']}), largest residual "
+              f"{loop['residual_max']:.3g}" for loop in m.get("loops", [])]
     return "\n".join(lines + analysis.summary_lines(m))
 
 

@@ -38,7 +38,7 @@ class Component:
         self.output_names, self.input_names = [], []
         self.record_after_step = False
         self.table: tuple | None = None  # (rows per tick, input names): inputs from an input file
-        self._links = []  # (source, output name, input name, factor, offset), as connected
+        self.incoming = []  # (source, output name, input name, factor, offset), as connected
 
     def need_output(self, var: str) -> int:
         if var not in self.output_names:
@@ -56,7 +56,7 @@ class Component:
         a Real, a Float32 into a Float64, converted by value)."""
         source.need_output(output_var)
         self.need_input(input_var)
-        self._links.append((source, output_var, input_var, factor, offset))
+        self.incoming.append((source, output_var, input_var, factor, offset))
 
     def open_ports(self) -> None:
         self.outputs = self.slave.ports(self.output_names)
@@ -98,7 +98,7 @@ class Component:
                 g[1].append(i), g[2].append(col)
             self.table_links = [(values, np.array(i), np.array(cols)) for values, i, cols in by_port.values()]
         grouped = {}
-        for src, sv, dv, f, o in self._links:
+        for src, sv, dv, f, o in self.incoming:
             (sp, si), (dp, di) = src.outputs.where[sv], self.inputs.where[dv]
             g = grouped.setdefault((id(sp), id(dp)), (sp, dp, [], [], [], []))
             g[2].append(si), g[3].append(di), g[4].append(f), g[5].append(o)
@@ -109,8 +109,13 @@ class Component:
             self.links.append((sp.values, _as_slice(si), dp.values, _as_slice(di), None if identity else (f, o)))
 
     def gather(self, k: int) -> None:
-        """Inputs of tick k: from the sources' current outputs, through the linear
-        transformations, and from the input file."""
+        """Inputs of tick k (pull), written to the FMU."""
+        self.pull(k)
+        self.inputs.write()
+
+    def pull(self, k: int) -> None:
+        """Inputs of tick k into the buffers: from the sources' current outputs, through the
+        linear transformations, and from the input file."""
         for src, si, dst, di, transform in self.links:
             if transform is None:
                 dst[di] = src[si]
@@ -120,7 +125,6 @@ class Component:
             row = self.table[0][k]  # type: ignore[index]  # table_links come from the table
             for values, i, cols in self.table_links:
                 values[i] = row[cols]
-        self.inputs.write()
 
     def advance(self, t: float, H: float) -> None:
         """doStep(t, n H), the outputs read, ``row`` kept for the communication point t."""

@@ -20,10 +20,11 @@ import numpy as np
 from fmpy import read_model_description
 
 from . import archive
-from .algorithm import OrderError, derive_order
 from .errors import BadInput, ScenarioError
 from .fmi import arrays, binaries
 from .fmi.types import INTERFACES, TEXT, connectable, direct_inputs, interface_element, is_real, typed
+from .loops import DEFAULTS as LOOP_DEFAULTS
+from .loops import order_with_loops, tears
 from .remote import wine
 from .structure import ComponentSpec, Connection, SystemStructure
 from .text import printable
@@ -113,10 +114,26 @@ def resolve(scenario: Any) -> SystemStructure:
     record = _record(data, comps, metrics, driven, where)
     _check_size(data, n, len(record), where)
     algorithm = data.get("algorithm", "gauss-seidel")
+    settings = _loop_settings(data, where)
+    order, loops = _order(data, algorithm, connections, comps, settings, where)
     return SystemStructure(name=str(data["name"]), file=str(scenario.file), data=data, start_time=start, step=step,
-                           n_steps=n, algorithm=algorithm, order=_order(data, algorithm, connections, comps, where),
-                           components=comps, connections=connections, record=record, metrics=metrics,
-                           seed=data.get("seed"), real_time=_real_time(data, where))
+                           n_steps=n, algorithm=algorithm, order=order, components=comps, connections=connections,
+                           record=record, metrics=metrics, seed=data.get("seed"), real_time=_real_time(data, where),
+                           loops=loops, loop_settings=settings)
+
+
+def _loop_settings(data: dict, where: Where) -> dict:
+    """The scenario's ``loops:`` over the defaults (loops.py), each checked."""
+    given = data.get("loops") or {}
+    settings = {**LOOP_DEFAULTS, **given}
+    number = lambda v: isinstance(v, (int, float)) and not isinstance(v, bool)  # noqa: E731
+    checks = {"tolerance": (lambda v: number(v) and 0 < v < math.inf, "a number > 0"),
+              "max_iterations": (lambda v: number(v) and isinstance(v, int) and v >= 1, "an integer >= 1"),
+              "relaxation": (lambda v: number(v) and 0 < v < 2, "a number between 0 and 2")}
+    for key, (ok, expected) in checks.items():
+        if key in given and not ok(given[key]):
+            raise ScenarioError(f"{where('loops', key)}: loops.{key} = {given[key]!r}: expected {expected}")
+    return settings
 
 
 def _real_time(data: dict, where: Where) -> float | None:
@@ -417,21 +434,19 @@ def _number(x: float, mv: Any) -> float | int | bool:
 
 
 def _order(data: dict, algorithm: str, connections: list[Connection], comps: dict[str, ComponentSpec],
-           where: Where) -> list | None:
-    """The order given, or under Gauss-Seidel the one the connections imply: each component
-    after the sampled components it reads and the feedthrough outputs it reads (algorithm.py)."""
+           settings: dict, where: Where) -> tuple[list | None, list]:
+    """(order, loops): the order given, or under Gauss-Seidel the one the connections imply:
+    each component after the sampled components it reads and the feedthrough outputs it reads
+    (algorithm.py), the members of each algebraic loop together (loops.py)."""
     order = data.get("order")
     if order is None and algorithm == "gauss-seidel":
-        constraints = [(c.src, c.dst, f"{c.src}.{c.src_var} -> {c.dst}.{c.dst_var}") for c in connections
-                       if comps[c.src].sampled or c.src_var in comps[c.src].feedthrough]
-        loops = [label for s, d, label in constraints if s == d and not comps[s].sampled]
-        try:
-            if loops:
-                raise OrderError(f"the connection {loops[0]} feeds an output back into an input it depends on "
-                                 f"directly: an algebraic loop")
-            return derive_order(list(comps), [x for x in constraints if x[0] != x[1]])
-        except OrderError as e:
-            raise ScenarioError(f"{where('connections')}: {e}")
+        by_label = {f"{c.src}.{c.src_var} -> {c.dst}.{c.dst_var}": c for c in connections
+                    if comps[c.src].sampled or c.src_var in comps[c.src].feedthrough}
+        constraints = [(c.src, c.dst, label) for label, c in by_label.items()]
+        order, loops = order_with_loops(list(comps), constraints)
+        for members in loops:
+            _check_loop(members, constraints, by_label, comps, settings, where)
+        return order, loops
     if order is not None:
         unknown = [c for c in order if c not in comps]
         if unknown:
@@ -439,7 +454,40 @@ def _order(data: dict, algorithm: str, connections: list[Connection], comps: dic
         if sorted(order) != sorted(comps):
             missing = [c for c in comps if c not in order]
             raise ScenarioError(f"{where('order')}: order must list every component once; missing {missing}")
-    return order
+    return order, []
+
+
+def _check_loop(members: list[str], constraints: list, by_label: dict, comps: dict[str, ComponentSpec],
+                settings: dict, where: Where) -> None:
+    """An algebraic loop the master can solve, and is asked to; else one line saying why and
+    what else runs it."""
+    inside = [label for s, d, label in constraints if s in members and d in members]
+    what = (f"the connections {', '.join(inside)} form an algebraic loop (each of {', '.join(members)} has "
+            f"outputs that depend directly on its inputs)")
+    others = ("algorithm: jacobi (every component steps with the outputs of the last communication point: a "
+              "delay of one step on each connection), or an order: of your own (a delay of one step on the "
+              "connections against it)")
+    w = where("connections")
+    if settings["solver"] == "refuse":
+        raise ScenarioError(f"{w}: {what}, and loops: {{solver: refuse}} refuses it; three ways to run it: "
+                            f"loops: {{solver: newton}} (or fixed-point) solves it at each communication point, "
+                            f"{others}")
+    sampled = [m for m in members if comps[m].sampled]
+    if sampled:
+        raise ScenarioError(f"{w}: {what} through the sampled component '{sampled[0]}', whose outputs come from "
+                            f"its doStep: the master solves loops of feedthrough components only; run it with "
+                            f"{others}")
+    if len({comps[m].step_multiple for m in members}) > 1:
+        raise ScenarioError(f"{w}: {what} whose components have different step multiples: give them one, or "
+                            f"run it with {others}")
+    for label in tears(members, constraints):
+        c = by_label[label]
+        mv = comps[c.dst].names.vars[c.dst_var]
+        if mv.type not in ("Real", "Float64"):
+            raise ScenarioError(f"{w}: {what}, torn at {label}, a {mv.type} input: the master iterates Real "
+                                f"(Float64) variables only; list the components so that the loop is torn at "
+                                f"a Real connection (the input fed from a component listed later), or run it "
+                                f"with {others}")
 
 
 def _metrics(data: dict, names: dict, where: Where) -> dict:

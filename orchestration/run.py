@@ -18,6 +18,7 @@ from . import checkpoint, fmi, remote
 from .algorithm import ALGORITHMS
 from .analysis import compute
 from .execution import Execution
+from .loops import LoopError
 from .observer import TimeSeries
 from .plots import Painter
 from .realtime import Pacer, chained
@@ -52,7 +53,7 @@ def build_execution(structure: SystemStructure, on_log: Callable | None = None, 
     (fmi.Reuse().load keeps the FMUs loaded between runs); ``hosts``: remote.Host by
     ``runs_in`` for the others (hosts_for)."""
     loaders: dict = {("master", False): loader or fmi.load}
-    algorithm = ALGORITHMS[structure.algorithm](structure.order)
+    algorithm = ALGORITHMS[structure.algorithm](structure.order, structure.loops, structure.loop_settings)
     ex = Execution(structure.start_time, structure.step, structure.n_steps, algorithm)
     try:
         for c in structure.components.values():
@@ -115,11 +116,12 @@ class Interrupt:
 def step_through(resolved: SystemStructure, progress: Callable | None = None, on_log: Callable | None = None,
                  interrupt: Interrupt | None = None, loader: Callable | None = None,
                  hosts: dict | None = None, pacer: Pacer | None = None, saver: checkpoint.Saver | None = None,
-                 start: checkpoint.Checkpoint | None = None) -> tuple[TimeSeries, str | None, str | None]:
+                 start: checkpoint.Checkpoint | None = None,
+                 report: dict | None = None) -> tuple[TimeSeries, str | None, str | None]:
     """(series, error or None, why the run stopped early or None). A scenario with
     ``real_time`` is paced (by ``pacer``, if given, to read its figures after); ``saver``
     writes checkpoints (checkpoint.Saver, its series this run's); ``start``: the checkpoint
-    to go on from."""
+    to go on from; ``report``, if given, gets the algebraic loops' figures (``loops``)."""
     if saver or start:
         checkpoint.check_savable(resolved, "--checkpoint-at" if saver else "--from-checkpoint")
     ex = build_execution(resolved, on_log, loader, hosts)
@@ -146,7 +148,11 @@ def step_through(resolved: SystemStructure, progress: Callable | None = None, on
             stopped += f"; the run ends at t = {ex.time(last):g} s"
     except fmi.FMIError as e:
         error = str(e) + _non_finite_outputs(ex)
+    except LoopError as e:
+        error = str(e)
     finally:
+        if report is not None and hasattr(ex.algorithm, "loops"):  # attached: the run began
+            report["loops"] = ex.algorithm.report()
         closing = ex.close()
     if closing and error is None:  # the first error is the one to report
         error = str(closing[0])
@@ -184,15 +190,18 @@ def run(resolved: SystemStructure, out_dir: Path | str, mat: bool = False, plots
     try:
         t0 = time.perf_counter()
         pacer = Pacer(resolved.real_time) if resolved.real_time is not None else None
+        report: dict = {}
         with Interrupt() as interrupt:
             series, error, stopped = step_through(resolved, progress, on_log, interrupt, loader, hosts, pacer,
-                                                  saver, start)
+                                                  saver, start, report)
         wall = time.perf_counter() - t0
         began = resolved.time(start.tick) if start else resolved.start_time  # what this run stepped
         simulated = series.time[series.rows - 1] - began if series.rows else 0.0
         metrics = compute(series, resolved.metrics, wall, simulated, series.rows - 1 if series.rows else 0)
         if pacer:
             metrics["real_time"] = pacer.metrics()
+        if report.get("loops"):
+            metrics["loops"] = report["loops"]
         if error:
             metrics["error"] = error
         early = interrupt.signal if stopped else None  # a signal that came once the run was done ended nothing

@@ -82,6 +82,8 @@ class SystemStructure:
     metrics: dict
     seed: int | None = None
     real_time: float | None = None  # pace the run to the wall clock at this factor (realtime.py)
+    loops: list = field(default_factory=list)  # algebraic loops: each one's components, in the order (loops.py)
+    loop_settings: dict = field(default_factory=dict)  # the scenario's loops: solver, tolerance, ...
 
     def time(self, k: int) -> float:
         return self.start_time + k * self.step

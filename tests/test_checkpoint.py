@@ -87,6 +87,19 @@ def test_c_fmus_of_every_fmi2_type_continued_are_the_run_without_a_break(c_fmus,
     _same_with_and_without_a_break(tmp_path, path, [1.0, 2.5, 3.5])  # 2.5: between two steps of b at multiple 2
 
 
+def test_a_run_with_an_algebraic_loop_continued_is_the_run_without_a_break(c_fmus, tmp_path):
+    """The loop's figures in metrics.json (iterations, residual) go on from the checkpoint too."""
+    path = tmp_path / "s.yaml"
+    path.write_text(f"""step: 0.1
+stop_time: 2.0
+components:
+  a: {{fmu: {c_fmus['Affine']}, parameters: {{k: 0.5, b: 1.0, slope: 2.0}}}}
+  b: {{fmu: {c_fmus['Affine']}, parameters: {{k: -0.8, c3: -0.1}}}}
+connections: [a.y -> b.u, b.y -> a.u]
+""")
+    _same_with_and_without_a_break(tmp_path, path, [0.7, 1.9])
+
+
 def test_a_fresh_process_continues_the_main_job_from_its_checkpoint(fmus, tmp_path):
     """The command line, each run its own process: the FMUs' states cross processes."""
     def cli(*args):

@@ -88,9 +88,11 @@ def test_a_feedthrough_chain_does_not_depend_on_the_listing_order(c_fmus, tmp_pa
     assert tuple(rows[0])[1:] == (1.0, 1.0) and tuple(rows[1])[1:] == (0.9, 0.9)
 
 
-def test_an_algebraic_loop_is_refused_with_its_connections(c_fmus, tmp_path, capsys):
+def test_an_algebraic_loop_refused_is_one_line_with_its_connections_and_the_three_ways_to_run_it(c_fmus, tmp_path,
+                                                                                                capsys):
     text = f"""step: 0.1
 stop_time: 1.0
+loops: {{solver: refuse}}
 components:
   a: {{fmu: {c_fmus['Feedthrough']}}}
   b: {{fmu: {c_fmus['Feedthrough']}}}
@@ -101,6 +103,7 @@ connections:
     assert run(tmp_path, text, code=2) is None
     err = capsys.readouterr().err.strip()
     assert "a.real_out -> b.real_in" in err and "b.real_out -> a.real_in" in err and "algebraic loop" in err
+    assert "loops: {solver: newton}" in err and "algorithm: jacobi" in err and "order:" in err
     assert err.count("\n") == 0 and "s.yaml:" in err
 
 

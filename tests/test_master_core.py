@@ -6,9 +6,10 @@ Everything runs in this process on C FMUs, so it is fast and a mutation run sees
 import numpy as np
 import pytest
 
-from orchestration.algorithm import GaussSeidel, OrderError, derive_order
+from orchestration.algorithm import GaussSeidel
 from orchestration.execution import Execution
 from orchestration.fmi import load as load_slave
+from orchestration.loops import order_with_loops, tears
 from orchestration.observer import TimeSeries
 from orchestration.resolve import resolve
 from orchestration.run import build_execution, simulate, step_through
@@ -323,25 +324,31 @@ def test_an_execution_built_by_hand_steps_in_its_listing_order(c_fmus):
         ex.close()
 
 
-def test_derive_order_puts_each_destination_after_its_sources_and_keeps_ties_listed():
+def test_the_order_puts_each_destination_after_its_sources_and_keeps_ties_listed():
     names = ["d", "c", "b", "a"]
-    assert derive_order(names, []) == names
-    assert derive_order(names, [("a", "b", "a.y -> b.u"), ("b", "c", "b.y -> c.u")]) == ["d", "a", "b", "c"]
-    assert derive_order(["x", "y", "z"], [("z", "x", "z.o -> x.i")]) == ["y", "z", "x"]
+    assert order_with_loops(names, []) == (names, [])
+    assert order_with_loops(names, [("a", "b", "a.y -> b.u"), ("b", "c", "b.y -> c.u")]) == (["d", "a", "b", "c"], [])
+    assert order_with_loops(["x", "y", "z"], [("z", "x", "z.o -> x.i")]) == (["y", "z", "x"], [])
 
 
-def test_a_cycle_is_refused_naming_its_connections_in_order():
-    with pytest.raises(OrderError) as e:
-        derive_order(["a", "b", "c", "d"], [("d", "a", "d.y -> a.u"), ("a", "b", "a.y -> b.u"),
-                                            ("b", "c", "b.y -> c.u"), ("c", "b", "c.y -> b.v")])
-    assert "the connections b.y -> c.u, c.y -> b.v form a loop" in str(e.value)
+def test_a_cycle_is_a_loop_whose_members_come_together_after_what_feeds_it():
+    """d feeds a, a feeds the cycle b <-> c: the loop is b, c, placed after a; d, which
+    nothing feeds, first (the order of names), then a."""
+    order, loops = order_with_loops(["a", "b", "c", "d"], [("d", "a", "d.y -> a.u"), ("a", "b", "a.y -> b.u"),
+                                                          ("b", "c", "b.y -> c.u"), ("c", "b", "c.y -> b.v")])
+    assert order == ["d", "a", "b", "c"] and loops == [["b", "c"]]
 
 
-def test_a_cycle_reached_from_outside_it_is_named_without_the_way_in():
-    """a is held by c, c and b by each other: the message names the loop b <-> c only."""
-    with pytest.raises(OrderError) as e:
-        derive_order(["a", "b", "c"], [("c", "a", "c.y -> a.u"), ("b", "c", "b.y -> c.u"), ("c", "b", "c.y -> b.v")])
-    assert "the connections c.y -> b.v, b.y -> c.u form a loop" in str(e.value) and "a.u" not in str(e.value)
+def test_loops_are_the_strongly_connected_components_and_a_self_loop_is_one():
+    """Two cycles joined one way (a <-> b -> c <-> d), and e feeding itself: three loops, by
+    hand; each torn at the connections into a member from one at the same or a later place."""
+    constraints = [("a", "b", "a>b"), ("b", "a", "b>a"), ("b", "c", "b>c"), ("c", "d", "c>d"), ("d", "c", "d>c"),
+                   ("e", "e", "e>e")]
+    order, loops = order_with_loops(["d", "c", "e", "b", "a"], constraints)
+    assert sorted(loops) == [["b", "a"], ["d", "c"], ["e"]]
+    assert order.index("a") > order.index("b") and order.index("c") > order.index("a")
+    assert tears(["b", "a"], constraints) == ["a>b"] and tears(["e"], constraints) == ["e>e"]
+    assert tears(["d", "c"], constraints) == ["c>d"]
 
 
 def test_progress_is_told_each_macro_step_done(c_fmus, tmp_path):
