@@ -462,8 +462,8 @@ def _check_loop(members: list[str], constraints: list, by_label: dict, comps: di
     """An algebraic loop the master can solve, and is asked to; else one line saying why and
     what else runs it."""
     inside = [label for s, d, label in constraints if s in members and d in members]
-    what = (f"the connections {', '.join(inside)} form an algebraic loop (each of {', '.join(members)} has "
-            f"outputs that depend directly on its inputs)")
+    what = (f"the connections {', '.join(inside)} form a loop: each of {', '.join(members)} takes the others' "
+            f"outputs of the same communication point (an algebraic loop)")
     others = ("algorithm: jacobi (every component steps with the outputs of the last communication point: a "
               "delay of one step on each connection), or an order: of your own (a delay of one step on the "
               "connections against it)")

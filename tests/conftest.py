@@ -64,6 +64,15 @@ SLOW = (
     # a compile under the sanitizers each (the full tier runs them)
     "test_fmu_state.py::test_a_c_host_continues_from_a_serialized_state_clean_under_asan_and_ubsan",
     "test_model_exchange.py::test_a_c_hosts_rk4_over_the_derivatives_is_the_fmus_own_rk4_bit_for_bit[asan",
+    # 2-4 s each (the full tier runs them)
+    "test_remote.py::test_a_server_that_breaks_the_protocol_ends_its_run_in_one_line[an unknown message]",
+    "test_remote.py::test_a_server_that_breaks_the_protocol_ends_its_run_in_one_line[not JSON]",
+    "test_wine.py::test_windows_only_fmus_under_wine_give_the_linux_run_bit_for_bit[integers",
+    "test_binaries.py::test_the_native_tdc_compiled_from_its_sources_runs_the_paper_loop_bit_for_bit[3]",
+    "test_faults.py::test_two_runs_into_one_folder_never_mix",
+    "test_validation.py::test_a_misbehaving_controller_fails_with_the_reason_and_the_suite_completes[1",
+    "test_blind_spots.py::test_the_pd_integral_removes_a_constant_disturbance_in_closed_loop",
+    "test_native.py::test_the_fmi3_variants_have_the_same_ports_and_pass_fmpy_validate",
     "test_wine.py::test_a_campaign_runs_a_windows_only_controller_locally_and_on_dask",
     "test_remote.py::test_a_server_that_breaks_the_protocol_ends_its_run_in_one_line[values",
     "test_remote.py::test_remote_slaves_give_the_in_process_run_bit_for_bit[model",
