@@ -5,9 +5,10 @@ continued equals the uninterrupted one bit for bit (docs/scenarios.md).
 A checkpoint holds every FMU's serialized state (FMI 2.0.4 section 2.1.8, FMI 3.0 section
 2.2.6), the tick it was taken at, the master's buffers (each component's ports and row: what
 the next macro step reads), the rows recorded before T, and what it belongs to: the scenario
-as resolved, but for its stop time and its pacing, with each FMU file's digest (identity()).
+as resolved, but for its stop time, its pacing and the input values after T, with each
+FMU file's digest (identity()): runs that differ only after T share a checkpoint at T.
 
-    saver = Saver({tick: path}, identity(structure), series)   # an observer of the run
+    saver = Saver({tick: path}, structure, series)   # an observer of the run
     start = read(path, structure)          # refused unless it belongs to this scenario
     k = start.restore(execution, series)   # after initialize(); then execution.run(start=k)
 
@@ -79,15 +80,16 @@ def _plain(value: Any) -> Any:
     return value.item() if isinstance(value, np.generic) else value
 
 
-def identity(structure: SystemStructure) -> dict:
-    """What a checkpoint belongs to: everything that decides the run's rows up to any time,
-    which the stop time and the pacing do not."""
+def identity(structure: SystemStructure, tick: int) -> dict:
+    """What a checkpoint at ``tick`` belongs to: everything that decides the run's rows up to
+    it, which the stop time, the pacing and the input values from the tick on do not."""
     comps = {}
     for c in structure.components.values():
         table = None
-        if c.input_table is not None:
+        if c.input_table is not None:  # the rows the steps before the tick used
             names, rows = c.input_table
-            table = [list(names), hashlib.sha256(np.ascontiguousarray(rows, float).tobytes()).hexdigest()]
+            used = np.ascontiguousarray(np.asarray(rows, float)[:tick])
+            table = [list(names), hashlib.sha256(used.tobytes()).hexdigest()]
         comps[c.name] = {"fmu_sha256": _digest(c.fmu), "interface": c.interface, "step_multiple": c.step_multiple,
                          "sampled": c.sampled, "values": {k: _plain(v) for k, v in c.values.items()},
                          "input_table": table}
@@ -220,12 +222,12 @@ def read(path: Path | str, structure: SystemStructure) -> Checkpoint:
         loops = list(header.get("loops", []))
     except (ValueError, KeyError, TypeError, IndexError) as e:
         raise BadInput(f"--from-checkpoint {path}: a damaged checkpoint ({e})") from None
-    ours = identity(structure)
-    if header["identity"] != json.loads(json.dumps(ours)):
-        raise BadInput(f"--from-checkpoint {path}: {_differences(header['identity'], ours)}")
     if tick >= structure.n_steps:
         raise BadInput(f"--from-checkpoint {path}: taken at {structure.time(tick):g} s, not before this run's stop "
                        f"time {structure.stop_time:g} s")
+    ours = identity(structure, tick)
+    if header["identity"] != json.loads(json.dumps(ours)):
+        raise BadInput(f"--from-checkpoint {path}: {_differences(header['identity'], ours)}")
     return Checkpoint(tick, states, buffers, time, rows, loops, path)
 
 
@@ -233,8 +235,8 @@ class Saver:
     """An observer (after the TimeSeries it saves) writing a checkpoint once macro step
     k - 1 has brought the run to each tick k of ``at`` ({tick: path}). ``written``: the files."""
 
-    def __init__(self, at: dict[int, Path], ident: dict, series: Any):
-        self.at, self.ident, self.series = at, ident, series
+    def __init__(self, at: dict[int, Path], structure: SystemStructure, series: Any):
+        self.at, self.structure, self.series = at, structure, series
         self.written: list[Path] = []
 
     def started(self, execution: Any) -> None:
@@ -243,6 +245,6 @@ class Saver:
     def step_complete(self, k: int, t: float) -> None:
         path = self.at.get(k + 1)
         if path is not None and not self.execution.stops and path not in self.written:
-            write(path, take(self.execution, self.series, k + 1), self.ident)
+            write(path, take(self.execution, self.series, k + 1), identity(self.structure, k + 1))
             self.written.append(path)
 

@@ -197,15 +197,15 @@ class Execution:
         return {c.name: [p.values for p in (*c.outputs.ports, *c.inputs.ports)] + [c.row]
                 for c in self.components.values()}
 
-    def run(self, progress: Callable[[int], None] | None = None, start: int = 0) -> int:
-        """Step from tick ``start`` (0, or where a checkpoint put the execution) to n_steps,
-        or to the end of the macro step in which an FMU asked to stop (``stops``); observers
-        told of every communication point, the last one included. ``progress(k)`` after each
-        macro step, if given. Returns the last tick."""
+    def run(self, progress: Callable[[int], None] | None = None, start: int = 0, end: int | None = None) -> int:
+        """Step from tick ``start`` (0, or where a checkpoint put the execution) to ``end``
+        (default n_steps), or to the end of the macro step in which an FMU asked to stop
+        (``stops``); observers told of every communication point, the last one included.
+        ``progress(k)`` after each macro step, if given. Returns the last tick."""
         step, observers, stops = self.algorithm.step, self.observers, self.stops
         lagging = [c for c in self.components.values() if c.step_multiple > 1]
-        last = self.n_steps
-        for k in range(start, self.n_steps):
+        last = self.n_steps if end is None else end
+        for k in range(start, last):
             step(k)
             for c in lagging:  # between its steps a component holds its outputs
                 if not c.due(k):

@@ -110,6 +110,7 @@ def resolve(scenario: Any) -> SystemStructure:
     connections, driven = _connections(data, names, where)
     for spec in comps.values():
         spec.input_table = _input_table(spec, data["components"][spec.name], driven, start, step, n, where)
+    _changes(data, comps, driven, start, step, n, where)
     metrics = _metrics(data, names, where)
     record = _record(data, comps, metrics, driven, where)
     _check_size(data, n, len(record), where)
@@ -424,6 +425,60 @@ def _input_table(spec: ComponentSpec, comp: dict, driven: dict, start: float, st
         columns.append(held)
         spec.values[name] = typed(_number(held[0], mv), mv, w, key)
     return header[1:], np.column_stack(columns)
+
+
+def _changes(data: dict, comps: dict[str, ComponentSpec], driven: dict, start: float, step: float, n: int,
+             where: Where) -> None:
+    """The scenario's ``changes``: inputs that take new values from a time on (held until the
+    next change of the same input), as columns of their component's input table: before the
+    first change an input keeps its start value."""
+    columns: dict[str, dict[str, list]] = {}  # component -> input -> [(first tick, value)]
+    for i, change in enumerate(data.get("changes") or []):
+        w, at = where("changes", i), change["at"]
+        k = math.ceil((at - start) / step - 1e-9)  # the first communication point at or after it
+        if not (math.isfinite(at) and 0 <= k <= n):
+            raise ScenarioError(f"{w}: changes[{i}].at = {at!r}: expected a time from {start:g} s to "
+                                f"{start + n * step:g} s")
+        for key, value in change["set"].items():
+            cname, vs = _signal(key, {c: s.names for c, s in comps.items()}, w, f"changes[{i}].set")
+            values = value if isinstance(value, list) else [value]
+            if len(values) != len(vs):
+                raise ScenarioError(f"{w}: changes[{i}].set.{key}: {len(values)} values for {len(vs)} elements")
+            for v, x in zip(vs, values):
+                mv = comps[cname].names.vars[v]
+                what = f"changes[{i}].set.{key}"
+                if mv.causality != "input" or mv.type in TEXT:
+                    raise ScenarioError(f"{w}: {what}: {cname}.{v} is a {mv.causality} ({mv.type}); a change sets "
+                                        f"numeric inputs only")
+                if (cname, v) in driven:
+                    raise ScenarioError(f"{w}: {what}: {cname}.{v} is driven by {driven[(cname, v)]}")
+                table = comps[cname].input_table
+                if table is not None and v in table[0]:
+                    raise ScenarioError(f"{w}: {what}: {cname}.{v} comes from the input file")
+                columns.setdefault(cname, {}).setdefault(v, []).append((k, typed(x, mv, w, what)))
+    for cname, inputs in columns.items():
+        spec = comps[cname]
+        rows = np.empty((n + 1, len(inputs)))
+        for j, (v, steps) in enumerate(inputs.items()):
+            mv = spec.names.vars[v]
+            rows[:, j] = float(spec.values.get(v, _start(mv)))
+            for k, x in sorted(steps, key=lambda s: s[0]):  # a later change of the same input wins
+                rows[k:, j] = float(x)
+            if rows[0, j] != float(spec.values.get(v, _start(mv))):  # a change at the start: the start value
+                spec.values[v] = _number(rows[0, j], mv)
+        names = list(inputs)
+        if spec.input_table is not None:
+            names, rows = spec.input_table[0] + names, np.column_stack([spec.input_table[1], rows])
+        spec.input_table = (names, rows)
+
+
+def _start(mv: Any) -> float:
+    """An input's start value as a number (fmpy gives it as text for FMI 2.0 Booleans)."""
+    s = mv.start
+    if isinstance(s, str):
+        return 1.0 if s.strip().lower() in ("true", "1") else 0.0 if s.strip().lower() in ("false", "0", "") \
+            else float(s)
+    return 0.0 if s is None else float(s)
 
 
 def _number(x: float, mv: Any) -> float | int | bool:

@@ -116,12 +116,13 @@ class Interrupt:
 def step_through(resolved: SystemStructure, progress: Callable | None = None, on_log: Callable | None = None,
                  interrupt: Interrupt | None = None, loader: Callable | None = None,
                  hosts: dict | None = None, pacer: Pacer | None = None, saver: checkpoint.Saver | None = None,
-                 start: checkpoint.Checkpoint | None = None,
-                 report: dict | None = None) -> tuple[TimeSeries, str | None, str | None]:
+                 start: checkpoint.Checkpoint | None = None, report: dict | None = None,
+                 until: int | None = None) -> tuple[TimeSeries, str | None, str | None]:
     """(series, error or None, why the run stopped early or None). A scenario with
     ``real_time`` is paced (by ``pacer``, if given, to read its figures after); ``saver``
     writes checkpoints (checkpoint.Saver, its series this run's); ``start``: the checkpoint
-    to go on from; ``report``, if given, gets the algebraic loops' figures (``loops``)."""
+    to go on from; ``report``, if given, gets the algebraic loops' figures (``loops``);
+    ``until``: the tick to stop at (a campaign's shared prefix), else the stop time."""
     if saver or start:
         checkpoint.check_savable(resolved, "--checkpoint-at" if saver else "--from-checkpoint")
     ex = build_execution(resolved, on_log, loader, hosts)
@@ -138,8 +139,8 @@ def step_through(resolved: SystemStructure, progress: Callable | None = None, on
     error = stopped = None
     try:
         ex.initialize()
-        last = ex.run(progress, start.restore(ex, series) if start else 0)
-        signal_after_the_end = ex.stops and ex.stops[0][0] is None and last == ex.n_steps
+        last = ex.run(progress, start.restore(ex, series) if start else 0, until)
+        signal_after_the_end = ex.stops and ex.stops[0][0] is None and last == (until or ex.n_steps)
         if ex.stops and not signal_after_the_end:  # a signal once every step is done ends nothing
             name, when = ex.stops[0]
             stopped = (f"interrupted by {interrupt.signal if interrupt else 'a signal'}" if name is None else
@@ -181,8 +182,8 @@ def run(resolved: SystemStructure, out_dir: Path | str, mat: bool = False, plots
     saver = start = None
     if checkpoint_at:  # a bad time refused before anything runs
         at = {checkpoint.tick_at(resolved, t): t for t in checkpoint_at}
-        saver = checkpoint.Saver({k: Path(out_dir) / checkpoint.file_name(resolved, k) for k in at},
-                                 checkpoint.identity(resolved), TimeSeries(resolved.record))
+        saver = checkpoint.Saver({k: Path(out_dir) / checkpoint.file_name(resolved, k) for k in at}, resolved,
+                                 TimeSeries(resolved.record))
     if from_checkpoint is not None:
         start = checkpoint.read(from_checkpoint, resolved)
     folder = RunFolder(out_dir).lock()

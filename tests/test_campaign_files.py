@@ -437,3 +437,103 @@ def test_a_full_disk_while_recording_is_one_line_and_keeps_the_recorded_rows(fmu
     monkeypatch.setattr(store.RunsTable, "_write", real)
     assert cli.main(["campaign", str(f), "--out", str(out), "--workers", "2", "--quiet", "--resume"]) == 0
     assert sorted(r["run"] for r in rows_of(out)) == [f"run{i:02d}" for i in range(20)]
+
+
+# -- runs from a shared prefix (from_time) ----------------------------------------------
+
+PREFIXED = """\
+description: the current sets in at 2 s, in 4 runs
+base: {base}
+set: [stop_time=3.0]
+seed: 5
+from_time: 2.0
+shared_prefix: {shared}
+keep_runs: true
+monte_carlo:
+  samples: 4
+  draws:
+    V: {{uniform: [0.2, 1.0]}}
+    beta: {{uniform: [-pi, pi]}}
+derive:
+  plant.current: [V * cos(beta), V * sin(beta), 0]
+"""
+
+
+def _prefixed(folder, shared, base=PAPER / "helix_lambda0.01.yaml"):
+    f = Path(folder) / f"prefixed_{shared}.yaml"
+    f.write_text(PREFIXED.format(base=base, shared=str(shared).lower()))
+    return f
+
+
+@pytest.fixture(scope="module")
+def prefixed(fmus, tmp_path_factory):
+    """The campaign each run in full, then from its shared prefix's checkpoint."""
+    d = tmp_path_factory.mktemp("prefixed")
+    outs = {}
+    for shared in (False, True):
+        outs[shared] = d / f"out_{shared}"
+        assert cli.main(["campaign", str(_prefixed(d, shared)), "--out", str(outs[shared]), "--workers", "2",
+                         "--quiet"]) == 0
+    return d, outs
+
+
+def test_runs_from_a_shared_prefix_are_the_runs_in_full(prefixed):
+    """Same rows bit for bit but the wall time; the runs differ (the current after 2 s), and
+    the one prefix's checkpoint is in OUT/prefix/."""
+    d, outs = prefixed
+    full, shared = without_wall(rows_of(outs[False])), without_wall(rows_of(outs[True]))
+    assert full == shared and len(full) == 4 and all(r["status"] == "ok" for r in full)
+    assert len({r["position_error_max_m"] for r in full}) == 4
+    assert [p.name for p in (outs[True] / "prefix").iterdir()] == ["checkpoint-2.bin"]
+    assert not (outs[False] / "prefix").exists()
+    for shared in (True, False):  # each run went on from the checkpoint, or ran in full
+        for run in (outs[shared] / "runs").iterdir():
+            said = (run / "scenario.resolved.yaml").read_text()
+            assert ("checkpoint-2.bin" in said) == shared, run
+
+
+def test_the_current_is_the_base_one_before_from_time_and_the_runs_after(prefixed, tmp_path):
+    """Run 0's values as a scenario of its own: its current from 2 s on (scenario changes),
+    the base's before; the row equals a plain run of it (independent of the campaign code)."""
+    d, outs = prefixed
+    row = sorted(rows_of(outs[True]), key=lambda r: r["run"])[0]
+    current = json.loads(row["plant.current"])
+    s = d / "run0.yaml"
+    s.write_text(f"extends: {PAPER / 'helix_lambda0.01.yaml'}\nname: run0\nstop_time: 3.0\n"
+                 f"changes: [{{at: 2.0, set: {{plant.current: {current}}}}}]\n")
+    assert cli.main([str(s), "--out", str(d / "plain"), "--quiet", "--plots", "none"]) == 0
+    metrics = json.loads((d / "plain" / "metrics.json").read_text())
+    assert float(row["position_error_max_m"]) == metrics["tracking"]["position_error_max_m"]
+
+
+def test_a_shared_prefix_on_dask_without_a_shared_disk_ships_its_checkpoint(prefixed, isolated_dask):
+    d, outs = prefixed
+    address, tmp_path = isolated_dask
+    fmu_dir = tmp_path / "fmus"
+    fmu_dir.mkdir(exist_ok=True)
+    scen = tmp_path / "scenario.yaml"
+    scen.write_text((PAPER / "_base.yaml").read_text().replace("../../build/fmus/", "fmus/"))
+    for f in ("HelixTrajectory", "NavigationSensors", "TDCController", "UnderwaterVehicle"):
+        shutil.copy(ROOT / "build" / "fmus" / f"{f}.fmu", fmu_dir)
+    remote = tmp_path / "out_prefixed"
+    assert cli.main(["campaign", str(_prefixed(tmp_path, True, base=scen)), "--out", str(remote),
+                     "--scheduler", address, "--quiet"]) == 0
+    assert without_wall(rows_of(remote)) == without_wall(rows_of(outs[False]))
+
+
+CURRENT = "  plant.current: [V * cos(beta), V * sin(beta), 0]\n"
+
+
+@pytest.mark.parametrize("old, new, says", [
+    ("from_time: 2.0\n", "from_time: 2.0\ngrid:\n  step: [0.01, 0.02]\n",
+     "from_time: the runs may differ only in inputs set from from_time on; step is a top-level key"),
+    ("from_time: 2.0\n", "from_time: 2.005\n", "from_time: --checkpoint-at 2.005: expected a communication point"),
+    (CURRENT, CURRENT + "  plant.added_mass: V * nominal('plant.added_mass')\n", "plant.added_mass[1] is a parameter"),
+])
+def test_a_bad_from_time_campaign_is_one_line(fmus, tmp_path, capsys, old, new, says):
+    text = PREFIXED.format(base=PAPER / "helix_lambda0.01.yaml", shared="true").replace(old, new)
+    f = tmp_path / "bad.yaml"
+    f.write_text(text)
+    assert cli.main(["campaign", str(f), "--out", str(tmp_path / "out"), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert says in err and err.count("\n") == 0, err

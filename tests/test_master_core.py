@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from orchestration.algorithm import GaussSeidel
+from orchestration.errors import BadInput
 from orchestration.execution import Execution
 from orchestration.fmi import load as load_slave
 from orchestration.loops import order_with_loops, tears
@@ -431,3 +432,33 @@ def test_array_shapes_from_fixed_sizes_and_structural_parameters(c_fmus):
     assert [(table[f"A[{i},{j}]"][1], table[f"A[{i},{j}]"][2]) for i in (1, 2) for j in (1, 2)] == \
         [(0, 4), (1, 4), (2, 4), (3, 4)]
     assert table["n"][1:] == (0, 1) and table["y[2]"][1:] == (1, 2) and "A" not in table
+
+
+# -- changes: inputs set to new values from a time on ----------------------------------
+
+def test_changes_set_inputs_from_the_first_communication_point_at_or_after_their_time(c_fmus, tmp_path):
+    """Feedthrough passes each input straight out: its outputs show each change from the
+    first t_k >= at on (0.25 -> t_3 = 0.3), a later change of the same input winning; the
+    inputs not changed keep their start values; Integer and Boolean inputs too."""
+    ft = {"fmu": str(c_fmus["Feedthrough"]), "parameters": {"real_in": 1.5}}
+    changes = [{"at": 0.25, "set": {"ft.real_in": 2.0, "ft.int_in": 7}}, {"at": 0.5, "set": {"ft.real_in": -1.0}},
+               {"at": 0.6, "set": {"ft.bool_in": True}}]
+    t, r = run(tmp_path, {"ft": ft}, [], record=["ft.real_out", "ft.int_out", "ft.bool_out"], changes=changes)
+    k = np.arange(N + 1)
+    assert r["ft.real_out"].tolist() == np.where(k >= 5, -1.0, np.where(k >= 3, 2.0, 1.5)).tolist()
+    assert r["ft.int_out"].tolist() == np.where(k >= 3, 7, 0).tolist()
+    assert r["ft.bool_out"].tolist() == np.where(k >= 6, 1, 0).tolist()
+
+
+@pytest.mark.parametrize("changes, says", [
+    ([{"at": 2.0, "set": {"ft.real_in": 1.0}}], "changes[0].at = 2.0: expected a time from 0 s to 0.8 s"),
+    ([{"at": 0.1, "set": {"ft.real_param": 1.0}}], "ft.real_param is a parameter"),
+    ([{"at": 0.1, "set": {"ft.string_in": "x"}}], "a change sets numeric inputs only"),
+    ([{"at": 0.1, "set": {"b.real_in": 1.0}}], "b.real_in is driven by ft.real_out"),
+    ([{"at": 0.1, "set": {"ft.nope": 1.0}}], "has no variable 'nope'"),
+])
+def test_a_bad_change_is_one_line(c_fmus, tmp_path, changes, says):
+    comps = {"ft": {"fmu": str(c_fmus["Feedthrough"])}, "b": {"fmu": str(c_fmus["Feedthrough"])}}
+    with pytest.raises(BadInput) as e:
+        scenario(tmp_path, comps, ["ft.real_out -> b.real_in"], changes=changes)
+    assert says in str(e.value) and "\n" not in str(e.value)

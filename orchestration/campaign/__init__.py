@@ -22,15 +22,17 @@ from typing import Any, Callable, Iterable
 
 import yaml
 
-from .. import analysis
+from .. import analysis, checkpoint
 from ..errors import BadInput, CampaignError, RunFailure
+from ..observer import TimeSeries
 from ..resolve import resolve
+from ..run import step_through
 from .lists import NOT_RUN, CaseResult, not_run, run_many, scenario_files, summary_table  # noqa
 from .plan import is_campaign_file, read  # noqa: F401
 from .pool import DaskPool, LocalPool, Lost, PoolError  # noqa: F401
 from .store import LEADING, RunsTable, StoreError, check_resumable, provenance, write_atomically, write_folder
 from .summary import passes, write_summary
-from .worker import OK, Task, files_of
+from .worker import OK, Task, digest, files_of
 
 
 @dataclass
@@ -43,7 +45,7 @@ class Report:
     out: Path
 
 
-OWN = ("runs.csv", "runs.parquet", "summary.md", "campaign.resolved.yaml", "figures", "runs")  # what a campaign writes
+OWN = ("runs.csv", "runs.parquet", "summary.md", "campaign.resolved.yaml", "figures", "runs", "prefix")  # written
 
 
 class Unrecorded(Exception):
@@ -65,10 +67,15 @@ def run_campaign(campaign: Any, out: Path | str, pool: Any, resume: bool = False
         for s in scenarios.values():
             files.update(files_of(s))
         done = _open(out, table, provenance(campaign, files, argv), resume, overwrite)
+        prefix = None
+        if campaign.from_time is not None and campaign.shared_prefix and len(done) < len(campaign.runs):
+            prefix = _shared_prefix(campaign, scenarios[campaign.runs[0].index], out)
+            files[str(prefix)] = digest(prefix)  # shipped with the runs, like their FMUs
         remote = isinstance(pool, DaskPool)
         blobs = {sha: Path(p).read_bytes() for p, sha in files.items()} if remote else None
         tasks = [Task(r.index, r.id, scenarios.get(r.index) or r.scenario(), campaign.timeout, campaign.keep_runs,
-                      files if remote else None) for r in campaign.runs if r.id not in done]
+                      files if remote else None, from_checkpoint=str(prefix) if prefix else None)
+                 for r in campaign.runs if r.id not in done]
         recorder = _Recorder(campaign, out, table, done, quiet)
         interrupted = unrecorded = None
         old_term = signal.signal(signal.SIGTERM, _as_interrupt) if _main_thread() else None
@@ -100,6 +107,26 @@ def run_campaign(campaign: Any, out: Path | str, pool: Any, resume: bool = False
                       interrupted, out)
     finally:
         lock.close()
+
+
+def _shared_prefix(campaign: Any, scenario: Any, out: Path) -> Path:
+    """The part every run shares, up to ``from_time``, run once here (with the first run's
+    scenario: before from_time they are all the same); the checkpoint every run goes on from
+    (orchestration/checkpoint.py), in OUT/prefix/."""
+    resolved = resolve(scenario)
+    try:
+        k = checkpoint.tick_at(resolved, campaign.from_time)
+        checkpoint.check_savable(resolved, "from_time")
+    except BadInput as e:
+        raise CampaignError(f"{campaign.file}: from_time: {e}") from None
+    folder = out / "prefix"
+    folder.mkdir(exist_ok=True)
+    saver = checkpoint.Saver({k: folder / checkpoint.file_name(resolved, k)}, resolved, TimeSeries(resolved.record))
+    _, error, stopped = step_through(resolved, saver=saver, until=k)
+    if error or stopped or not saver.written:
+        raise RunFailure(f"{campaign.file}: the runs' shared part up to from_time = {campaign.from_time:g} s did not "
+                         f"finish: {error or stopped}; shared_prefix: false runs each run in full")
+    return saver.written[0]
 
 
 def _check_first_runs(campaign: Any, prepare: Callable | None) -> tuple[dict, list[str]]:

@@ -44,11 +44,15 @@ class Run:
     base: Any = field(repr=False, default=None)  # the Campaign it belongs to
 
     def scenario(self) -> Scenario:
-        """The base scenario with this run's values applied, checked against the schema."""
+        """The base scenario with this run's values applied (from ``from_time`` on, as a
+        change of inputs, if the campaign has one), checked against the schema."""
         b = self.base
         data = copy.deepcopy(b.base_data)
-        for key, v in self.overrides.items():
-            apply_value(data, key, v, what=f"{b.file}: run {self.id}:")
+        if b.from_time is not None:
+            data["changes"] = [*(data.get("changes") or []), {"at": b.from_time, "set": dict(self.overrides)}]
+        else:
+            for key, v in self.overrides.items():
+                apply_value(data, key, v, what=f"{b.file}: run {self.id}:")
         data["name"] = self.id
         check_schema(data, b.base_file, b.base_source)
         return Scenario(data, b.base_source, b.base_file)
@@ -70,6 +74,8 @@ class Campaign:
     timeout: float
     keep_runs: bool
     rank_by: str
+    from_time: float | None = None  # the runs differ from this time on only (their values are inputs set then)
+    shared_prefix: bool = True      # with from_time: the part before it runs once
     runs: list = field(default_factory=list)
 
     @property
@@ -80,6 +86,8 @@ class Campaign:
     def plan_hash(self) -> str:
         """What identifies the runs (their ids and values): a resumed campaign must match it."""
         text = json.dumps([[r.id, r.values] for r in self.runs], sort_keys=True, default=repr)
+        if self.from_time is not None:  # the same values set from another time are other runs
+            text += f"from_time={self.from_time!r}"
         return hashlib.sha256(text.encode()).hexdigest()
 
 
@@ -160,12 +168,22 @@ def read(path: Path | str, overrides: Iterable[str] = (), swap: dict | None = No
         fail(("timeout",), f"expected finite seconds > 0, not {timeout!r}")
     keep = data.get("keep_runs", False)
     rank_by = data.get("rank_by", analysis.default_rank())
+    from_time = data.get("from_time")
+    if from_time is not None:
+        if not _is_number(from_time):
+            fail(("from_time",), f"expected a finite time in s, not {from_time!r}")
+        top = [k for k in list(grid) + list(draws) + list(derive)
+               if _is_scenario_key(k, base.data) and "." not in str(k)]
+        if top:
+            fail(("from_time",), f"the runs may differ only in inputs set from from_time on; {top[0]} is a "
+                 f"top-level key of the scenario")
 
     n_grid = math.prod(len(v) for v in grid.values())  # Python integers: numpy's product wraps at 2**63
     if n_grid * samples > MAX_RUNS:
         fail(("grid",) if grid else ("monte_carlo", "samples"), f"{n_grid * samples:.3g} runs (at most {MAX_RUNS})")
     c = Campaign(path, data, base_file, base.data, base.source, seed, grid, samples, draws, derive, passes,
-                 float(timeout), keep, str(rank_by))
+                 float(timeout), keep, str(rank_by), None if from_time is None else float(from_time),
+                 bool(data.get("shared_prefix", True)))
     c.runs = _runs(c, _nominal(base), fail)
     return c
 

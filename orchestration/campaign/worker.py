@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .. import analysis, fmi
+from .. import analysis, checkpoint, fmi
 from ..errors import BadInput
 from ..resolve import resolve
 from ..run import run, step_through
@@ -38,6 +38,7 @@ class Task:
     keep: bool = False        # return the run's results folder too
     files: dict | None = None  # {path on the client: sha256}: files the worker gets as blobs
     analyses: list = field(default_factory=analysis.modules)  # the client's analyses, imported here too
+    from_checkpoint: str | None = None  # a shared prefix's checkpoint to go on from (its path on the client)
 
 
 @dataclass
@@ -69,8 +70,11 @@ def execute(task: Task, blobs: dict | None = None) -> Outcome:
     t0 = time.perf_counter()
     try:
         analysis.load_modules(task.analyses)
-        scenario = localize(task.scenario, task.files, blobs) if task.files else task.scenario
+        local = local_copies(task.files, blobs) if task.files else {}
+        scenario = localize(task.scenario, local) if local else task.scenario
         resolved = resolve(scenario)
+        cp = local.get(task.from_checkpoint, task.from_checkpoint) if task.from_checkpoint else None
+        start = checkpoint.read(cp, resolved) if cp else None
     except BadInput as e:
         return Outcome(task.index, task.id, BAD_INPUT, str(e), wall_s=time.perf_counter() - t0)
     deadline = t0 + task.timeout
@@ -83,11 +87,12 @@ def execute(task: Task, blobs: dict | None = None) -> Outcome:
     try:
         if task.keep:
             with tempfile.TemporaryDirectory(prefix="tdc-cosim-run-") as d:
-                r = run(resolved, Path(d) / task.id, plots="none", progress=progress, loader=_reuse().load)
+                r = run(resolved, Path(d) / task.id, plots="none", progress=progress, loader=_reuse().load,
+                        from_checkpoint=cp)
                 series, error, stopped = r.series, r.error, r.stopped
                 folder = {p.name: p.read_bytes() for p in (Path(d) / task.id).iterdir() if p.is_file()}
         else:
-            series, error, stopped = step_through(resolved, progress, loader=_reuse().load)
+            series, error, stopped = step_through(resolved, progress, loader=_reuse().load, start=start)
     except RunTimeout:
         return Outcome(task.index, task.id, TIMEOUT, f"longer than timeout = {task.timeout:g} s of wall time",
                        wall_s=time.perf_counter() - t0)
@@ -128,9 +133,9 @@ def files_of(scenario: Any) -> dict[str, str]:
     return {p: digest(p) for p in out}
 
 
-def localize(scenario: Any, files: dict, blobs: dict | None) -> Any:
-    """The scenario with its files' paths swapped for copies in this machine's cache,
-    written from ``blobs`` ({sha256: bytes}) once per file and machine."""
+def local_copies(files: dict, blobs: dict | None) -> dict[str, str]:
+    """{path on the client: its copy in this machine's cache}, written from ``blobs``
+    ({sha256: bytes}) once per file and machine."""
     cache = Path(tempfile.gettempdir()) / "tdc-cosim-campaign-files"
     local = {}
     for path, sha in files.items():
@@ -146,8 +151,12 @@ def localize(scenario: Any, files: dict, blobs: dict | None) -> Any:
             part.write_bytes(data)
             os.replace(part, target)  # whole or not at all, when two workers write it at once
         local[path] = str(target)
-    data = _swap_paths(scenario.data, local)
-    return Scenario(data, scenario.source, scenario.file)
+    return local
+
+
+def localize(scenario: Any, local: dict[str, str]) -> Any:
+    """The scenario with its files' paths swapped for their local copies (local_copies)."""
+    return Scenario(_swap_paths(scenario.data, local), scenario.source, scenario.file)
 
 
 def _swap_paths(data: dict, local: dict) -> dict:
