@@ -38,6 +38,7 @@ sys.path.insert(0, str(ROOT))
 
 from fmus import build  # noqa: E402
 from fmus.native import build as native  # noqa: E402
+from orchestration import core as stepcore  # noqa: E402
 from orchestration import fmi, libcosim, ssp  # noqa: E402
 from orchestration.analysis import compute  # noqa: E402
 from orchestration.fmi import binaries  # noqa: E402
@@ -63,10 +64,11 @@ class Case:
 
 # -- the ways of running the loop --------------------------------------------------------
 
-def master(sets, native_fmus=False, remote=()):
+def master(sets, native_fmus=False, remote=(), compiled=False):
     """Our master: resolve outside the timing; load, initialize and step inside; the
     stepping alone is kept too (``stepping`` attribute of the returned function).
-    ``remote``: components run as remote slaves, each alone in a bwrap sandbox."""
+    ``remote``: components run as remote slaves, each alone in a bwrap sandbox;
+    ``compiled``: the macro steps in the C step core (orchestration/core)."""
     def once():
         r = resolve(load(BASE, list(sets), SWAP if native_fmus else None))
         for c in remote:
@@ -77,8 +79,10 @@ def master(sets, native_fmus=False, remote=()):
         ex.add_observer(series)
         try:
             ex.initialize()
+            if compiled and stepcore.unsuited(ex):
+                raise SystemExit(f"the C step core cannot step the paper loop: {stepcore.unsuited(ex)}")
             t1 = time.perf_counter()
-            ex.run()
+            stepcore.run(ex) if compiled else ex.run()
             t2 = time.perf_counter()
         finally:
             ex.close()
@@ -316,6 +320,10 @@ def main():
                       Case(f"our master, Gauss-Seidel, native FMUs, lambda = {lam}", master(s, True), f"loop{lam}"),
                       Case(f"our master, Jacobi (d = 3), native FMUs, lambda = {lam}", master(s + JACOBI, True),
                            f"loop{lam}"),
+                      Case(f"our master, Gauss-Seidel, pythonfmu FMUs, the C step core, lambda = {lam}",
+                           master(s, compiled=True), f"loop{lam}"),
+                      Case(f"our master, Gauss-Seidel, native FMUs, the C step core, lambda = {lam}",
+                           master(s, True, compiled=True), f"loop{lam}"),
                       Case(f"our master, Gauss-Seidel, pythonfmu FMUs, the controller a remote slave (bwrap), "
                            f"lambda = {lam}", master(s, False, ["controller"]), f"loop{lam}"),
                       Case(f"our master, Gauss-Seidel, native FMUs, the controller a remote slave (bwrap), "

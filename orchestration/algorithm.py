@@ -85,13 +85,23 @@ class GaussSeidel:
         then = [(c.outputs.to_row, c.row, c.slave.do_step, c.outputs.read, c) for c in self.after]
         return first, then
 
-    def _plain_step(self, k: int) -> None:
+    def _plain_step(self, k: int, after: Any = None) -> None:
         """step() specialized for the usual loop: the same calls in the same order, looked up
-        once (about a tenth of the step loop's time with native FMUs, docs/performance.md)."""
+        once (about a tenth of the step loop's time with native FMUs, docs/performance.md).
+        ``after``: only what follows that component's doStep (where the compiled core hands
+        a macro step back, orchestration/core)."""
         ex = self.execution
         t, H = ex.start_time + k * ex.step, ex.step
         first, then = self.plain
+        skip = after is not None
         for links, write, sampled, do_step, read, c in first:  # inputs in order; a sampled one steps at once
+            if skip:
+                if c is after and sampled:
+                    skip = False
+                    read()
+                    if not c.row_is_buffer:
+                        c.outputs.to_row(c.row)
+                continue
             for src, si, dst, di, transform in links:
                 dst[di] = src[si] if transform is None else src[si] * transform[0] + transform[1]
             write()
@@ -102,6 +112,11 @@ class GaussSeidel:
                 if not c.row_is_buffer:
                     c.outputs.to_row(c.row)
         for to_row, row, do_step, read, c in then:  # the others, from t_k once all have their inputs
+            if skip:
+                if c is after:
+                    skip = False
+                    read()
+                continue
             to_row(row)
             if do_step(t, H) is STOP:
                 c.stops.append((c.name, c.slave.stop_time))

@@ -168,6 +168,9 @@ def _run_parser() -> argparse.ArgumentParser:
                         "and the rows so far (repeatable)")
     p.add_argument("--from-checkpoint", metavar="FILE",
                    help="go on from a checkpoint of this scenario: the same results as the run without a break")
+    p.add_argument("--core", choices=("auto", "c", "python"), default="auto",
+                   help="the step loop: auto (the compiled core where it can step the run, the default), c (the "
+                        "core, or one line saying why it cannot), python")
     p.add_argument("--debug", action="store_true", help="show tracebacks")
     return p
 
@@ -204,7 +207,7 @@ def execute(resolved: Any, out: Path, args: argparse.Namespace) -> int:
     try:
         result = run.run(resolved, out, mat=args.mat, plots=args.plots, progress=progress, on_log=on_log,
                          keep_interrupted=args.out is not None, checkpoint_at=args.checkpoint_at,
-                         from_checkpoint=args.from_checkpoint)
+                         from_checkpoint=args.from_checkpoint, core=args.core)
     finally:
         if progress:
             progress.close()
@@ -233,8 +236,12 @@ def summary(resolved: Any, result: Any) -> str:
     paced = m.get("real_time")
     pacing = "" if not paced else (f"; paced at {paced['target_factor']:g}: {paced['achieved_factor']:.3f} achieved, "
                                    f"{paced['late_steps']} late steps (the latest by {paced['max_lateness_s']:.4f} s)")
+    core = m.get("core", {})
+    stepped = "; stepped in C" if core.get("path") == "c" else \
+        f"; stepped in Python: {core['why']}" if core.get("why") else ""
     lines = [f"{resolved.name}: {resolved.n_steps} steps of {resolved.step:g} s in {m['wall_time_s']:.2f} s "
-             f"wall time (real-time factor {m['real_time_factor']:.1f}{pacing}); results in {result.out_dir}/"]
+             f"wall time (real-time factor {m['real_time_factor']:.1f}{pacing}{stepped}); results in "
+             f"{result.out_dir}/"]
     lines += [f"algebraic loop of {', '.join(loop['components'])}: {loop['iterations_mean']:.2f} {loop['solver']} "
               f"iterations per communication point (at most {loop['iterations_max']}), largest residual "
               f"{loop['residual_max']:.3g}" for loop in m.get("loops", [])]

@@ -11,12 +11,15 @@ import signal
 import threading
 import time
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
 from . import checkpoint, fmi, remote
+from . import core as stepcore
 from .algorithm import ALGORITHMS
 from .analysis import compute
+from .errors import BadInput
 from .execution import Execution
 from .loops import LoopError
 from .observer import TimeSeries
@@ -117,12 +120,14 @@ def step_through(resolved: SystemStructure, progress: Callable | None = None, on
                  interrupt: Interrupt | None = None, loader: Callable | None = None,
                  hosts: dict | None = None, pacer: Pacer | None = None, saver: checkpoint.Saver | None = None,
                  start: checkpoint.Checkpoint | None = None, report: dict | None = None,
-                 until: int | None = None) -> tuple[TimeSeries, str | None, str | None]:
+                 until: int | None = None, core: str = "auto") -> tuple[TimeSeries, str | None, str | None]:
     """(series, error or None, why the run stopped early or None). A scenario with
     ``real_time`` is paced (by ``pacer``, if given, to read its figures after); ``saver``
     writes checkpoints (checkpoint.Saver, its series this run's); ``start``: the checkpoint
     to go on from; ``report``, if given, gets the algebraic loops' figures (``loops``);
-    ``until``: the tick to stop at (a campaign's shared prefix), else the stop time."""
+    ``until``: the tick to stop at (a campaign's shared prefix), else the stop time;
+    ``core``: auto (the compiled step core where it can step the run, else Python), c (the
+    core or BadInput saying why not) or python; ``report["core"]`` says which ran and why."""
     if saver or start:
         checkpoint.check_savable(resolved, "--checkpoint-at" if saver else "--from-checkpoint")
     ex = build_execution(resolved, on_log, loader, hosts)
@@ -139,7 +144,13 @@ def step_through(resolved: SystemStructure, progress: Callable | None = None, on
     error = stopped = None
     try:
         ex.initialize()
-        last = ex.run(progress, start.restore(ex, series) if start else 0, until)
+        first = start.restore(ex, series) if start else 0
+        why = "asked for (--core python)" if core == "python" else stepcore.unsuited(ex)
+        if core == "c" and why:
+            raise BadInput(f"--core c: this run cannot step in the compiled core: {why}")
+        if report is not None:
+            report["core"] = {"path": "python", "why": why} if why else {"path": "c"}
+        last = (ex.run if why else partial(stepcore.run, ex))(progress, first, until)
         signal_after_the_end = ex.stops and ex.stops[0][0] is None and last == (until or ex.n_steps)
         if ex.stops and not signal_after_the_end:  # a signal once every step is done ends nothing
             name, when = ex.stops[0]
@@ -173,7 +184,7 @@ def _non_finite_outputs(ex: Execution) -> str:
 def run(resolved: SystemStructure, out_dir: Path | str, mat: bool = False, plots: str = "summary",
         progress: Callable | None = None, on_log: Callable | None = None, keep_interrupted: bool = True,
         loader: Callable | None = None, hosts: dict | None = None, checkpoint_at: Sequence[float] = (),
-        from_checkpoint: Path | str | None = None) -> RunResult:
+        from_checkpoint: Path | str | None = None, core: str = "auto") -> RunResult:
     """Run and write the run folder. An interrupted run (Ctrl-C, SIGTERM) is written, marked
     ``interrupted`` in metrics.json, only if ``keep_interrupted`` (the user named the folder);
     else the folder, and any complete earlier result in it, is left as it was. A checkpoint
@@ -194,7 +205,7 @@ def run(resolved: SystemStructure, out_dir: Path | str, mat: bool = False, plots
         report: dict = {}
         with Interrupt() as interrupt:
             series, error, stopped = step_through(resolved, progress, on_log, interrupt, loader, hosts, pacer,
-                                                  saver, start, report)
+                                                  saver, start, report, core=core)
         wall = time.perf_counter() - t0
         began = resolved.time(start.tick) if start else resolved.start_time  # what this run stepped
         simulated = series.time[series.rows - 1] - began if series.rows else 0.0
@@ -203,6 +214,8 @@ def run(resolved: SystemStructure, out_dir: Path | str, mat: bool = False, plots
             metrics["real_time"] = pacer.metrics()
         if report.get("loops"):
             metrics["loops"] = report["loops"]
+        if "core" in report:
+            metrics["core"] = report["core"]
         if error:
             metrics["error"] = error
         early = interrupt.signal if stopped else None  # a signal that came once the run was done ended nothing

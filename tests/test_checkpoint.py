@@ -24,7 +24,7 @@ from orchestration.scenario import load
 ROOT = Path(__file__).resolve().parent.parent
 HELIX = ROOT / "scenarios" / "paper" / "helix_lambda0.01.yaml"
 NATIVE = ["UnderwaterVehicle", "TDCController", "HelixTrajectory", "NavigationSensors"]
-WALL = ("wall_time_s", "real_time_factor")
+WALL = ("wall_time_s", "real_time_factor", "core")  # and which step loop ran: a run with a checkpoint steps in Python
 
 TEST_FMUS = """step: 0.5
 stop_time: 4.0

@@ -139,7 +139,8 @@ def test_a_signal_after_the_last_step_leaves_the_run_complete(fmus, tmp_path, at
         if (at == "last" and k == n) or (at == "middle" and k == n // 2):
             os.kill(os.getpid(), signal.SIGINT)
 
-    result = run(resolved, tmp_path / "out", plots="none", progress=progress)
+    # the Python loop: it tells progress of every macro step (the compiled core, of each block)
+    result = run(resolved, tmp_path / "out", plots="none", progress=progress, core="python")
     assert consistent(tmp_path / "out") == ("complete" if complete else "interrupted")
     assert (result.interrupted is None) is complete and (result.stopped is None) is complete
     if not complete:

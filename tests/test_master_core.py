@@ -352,10 +352,18 @@ def test_loops_are_the_strongly_connected_components_and_a_self_loop_is_one():
     assert tears(["d", "c"], constraints) == ["c>d"]
 
 
-def test_progress_is_told_each_macro_step_done(c_fmus, tmp_path):
+def test_progress_is_told_each_macro_step_done_or_each_block_of_the_compiled_core(c_fmus, tmp_path):
+    """The Python loop after every macro step; the core (orchestration/core) after each block
+    of at most core.BLOCK steps."""
+    from orchestration import core
+    for which, expected in (("python", list(range(1, N + 1))), ("c", [N])):
+        seen = []
+        series, error, _ = step_through(scenario(tmp_path, {"a": integrator(c_fmus, u=1.0)}, []),
+                                        progress=seen.append, core=which)
+        assert error is None and seen == expected
     seen = []
-    series, error = simulate(scenario(tmp_path, {"a": integrator(c_fmus, u=1.0)}, []), progress=seen.append)
-    assert error is None and seen == list(range(1, N + 1))
+    step_through(scenario(tmp_path, {"a": integrator(c_fmus, u=1.0)}, [], steps=600), progress=seen.append, core="c")
+    assert seen == [core.BLOCK, 2 * core.BLOCK, 600]
 
 
 @pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])

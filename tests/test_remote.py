@@ -72,7 +72,7 @@ def test_remote_slaves_give_the_in_process_run_bit_for_bit(c_fmus, tmp_path, cap
         err = capsys.readouterr().err
         results = (out / "results.csv").read_bytes() if (out / "results.csv").exists() else None
         metrics = json.loads((out / "metrics.json").read_text()) if (out / "metrics.json").exists() else {}
-        metrics = {k: v for k, v in metrics.items() if k not in ("wall_time_s", "real_time_factor")}
+        metrics = {k: v for k, v in metrics.items() if k not in ("wall_time_s", "real_time_factor", "core")}
         got[isolate] = (code, results, metrics, err)
     assert got[True] == got[False]
 

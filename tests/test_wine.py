@@ -95,7 +95,7 @@ def _cli(scenario_text, tmp_path, tag):
     code = cli.main([str(s), "--out", str(out), "--quiet", "--plots", "none"])
     results = (out / "results.csv").read_bytes() if (out / "results.csv").exists() else None
     metrics = json.loads((out / "metrics.json").read_text()) if (out / "metrics.json").exists() else {}
-    return code, results, {k: v for k, v in metrics.items() if k not in ("wall_time_s", "real_time_factor")}
+    return code, results, {k: v for k, v in metrics.items() if k not in ("wall_time_s", "real_time_factor", "core")}
 
 
 @pytest.mark.parametrize("name", FMI2_SCENARIOS)

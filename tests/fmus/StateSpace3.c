@@ -1,8 +1,9 @@
 /* x' = A x + B u, y = x, n states set by the structural parameter n (at most 8), stepped
  * by forward Euler; FMI 3.0 arrays: A, B are n x n (row-major), u, y, x0 have n elements.
- * Float64 value references: 0 A, 64 B, 128 u, 136 y, 144 x0 (then the state at 152);
+ * Float64 value references: 0 A, 64 B, 128 u, 136 y, 144 x0 (then the state at 152), 160
+ * stop_at (a step that reaches it asks to terminate the simulation; negative: never);
  * UInt64 9000: n. */
-#define N_F64 160
+#define N_F64 161
 #define N_F32 0
 #define N_I8 0
 #define N_U8 0
@@ -17,7 +18,7 @@
 #define N_BIN 0
 #include "fmi3_shell.c"
 
-enum { A = 0, B = 64, U = 128, Y = 136, X0 = 144, X = 152, NMAX = 8 };
+enum { A = 0, B = 64, U = 128, Y = 136, X0 = 144, X = 152, STOP_AT = 160, NMAX = 8 };
 
 static size_t dim(const Instance *m) { return m->u64[0] > NMAX ? NMAX : (size_t)m->u64[0]; }
 
@@ -26,6 +27,7 @@ static void model_start(Instance *m) {
     m->u64[0] = 3;
     for (size_t i = 0; i < 3; i++)
         m->f64[A + i * 3 + i] = -1.0, m->f64[B + i * 3 + i] = 1.0, m->f64[X0 + i] = 1.0;
+    m->f64[STOP_AT] = -1.0;
 }
 static size_t model_size(const Instance *m, unsigned vr) {
     size_t n = dim(m);
@@ -56,5 +58,7 @@ static fmi3Status model_step(Instance *m, double t, double h) {
     for (size_t i = 0; i < n; i++)
         m->f64[X + i] += h * dx[i];
     model_update(m);
+    if (m->f64[STOP_AT] >= 0.0 && t + h >= m->f64[STOP_AT] - 1e-9)
+        m->terminate = true;
     return fmi3OK;
 }

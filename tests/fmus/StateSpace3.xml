@@ -20,6 +20,7 @@
     <Float64 name="x0" valueReference="144" causality="parameter" variability="fixed" start="1 1 1">
       <Dimension valueReference="9000"/>
     </Float64>
+    <Float64 name="stop_at" valueReference="160" causality="parameter" variability="fixed" start="-1"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="136" dependencies=""/>

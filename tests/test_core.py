@@ -1,0 +1,159 @@
+"""The compiled step core (orchestration/core): the same bits as the Python step loop, which
+is the reference: every paper scenario with the native FMUs (FMI 2.0), with their FMI 3.0
+variants and with the pythonfmu FMUs; C test FMUs of other tools' kind (FMI 2.0 and 3.0
+arrays in one run, linear transformations, a sampled component); an FMU that asks to stop
+(FMI 2.0 fmi2Terminated, FMI 3.0 terminateSimulation) and one that fails, each ending the
+run as the Python loop does; what the core does not step is said, and --core c refuses
+it in one line; no C compiler: the Python path, saying so; the core under ASan and UBSan."""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from fmus.native import build as native
+from orchestration import core
+from orchestration.errors import BadInput
+from orchestration.resolve import resolve
+from orchestration.run import step_through
+from orchestration.scenario import load
+
+ROOT = Path(__file__).resolve().parent.parent
+PAPER = sorted(p for p in (ROOT / "scenarios" / "paper").glob("*.yaml") if not p.name.startswith("_"))
+NATIVE = ["UnderwaterVehicle", "TDCController", "ComputedTorqueController", "PDController", "HelixTrajectory",
+          "StepTrajectory", "NavigationSensors"]
+
+
+def both(path, overrides=(), swap=None):
+    """(python, c): (series, error, stopped, report) of each path."""
+    out = []
+    for which in ("python", "c"):
+        report = {}
+        series, error, stopped = step_through(resolve(load(path, list(overrides), swap)), report=report, core=which)
+        out.append((series, error, stopped, report))
+    return out
+
+
+def same(python, c):
+    (ps, pe, pst, _), (cs, ce, cst, report) = python, c
+    assert report["core"] == {"path": "c"}, report
+    assert cs.rows == ps.rows and (pe, pst) == (ce, cst)
+    assert cs.time[:cs.rows].tobytes() == ps.time[:ps.rows].tobytes()
+    assert cs.data[:cs.rows].tobytes() == ps.data[:ps.rows].tobytes()  # every signal, every row, bit for bit
+
+
+@pytest.fixture(scope="module")
+def swaps(fmus):
+    native.build(NATIVE)
+    return {fmi: {str(fmus[n].resolve()): str(native.fmu_path(n, fmi=fmi)) for n in NATIVE} for fmi in (2, 3)}
+
+
+@pytest.mark.parametrize("scenario", PAPER, ids=lambda p: p.stem)
+def test_every_paper_scenario_native_steps_in_c_to_the_same_bits(swaps, scenario):
+    python, c = both(scenario, swap=swaps[2])
+    assert python[1] is None
+    same(python, c)
+
+
+def test_the_fmi3_variants_and_the_pythonfmu_fmus_step_in_c_to_the_same_bits(swaps, fmus):
+    same(*both(PAPER[0], ["stop_time=8"], swaps[3]))
+    same(*both(PAPER[0], ["stop_time=2"]))  # pythonfmu's C library calls Python back: still the same calls
+
+
+def _scenario(tmp_path, c_fmus, d=None, ss=None, ss2=None, **top):
+    data = {"step": 0.1, "stop_time": 3.0,
+            "components": {"d": {"fmu": str(c_fmus["Dahlquist"]), "parameters": {"k": 0.7, **(d or {})}},
+                           "ss2": {"fmu": str(c_fmus["StateSpace3"]), "parameters": {"n": 2, **(ss2 or {})},
+                                   "sampled": True},  # listed before ss: ss takes its inputs after ss2 steps
+                           "ss": {"fmu": str(c_fmus["StateSpace3"]), "parameters": {"n": 2, **(ss or {})}}},
+            "connections": [{"from": "d.x", "to": "ss.u[1]", "factor": 2.5, "offset": -0.25}, "d.x -> ss.u[2]",
+                            "ss.y -> ss2.u"], **top}
+    path = tmp_path / f"s{len(list(tmp_path.glob('s*.yaml')))}.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
+def test_c_test_fmus_of_both_versions_with_transformations_and_a_sampled_one(c_fmus, tmp_path):
+    python, c = both(_scenario(tmp_path, c_fmus))
+    same(python, c)
+    assert python[0].rows == 31
+
+
+@pytest.mark.parametrize("d, ss, ss2, says", [
+    ({"stop_at": 1.25}, {}, {}, "component 'd' asked to end the simulation"),
+    ({}, {"stop_at": 0.65}, {}, "component 'ss' asked to end the simulation"),
+    ({}, {}, {"stop_at": 0.45}, "component 'ss2' asked to end the simulation"),  # sampled: in the first pass
+    ({"fail_at": 1.05}, {}, {}, None)])
+def test_a_stop_or_a_failure_ends_the_run_as_the_python_loop_does(c_fmus, tmp_path, d, ss, ss2, says):
+    """A stop: the step is finished and recorded, the run ends there (FMI 2.0 through
+    fmi2Terminated after a discard, FMI 3.0 terminateSimulation). A failure: the rows before,
+    the same error line (the FMU's log in it)."""
+    python, c = both(_scenario(tmp_path, c_fmus, d, ss, ss2, stop_time=300.0))
+    same(python, c)
+    series, error, stopped, _ = c
+    if says:
+        assert error is None and says in stopped and series.rows < 3001
+    else:
+        assert "fmi2DoStep returned error" in error and "fail_at = 1.05 s reached" in error and series.rows == 10  # rows 0 .. 9: t = 1 s failed
+
+
+def test_what_the_core_does_not_step_is_said_and_core_c_refuses_it(c_fmus, tmp_path):
+    path = _scenario(tmp_path, c_fmus)
+    for overrides, why in ((["algorithm=jacobi"], "the jacobi algorithm"),
+                           (["components.d.step_multiple=2"], "a step multiple"),
+                           (["real_time=1000"], "an observer of every macro step")):
+        report = {}
+        series, error, _ = step_through(resolve(load(path, overrides)), report=report)
+        assert error is None and report["core"]["path"] == "python" and why in report["core"]["why"]
+        with pytest.raises(BadInput) as e:
+            step_through(resolve(load(path, overrides)), core="c")
+        assert str(e.value).startswith("--core c: this run cannot step in the compiled core: ") and why in str(e.value)
+
+
+def test_without_a_c_compiler_the_python_path_runs_and_says_so(c_fmus, tmp_path, monkeypatch):
+    monkeypatch.setenv("CC", "no-such-compiler-here")
+    core.library.cache_clear()
+    try:
+        report = {}
+        series, error, _ = step_through(resolve(load(_scenario(tmp_path, c_fmus))), report=report)
+        assert error is None and series.rows == 31
+        assert report["core"] == {"path": "python", "why": "no C compiler here (gcc, or $CC)"}
+    finally:
+        core.library.cache_clear()
+
+
+def test_the_core_is_clean_under_address_and_undefined_behaviour_sanitizers(swaps, tmp_path):
+    """The native paper loop, the core built with -fsanitize=address,undefined (errors fatal),
+    loaded into a Python that preloads ASan: exit 0 and the Python path's results.csv."""
+    libasan = subprocess.run(["gcc", "-print-file-name=libasan.so"], capture_output=True, text=True).stdout.strip()
+    env = dict(os.environ, TDC_COSIM_CORE_CFLAGS="-g -fsanitize=address,undefined -fno-sanitize-recover=all",
+               LD_PRELOAD=libasan, ASAN_OPTIONS="detect_leaks=0")
+    outs = {}
+    for which, environment in (("python", os.environ), ("c", env)):
+        outs[which] = tmp_path / which
+        r = subprocess.run([sys.executable, str(ROOT / "orchestrate.py"), str(PAPER[0]), "--native", "--core", which,
+                            "--set", "stop_time=4", "--out", str(outs[which]), "--plots", "none", "--quiet"],
+                           capture_output=True, text=True, env=environment, timeout=300)
+        assert r.returncode == 0, r.stderr[-2000:]
+    assert json.loads((outs["c"] / "metrics.json").read_text())["core"] == {"path": "c"}
+    assert (outs["c"] / "results.csv").read_bytes() == (outs["python"] / "results.csv").read_bytes()
+
+
+def test_ctrl_c_ends_a_run_in_the_core_at_the_end_of_a_block(swaps, tmp_path):
+    """The core returns to Python after each block: a SIGINT there ends the run, marked
+    interrupted, at that block's last macro step (the rows before it complete)."""
+    import signal
+
+    from orchestration.run import run
+
+    def progress(k):
+        if k == core.BLOCK:
+            os.kill(os.getpid(), signal.SIGINT)
+    result = run(resolve(load(PAPER[0], ["stop_time=8"], swaps[2])), tmp_path / "out", plots="none",
+                 progress=progress, core="c")
+    assert result.interrupted == "SIGINT" and result.metrics["core"] == {"path": "c"}
+    assert result.stopped.endswith(f"the run ends at t = {core.BLOCK * 0.01:g} s")
+    assert result.series.rows == core.BLOCK + 1
