@@ -324,6 +324,8 @@ def main():
                            master(s, compiled=True), f"loop{lam}"),
                       Case(f"our master, Gauss-Seidel, native FMUs, the C step core, lambda = {lam}",
                            master(s, True, compiled=True), f"loop{lam}"),
+                      Case(f"our master, Jacobi (d = 3), native FMUs, the C step core, lambda = {lam}",
+                           master(s + JACOBI, True, compiled=True), f"loop{lam}"),
                       Case(f"our master, Gauss-Seidel, pythonfmu FMUs, the controller a remote slave (bwrap), "
                            f"lambda = {lam}", master(s, False, ["controller"]), f"loop{lam}"),
                       Case(f"our master, Gauss-Seidel, native FMUs, the controller a remote slave (bwrap), "
@@ -404,13 +406,16 @@ def report(cases, rounds, stop, quick, cofmupy_note, phases, groups):
     others = [c for c in cases if c.group == "others"]
     gs = by["our master, Jacobi (d = 3), pythonfmu FMUs, lambda = 0.01"]
     gsn = by["our master, Jacobi (d = 3), native FMUs, lambda = 0.01"]
+    core = by["our master, Jacobi (d = 3), native FMUs, the C step core, lambda = 0.01"]
     lines += ["**Other masters, the same FMUs** (exported as SSP for a Jacobi master, lambda = 0.01 s):", "",
-              "| master | median (s) | spread (s) | x our master (Jacobi, same FMUs) |", "|---|---|---|---|"]
+              "| master | median (s) | spread (s) | x our master (Jacobi, same FMUs) | x our master's C step core "
+              "(Jacobi) |", "|---|---|---|---|---|"]
     for c in others:
         ours = gsn if "native" in c.name else gs
         lines.append(f"| {c.name.rsplit(', Jacobi', 1)[0]} | {median(c):.4f} | {min(c.times):.4f}-{max(c.times):.4f} | "
-                     f"{median(c) / median(ours):.2f} |")
-    lines += [f"| fmpy `simulate_ssp` | - | - | {FMPY_SSP} |", f"| CoFmuPy | - | - | {cofmupy_note} |", ""]
+                     f"{median(c) / median(ours):.2f} | "
+                     + (f"{median(c) / median(core):.2f} |" if "native" in c.name else "- |"))
+    lines += [f"| fmpy `simulate_ssp` | - | - | {FMPY_SSP} | - |", f"| CoFmuPy | - | - | {cofmupy_note} | - |", ""]
     steps = [c for c in cases if c.group == "steps"]
     ks = [c for c in cases if c.group == "K"]
     lines += ["**How cost grows** (our master, Gauss-Seidel, pythonfmu FMUs; the macro steps alone, "

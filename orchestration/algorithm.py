@@ -122,6 +122,11 @@ class GaussSeidel:
                 c.stops.append((c.name, c.slave.stop_time))
             read()
 
+    def resume(self, k: int, after: Any) -> None:
+        """Macro step k from just after ``after``'s doStep (where the compiled core hands a
+        step back, orchestration/core)."""
+        self._plain_step(k, after)
+
     def finish(self, k: int) -> None:
         """At the last communication point k, where nothing steps: feedthrough outputs follow
         their inputs there."""
@@ -150,14 +155,27 @@ class Jacobi:
         for c in self.order:  # every output used at t_k is the one held before the step
             c.record_after_step = False
 
-    def step(self, k: int) -> None:
+    def step(self, k: int, after: Any = None) -> None:
+        """``after``: only what follows that component's doStep (resume)."""
         ex = self.execution
         t, H = ex.time(k), ex.step
         due = [c for c in self.order if c.due(k)]
+        if after is None:
+            for c in due:
+                c.gather(k)
+        skip = after is not None
         for c in due:
-            c.gather(k)
-        for c in due:
+            if skip:
+                if c is after:
+                    skip = False
+                    c.outputs.read()  # recorded before its step: nothing else follows its doStep
+                continue
             c.advance(t, H)
+
+    def resume(self, k: int, after: Any) -> None:
+        """Macro step k from just after ``after``'s doStep (where the compiled core hands a
+        step back, orchestration/core)."""
+        self.step(k, after)
 
     def finish(self, k: int) -> None:
         pass

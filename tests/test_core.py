@@ -63,6 +63,11 @@ def test_the_fmi3_variants_and_the_pythonfmu_fmus_step_in_c_to_the_same_bits(swa
     same(*both(PAPER[0], ["stop_time=2"]))  # pythonfmu's C library calls Python back: still the same calls
 
 
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_the_paper_loop_under_jacobi_steps_in_c_to_the_same_bits(swaps, fmi):
+    same(*both(PAPER[0], ["algorithm=jacobi", "controller.delay_samples=3"], swaps[fmi]))
+
+
 def _scenario(tmp_path, c_fmus, d=None, ss=None, ss2=None, **top):
     data = {"step": 0.1, "stop_time": 3.0,
             "components": {"d": {"fmu": str(c_fmus["Dahlquist"]), "parameters": {"k": 0.7, **(d or {})}},
@@ -76,22 +81,24 @@ def _scenario(tmp_path, c_fmus, d=None, ss=None, ss2=None, **top):
     return path
 
 
-def test_c_test_fmus_of_both_versions_with_transformations_and_a_sampled_one(c_fmus, tmp_path):
-    python, c = both(_scenario(tmp_path, c_fmus))
+@pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
+def test_c_test_fmus_of_both_versions_with_transformations_and_a_sampled_one(c_fmus, tmp_path, algorithm):
+    python, c = both(_scenario(tmp_path, c_fmus, algorithm=algorithm))
     same(python, c)
     assert python[0].rows == 31
 
 
+@pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
 @pytest.mark.parametrize("d, ss, ss2, says", [
     ({"stop_at": 1.25}, {}, {}, "component 'd' asked to end the simulation"),
     ({}, {"stop_at": 0.65}, {}, "component 'ss' asked to end the simulation"),
     ({}, {}, {"stop_at": 0.45}, "component 'ss2' asked to end the simulation"),  # sampled: in the first pass
     ({"fail_at": 1.05}, {}, {}, None)])
-def test_a_stop_or_a_failure_ends_the_run_as_the_python_loop_does(c_fmus, tmp_path, d, ss, ss2, says):
+def test_a_stop_or_a_failure_ends_the_run_as_the_python_loop_does(c_fmus, tmp_path, d, ss, ss2, says, algorithm):
     """A stop: the step is finished and recorded, the run ends there (FMI 2.0 through
     fmi2Terminated after a discard, FMI 3.0 terminateSimulation). A failure: the rows before,
     the same error line (the FMU's log in it)."""
-    python, c = both(_scenario(tmp_path, c_fmus, d, ss, ss2, stop_time=300.0))
+    python, c = both(_scenario(tmp_path, c_fmus, d, ss, ss2, stop_time=300.0, algorithm=algorithm))
     same(python, c)
     series, error, stopped, _ = c
     if says:
@@ -102,7 +109,7 @@ def test_a_stop_or_a_failure_ends_the_run_as_the_python_loop_does(c_fmus, tmp_pa
 
 def test_what_the_core_does_not_step_is_said_and_core_c_refuses_it(c_fmus, tmp_path):
     path = _scenario(tmp_path, c_fmus)
-    for overrides, why in ((["algorithm=jacobi"], "the jacobi algorithm"),
+    for overrides, why in ((["algorithm=jacobi", "components.d.step_multiple=2"], "the jacobi algorithm with a step"),
                            (["components.d.step_multiple=2"], "a step multiple"),
                            (["real_time=1000"], "an observer of every macro step")):
         report = {}

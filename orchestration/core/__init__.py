@@ -1,5 +1,6 @@
-"""The compiled step core: the usual Gauss-Seidel execution's macro steps in C (stepcore.c),
-the same calls in the same order as the Python step loop, so the same bits.
+"""The compiled step core: the macro steps of the usual execution in C (stepcore.c), under
+Gauss-Seidel or Jacobi, the same calls in the same order as the Python step loop, so the
+same bits.
 
     why = unsuited(execution)          # None, or why this execution steps in Python
     last = run(execution, progress, start, end)   # as Execution.run
@@ -97,12 +98,13 @@ def library() -> Any:
 def unsuited(ex: Any) -> str | None:
     """Why ``ex`` cannot step in the core (None: it can): what the core does not do."""
     alg = ex.algorithm
-    if getattr(alg, "name", "") != "gauss-seidel":
-        return f"the {alg.name} algorithm"
-    if alg.plain is None:
-        alg.plain = alg._plain_plan()
-    if not alg.plain:
-        return "a step multiple, an input file, a feedthrough component or an algebraic loop"
+    if alg.name == "gauss-seidel":
+        if alg.plain is None:
+            alg.plain = alg._plain_plan()
+        if not alg.plain:
+            return "a step multiple, an input file, a feedthrough component or an algebraic loop"
+    elif alg.name != "jacobi" or any(c.step_multiple > 1 or c.table_links for c in alg.order):
+        return f"the {alg.name} algorithm with a step multiple or an input file"
     for c in ex.components.values():
         if not isinstance(c.slave, BaseSlave) or isinstance(c.slave, ModelExchange):
             return f"component '{c.name}' (a remote slave or model exchange)"
@@ -135,18 +137,20 @@ class _Core:
         self.ex, self.series, self.keep = ex, series, []
         alg = ex.algorithm
         order = alg.order
+        jacobi = alg.name == "jacobi"  # all take their inputs, then all step (none stepped in the first pass)
+        after = order if jacobi else alg.after
         comps = (_Component * len(order))()
         for i, c in enumerate(order):
-            comps[i] = self._component(c)
+            comps[i] = self._component(c, sampled=c.sampled and not jacobi)
         index = {c.name: i for i, c in enumerate(order)}
-        then = (POINTER(_Component) * max(1, len(alg.after)))()
-        for j, c in enumerate(alg.after):
+        then = (POINTER(_Component) * max(1, len(after)))()
+        for j, c in enumerate(after):
             then[j] = ctypes.pointer(comps[index[c.name]])
         records = (_Record * max(1, len(series._plan)))()
         for j, (array, idx, cols) in enumerate(series._plan):
             idx, cols = self._keep(_indices(idx, len(array))), self._keep(_indices(cols, len(series.signals)))
             records[j] = _Record(_address(array), _address(idx), _address(cols), len(idx))
-        self.plan = _Plan(ex.start_time, ex.step, comps, len(order), then, len(alg.after), records,
+        self.plan = _Plan(ex.start_time, ex.step, comps, len(order), then, len(after), records,
                           len(series._plan), _address(series.time), _address(series.data), len(series.signals))
         self.keep += [comps, then, records]
 
@@ -164,7 +168,7 @@ class _Core:
             at += p.n
         return self._keep(out)
 
-    def _component(self, c: Any) -> _Component:
+    def _component(self, c: Any, sampled: bool) -> _Component:
         s = c.slave
         links = (_Link * max(1, len(c.links)))()
         for i, (src, si, dst, di, transform) in enumerate(c.links):
@@ -178,7 +182,7 @@ class _Core:
         self._keep(links)
         fmi3 = s.version == "3.0"
         step = s.fmu.dll.fmi3DoStep if fmi3 else s._do_step
-        return _Component(s.fmu.component, ctypes.cast(step, c_void_p).value, int(fmi3), int(c.sampled),
+        return _Component(s.fmu.component, ctypes.cast(step, c_void_p).value, int(fmi3), int(sampled),
                           int(c.row_is_buffer), self._ports(c.outputs), self._ports(c.inputs),
                           len(c.outputs.ports), len(c.inputs.ports), links, len(c.links), _address(c.row))
 
@@ -247,4 +251,4 @@ def _failed(core: _Core, k: int, logged: dict) -> None:
     elif not (p.failed_status == 2 and s.errors_logged == logged[c.name] and s._asks_to_stop()):
         s.check("fmi2DoStep", p.failed_status, t)
     c.stops.append((c.name, s.stop_time))
-    ex.algorithm._plain_step(k, after=c)  # the rest of the step, as the Python loop does it
+    ex.algorithm.resume(k, c)  # the rest of the step, as the Python loop does it

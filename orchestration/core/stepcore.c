@@ -1,7 +1,8 @@
-/* The master's step loop in C for the usual Gauss-Seidel execution (orchestration/core):
- * every component steps every macro step, none is direct feedthrough, no input file, every
- * exchanged and recorded variable a Float64 (FMI 2.0 Real, FMI 3.0 Float64). The same calls
- * in the same order as GaussSeidel._plain_step and TimeSeries.step_complete, so the same
+/* The master's step loop in C for the usual execution (orchestration/core): every component
+ * steps every macro step, no input file, every exchanged and recorded variable a Float64
+ * (FMI 2.0 Real, FMI 3.0 Float64); under Gauss-Seidel none is direct feedthrough. The same
+ * calls in the same order as GaussSeidel._plain_step (Jacobi.step: all take their inputs,
+ * none steps in the first pass, then all step) and TimeSeries.step_complete, so the same
  * bits. Python builds the plan (function pointers, instances, buffers), calls
  * core_run(plan, k0, k1) for a block of macro steps and does everything else.
  *
