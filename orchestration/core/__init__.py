@@ -79,16 +79,26 @@ def library() -> Any:
     flags = FLAGS + os.environ.get("TDC_COSIM_CORE_CFLAGS", "").split()
     source = SOURCE.read_bytes()
     key = hashlib.sha256(source + " ".join([cc, *flags]).encode()).hexdigest()[:20]
-    target = cache_folder().parent / "stepcore" / f"stepcore-{key}.so"
-    if not target.is_file():
-        target.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=target.parent, suffix=".so")
+    name = f"stepcore-{key}.so"
+    for folder in (cache_folder() / "stepcore", Path(tempfile.gettempdir()) / "tdc-cosim-stepcore"):
+        target = folder / name  # the project's build folder, or a temporary one where that is read-only
+        if target.is_file():
+            break
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(dir=folder, suffix=".so")
+        except OSError:
+            continue
         os.close(fd)
         r = subprocess.run([cc, *flags, "-o", tmp, str(SOURCE)], capture_output=True, text=True)
         if r.returncode:
             os.unlink(tmp)
             raise CoreUnavailable(f"the step core did not compile: {(r.stderr or r.stdout).strip()[:300]}")
         os.replace(tmp, target)  # whole or not at all, when two processes build it at once
+        break
+    else:
+        raise CoreUnavailable("no folder to build the step core in (the build folder and the temporary one are "
+                              "read-only)")
     lib = ctypes.CDLL(str(target))
     lib.core_run.restype = c_long
     lib.core_run.argtypes = [POINTER(_Plan), c_long, c_long]
