@@ -192,8 +192,8 @@ def run(resolved: SystemStructure, out_dir: Path | str, mat: bool = False, plots
     ``from_checkpoint`` if given (checkpoint.py)."""
     saver = start = None
     if checkpoint_at:  # a bad time refused before anything runs
-        at = {checkpoint.tick_at(resolved, t): t for t in checkpoint_at}
-        saver = checkpoint.Saver({k: Path(out_dir) / checkpoint.file_name(resolved, k) for k in at}, resolved,
+        ticks = {checkpoint.tick_at(resolved, t) for t in checkpoint_at}
+        saver = checkpoint.Saver({k: Path(out_dir) / checkpoint.file_name(resolved, k) for k in ticks}, resolved,
                                  TimeSeries(resolved.record))
     if from_checkpoint is not None:
         start = checkpoint.read(from_checkpoint, resolved)
