@@ -17,9 +17,8 @@ from typing import Any, Callable
 from xml.etree import ElementTree as ET
 
 import numpy as np
-from fmpy import read_model_description
 
-from . import archive
+from . import archive, fmi
 from .errors import BadInput, ScenarioError
 from .fmi import arrays, binaries
 from .fmi.types import INTERFACES, TEXT, connectable, direct_inputs, interface_element, is_real, typed
@@ -162,7 +161,7 @@ def _component(cname: str, comp: dict, n: int, where: Where) -> ComponentSpec:
     except BadInput as e:
         raise ScenarioError(f"{w}: components.{cname}.fmu: {e}")
     try:
-        md = read_model_description(str(path))
+        md = fmi.model_description(path)
     except Exception as e:
         raise ScenarioError(f"{w}: components.{cname}.fmu: {path} is not a readable FMU: {e}")
     interface = _interface(cname, comp, path, md, where)

@@ -470,3 +470,17 @@ def test_a_bad_change_is_one_line(c_fmus, tmp_path, changes, says):
     with pytest.raises(BadInput) as e:
         scenario(tmp_path, comps, ["ft.real_out -> b.real_in"], changes=changes)
     assert says in str(e.value) and "\n" not in str(e.value)
+
+
+def test_a_model_description_is_read_once_per_version_of_its_file(c_fmus, tmp_path):
+    """fmi.model_description caches by path, size and modification time: the same file gives
+    the same object; a file written anew at the same path is read again."""
+    import shutil
+
+    from orchestration import fmi
+    path = tmp_path / "x.fmu"
+    shutil.copy(c_fmus["Dahlquist"], path)
+    first = fmi.model_description(path)
+    assert fmi.model_description(path) is first and first.modelName == "Dahlquist"
+    shutil.copy(c_fmus["Counter"], path)
+    assert fmi.model_description(path).modelName == "Counter"

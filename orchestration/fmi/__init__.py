@@ -321,6 +321,24 @@ class BaseSlave(Slave):
             instantiate()
 
 
+_DESCRIPTIONS: dict = {}  # (path, size, mtime) -> fmpy's ModelDescription, read-only once read
+
+
+def model_description(path: Path | str) -> Any:
+    """fmpy's read_model_description of an FMU file, read once per version of the file in a
+    process (a campaign's worker and the harness resolve the same FMUs for every run: 7 ms
+    each). The result is shared: nothing may change it."""
+    p = Path(path)
+    st = p.stat()
+    key = (str(p.resolve()), st.st_size, st.st_mtime_ns)
+    md = _DESCRIPTIONS.get(key)
+    if md is None:
+        if len(_DESCRIPTIONS) >= 256:
+            _DESCRIPTIONS.clear()
+        md = _DESCRIPTIONS[key] = read_model_description(str(p))
+    return md
+
+
 class Reuse:
     """Co-simulation slaves kept loaded between runs in one process (a campaign's worker):
     ``load`` takes an idle slave of the same FMU and component name if there is one, and
