@@ -85,23 +85,14 @@ class GaussSeidel:
         then = [(c.outputs.to_row, c.row, c.slave.do_step, c.outputs.read, c) for c in self.after]
         return first, then
 
-    def _plain_step(self, k: int, after: Any = None) -> None:
+    def _plain_step(self, k: int, part: tuple | None = None) -> None:
         """step() specialized for the usual loop: the same calls in the same order, looked up
         once (about a tenth of the step loop's time with native FMUs, docs/performance.md).
-        ``after``: only what follows that component's doStep (where the compiled core hands
-        a macro step back, orchestration/core)."""
+        ``part``: (first, then), a tail of the plan (resume)."""
         ex = self.execution
         t, H = ex.start_time + k * ex.step, ex.step
-        first, then = self.plain
-        skip = after is not None
+        first, then = part or self.plain
         for links, write, sampled, do_step, read, c in first:  # inputs in order; a sampled one steps at once
-            if skip:
-                if c is after and sampled:
-                    skip = False
-                    read()
-                    if not c.row_is_buffer:
-                        c.outputs.to_row(c.row)
-                continue
             for src, si, dst, di, transform in links:
                 dst[di] = src[si] if transform is None else src[si] * transform[0] + transform[1]
             write()
@@ -112,11 +103,6 @@ class GaussSeidel:
                 if not c.row_is_buffer:
                     c.outputs.to_row(c.row)
         for to_row, row, do_step, read, c in then:  # the others, from t_k once all have their inputs
-            if skip:
-                if c is after:
-                    skip = False
-                    read()
-                continue
             to_row(row)
             if do_step(t, H) is STOP:
                 c.stops.append((c.name, c.slave.stop_time))
@@ -124,8 +110,17 @@ class GaussSeidel:
 
     def resume(self, k: int, after: Any) -> None:
         """Macro step k from just after ``after``'s doStep (where the compiled core hands a
-        step back, orchestration/core)."""
-        self._plain_step(k, after)
+        step back, orchestration/core): its outputs read, then the rest of the plan."""
+        first, then = self.plain
+        after.outputs.read()
+        if after.sampled:
+            if not after.row_is_buffer:
+                after.outputs.to_row(after.row)
+            i = next(i for i, item in enumerate(first) if item[-1] is after)
+            self._plain_step(k, (first[i + 1:], then))
+        else:
+            j = next(j for j, item in enumerate(then) if item[-1] is after)
+            self._plain_step(k, ((), then[j + 1:]))
 
     def finish(self, k: int) -> None:
         """At the last communication point k, where nothing steps: feedthrough outputs follow
@@ -155,27 +150,23 @@ class Jacobi:
         for c in self.order:  # every output used at t_k is the one held before the step
             c.record_after_step = False
 
-    def step(self, k: int, after: Any = None) -> None:
-        """``after``: only what follows that component's doStep (resume)."""
+    def step(self, k: int) -> None:
         ex = self.execution
         t, H = ex.time(k), ex.step
         due = [c for c in self.order if c.due(k)]
-        if after is None:
-            for c in due:
-                c.gather(k)
-        skip = after is not None
         for c in due:
-            if skip:
-                if c is after:
-                    skip = False
-                    c.outputs.read()  # recorded before its step: nothing else follows its doStep
-                continue
+            c.gather(k)
+        for c in due:
             c.advance(t, H)
 
     def resume(self, k: int, after: Any) -> None:
         """Macro step k from just after ``after``'s doStep (where the compiled core hands a
-        step back, orchestration/core)."""
-        self.step(k, after)
+        step back, orchestration/core): its outputs read (recorded before its step), then
+        the others' steps."""
+        due = [c for c in self.order if c.due(k)]
+        after.outputs.read()
+        for c in due[due.index(after) + 1:]:
+            c.advance(self.execution.time(k), self.execution.step)
 
     def finish(self, k: int) -> None:
         pass

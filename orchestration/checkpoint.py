@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from .errors import BadInput, RunFailure
+from .runfolder import sha256
 from .structure import SystemStructure
 
 MAGIC = b"tdc-cosim checkpoint, format 1\n"
@@ -67,14 +68,6 @@ def check_savable(structure: SystemStructure, option: str) -> None:
                        f"{'; '.join(why)}")
 
 
-def _digest(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
-
-
 def _plain(value: Any) -> Any:
     """A value as JSON keeps it exactly (floats by repr; numpy scalars as Python's)."""
     return value.item() if isinstance(value, np.generic) else value
@@ -90,7 +83,7 @@ def identity(structure: SystemStructure, tick: int) -> dict:
             names, rows = c.input_table
             used = np.ascontiguousarray(np.asarray(rows, float)[:tick])
             table = [list(names), hashlib.sha256(used.tobytes()).hexdigest()]
-        comps[c.name] = {"fmu_sha256": _digest(c.fmu), "interface": c.interface, "step_multiple": c.step_multiple,
+        comps[c.name] = {"fmu_sha256": sha256(c.fmu), "interface": c.interface, "step_multiple": c.step_multiple,
                          "sampled": c.sampled, "values": {k: _plain(v) for k, v in c.values.items()},
                          "input_table": table}
     return {"start_time": structure.start_time, "step": structure.step, "algorithm": structure.algorithm,

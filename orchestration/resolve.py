@@ -126,7 +126,8 @@ def _loop_settings(data: dict, where: Where) -> dict:
     """The scenario's ``loops:`` over the defaults (loops.py), each checked."""
     given = data.get("loops") or {}
     settings = {**LOOP_DEFAULTS, **given}
-    number = lambda v: isinstance(v, (int, float)) and not isinstance(v, bool)  # noqa: E731
+    def number(v: Any) -> bool:
+        return isinstance(v, (int, float)) and not isinstance(v, bool)
     checks = {"tolerance": (lambda v: number(v) and 0 < v < math.inf, "a number > 0"),
               "max_iterations": (lambda v: number(v) and isinstance(v, int) and v >= 1, "an integer >= 1"),
               "relaxation": (lambda v: number(v) and 0 < v < 2, "a number between 0 and 2")}
@@ -460,10 +461,10 @@ def _changes(data: dict, comps: dict[str, ComponentSpec], driven: dict, start: f
         rows = np.empty((n + 1, len(inputs)))
         for j, (v, steps) in enumerate(inputs.items()):
             mv = spec.names.vars[v]
-            rows[:, j] = float(spec.values.get(v, _start(mv)))
+            rows[:, j] = before = float(spec.values.get(v, _start(mv)))
             for k, x in sorted(steps, key=lambda s: s[0]):  # a later change of the same input wins
                 rows[k:, j] = float(x)
-            if rows[0, j] != float(spec.values.get(v, _start(mv))):  # a change at the start: the start value
+            if rows[0, j] != before:  # a change at the start: its value is the start value
                 spec.values[v] = _number(rows[0, j], mv)
         names = list(inputs)
         if spec.input_table is not None:

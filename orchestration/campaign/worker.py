@@ -74,7 +74,7 @@ def execute(task: Task, blobs: dict | None = None) -> Outcome:
         scenario = localize(task.scenario, local) if local else task.scenario
         resolved = resolve(scenario)
         cp = local.get(task.from_checkpoint, task.from_checkpoint) if task.from_checkpoint else None
-        start = checkpoint.read(cp, resolved) if cp else None
+        start = checkpoint.read(cp, resolved) if cp and not task.keep else None  # run() reads it when keep
     except BadInput as e:
         return Outcome(task.index, task.id, BAD_INPUT, str(e), wall_s=time.perf_counter() - t0)
     deadline = t0 + task.timeout
