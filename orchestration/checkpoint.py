@@ -56,6 +56,8 @@ def unsavable(structure: SystemStructure) -> list[str]:
             why.append(f"{c.name} (model exchange: its solver's state is the master's, not the FMU's)")
         elif c.runs_in != "master" or c.way == "wine":
             why.append(f"{c.name} (runs in a process of its own, whose proxy does not carry FMU state)")
+        elif c.model_description.fmiVersion == "1.0":
+            why.append(f"{c.name} (FMI 1.0 has no FMU state)")
         elif not (element.canGetAndSetFMUstate and element.canSerializeFMUstate):
             why.append(f"{c.name} (its FMU declares canGetAndSetFMUstate or canSerializeFMUstate false)")
     return why

@@ -34,7 +34,8 @@ from . import api
 from .errors import BadInput
 
 TOOL = "tdc-cosim"
-FMI_VERSION = "2.0"  # the cross-check's layout has FMI 1.0 and 2.0 (validate_vendor_repo)
+FMI_VERSION = "2.0"  # what we export; the layout has FMI 1.0 and 2.0 (validate_vendor_repo), we import both
+IMPORTED_VERSIONS = ("1.0", "2.0")
 VERDICTS = ("passed", "failed", "rejected")
 
 
@@ -96,8 +97,8 @@ def run(fmu: Path, model: str, opt: Opt, signals: list[str], inputs_csv: Path | 
     return table
 
 
-def model_folder(root: Path, kind: str, *parts: str) -> Path:
-    return root.joinpath(kind, FMI_VERSION, *parts)
+def model_folder(root: Path, kind: str, *parts: str, fmi_version: str = FMI_VERSION) -> Path:
+    return root.joinpath(kind, fmi_version, *parts)
 
 
 def export(out: Path, model: str, fmu: Path, opt: Opt, outputs: list[str], inputs: np.ndarray | None = None,
@@ -129,11 +130,14 @@ class Imported:
     model: str
     verdict: str         # passed, failed, rejected
     why: str | None
+    fmi_version: str = FMI_VERSION
 
 
-def import_one(model_dir: Path, out: Path, kind: str, tool: str, tool_version: str) -> Imported:
+def import_one(model_dir: Path, out: Path, kind: str, tool: str, tool_version: str,
+               fmi_version: str = FMI_VERSION) -> Imported:
     model = model_dir.name
-    result_dir = model_folder(out, "results", kind, fmpy.platform, TOOL, version(), tool, tool_version, model)
+    result_dir = model_folder(out, "results", kind, fmpy.platform, TOOL, version(), tool, tool_version, model,
+                              fmi_version=fmi_version)
     if result_dir.exists():
         shutil.rmtree(result_dir)
     result_dir.mkdir(parents=True)
@@ -155,18 +159,19 @@ def import_one(model_dir: Path, out: Path, kind: str, tool: str, tool_version: s
     (result_dir / verdict).write_text("")
     (result_dir / "ReadMe.md").write_text(f"# {model} from {tool} {tool_version}\n\n{verdict}"
                                           + (f": {why}\n" if why else "\n"))
-    return Imported(kind, tool, tool_version, model, verdict, why)
+    return Imported(kind, tool, tool_version, model, verdict, why, fmi_version)
 
 
 def import_all(tree: Path, out: Path) -> list[Imported]:
     """Every FMU of another tool's cross-check tree ``tree`` (its ``fmus/`` inside) for
     this platform, imported by our master into ``out``'s ``results/``."""
     found = []
-    for kind in ("cs", "me"):
-        base = model_folder(tree, "fmus", kind, fmpy.platform)
-        for model_dir in sorted(base.glob("*/*/*")) if base.is_dir() else []:
-            tool, tool_version = model_dir.parent.parent.name, model_dir.parent.name
-            if tool == TOOL or not (model_dir / f"{model_dir.name}.fmu").is_file():
-                continue
-            found.append(import_one(model_dir, out, kind, tool, tool_version))
+    for fmi_version in IMPORTED_VERSIONS:
+        for kind in ("cs", "me"):
+            base = model_folder(tree, "fmus", kind, fmpy.platform, fmi_version=fmi_version)
+            for model_dir in sorted(base.glob("*/*/*")) if base.is_dir() else []:
+                tool, tool_version = model_dir.parent.parent.name, model_dir.parent.name
+                if tool == TOOL or not (model_dir / f"{model_dir.name}.fmu").is_file():
+                    continue
+                found.append(import_one(model_dir, out, kind, tool, tool_version, fmi_version))
     return found

@@ -539,7 +539,8 @@ def _check_loop(members: list[str], constraints: list, by_label: dict, comps: di
         c = by_label[label]
         mv = comps[c.dst].names.vars[c.dst_var]
         if mv.type not in ("Real", "Float64"):
-            raise ScenarioError(f"{w}: {what}, torn at {label}, a {mv.type} input: the master iterates Real "
+            article = "an" if mv.type[0] in "AEIOU" else "a"
+            raise ScenarioError(f"{w}: {what}, torn at {label}, {article} {mv.type} input: the master iterates Real "
                                 f"(Float64) variables only; list the components so that the loop is torn at "
                                 f"a Real connection (the input fed from a component listed later), or run it "
                                 f"with {others}")

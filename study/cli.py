@@ -111,7 +111,8 @@ def cmd_cross_check(cli: Cli, argv: list[str]) -> int:
     for f in exported:
         print(f"exported {f}")
     for r in imported:
-        print(f"{r.verdict:<9} {r.kind} {r.tool} {r.tool_version} {r.model}" + (f": {r.why}" if r.why else ""))
+        kind = r.kind if r.fmi_version == "2.0" else f"{r.kind} (FMI {r.fmi_version})"  # 2.0: the usual case
+        print(f"{r.verdict:<9} {kind} {r.tool} {r.tool_version} {r.model}" + (f": {r.why}" if r.why else ""))
     counts = {v: sum(r.verdict == v for r in imported) for v in ("passed", "failed", "rejected")}
     print(f"{len(exported)} FMUs exported; imported {len(imported)}: " + ", ".join(f"{n} {v}" for v, n in
                                                                                   counts.items()))

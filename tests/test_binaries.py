@@ -161,8 +161,8 @@ def test_without_a_compiler_a_source_fmu_is_refused_saying_so(c_fmu_builder, tmp
                                           f"install gcc to compile it")
 
 
-def _fmi1(tmp_path, kind):
-    """An FMI 1.0 FMU's model description (the standard's 1.0 layout), with a binary."""
+def _fmi1(tmp_path, kind, binary="binaries/win64/Old.dll"):
+    """An FMI 1.0 FMU's model description (the standard's 1.0 layout), with ``binary``."""
     element = '<Implementation><CoSimulation_StandAlone><Capabilities/></CoSimulation_StandAlone></Implementation>' \
         if kind == "cs" else ""
     xml = (f'<?xml version="1.0"?><fmiModelDescription fmiVersion="1.0" modelName="Old" modelIdentifier="Old" '
@@ -172,12 +172,15 @@ def _fmi1(tmp_path, kind):
     fmu = tmp_path / f"Old_{kind}.fmu"
     with zipfile.ZipFile(fmu, "w") as z:
         z.writestr("modelDescription.xml", xml)
-        z.writestr("binaries/linux64/Old.so", b"not loaded")
+        z.writestr(binary, b"not loaded")
     return fmu
 
 
 @pytest.mark.parametrize("kind", ["cs", "me"])
-def test_an_fmi1_fmu_is_refused_in_one_line_for_both_interfaces(tmp_path, kind):
-    code, err = _refusal(tmp_path, _fmi1(tmp_path, kind))
+@pytest.mark.parametrize("binary", ["binaries/win64/Old.dll", "sources/Old.c"])
+def test_an_fmi1_fmu_without_a_linux64_binary_is_refused_in_one_line(tmp_path, kind, binary):
+    """FMI 1.0 runs from its binary (tests/test_fmi1.py); one that has only a Windows binary or
+    sources (FMI 1.0 lists none in its model description) is refused before any run."""
+    code, err = _refusal(tmp_path, _fmi1(tmp_path, kind, binary))
     assert code == 2 and len(err.splitlines()) == 1 and "Traceback" not in err, err
-    assert "FMI 1.0: this master runs FMI 2.0 and 3.0 FMUs" in err
+    assert "FMI 1.0 with" in err and "runs here from a linux64 binary only" in err, err

@@ -17,6 +17,7 @@ from fmpy.cross_check import validate_result
 from fmpy.cross_check.validate_vendor_repo import validate_repo
 from fmpy.util import read_csv
 from scipy.integrate import solve_ivp
+from test_fmi_world import bouncing_ball
 
 from orchestration.crosscheck import Opt, write_csv
 from orchestration.crosscheck import read_csv as read_xc_csv
@@ -38,8 +39,8 @@ def _van_der_pol(t):
     return sol.y
 
 
-def _lay_out(repo, kind, model, fmu, opt, ref, inputs=None):
-    d = repo / "fmus" / "2.0" / kind / "linux64" / "tests-c" / "1.0" / model
+def _lay_out(repo, kind, model, fmu, opt, ref, inputs=None, fmi_version="2.0"):
+    d = repo / "fmus" / fmi_version / kind / "linux64" / "tests-c" / "1.0" / model
     d.mkdir(parents=True)
     (d / f"{model}.fmu").write_bytes(Path(fmu).read_bytes())
     (d / f"{model}_ref.opt").write_text(opt.text())
@@ -65,6 +66,12 @@ def repo(c_fmus, fmus, tmp_path_factory):
     _lay_out(repo, "cs", "Feedthrough", c_fmus["Feedthrough"], Opt(0, 1, 0.01),
              {"time": t1, "real_out": 2 * t1}, {"time": [0.0, 1.0], "real_in": [0.0, 2.0]})
     _lay_out(repo, "cs", "FailInit", c_fmus["FailInit"], Opt(0, 1, 0.1), {"time": t1, "y": 0 * t1})
+    # FMI 1.0 (fmus/1.0/): the bouncing ball's analytic height, Dahlquist's e^-t
+    _lay_out(repo, "cs", "Dahlquist1", c_fmus["Dahlquist1"], Opt(0, 5, 0.01), {"time": t5, "x": np.exp(-t5)},
+             fmi_version="1.0")
+    t3 = np.linspace(0, 2, 201)  # before the Zeno point of its bounces (2.56 s)
+    _lay_out(repo, "me", "BouncingBall1", c_fmus["BouncingBall1"], Opt(0, 2, 0.01, 1e-8),
+             {"time": t3, "h": bouncing_ball(t3)}, fmi_version="1.0")
     r = subprocess.run([sys.executable, str(ROOT / "orchestrate.py"), "cross-check", "--out", str(repo)],
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
@@ -79,7 +86,10 @@ def test_our_verdicts_are_the_ones_the_fmus_call_for(repo):
         assert sorted(p.name for p in d.iterdir() if p.suffix != ".md" and p.suffix != ".csv") == [verdict], d
         assert f"{verdict:<9} {kind} tests-c 1.0 {model}" in stdout
     assert "VanDerPol.fmu has no co-simulation interface" in stdout and "fmi2ExitInitializationMode" in stdout
-    assert "6 FMUs exported; imported 6: 4 passed, 1 failed, 1 rejected" in stdout
+    for kind, model in (("cs", "Dahlquist1"), ("me", "BouncingBall1")):
+        d = repo / "results" / "1.0" / kind / "linux64" / "tdc-cosim" / "0.1.0" / "tests-c" / "1.0" / model
+        assert (d / "passed").is_file() and f"passed    {kind} (FMI 1.0) tests-c 1.0 {model}" in stdout, stdout
+    assert "6 FMUs exported; imported 8: 6 passed, 1 failed, 1 rejected" in stdout
     me = read_xc_csv(base / "me" / "linux64" / "tdc-cosim" / "0.1.0" / "tests-c" / "1.0" / "Dahlquist" /
                      "Dahlquist_out.csv")
     assert np.abs(me["x"] - np.exp(-me["time"])).max() < 1e-4  # CVode at the _ref.opt's tolerance, not just the band
@@ -90,7 +100,7 @@ def test_fmpys_checker_of_vendor_repositories_passes_on_the_whole(repo):
     fmu_count, result_count, problems = validate_repo(str(repo[0]))
     planted = repo[0] / "fmus/2.0/cs/linux64/tests-c/1.0/VanDerPol/VanDerPol.fmu"
     assert problems == [f"{planted} does not support co-simulation"]
-    assert fmu_count == 6 + len(EXPECTED) and result_count == len(EXPECTED)
+    assert fmu_count == 6 + len(EXPECTED) + 2 and result_count == len(EXPECTED) + 2  # and the two FMI 1.0 ones
 
 
 @pytest.mark.parametrize("kind, model", [("cs", "HelixTrajectory"), ("cs", "NavigationSensors"), ("cs", "TDCController"),

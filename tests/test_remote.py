@@ -53,8 +53,13 @@ components:
     fmu: {f['StateSpace3']}
     parameters: {{n: 3, A: [[-1, 0, 0], [0, -2, 0], [0, 0, -3]], x0: [1, 1, 1]}}
 """,
-    "model exchange with state events": lambda f: f"step: 0.05\nstop_time: 3.0\ncomponents:\n"
+    "model exchange with state events": lambda f: f"step: 0.05\nstop_time: 2.0\ncomponents:\n"
                                                   f"  ball: {{fmu: {f['BouncingBall']}, interface: model-exchange}}\n",
+    "model exchange past a Zeno point": lambda f: f"step: 0.05\nstop_time: 3.0\ncomponents:\n"
+                                                  f"  ball: {{fmu: {f['BouncingBall']}, interface: model-exchange}}\n",
+    "FMI 1.0 co-simulation and model exchange": lambda f: f"step: 0.05\nstop_time: 2.0\ncomponents:\n"
+                                                          f"  d: {{fmu: {f['Dahlquist1']}}}\n"
+                                                          f"  ball: {{fmu: {f['BouncingBall1']}}}\n",
     "a failure in initialization": lambda f: f"step: 0.1\nstop_time: 1.0\ncomponents:\n  bad: {{fmu: {f['FailInit']}}}\n",
 }
 
@@ -69,7 +74,7 @@ def test_remote_slaves_give_the_in_process_run_bit_for_bit(c_fmus, tmp_path, cap
     for isolate in (False, True):
         out = tmp_path / f"out{isolate}"
         code = cli.main([str(s), "--out", str(out), "--quiet", "--plots", "none"] + (["--isolate"] * isolate))
-        err = capsys.readouterr().err
+        err = capsys.readouterr().err.replace(str(out), "OUT")
         results = (out / "results.csv").read_bytes() if (out / "results.csv").exists() else None
         metrics = json.loads((out / "metrics.json").read_text()) if (out / "metrics.json").exists() else {}
         metrics = {k: v for k, v in metrics.items() if k not in ("wall_time_s", "real_time_factor", "core")}

@@ -259,6 +259,6 @@ def _failed(core: _Core, k: int, logged: dict) -> None:
         else:
             s.check("fmi3DoStep", p.failed_status, t)
     elif not (p.failed_status == 2 and s.errors_logged == logged[c.name] and s._asks_to_stop()):
-        s.check("fmi2DoStep", p.failed_status, t)
+        s.check("fmiDoStep" if s.version == "1.0" else "fmi2DoStep", p.failed_status, t)
     c.stops.append((c.name, s.stop_time))
     ex.algorithm.resume(k, c)  # the rest of the step, as the Python loop does it

@@ -1,6 +1,6 @@
 """Thin slave wrappers over fmpy, one per FMI version, with one interface:
 
-    slave = load(path, name)            # FMI 2.0 or 3.0 co-simulation
+    slave = load(path, name)            # FMI 1.0, 2.0 or 3.0 co-simulation
     slave.instantiate(); slave.enter_initialization(start, stop)
     slave.set_values({"Kp[1]": 2.0, ...}); slave.exit_initialization()
     ports = slave.ports(["eta[1]", "mode", ...])   # preallocated buffers, one FMI call per type
@@ -72,7 +72,7 @@ class Port:
         variables = self.lay_out(slave, names, kind)
         n = self.n
         self._vr = (slave.vr_type * self.nvr)(*[v.valueReference for v in variables])
-        self._get, self._set = raw(getattr(slave.fmu.dll, kind.get)), raw(getattr(slave.fmu.dll, kind.set))
+        self._get, self._set = raw(slave.c_function(kind.get)), raw(slave.c_function(kind.set))
         extra = (ctypes.c_size_t(n),) if kind.sized else ()  # FMI 3.0: the number of elements
         self._args = (ctypes.c_void_p(slave.fmu.component), self._vr, ctypes.c_size_t(self.nvr), self._buf, *extra)
 
@@ -218,7 +218,7 @@ class BaseSlave(Slave):
     """A slave in this process: the FMU unpacked, its library loaded by fmpy, the rules for
     shutting an instance down and for keeping it loaded between runs (Reuse)."""
 
-    fmu: Any  # fmpy's FMU2Slave, FMU3Slave, FMU2Model or FMU3Model, set by the version's slave
+    fmu: Any  # fmpy's FMU1Slave, FMU2Slave, FMU3Slave or a Model of theirs, set by the version's slave
     keeper: Callable | None
 
     def __init__(self, path: Path | str, name: str, model_description: Any = None,
@@ -234,6 +234,10 @@ class BaseSlave(Slave):
         self.keeper = None  # Reuse: where close() gives the slave back, its library loaded
         self.kept_instance = False  # an instance terminated, not freed: reset for the next run
 
+    def c_function(self, name: str) -> Any:
+        """The FMI function ``name`` of the FMU's library (ctypes)."""
+        return getattr(self.fmu.dll, name)
+
     def _logged(self, status: int, category_bytes: bytes | None, message_bytes: bytes | None) -> None:
         category = (category_bytes or b"").decode(errors="replace")
         message = (message_bytes or b"").decode(errors="replace")
@@ -242,6 +246,11 @@ class BaseSlave(Slave):
             self.errors_logged += 1
         if self.on_log:
             self.on_log(self, status, category, message)
+
+    def note(self, message: str) -> None:
+        """A line of the master's own about this instance, logged as the FMU's are: a remote
+        slave's client sees it too."""
+        self._logged(3, b"master", message.encode())
 
     def _call(self, what: str, fn: Callable, *args: Any) -> Any:
         """One of fmpy's wrapped calls; fmpy raises on a failed status, we say which."""
@@ -335,7 +344,11 @@ def model_description(path: Path | str) -> Any:
     if md is None:
         if len(_DESCRIPTIONS) >= 256:
             _DESCRIPTIONS.clear()
-        md = _DESCRIPTIONS[key] = read_model_description(str(p))
+        md = read_model_description(str(p))
+        if md.fmiVersion == "1.0":
+            from . import fmi1  # here: fmi1 imports this module
+            fmi1.read_structure(md, p)
+        _DESCRIPTIONS[key] = md
     return md
 
 
@@ -438,13 +451,16 @@ def slave_class(md: Any, interface: str = "co-simulation", path: Path | str = ""
             raise BadInput(f"{path}: no <ModelExchange> interface")
     elif md.coSimulation is None:
         raise BadInput(f"{path}: not a co-simulation FMU (no <CoSimulation> element)")
+    if md.fmiVersion == "1.0":
+        from . import fmi1  # here: fmi1 imports this module
+        return fmi1.Fmi1ModelExchangeSlave if interface == "model-exchange" else fmi1.Fmi1Slave
     if md.fmiVersion.startswith("2."):
         from . import fmi2  # here: fmi2 imports this module
         return fmi2.Fmi2ModelExchangeSlave if interface == "model-exchange" else fmi2.Fmi2Slave
     if md.fmiVersion.startswith("3."):
         from . import fmi3  # here: fmi3 imports this module
         return fmi3.Fmi3ModelExchangeSlave if interface == "model-exchange" else fmi3.Fmi3Slave
-    raise BadInput(f"{path}: FMI version {md.fmiVersion} is not supported (2.0 and 3.0 are)")
+    raise BadInput(f"{path}: FMI version {md.fmiVersion} is not supported (1.0, 2.0 and 3.0 are)")
 
 
 def load(path: Path | str, name: str, on_log: Callable | None = None, interface: str = "co-simulation",

@@ -190,9 +190,6 @@ def how_it_runs(path: Path | str, md: Any, interface: str = "co-simulation") -> 
     """How the FMU at ``path`` will run here, in one line; reads only the archive's listing,
     its model description and its build description."""
     path = Path(path)
-    if not md.fmiVersion.startswith(("2.", "3.")):
-        return HowItRuns("none", f"{path}: FMI {md.fmiVersion}: this master runs FMI 2.0 and 3.0 FMUs (an FMI 1.0 "
-                                 f"FMU can be exported again as FMI 2.0 by most tools; docs/scenarios.md)", ())
     model_id = identifier(md, interface)
     with zipfile.ZipFile(path) as z:
         binaries = _binaries(z.namelist(), model_id)
@@ -200,8 +197,11 @@ def how_it_runs(path: Path | str, md: Any, interface: str = "co-simulation") -> 
     mine = this_platform(md)
     if mine in binaries:
         return HowItRuns("binary", f"{path}: runs from its {mine} binary", have)
-    build = build_of(path, md, interface)
     listed = f"binaries for {', '.join(have)}" if have else "no binaries"
+    if md.fmiVersion == "1.0":  # FMI 1.0 lists no source files, and wine serves FMI 2.0 only
+        return HowItRuns("none", f"{path}: FMI 1.0 with {listed}: an FMI 1.0 FMU runs here from a {mine} binary "
+                                 f"only; ask its exporter for one, or for an FMI 2.0 export", have)
+    build = build_of(path, md, interface)
     if build is not None:
         if compiler(build.cplusplus) is None:
             return HowItRuns("none", f"{path}: {listed} and sources, but no C compiler here (gcc, or $CC): install "

@@ -72,7 +72,7 @@ class Fmi3Slave(BaseSlave):
             self.stop_time = last if early else t + H
             return STOP
         if early:  # instantiated with earlyReturnAllowed = false: a step that ended early is a failure
-            self.log.append((3, f"fmi3DoStep returned early at t = {last:g} s, which the master did not allow"))
+            self.note(f"fmi3DoStep returned early at t = {last:g} s, which the master did not allow")
             self.check("fmi3DoStep", 3, t)
         return None
 

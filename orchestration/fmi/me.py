@@ -4,13 +4,18 @@ state events (event indicators), time events (nextEventTime) and step events
 (completedIntegratorStep) as FMI 2.0 and 3.0 prescribe: event mode, the discrete states
 updated until none need it, continuous-time mode, the solver restarted. Inputs set since
 the last step are an event too. A version's slave gives ``_new_discrete_states()`` (the
-6-tuple of fmpy's newDiscreteStates / updateDiscreteStates) and ``_derivatives()``.
+6-tuple of fmpy's newDiscreteStates / updateDiscreteStates) and ``_derivatives()``; FMI 1.0
+(fmi1.py), which has no event mode, gives the other hooks too.
 """
 from __future__ import annotations
 
 from typing import Any, Callable
 
 from . import STOP, BaseSlave
+
+# events in one macro step beyond which the model is taken to chatter (a Zeno point: a
+# bouncing ball's impacts accumulate at a finite time, and the integration would never end)
+MAX_EVENTS_PER_STEP = 10_000
 
 
 class _HeldInputs:
@@ -41,12 +46,30 @@ class ModelExchange(BaseSlave):
         """The version's function that gets the derivatives into an array."""
         raise NotImplementedError
 
+    def _nominals(self) -> Callable:
+        return self.fmu.getNominalsOfContinuousStates
+
+    def _enter_event_mode(self) -> None:
+        self._call("enterEventMode", self.fmu.enterEventMode)
+
+    def _enter_continuous_mode(self) -> None:
+        self._call("enterContinuousTimeMode", self.fmu.enterContinuousTimeMode)
+
+    def _completed_step(self) -> tuple[bool, bool]:
+        """After each of the solver's steps: (a step event, the model asks to terminate)."""
+        if not self.md.modelExchange.needsCompletedIntegratorStep:
+            return False, False
+        return self._call("completedIntegratorStep", self.fmu.completedIntegratorStep)
+
     def exit_initialization(self) -> None:
         super().exit_initialization()
+        self._after_initialization()
+
+    def _after_initialization(self) -> None:
         if self._discrete_update(self.time) is STOP:  # the initial event iteration
-            self.log.append((3, "the model asked to terminate in its initial event iteration"))
+            self.note("the model asked to terminate in its initial event iteration")
             self.check("the initial event iteration", 3, self.time)
-        self._call("enterContinuousTimeMode", self.fmu.enterContinuousTimeMode)
+        self._enter_continuous_mode()
         self.inputs_changed = False
 
     def _discrete_update(self, time: float | None) -> str | None:
@@ -61,10 +84,10 @@ class ModelExchange(BaseSlave):
         return None
 
     def _event(self, time: float) -> str | None:
-        self._call("enterEventMode", self.fmu.enterEventMode)
+        self._enter_event_mode()
         if self._discrete_update(time) is STOP:
             return STOP
-        self._call("enterContinuousTimeMode", self.fmu.enterContinuousTimeMode)
+        self._enter_continuous_mode()
         self.solver.reset(time)
         return None
 
@@ -74,7 +97,7 @@ class ModelExchange(BaseSlave):
         self.solver = CVodeSolver(nx=md.numberOfContinuousStates, nz=md.numberOfEventIndicators,
                                   get_x=fmu.getContinuousStates, set_x=fmu.setContinuousStates,
                                   get_dx=self._derivatives(), get_z=fmu.getEventIndicators,
-                                  get_nominals=fmu.getNominalsOfContinuousStates, set_time=fmu.setTime,
+                                  get_nominals=self._nominals(), set_time=fmu.setTime,
                                   input=_HeldInputs(), startTime=t, maxStep=self.max_step or H,
                                   relativeTolerance=self.tolerance)
 
@@ -86,23 +109,27 @@ class ModelExchange(BaseSlave):
         elif self.inputs_changed and self._event(t) is STOP:
             return STOP
         self.inputs_changed = False
-        needs_completed = self.md.modelExchange.needsCompletedIntegratorStep
         time, eps = t, 1e-12 * max(1.0, abs(end))
+        events = 0
         while time < end - eps:
             target = end if self.next_event is None or self.next_event >= end - eps else self.next_event
             try:
                 state_event, _, time = self.solver.step(time, target)
             except RuntimeError as e:
-                self.log.append((3, str(e)))
+                self.note(str(e))
                 self.check("CVode", 3, time)
             self._call("setTime", self.fmu.setTime, time)
-            step_event = terminate = False
-            if needs_completed:
-                step_event, terminate = self._call("completedIntegratorStep", self.fmu.completedIntegratorStep)
+            step_event, terminate = self._completed_step()
             if terminate:
                 self.stop_time = time
                 return STOP
             time_event = self.next_event is not None and abs(time - self.next_event) <= eps
-            if (state_event or time_event or step_event) and self._event(time) is STOP:
-                return STOP
+            if state_event or time_event or step_event:
+                events += 1
+                if events > MAX_EVENTS_PER_STEP:
+                    self.note(f"more than {MAX_EVENTS_PER_STEP} events in the macro step from t = {t:g} s (the last "
+                              f"at t = {time:.15g} s): the model chatters, as at a Zeno point")
+                    self.check("the event iteration", 3, time)
+                if self._event(time) is STOP:
+                    return STOP
         return None

@@ -136,7 +136,8 @@ def static_checks(spec: ControllerSpec, sample_period: float, plant_steps: list[
     if md.coSimulation is None:
         return out + [Finding("co-simulation", False, f"{spec.fmu.name} has no co-simulation interface", True)]
     if not md.fmiVersion.startswith(("2.", "3.")):
-        return out + [Finding("FMI version", False, f"FMI {md.fmiVersion}; 2.0 or 3.0 expected", True)]
+        return out + [Finding("FMI version", False, f"FMI {md.fmiVersion}; 2.0 or 3.0 expected (FMI 1.0 runs in "
+                                                     f"scenarios, not yet in validation: docs/validation.md)", True)]
     out.append(Finding("FMI version", True, f"FMI {md.fmiVersion} co-simulation"))
     how = binaries.how_it_runs(spec.fmu, md)
     try:  # a source-code FMU compiled, wine's server and prefix made, once here, before the cases

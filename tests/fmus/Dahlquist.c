@@ -8,7 +8,10 @@
 #define NS 0
 #define NX 1
 #define NZ 0
-#include "fmi2_shell.c"
+#ifndef SHELL /* an FMI 1.0 twin (<Model>1.c) includes this file with its own shell */
+#define SHELL "fmi2_shell.c"
+#endif
+#include SHELL
 
 static void model_start(Instance *m) { m->r[0] = 1.0, m->r[2] = 1.0, m->r[3] = -1.0, m->r[4] = -1.0; }
 static fmi2Status model_initialize(Instance *m) { (void)m; return fmi2OK; }

@@ -8,7 +8,10 @@
 #define NS 3
 #define NX 0
 #define NZ 0
-#include "fmi2_shell.c"
+#ifndef SHELL /* an FMI 1.0 twin (<Model>1.c) includes this file with its own shell */
+#define SHELL "fmi2_shell.c"
+#endif
+#include SHELL
 
 static void model_start(Instance *m) {
     m->r[0] = 0.0, m->r[2] = 0.0;

@@ -39,13 +39,7 @@ static void logmsg(const Instance *m, fmi2Status status, const char *fmt, ...) {
         m->cb.logger(m->cb.componentEnvironment, m->name, status, "logStatusError", text);
 }
 
-/* the model's hooks */
-static void model_start(Instance *m);
-static fmi2Status model_initialize(Instance *m);
-static void model_update(Instance *m);
-static void model_indicators(const Instance *m, double *z);
-static void model_event(Instance *m);
-static fmi2Status model_step(Instance *m, double t, double h);
+#include "hooks.h"
 
 static fmi2Status fail(Instance *m, const char *what) {
     logmsg(m, fmi2Error, "%s", what);
