@@ -422,7 +422,7 @@ from study import cli
 folder = sys.argv[1]
 runs = {"Dahlquist": {}, "Feedthrough": {"start_values": {"string_in": "abc", "int_in": 3}}, "Counter": {},
         "BouncingBall": {}, "VanDerPol": {}, "Feedthrough3": {"start_values": {"binary_in": "0a1b", "stop_at": 0.3}},
-        "StateSpace3": {}, "BouncingBall3": {}, "Dahlquist1": {}, "BouncingBall1": {},
+        "StateSpace3": {}, "BouncingBall3": {}, "Dahlquist1": {}, "BouncingBall1": {}, "TimeEvent": {},
         "Feedthrough1": {"start_values": {"string_in": "abc", "int_in": 3, "bool_in": True}}}
 for name, kw in runs.items():
     simulate_fmu(f"{folder}/{name}.fmu", stop_time=1.0, output_interval=0.1, **kw)
@@ -446,25 +446,29 @@ def test_the_test_fmus_are_clean_under_address_and_undefined_behaviour_sanitizer
     env = {**os.environ, "LD_PRELOAD": " ".join(runtimes), "ASAN_OPTIONS": "detect_leaks=0"}
     out = subprocess.run([sys.executable, "-c", SANITIZED_RUNS, str(tmp_path)], capture_output=True, text=True,
                          env=env, cwd=Path(__file__).parent.parent, timeout=300)
-    assert out.returncode == 0 and "ran 11" in out.stdout, out.stderr[-3000:]
+    assert out.returncode == 0 and "ran 12" in out.stdout, out.stderr[-3000:]
     assert "AddressSanitizer" not in out.stderr and "runtime error" not in out.stderr, out.stderr[-3000:]
 
 
 KINDS = ["dependent", "constant", "fixed", "tunable", "discrete"]
 
 
-def _with_kind(path, kind, folder):
-    """A copy of a test FMU whose every output dependency is of ``kind``."""
+def _rewritten(path, out, change):
+    """A copy of the FMU at ``path`` whose model description is ``change(xml bytes)``."""
     import zipfile
-    out = folder / f"{path.stem}_{kind}.fmu"
     with zipfile.ZipFile(path) as src, zipfile.ZipFile(out, "w") as dst:
         for item in src.infolist():
             data = src.read(item)
-            if item.filename == "modelDescription.xml":
-                data = data.replace(b'dependenciesKind="dependent"', f'dependenciesKind="{kind}"'.encode())
-                assert f'dependenciesKind="{kind}"'.encode() in data
-            dst.writestr(item, data)
+            dst.writestr(item, change(data) if item.filename == "modelDescription.xml" else data)
     return out
+
+
+def _with_kind(path, kind, folder):
+    """A copy of a test FMU whose every output dependency is of ``kind``."""
+    def change(xml):
+        assert b'dependenciesKind="dependent"' in xml
+        return xml.replace(b'dependenciesKind="dependent"', f'dependenciesKind="{kind}"'.encode())
+    return _rewritten(path, folder / f"{path.stem}_{kind}.fmu", change)
 
 
 @pytest.mark.parametrize("kind", KINDS)
@@ -498,3 +502,35 @@ def test_a_feedthrough_of_any_kind_follows_its_input_file_at_each_tick(c_fmus, t
     rows = run(tmp_path, f"step: 0.1\nstop_time: 1.0\ncomponents:\n  ft: {{fmu: {fmu}, input_file: in.csv}}\n"
                          f"record: [ft.real_out]\n")
     assert np.allclose(rows["ft.real_out"], 2 * rows["time"], rtol=0, atol=1e-12)
+
+
+def test_model_exchange_time_events_are_met_at_the_announced_time(c_fmus, tmp_path):
+    """TimeEvent announces its next event by nextEventTime (FMI 2.0.4 section 3.2.3): every
+    0.25 s, two of them on communication points (0.5, 1.0). The master integrates up to each
+    announced time, so the event happens there exactly (t_last, binary fractions), and a
+    communication point that is an event time shows the value after the event."""
+    rows = run(tmp_path, f"step: 0.1\nstop_time: 1.2\ncomponents:\n  e: {{fmu: {c_fmus['TimeEvent']}}}\n")
+    t = rows["time"]
+    count = np.floor(t / 0.25 + 1e-9)
+    assert list(rows["e.count"]) == list(count)
+    assert list(rows["e.t_last"]) == [0.25 * c if c else -1.0 for c in count]
+    assert rows["e.x"] == pytest.approx(t, abs=1e-12)
+
+
+@pytest.mark.parametrize("declared", ["none", "missing"])
+def test_an_output_without_a_dependencies_attribute_depends_on_every_input(c_fmus, tmp_path, declared):
+    """FMI 2.0.4 section 2.2.8: "If not present, it must be assumed that the Unknown depends
+    on all Knowns". An output declared with dependencies="" does not follow its input
+    (recorded as the step left it: the input of the tick before); without the attribute it
+    follows at the same tick, like a listed dependency."""
+    import re
+    attribute = b'dependencies=""' if declared == "none" else b""
+    fmu = _rewritten(c_fmus["Feedthrough"], tmp_path / f"Feedthrough_{declared}.fmu", lambda xml: re.sub(
+        rb"<Outputs>.*?</Outputs>", lambda m: re.sub(rb'dependencies="[0-9 ]*"( dependenciesKind="\w+")?', attribute,
+                                                       m.group(0)), xml, flags=re.S))
+    (tmp_path / "in.csv").write_text("time,real_in\n0,0\n1,2\n")
+    rows = run(tmp_path, f"step: 0.1\nstop_time: 1.0\ncomponents:\n  ft: {{fmu: {fmu}, input_file: in.csv}}\n"
+                         f"record: [ft.real_out]\n")
+    t = rows["time"]
+    expected = 2 * t if declared == "missing" else np.concatenate([[0.0], 2 * t[:-1]])
+    assert np.allclose(rows["ft.real_out"], expected, rtol=0, atol=1e-12)

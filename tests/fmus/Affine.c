@@ -7,6 +7,7 @@
 #define NS 0
 #define NX 0
 #define NZ 0
+#define IS_INPUT(kind, vr) ((kind) == 'R' && (vr) == 0) /* u */
 #include "fmi2_shell.c"
 
 static void model_start(Instance *m) { m->r[0] = 0.0, m->r[2] = 1.0, m->r[3] = 0.0, m->r[4] = 0.0, m->r[5] = 0.0; }

@@ -6,6 +6,7 @@
 #define NS 0
 #define NX 2
 #define NZ 1
+#define IS_INPUT(kind, vr) ((kind) == 'R' && (vr) == 5) /* e, tunable */
 #ifndef SHELL /* an FMI 1.0 twin (<Model>1.c) includes this file with its own shell */
 #define SHELL "fmi2_shell.c"
 #endif

@@ -8,6 +8,7 @@
 #define NS 3
 #define NX 0
 #define NZ 0
+#define IS_INPUT(kind, vr) ((kind) == 'I' ? ((vr) == 0 || (vr) == 2) : (vr) == 0) /* the *_in */
 #ifndef SHELL /* an FMI 1.0 twin (<Model>1.c) includes this file with its own shell */
 #define SHELL "fmi2_shell.c"
 #endif

@@ -4,6 +4,5 @@
  * those; an empty one: on none). */
 #define MODEL_IDENTIFIER Feedthrough1
 #define FMI1_CS
-#define IS_INPUT(kind, vr) ((kind) == 'I' ? ((vr) == 0 || (vr) == 2) : (vr) == 0)
 #define SHELL "fmi1_shell.c"
 #include "Feedthrough.c"

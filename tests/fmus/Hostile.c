@@ -29,6 +29,7 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#define IS_INPUT(kind, vr) ((kind) == 'R' && (vr) < 36) /* eta .. eta_ref_ddot */
 #include "fmi2_shell.c"
 
 #define TAU 36

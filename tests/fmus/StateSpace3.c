@@ -16,6 +16,7 @@
 #define N_BOOL 0
 #define N_STR 0
 #define N_BIN 0
+#define IS_INPUT(vr) ((vr) == 128) /* u */
 #include "fmi3_shell.c"
 
 enum { A = 0, B = 64, U = 128, Y = 136, X0 = 144, X = 152, STOP_AT = 160, NMAX = 8 };

@@ -1,6 +1,14 @@
 /* The FMI 2.0 functions of a test FMU, over the hooks of the model file that includes
  * this one (fmi2_shell.h says which). Every function exists, as fmpy loads them all;
- * those a test FMU does not support return fmi2Error with a logged reason. */
+ * those a test FMU does not support return fmi2Error with a logged reason.
+ *
+ * Strict, as the Reference FMUs are: each function begins with its allowed-state check
+ * (FMI 2.0.4 section 4.2.4 for co-simulation, 3.2.3 for model exchange; the same masks as
+ * fmus/native/fmi2_shell.c). A call the standard forbids in the instance's state returns
+ * fmi2Error, logs why and leaves the instance in its error state, where only getting,
+ * fmi2Reset and fmi2FreeInstance are allowed (section 2.1.3). After initialization only
+ * inputs and tunable parameters may be set (IS_INPUT(kind, vr) of the model file, kind
+ * 'R' 'I' 'B' 'S'), and in Continuous-Time Mode only Real ones (section 3.2.3). */
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,7 +19,24 @@
 #define STRLEN 256
 #define AT_LEAST_1(n) ((n) > 0 ? (n) : 1)
 
-typedef enum { ST_INSTANTIATED, ST_INITIALIZATION, ST_RUNNING, ST_EVENT, ST_TERMINATED, ST_FAILED } State;
+#ifndef IS_INPUT
+#define IS_INPUT(kind, vr) 0
+#endif
+
+/* the states of the state machines, as bits of a mask */
+typedef enum {
+    ST_INSTANTIATED = 1u << 0, ST_INITIALIZATION = 1u << 1, ST_STEP_COMPLETE = 1u << 2, ST_STEP_FAILED = 1u << 3,
+    ST_EVENT = 1u << 4, ST_CONTINUOUS = 1u << 5, ST_TERMINATED = 1u << 6, ST_ERROR = 1u << 7
+} State;
+#define AFTER_INIT (ST_STEP_COMPLETE | ST_STEP_FAILED | ST_TERMINATED | ST_ERROR)
+#define ME_MODES (ST_EVENT | ST_CONTINUOUS)
+#define ANY (ST_INSTANTIATED | ST_INITIALIZATION | AFTER_INIT | ME_MODES)
+#define IN_GET (ST_INITIALIZATION | AFTER_INIT | ME_MODES)
+#define IN_SET (ST_INSTANTIATED | ST_INITIALIZATION | ST_STEP_COMPLETE | ST_EVENT)
+#define IN_SET_REAL (IN_SET | ST_CONTINUOUS)
+#define IN_STATES (ST_INITIALIZATION | ST_TERMINATED | ST_ERROR | ME_MODES)
+#define IN_NOMINALS (ST_INSTANTIATED | IN_STATES)
+#define IN_STATUS (ST_STEP_COMPLETE | ST_STEP_FAILED | ST_TERMINATED)
 
 typedef struct {
     double r[AT_LEAST_1(NR)];
@@ -41,9 +66,56 @@ static void logmsg(const Instance *m, fmi2Status status, const char *fmt, ...) {
 
 #include "hooks.h"
 
+/* an error: logged, and the instance in its error state */
 static fmi2Status fail(Instance *m, const char *what) {
     logmsg(m, fmi2Error, "%s", what);
+    m->state = ST_ERROR;
     return fmi2Error;
+}
+
+static const char *state_name(State s) {
+    switch (s) {
+    case ST_INSTANTIATED: return "instantiated";
+    case ST_INITIALIZATION: return "Initialization Mode";
+    case ST_STEP_COMPLETE: return "stepComplete";
+    case ST_STEP_FAILED: return "stepFailed";
+    case ST_EVENT: return "Event Mode";
+    case ST_CONTINUOUS: return "Continuous-Time Mode";
+    case ST_TERMINATED: return "terminated";
+    default: return "the error state";
+    }
+}
+
+/* the allowed-state check each function begins with; ``interface``: 'C' co-simulation
+ * only, 'M' model exchange only, 0 both */
+static int refused(Instance *m, unsigned allowed, char interface, const char *call) {
+    char text[160];
+    if ((interface == 'C' && m->me) || (interface == 'M' && !m->me)) {
+        snprintf(text, sizeof text, "%s is not a function of %s", call, m->me ? "model exchange" : "co-simulation");
+    } else if (!(m->state & allowed)) {
+        snprintf(text, sizeof text, "%s is not allowed in %s", call, state_name(m->state));
+    } else {
+        return 0;
+    }
+    fail(m, text);
+    return 1;
+}
+#define BEGIN(c, mask, interface)                     \
+    Instance *m = (Instance *)(c);                    \
+    if (refused(m, (mask), (interface), __func__))    \
+        return fmi2Error;
+
+/* a set after initialization: inputs and tunable parameters only, Real ones in Continuous-Time Mode */
+static int not_settable(Instance *m, char kind, fmi2ValueReference vr) {
+    char text[160];
+    if (m->state & (ST_INSTANTIATED | ST_INITIALIZATION))
+        return 0;
+    if (IS_INPUT(kind, vr) && (kind == 'R' || m->state != ST_CONTINUOUS))
+        return 0;
+    snprintf(text, sizeof text, "value reference %u (%c) may not be set in %s", (unsigned)vr, kind,
+             state_name(m->state));
+    fail(m, text);
+    return 1;
 }
 
 FMI2_EXPORT const char *fmi2GetTypesPlatform(void) { return "default"; }
@@ -67,44 +139,45 @@ FMI2_EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2St
 FMI2_EXPORT void fmi2FreeInstance(fmi2Component c) { free(c); }
 
 FMI2_EXPORT fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n, const fmi2String cat[]) {
-    (void)c, (void)on, (void)n, (void)cat;
+    BEGIN(c, ANY, 0)
+    (void)m, (void)on, (void)n, (void)cat;
     return fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tolDefined, fmi2Real tol, fmi2Real start,
                                            fmi2Boolean stopDefined, fmi2Real stop) {
+    BEGIN(c, ST_INSTANTIATED, 0)
     (void)tolDefined, (void)tol, (void)stopDefined, (void)stop;
-    ((Instance *)c)->time = start;
+    m->time = start;
     return fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
-    ((Instance *)c)->state = ST_INITIALIZATION;
+    BEGIN(c, ST_INSTANTIATED, 0)
+    m->state = ST_INITIALIZATION;
     return fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
-    Instance *m = c;
+    BEGIN(c, ST_INITIALIZATION, 0)
     fmi2Status s = model_initialize(m);
     if (s > fmi2Warning) {
-        m->state = ST_FAILED;
+        m->state = ST_ERROR;
         return s;
     }
     model_update(m);
-    m->state = m->me ? ST_EVENT : ST_RUNNING;
+    m->state = m->me ? ST_EVENT : ST_STEP_COMPLETE;
     return s;
 }
 
 FMI2_EXPORT fmi2Status fmi2Terminate(fmi2Component c) {
-    Instance *m = c;
-    if (m->state == ST_INITIALIZATION || m->state == ST_INSTANTIATED)
-        return fail(m, "fmi2Terminate is not allowed before initialization is complete");
+    BEGIN(c, ST_STEP_COMPLETE | ST_STEP_FAILED | ME_MODES, 0)
     m->state = ST_TERMINATED;
     return fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component c) {
-    Instance *m = c;
+    BEGIN(c, ANY, 0)
     model_start(m);
     m->state = ST_INSTANTIATED;
     m->terminate = 0;
@@ -122,9 +195,9 @@ static int bad_vr(const Instance *m, fmi2ValueReference vr, size_t n, const char
     if (bad_vr(m, vr, n, kind))  \
         return fmi2Error;
 
-#define ACCESSORS(Name, ctype, field, count, convert)                                                        \
+#define ACCESSORS(Name, ctype, field, count, convert, kind, set_mask)                                        \
     FMI2_EXPORT fmi2Status fmi2Get##Name(fmi2Component c, const fmi2ValueReference vr[], size_t n, ctype v[]) { \
-        Instance *m = c;                                                                                      \
+        BEGIN(c, IN_GET, 0)                                                                                   \
         model_update(m);                                                                                      \
         for (size_t k = 0; k < n; k++) {                                                                      \
             CHECK_VR(m, vr[k], count, #Name)                                                                  \
@@ -134,9 +207,11 @@ static int bad_vr(const Instance *m, fmi2ValueReference vr, size_t n, const char
     }                                                                                                         \
     FMI2_EXPORT fmi2Status fmi2Set##Name(fmi2Component c, const fmi2ValueReference vr[], size_t n,             \
                                          const ctype v[]) {                                                   \
-        Instance *m = c;                                                                                      \
+        BEGIN(c, set_mask, 0)                                                                                 \
         for (size_t k = 0; k < n; k++) {                                                                      \
             CHECK_VR(m, vr[k], count, #Name)                                                                  \
+            if (not_settable(m, kind, vr[k]))                                                                 \
+                return fmi2Error;                                                                             \
             m->field[vr[k]] = convert(v[k]);                                                                  \
         }                                                                                                     \
         return fmi2OK;                                                                                        \
@@ -144,12 +219,12 @@ static int bad_vr(const Instance *m, fmi2ValueReference vr, size_t n, const char
 
 #define AS_IS(x) (x)
 #define AS_BOOLEAN(x) ((x) != 0)
-ACCESSORS(Real, fmi2Real, r, NR, AS_IS)
-ACCESSORS(Integer, fmi2Integer, i, NI, AS_IS)
-ACCESSORS(Boolean, fmi2Boolean, b, NB, AS_BOOLEAN)
+ACCESSORS(Real, fmi2Real, r, NR, AS_IS, 'R', IN_SET_REAL)
+ACCESSORS(Integer, fmi2Integer, i, NI, AS_IS, 'I', IN_SET)
+ACCESSORS(Boolean, fmi2Boolean, b, NB, AS_BOOLEAN, 'B', IN_SET)
 
 FMI2_EXPORT fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, fmi2String v[]) {
-    Instance *m = c;
+    BEGIN(c, IN_GET, 0)
     model_update(m);
     for (size_t k = 0; k < n; k++) {
         CHECK_VR(m, vr[k], NS, "String")
@@ -159,9 +234,11 @@ FMI2_EXPORT fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference v
 }
 
 FMI2_EXPORT fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2String v[]) {
-    Instance *m = c;
+    BEGIN(c, IN_SET, 0)
     for (size_t k = 0; k < n; k++) {
         CHECK_VR(m, vr[k], NS, "String")
+        if (not_settable(m, 'S', vr[k]))
+            return fmi2Error;
         snprintf(m->s[vr[k]], STRLEN, "%s", v[k] ? v[k] : "");
     }
     return fmi2OK;
@@ -226,18 +303,20 @@ FMI2_EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b
 FMI2_EXPORT fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference u[], size_t nu,
                                                     const fmi2ValueReference z[], size_t nz, const fmi2Real dv[],
                                                     fmi2Real dz[]) {
+    BEGIN(c, IN_GET, 0)
     (void)u, (void)nu, (void)z, (void)nz, (void)dv, (void)dz;
-    return fail(c, "no directional derivatives");
+    return fail(m, "no directional derivatives");
 }
 
 /* -- model exchange ------------------------------------------------------------------ */
 FMI2_EXPORT fmi2Status fmi2EnterEventMode(fmi2Component c) {
-    ((Instance *)c)->state = ST_EVENT;
+    BEGIN(c, ME_MODES, 'M')
+    m->state = ST_EVENT;
     return fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info) {
-    Instance *m = c;
+    BEGIN(c, ST_EVENT, 'M')
     model_event(m);
     model_update(m);
     info->newDiscreteStatesNeeded = 0;
@@ -250,25 +329,28 @@ FMI2_EXPORT fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *inf
 }
 
 FMI2_EXPORT fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c) {
-    ((Instance *)c)->state = ST_RUNNING;
+    BEGIN(c, ST_EVENT, 'M')
+    m->state = ST_CONTINUOUS;
     return fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean noSetFMUStatePriorToCurrentPoint,
                                                    fmi2Boolean *enterEventMode, fmi2Boolean *terminateSimulation) {
-    (void)c, (void)noSetFMUStatePriorToCurrentPoint;
+    BEGIN(c, ST_CONTINUOUS, 'M')
+    (void)m, (void)noSetFMUStatePriorToCurrentPoint;
     *enterEventMode = 0;
     *terminateSimulation = 0;
     return fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2SetTime(fmi2Component c, fmi2Real t) {
-    ((Instance *)c)->time = t;
+    BEGIN(c, ST_CONTINUOUS, 'M')
+    m->time = t;
     return fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x[], size_t nx) {
-    Instance *m = c;
+    BEGIN(c, ST_CONTINUOUS, 'M')
     if (nx != (size_t)NX)
         return fail(m, "wrong number of continuous states");
     for (size_t k = 0; k < nx; k++)
@@ -277,7 +359,7 @@ FMI2_EXPORT fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real x
 }
 
 FMI2_EXPORT fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx) {
-    Instance *m = c;
+    BEGIN(c, IN_STATES, 'M')
     if (nx != (size_t)NX)
         return fail(m, "wrong number of continuous states");
     for (size_t k = 0; k < nx; k++)
@@ -286,7 +368,7 @@ FMI2_EXPORT fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], si
 }
 
 FMI2_EXPORT fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real dx[], size_t nx) {
-    Instance *m = c;
+    BEGIN(c, IN_STATES, 'M')
     if (nx != (size_t)NX)
         return fail(m, "wrong number of continuous states");
     model_update(m);
@@ -296,7 +378,7 @@ FMI2_EXPORT fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real dx[], size_t
 }
 
 FMI2_EXPORT fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real z[], size_t nz) {
-    Instance *m = c;
+    BEGIN(c, IN_STATES, 'M')
     if (nz != (size_t)NZ)
         return fail(m, "wrong number of event indicators");
     model_update(m);
@@ -305,7 +387,8 @@ FMI2_EXPORT fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real z[], siz
 }
 
 FMI2_EXPORT fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real x[], size_t nx) {
-    (void)c;
+    BEGIN(c, IN_NOMINALS, 'M')
+    (void)m;
     for (size_t k = 0; k < nx; k++)
         x[k] = 1.0;
     return fmi2OK;
@@ -314,42 +397,49 @@ FMI2_EXPORT fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Re
 /* -- co-simulation ------------------------------------------------------------------- */
 FMI2_EXPORT fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                                    const fmi2Integer order[], const fmi2Real v[]) {
+    BEGIN(c, ST_INSTANTIATED | ST_INITIALIZATION | ST_STEP_COMPLETE, 'C')
     (void)vr, (void)n, (void)order, (void)v;
-    return fail(c, "cannot interpolate inputs");
+    return fail(m, "cannot interpolate inputs");
 }
 
 FMI2_EXPORT fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t n,
                                                     const fmi2Integer order[], fmi2Real v[]) {
+    BEGIN(c, AFTER_INIT, 'C')
     (void)vr, (void)n, (void)order, (void)v;
-    return fail(c, "no output derivatives");
+    return fail(m, "no output derivatives");
 }
 
 FMI2_EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSetPrior) {
-    Instance *m = c;
+    BEGIN(c, ST_STEP_COMPLETE, 'C')
     (void)noSetPrior;
-    if (m->state != ST_RUNNING)
-        return fail(m, "fmi2DoStep outside step mode");
     fmi2Status s = model_step(m, t, h);
-    if (s <= fmi2Warning) {
-        m->time = t + h;
-        m->last_successful_time = m->time;
+    if (s > fmi2Warning) {
+        m->state = ST_ERROR;
+        return s;
     }
+    m->time = t + h;
+    m->last_successful_time = m->time;
     if (m->terminate) {  /* a requested stop: discard, and fmi2Terminated says why */
         logmsg(m, fmi2OK, "the model asks to terminate at t = %g s", m->last_successful_time);
+        m->state = ST_STEP_FAILED;
         return fmi2Discard;
     }
     return s;
 }
 
-FMI2_EXPORT fmi2Status fmi2CancelStep(fmi2Component c) { return fail(c, "cannot cancel a step"); }
+FMI2_EXPORT fmi2Status fmi2CancelStep(fmi2Component c) {
+    BEGIN(c, 0, 'C')  /* no asynchronous steps: never allowed */
+    return fmi2Error;
+}
 
 FMI2_EXPORT fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *v) {
+    BEGIN(c, IN_STATUS, 'C')
     (void)s, (void)v;
-    return fail(c, "no such status");
+    return fail(m, "no such status");
 }
 
 FMI2_EXPORT fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *v) {
-    Instance *m = c;
+    BEGIN(c, IN_STATUS, 'C')
     if (s != fmi2LastSuccessfulTime)
         return fail(m, "no such status");
     *v = m->last_successful_time;
@@ -357,12 +447,13 @@ FMI2_EXPORT fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s
 }
 
 FMI2_EXPORT fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *v) {
+    BEGIN(c, IN_STATUS, 'C')
     (void)s, (void)v;
-    return fail(c, "no such status");
+    return fail(m, "no such status");
 }
 
 FMI2_EXPORT fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *v) {
-    Instance *m = c;
+    BEGIN(c, IN_STATUS, 'C')
     if (s != fmi2Terminated)
         return fail(m, "no such status");
     *v = m->terminate;
@@ -370,6 +461,7 @@ FMI2_EXPORT fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKin
 }
 
 FMI2_EXPORT fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *v) {
+    BEGIN(c, IN_STATUS, 'C')
     (void)s, (void)v;
-    return fail(c, "no such status");
+    return fail(m, "no such status");
 }

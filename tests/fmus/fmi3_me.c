@@ -7,14 +7,18 @@ static void model_event(Instance *m);
 EXPORT void *fmi3InstantiateModelExchange(const char *name, const char *token, const char *resources, bool visible,
                                           bool loggingOn, void *env, fmi3LogMessageCallback log) {
     (void)token, (void)resources, (void)visible, (void)loggingOn;
-    return new_instance(name, env, log);
+    return new_instance(name, env, log, true);
 }
 
-EXPORT fmi3Status fmi3EnterEventMode(void *c) { (void)c; return fmi3OK; }
+EXPORT fmi3Status fmi3EnterEventMode(void *c) {
+    BEGIN(c, ST_CONTINUOUS, 'M')
+    m->state = ST_EVENT;
+    return fmi3OK;
+}
 
 EXPORT fmi3Status fmi3UpdateDiscreteStates(void *c, bool *needUpdate, bool *terminate, bool *nominalsChanged,
                                            bool *valuesChanged, bool *nextDefined, double *next) {
-    Instance *m = c;
+    BEGIN(c, ST_EVENT, 'M')
     model_event(m);
     model_update(m);
     *needUpdate = false, *terminate = m->terminate, *nominalsChanged = false, *valuesChanged = true;
@@ -22,35 +26,41 @@ EXPORT fmi3Status fmi3UpdateDiscreteStates(void *c, bool *needUpdate, bool *term
     return fmi3OK;
 }
 
-EXPORT fmi3Status fmi3EnterContinuousTimeMode(void *c) { (void)c; return fmi3OK; }
+EXPORT fmi3Status fmi3EnterContinuousTimeMode(void *c) {
+    BEGIN(c, ST_EVENT, 'M')
+    m->state = ST_CONTINUOUS;
+    return fmi3OK;
+}
 
 EXPORT fmi3Status fmi3CompletedIntegratorStep(void *c, bool noSetPrior, bool *enterEventMode, bool *terminate) {
-    (void)c, (void)noSetPrior;
+    BEGIN(c, ST_CONTINUOUS, 'M')
+    (void)m, (void)noSetPrior;
     *enterEventMode = false, *terminate = false;
     return fmi3OK;
 }
 
 EXPORT fmi3Status fmi3SetTime(void *c, double t) {
-    ((Instance *)c)->time = t;
+    BEGIN(c, ST_CONTINUOUS, 'M')
+    m->time = t;
     return fmi3OK;
 }
 
 EXPORT fmi3Status fmi3SetContinuousStates(void *c, const double x[], size_t nx) {
-    Instance *m = c;
+    BEGIN(c, ST_CONTINUOUS, 'M')
     for (size_t k = 0; k < nx && k < NX; k++)
         m->f64[k] = x[k];
     return fmi3OK;
 }
 
 EXPORT fmi3Status fmi3GetContinuousStates(void *c, double x[], size_t nx) {
-    Instance *m = c;
+    BEGIN(c, IN_STATES, 'M')
     for (size_t k = 0; k < nx && k < NX; k++)
         x[k] = m->f64[k];
     return fmi3OK;
 }
 
 EXPORT fmi3Status fmi3GetContinuousStateDerivatives(void *c, double dx[], size_t nx) {
-    Instance *m = c;
+    BEGIN(c, IN_STATES, 'M')
     model_update(m);
     for (size_t k = 0; k < nx && k < NX; k++)
         dx[k] = m->f64[NX + k];
@@ -58,7 +68,7 @@ EXPORT fmi3Status fmi3GetContinuousStateDerivatives(void *c, double dx[], size_t
 }
 
 EXPORT fmi3Status fmi3GetEventIndicators(void *c, double z[], size_t nz) {
-    Instance *m = c;
+    BEGIN(c, IN_STATES, 'M')
     if (nz != NZ)
         return fmi3Error;
     model_update(m);
@@ -67,7 +77,8 @@ EXPORT fmi3Status fmi3GetEventIndicators(void *c, double z[], size_t nz) {
 }
 
 EXPORT fmi3Status fmi3GetNominalsOfContinuousStates(void *c, double x[], size_t nx) {
-    (void)c;
+    BEGIN(c, IN_STATES, 'M')
+    (void)m;
     for (size_t k = 0; k < nx; k++)
         x[k] = 1.0;
     return fmi3OK;

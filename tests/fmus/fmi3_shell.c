@@ -5,7 +5,14 @@
  * an array variable of n elements takes n consecutive indices (model_size(vr) says n).
  * A model file defines N_F64 .. N_BIN, the hooks below, then includes this file. Functions
  * a test FMU does not support exist (fmpy loads them all) and return fmi3Error. No global
- * state: everything lives in the instance. */
+ * state: everything lives in the instance.
+ *
+ * Strict, as the Reference FMUs are: each function begins with its allowed-state check
+ * (FMI 3.0 sections 4.2 and 3.2, the same masks as fmus/native/fmi3_shell.c). A call the
+ * standard forbids in the instance's state returns fmi3Error, logs why and leaves the
+ * instance Terminated (section 2.2.3: "If any function called in super state FMU State
+ * Settable returns fmi3Error, the FMU enters state Terminated"). After initialization only
+ * inputs and tunable parameters may be set (IS_INPUT(vr) of the model file). */
 #include <stdarg.h>
 #include <stdbool.h>
 #include <stdint.h>
@@ -25,7 +32,20 @@ enum { BASE_F64 = 0, BASE_F32 = 1000, BASE_I8 = 2000, BASE_U8 = 3000, BASE_I16 =
        BASE_I32 = 6000, BASE_U32 = 7000, BASE_I64 = 8000, BASE_U64 = 9000, BASE_BOOL = 10000, BASE_STR = 11000,
        BASE_BIN = 12000 };
 
-typedef enum { ST_INSTANTIATED, ST_CONFIGURATION, ST_INITIALIZATION, ST_STEP, ST_TERMINATED } State;
+#ifndef IS_INPUT
+#define IS_INPUT(vr) 0
+#endif
+
+/* the states of the state machines, as bits of a mask */
+typedef enum {
+    ST_INSTANTIATED = 1u << 0, ST_CONFIGURATION = 1u << 1, ST_INITIALIZATION = 1u << 2, ST_STEP = 1u << 3,
+    ST_EVENT = 1u << 4, ST_CONTINUOUS = 1u << 5, ST_TERMINATED = 1u << 6
+} State;
+#define ME_MODES (ST_EVENT | ST_CONTINUOUS)
+#define ANY (ST_INSTANTIATED | ST_CONFIGURATION | ST_INITIALIZATION | ST_STEP | ME_MODES | ST_TERMINATED)
+#define IN_GET (ST_INITIALIZATION | ST_STEP | ME_MODES | ST_TERMINATED)
+#define IN_SET (ST_INSTANTIATED | ST_CONFIGURATION | ST_INITIALIZATION | ST_STEP | ME_MODES)
+#define IN_STATES (ST_INITIALIZATION | ME_MODES | ST_TERMINATED)
 
 typedef struct {
     double f64[AT_LEAST_1(N_F64)];
@@ -45,6 +65,7 @@ typedef struct {
     double time;
     State state;
     bool terminate;
+    bool me;  /* a model exchange instance */
     void *env;
     fmi3LogMessageCallback log;
     char name[128];
@@ -60,6 +81,58 @@ static void logmsg(const Instance *m, fmi3Status status, const char *fmt, ...) {
         m->log(m->env, status, "logStatusError", text);
 }
 
+static const char *state_name(State s) {
+    switch (s) {
+    case ST_INSTANTIATED: return "Instantiated";
+    case ST_CONFIGURATION: return "Configuration Mode";
+    case ST_INITIALIZATION: return "Initialization Mode";
+    case ST_STEP: return "Step Mode";
+    case ST_EVENT: return "Event Mode";
+    case ST_CONTINUOUS: return "Continuous-Time Mode";
+    default: return "Terminated";
+    }
+}
+
+/* an error: logged, and the instance Terminated */
+static fmi3Status fail(Instance *m, const char *text) {
+    logmsg(m, fmi3Error, "%s", text);
+    m->state = ST_TERMINATED;
+    return fmi3Error;
+}
+
+/* the allowed-state check each function begins with; ``interface``: 'C' co-simulation
+ * only, 'M' model exchange only, 0 both */
+static int refused(Instance *m, unsigned allowed, char interface, const char *call) {
+    char text[160];
+    if ((interface == 'C' && m->me) || (interface == 'M' && !m->me))
+        snprintf(text, sizeof text, "%s is not a function of %s", call, m->me ? "model exchange" : "co-simulation");
+    else if (!(m->state & allowed))
+        snprintf(text, sizeof text, "%s is not allowed in %s", call, state_name(m->state));
+    else
+        return 0;
+    fail(m, text);
+    return 1;
+}
+#define BEGIN(c, mask, interface)                  \
+    Instance *m = (Instance *)(c);                 \
+    if (refused(m, (mask), (interface), __func__)) \
+        return fmi3Error;
+
+/* a set after initialization: inputs and tunable parameters only */
+static int not_settable(Instance *m, const unsigned vr[], size_t nvr) {
+    char text[160];
+    if (m->state & (ST_INSTANTIATED | ST_CONFIGURATION | ST_INITIALIZATION))
+        return 0;
+    for (size_t k = 0; k < nvr; k++) {
+        if (!IS_INPUT(vr[k])) {
+            snprintf(text, sizeof text, "value reference %u may not be set in %s", vr[k], state_name(m->state));
+            fail(m, text);
+            return 1;
+        }
+    }
+    return 0;
+}
+
 /* the model's hooks */
 static void model_start(Instance *m);
 static size_t model_size(const Instance *m, unsigned vr);
@@ -67,19 +140,20 @@ static fmi3Status model_initialize(Instance *m);
 static void model_update(Instance *m);
 static fmi3Status model_step(Instance *m, double t, double h);
 
-static Instance *new_instance(const char *name, void *env, fmi3LogMessageCallback log) {
+static Instance *new_instance(const char *name, void *env, fmi3LogMessageCallback log, bool me) {
     Instance *m = calloc(1, sizeof(Instance));
     if (!m)
         return NULL;
     snprintf(m->name, sizeof m->name, "%s", name ? name : "");
-    m->env = env, m->log = log, m->state = ST_INSTANTIATED;
+    m->env = env, m->log = log, m->state = ST_INSTANTIATED, m->me = me;
     model_start(m);
     return m;
 }
 
 EXPORT const char *fmi3GetVersion(void) { return "3.0"; }
 EXPORT fmi3Status fmi3SetDebugLogging(void *c, bool on, size_t n, const char *const cat[]) {
-    (void)c, (void)on, (void)n, (void)cat;
+    BEGIN(c, ANY, 0)
+    (void)m, (void)on, (void)n, (void)cat;
     return fmi3OK;
 }
 
@@ -89,51 +163,51 @@ EXPORT void *fmi3InstantiateCoSimulation(const char *name, const char *token, co
                                          fmi3LogMessageCallback log, void *intermediateUpdate) {
     (void)token, (void)resources, (void)visible, (void)loggingOn, (void)eventModeUsed, (void)earlyReturnAllowed;
     (void)requiredIntermediateVariables, (void)n, (void)intermediateUpdate;
-    return new_instance(name, env, log);
+    return new_instance(name, env, log, false);
 }
 
 EXPORT void fmi3FreeInstance(void *c) { free(c); }
 
 EXPORT fmi3Status fmi3EnterInitializationMode(void *c, bool tolDefined, double tol, double start, bool stopDefined,
                                               double stop) {
-    Instance *m = c;
+    BEGIN(c, ST_INSTANTIATED, 0)
     (void)tolDefined, (void)tol, (void)stopDefined, (void)stop;
     m->time = start, m->state = ST_INITIALIZATION;
     return fmi3OK;
 }
 
 EXPORT fmi3Status fmi3ExitInitializationMode(void *c) {
-    Instance *m = c;
+    BEGIN(c, ST_INITIALIZATION, 0)
     fmi3Status s = model_initialize(m);
-    if (s > fmi3Warning)
+    if (s > fmi3Warning) {
+        m->state = ST_TERMINATED;
         return s;
+    }
     model_update(m);
-    m->state = ST_STEP;
+    m->state = m->me ? ST_EVENT : ST_STEP;
     return s;
 }
 
 EXPORT fmi3Status fmi3EnterConfigurationMode(void *c) {
-    ((Instance *)c)->state = ST_CONFIGURATION;
+    BEGIN(c, ST_INSTANTIATED, 0)  /* and Step Mode, for a reconfiguration these FMUs do not offer */
+    m->state = ST_CONFIGURATION;
     return fmi3OK;
 }
 
 EXPORT fmi3Status fmi3ExitConfigurationMode(void *c) {
-    ((Instance *)c)->state = ST_INSTANTIATED;
+    BEGIN(c, ST_CONFIGURATION, 0)
+    m->state = ST_INSTANTIATED;
     return fmi3OK;
 }
 
 EXPORT fmi3Status fmi3Terminate(void *c) {
-    Instance *m = c;
-    if (m->state == ST_INITIALIZATION || m->state == ST_INSTANTIATED) {
-        logmsg(m, fmi3Error, "fmi3Terminate before initialization is complete");
-        return fmi3Error;
-    }
+    BEGIN(c, ST_STEP | ME_MODES, 0)
     m->state = ST_TERMINATED;
     return fmi3OK;
 }
 
 EXPORT fmi3Status fmi3Reset(void *c) {
-    Instance *m = c;
+    BEGIN(c, ANY, 0)
     model_start(m);
     m->state = ST_INSTANTIATED, m->terminate = false;
     return fmi3OK;
@@ -158,7 +232,7 @@ static int span(const Instance *m, const unsigned vr[], size_t nvr, size_t nValu
 
 #define ACCESSORS(Name, ctype, field, base, count)                                                        \
     EXPORT fmi3Status fmi3Get##Name(void *c, const unsigned vr[], size_t nvr, ctype v[], size_t nValues) { \
-        Instance *m = c;                                                                                   \
+        BEGIN(c, IN_GET, 0)                                                                                \
         if (!span(m, vr, nvr, nValues, base, AT_LEAST_1(count)) || (count) == 0)                           \
             return fmi3Error;                                                                              \
         model_update(m);                                                                                   \
@@ -168,8 +242,8 @@ static int span(const Instance *m, const unsigned vr[], size_t nvr, size_t nValu
         return fmi3OK;                                                                                     \
     }                                                                                                      \
     EXPORT fmi3Status fmi3Set##Name(void *c, const unsigned vr[], size_t nvr, const ctype v[], size_t nValues) { \
-        Instance *m = c;                                                                                   \
-        if (!span(m, vr, nvr, nValues, base, AT_LEAST_1(count)) || (count) == 0)                           \
+        BEGIN(c, IN_SET, 0)                                                                                \
+        if (!span(m, vr, nvr, nValues, base, AT_LEAST_1(count)) || (count) == 0 || not_settable(m, vr, nvr))   \
             return fmi3Error;                                                                              \
         for (size_t k = 0, j = 0; k < nvr; k++)                                                            \
             for (size_t e = 0; e < model_size(m, vr[k]); e++)                                              \
@@ -190,7 +264,7 @@ ACCESSORS(UInt64, uint64_t, u64, BASE_U64, N_U64)
 ACCESSORS(Boolean, bool, b, BASE_BOOL, N_BOOL)
 
 EXPORT fmi3Status fmi3GetString(void *c, const unsigned vr[], size_t nvr, const char *v[], size_t nValues) {
-    Instance *m = c;
+    BEGIN(c, IN_GET, 0)
     if (!span(m, vr, nvr, nValues, BASE_STR, AT_LEAST_1(N_STR)))
         return fmi3Error;
     model_update(m);
@@ -200,8 +274,8 @@ EXPORT fmi3Status fmi3GetString(void *c, const unsigned vr[], size_t nvr, const 
 }
 
 EXPORT fmi3Status fmi3SetString(void *c, const unsigned vr[], size_t nvr, const char *const v[], size_t nValues) {
-    Instance *m = c;
-    if (!span(m, vr, nvr, nValues, BASE_STR, AT_LEAST_1(N_STR)))
+    BEGIN(c, IN_SET, 0)
+    if (!span(m, vr, nvr, nValues, BASE_STR, AT_LEAST_1(N_STR)) || not_settable(m, vr, nvr))
         return fmi3Error;
     for (size_t k = 0; k < nvr; k++)
         snprintf(m->s[vr[k] - BASE_STR], STRLEN, "%s", v[k] ? v[k] : "");
@@ -210,7 +284,7 @@ EXPORT fmi3Status fmi3SetString(void *c, const unsigned vr[], size_t nvr, const 
 
 EXPORT fmi3Status fmi3GetBinary(void *c, const unsigned vr[], size_t nvr, size_t sizes[], const uint8_t *v[],
                                 size_t nValues) {
-    Instance *m = c;
+    BEGIN(c, IN_GET, 0)
     if (!span(m, vr, nvr, nValues, BASE_BIN, AT_LEAST_1(N_BIN)))
         return fmi3Error;
     model_update(m);
@@ -221,8 +295,8 @@ EXPORT fmi3Status fmi3GetBinary(void *c, const unsigned vr[], size_t nvr, size_t
 
 EXPORT fmi3Status fmi3SetBinary(void *c, const unsigned vr[], size_t nvr, const size_t sizes[],
                                 const uint8_t *const v[], size_t nValues) {
-    Instance *m = c;
-    if (!span(m, vr, nvr, nValues, BASE_BIN, AT_LEAST_1(N_BIN)))
+    BEGIN(c, IN_SET, 0)
+    if (!span(m, vr, nvr, nValues, BASE_BIN, AT_LEAST_1(N_BIN)) || not_settable(m, vr, nvr))
         return fmi3Error;
     for (size_t k = 0; k < nvr; k++) {
         if (sizes[k] > BINLEN) {
@@ -238,15 +312,14 @@ EXPORT fmi3Status fmi3SetBinary(void *c, const unsigned vr[], size_t nvr, const 
 EXPORT fmi3Status fmi3DoStep(void *c, double t, double h, bool noSetFMUStatePriorToCurrentPoint,
                              bool *eventHandlingNeeded, bool *terminateSimulation, bool *earlyReturn,
                              double *lastSuccessfulTime) {
-    Instance *m = c;
+    BEGIN(c, ST_STEP, 'C')
     (void)noSetFMUStatePriorToCurrentPoint;
-    if (m->state != ST_STEP) {
-        logmsg(m, fmi3Error, "fmi3DoStep outside step mode");
-        return fmi3Error;
-    }
     fmi3Status s = model_step(m, t, h);
-    if (s <= fmi3Warning)
-        m->time = t + h;
+    if (s > fmi3Warning) {
+        m->state = ST_TERMINATED;
+        return s;
+    }
+    m->time = t + h;
     *eventHandlingNeeded = false, *earlyReturn = false;
     *terminateSimulation = m->terminate;
     *lastSuccessfulTime = m->time;

@@ -19,6 +19,7 @@
 #define N_BOOL 0
 #define N_STR 0
 #define N_BIN 0
+#define IS_INPUT(vr) ((vr) == 0) /* u */
 #include "fmi3_shell.c"
 
 static void model_start(Instance *m) { m->f64[0] = m->f64[1] = 0.0; }

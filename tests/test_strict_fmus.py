@@ -1,0 +1,106 @@
+"""The C test FMUs are strict (tests/fmus/fmi1_shell.c, fmi2_shell.c, fmi3_shell.c with
+fmi3_me.c): each FMI function begins with its allowed-state check, as the Reference FMUs'
+do, so that every test of the master over them also checks that it calls FMI in the
+order the standard allows. Here, the check itself: a call the standard forbids in the
+state the instance is in returns an error and logs why (FMI 2.0.4 sections 2.1.3, 3.2.3,
+4.2.4; FMI 3.0 sections 2.2.3, 3.2, 4.2), and the instance is then in its error state
+(FMI 2.0) or Terminated (FMI 3.0), where terminating is no longer allowed."""
+import ctypes
+
+import pytest
+
+from orchestration import fmi
+
+
+def close(s):
+    s.worst = 3  # after an error: only freeing
+    s.close()
+
+
+@pytest.mark.parametrize("model, step_call", [("Dahlquist", "fmi2DoStep"), ("Feedthrough3", "fmi3DoStep"),
+                                              ("Dahlquist1", "fmiDoStep")])
+def test_a_step_before_initialization_is_refused(c_fmus, model, step_call):
+    s = fmi.load(c_fmus[model], "s")
+    try:
+        s.instantiate()
+        with pytest.raises(fmi.FMIError) as e:
+            s.do_step(0.0, 0.1)
+        assert f"{step_call} is not allowed in" in str(e.value) and "nstantiated" in str(e.value), str(e.value)
+    finally:
+        close(s)
+
+
+@pytest.mark.parametrize("model, name, words", [
+    ("Dahlquist", "k", "value reference 2 (R) may not be set in stepComplete"),
+    ("Feedthrough", "real_param", "value reference 2 (R) may not be set in stepComplete"),
+    ("Feedthrough3", "stop_at", "may not be set in Step Mode"),
+    ("Dahlquist1", "k", "value reference 2 (R) is not an input"),
+])
+def test_a_parameter_set_after_initialization_is_refused(c_fmus, model, name, words):
+    """FMI 2.0.4 section 4.2.4, FMI 3.0 section 4.2: in Step Mode only inputs and tunable
+    parameters may be set; FMI 1.0 likewise after fmiInitializeSlave."""
+    s = fmi.load(c_fmus[model], "s")
+    try:
+        s.instantiate()
+        s.enter_initialization(0.0, 1.0)
+        s.exit_initialization()
+        with pytest.raises(fmi.FMIError) as e:
+            s.set_values({name: 2.0})
+        assert words in str(e.value), str(e.value)
+    finally:
+        close(s)
+
+
+def test_inputs_may_be_set_in_step_mode(c_fmus):
+    s = fmi.load(c_fmus["Feedthrough"], "s")
+    try:
+        s.instantiate()
+        s.enter_initialization(0.0, 1.0)
+        s.exit_initialization()
+        s.set_values({"real_in": 2.0, "int_in": 3, "bool_in": True, "string_in": "x"})
+        assert s.fmu.getReal([1]) == [2.0]
+    finally:
+        s.close()
+
+
+@pytest.mark.parametrize("model, update, terminate", [
+    ("BouncingBall", "newDiscreteStates", "fmi2Terminate is not allowed in the error state"),
+    ("BouncingBall3", "updateDiscreteStates", "fmi3Terminate is not allowed in Terminated"),
+])
+def test_an_event_update_without_enter_event_mode_is_refused_and_leaves_the_error_state(c_fmus, model, update,
+                                                                                      terminate):
+    """A master that skips EnterEventMode: in Continuous-Time Mode the discrete states may
+    not be updated. After that error terminating is refused too (FMI 2.0: only getting,
+    reset and freeing; FMI 3.0: Terminated)."""
+    s = fmi.load(c_fmus[model], "s", interface="model-exchange")
+    try:
+        s.instantiate()
+        s.enter_initialization(0.0, 1.0)
+        s.exit_initialization()  # the event iteration, then Continuous-Time Mode
+        with pytest.raises(fmi.FMIError) as e:
+            s._call(update, getattr(s.fmu, update))
+        assert "is not allowed in Continuous-Time Mode" in str(e.value), str(e.value)
+        with pytest.raises(fmi.FMIError) as e:
+            s._call("terminate", s.fmu.terminate)
+        assert terminate in str(e.value), str(e.value)
+    finally:
+        close(s)
+
+
+@pytest.mark.parametrize("model, call, words", [
+    ("BouncingBall", "fmi2DoStep", "fmi2DoStep is not a function of model exchange"),
+    ("Dahlquist", "fmi2EnterEventMode", "fmi2EnterEventMode is not a function of co-simulation"),
+])
+def test_a_function_of_the_other_interface_is_refused(c_fmus, model, call, words):
+    interface = "model-exchange" if model == "BouncingBall" else "co-simulation"
+    s = fmi.load(c_fmus[model], "s", interface=interface)
+    try:
+        s.instantiate()
+        s.enter_initialization(0.0, 1.0)
+        s.exit_initialization()
+        fn = getattr(s.fmu.dll, call)
+        args = (ctypes.c_double(0.0), ctypes.c_double(0.1), ctypes.c_int(1)) if call == "fmi2DoStep" else ()
+        assert fmi.raw(fn)(ctypes.c_void_p(s.fmu.component), *args) == 3
+        assert words in s.log[-1][1], list(s.log)
+    finally:
+        close(s)
