@@ -36,9 +36,11 @@ def main():
 
 
 def row(name, c):
-    judged = c["killed"] + c["survived"] + c["no tests"] + c["timeout"] + c["suspicious"]
-    score = f"{100 * (c['killed'] + c['timeout']) / judged:.1f} %" if judged else "-"
-    return (f"| {name} | {sum(c.values())} | {c['killed']} | {c['survived']} | {c['no tests']} | "
+    # a mutant that times out or crashes the tests' process (a segfault: a wrong ctypes call) is caught
+    caught = c["killed"] + c["timeout"] + c["segfault"]
+    judged = caught + c["survived"] + c["no tests"] + c["suspicious"]
+    score = f"{100 * caught / judged:.1f} %" if judged else "-"
+    return (f"| {name} | {sum(c.values())} | {caught} | {c['survived']} | {c['no tests']} | "
             f"{c['equivalent']} | {score} |")
 
 

@@ -70,7 +70,9 @@ def test_each_way_of_declaring_direct_dependencies_is_read(c_fmus, tmp_path, cap
                       f"  ft: {{fmu: {c_fmus['Feedthrough1']}}}\nconnections: [ft.{typ}_out -> ft.{typ}_in]\n", code=code)
         err = capsys.readouterr().err
         assert (f"ft.{typ}_out -> ft.{typ}_in form a loop" in err) == (code == 2), (typ, err)
-    md = fmi.model_description(c_fmus["Feedthrough1"])
+    fresh = tmp_path / "Feedthrough1.fmu"  # a file of its own: read anew, whatever the process read before
+    fresh.write_bytes(c_fmus["Feedthrough1"].read_bytes())
+    md = fmi.model_description(fresh)
     deps = {u.variable.name: None if u.dependencies is None else [d.name for d in u.dependencies] for u in md.outputs}
     assert deps == {"real_out": None, "int_out": ["int_in"], "enum_out": ["enum_in"], "bool_out": [],
                     "string_out": ["string_in"]}
@@ -164,3 +166,29 @@ def test_a_model_that_chatters_at_a_zeno_point_fails_in_one_line_not_forever(c_f
     zeno = np.sqrt(2 / 9.81) * (1 + 2 * 0.7 / 0.3)
     assert f"more than {me.MAX_EVENTS_PER_STEP} events in the macro step" in err and err.count("\n") == 0, err
     assert zeno - 0.02 < rows["time"][-1] < zeno
+
+
+@pytest.mark.parametrize("model, number, named, logged", [
+    ("BouncingBall", 1, "enterEventMode returned error", "fmi2EnterEventMode"),
+    ("BouncingBall", 2, "fmi2NewDiscreteStates returned error", "fmi2NewDiscreteStates"),
+    ("BouncingBall", 3, "enterContinuousTimeMode returned error", "fmi2EnterContinuousTimeMode"),
+    ("BouncingBall", 4, "completedIntegratorStep returned error", "fmi2CompletedIntegratorStep"),
+    ("BouncingBall", 5, "CVode returned error", "fmi2SetTime"),  # CVode sets the time first, in its right-hand side
+    ("BouncingBall", 6, "CVode returned error", "fmi2GetDerivatives"),
+    ("BouncingBall1", 1, "fmiInitialize returned error", "fmiInitialize"),
+    ("BouncingBall1", 2, "fmiEventUpdate returned error", "fmiEventUpdate"),
+    ("BouncingBall1", 3, "fmiCompletedIntegratorStep returned error", "fmiCompletedIntegratorStep"),
+    ("BouncingBall1", 4, "CVode returned error", "fmiSetTime"),
+    ("BouncingBall1", 5, "CVode returned error", "fmiGetDerivatives"),
+    ("Dahlquist1", 1, "fmiInitializeSlave returned error", "fmiInitializeSlave"),
+])
+def test_each_calls_failure_is_named_with_the_fmus_words(c_fmus, tmp_path, capsys, model, number, named, logged):
+    """The shells fail the call numbered fail_call on demand (tests/fmus/hooks.h): the run
+    ends with exit 1 and one line naming the component, the call that failed and what the
+    FMU logged, FMI 1.0 and 2.0, model exchange and co-simulation, in initialization and in
+    a step (the ball's first impact, at 0.45 s, is its first event)."""
+    run(tmp_path, f"step: 0.01\nstop_time: 1.0\ncomponents:\n  c:\n    fmu: {c_fmus[model]}\n"
+                  f"    parameters: {{fail_call: {number}}}\n", code=1)
+    err = capsys.readouterr().err.strip()
+    assert f"component 'c' ({c_fmus[model]}): {named}" in err and f"injected failure in {logged}" in err, err
+    assert err.count("\n") == 0, err

@@ -104,3 +104,20 @@ def test_a_function_of_the_other_interface_is_refused(c_fmus, model, call, words
         assert words in s.log[-1][1], list(s.log)
     finally:
         close(s)
+
+
+def test_an_fmi1_slave_is_instantiated_with_the_stand_alone_mime_type_and_its_guid(c_fmus):
+    """FMI for Co-Simulation 1.0, section 3.3: "application/x-fmu-sharedlibrary" for a
+    stand-alone slave; and the GUID of its model description. Otherwise no instance."""
+    s = fmi.load(c_fmus["Dahlquist1"], "s")
+    try:
+        s.fmu.instantiate(mimeType="application/x-other", functions=s._callbacks)
+        assert not s.fmu.component and "MIME type" in s.log[-1][1]
+        s.fmu.guid = "{another}"
+        with pytest.raises(fmi.FMIError, match="fmiInstantiateSlave returned error.*the GUID is not this FMU's"):
+            s.instantiate()
+        s.fmu.guid = s.md.guid
+        s.instantiate()
+        assert s.fmu.component
+    finally:
+        s.close()

@@ -135,6 +135,8 @@ class Fmi1Slave(Fmi1Base):
         self.reset_or_instantiate(lambda: self._call("fmiInstantiateSlave", self.fmu.instantiate,
                                                      "application/x-fmu-sharedlibrary", 0, b"\x00", b"\x00",
                                                      self._callbacks, False))
+        if not self.fmu.component:  # fmpy 0.3.32 returns quietly when fmiInstantiateSlave gives NULL
+            self.check("fmiInstantiateSlave", 3)
         self.state = "instantiated"
         # the step loop's hot path: the C function, its arguments built once (fmi.raw)
         self._do_step = raw(self.c_function("fmiDoStep"))

@@ -1,6 +1,7 @@
 /* A ball dropped from h0 bouncing with restitution e: model exchange only, with a state
- * event at h = 0. Real: 0 h, 1 v (states), 2 der(h), 3 der(v), 4 g, 5 e. */
-#define NR 6
+ * event at h = 0. Real: 0 h, 1 v (states), 2 der(h), 3 der(v), 4 g, 5 e, 6 fail_call (hooks.h). */
+#define NR 7
+#define FAIL_CALL 6
 #define NI 0
 #define NB 0
 #define NS 0

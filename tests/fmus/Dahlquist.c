@@ -1,8 +1,9 @@
 /* Dahlquist's test equation x' = -k x: co-simulation by forward Euler (x(0.1) = 0.9 for
  * k = 1, h = 0.1), and model exchange. Real: 0 x (output, state), 1 der(x), 2 k,
  * 3 stop_at (a step that reaches it asks to end the simulation), 4 fail_at (a step that
- * passes it fails with fmi2Error); negative: never. */
-#define NR 5
+ * passes it fails with fmi2Error); negative: never; 5 fail_call (hooks.h). */
+#define NR 6
+#define FAIL_CALL 5
 #define NI 0
 #define NB 0
 #define NS 0

@@ -111,7 +111,13 @@ static const char *STATE_NAMES[] = {"instantiated", "initialized", "terminated",
 #define IN_RUNNING (1u << ST_RUNNING)
 #define IN_ANY_BUT_FAILED (IN_INSTANTIATED | IN_RUNNING | (1u << ST_TERMINATED))
 
-static Instance *make(fmiString name, const fmiCallbackFunctions *functions) {
+/* a new instance, or NULL (logged) for another FMU's GUID: the model file defines MODEL_GUID */
+static Instance *make(fmiString name, fmiString guid, const fmiCallbackFunctions *functions) {
+    if (!guid || strcmp(guid, MODEL_GUID) != 0) {
+        if (functions->logger)
+            functions->logger(NULL, name, fmiError, "log", "the GUID is not this FMU's");
+        return NULL;
+    }
     Instance *m = calloc(1, sizeof(Instance));
     if (!m)
         return NULL;
@@ -225,9 +231,17 @@ FMI1_EXPORT fmiComponent FMI1(fmiInstantiateSlave)(fmiString name, fmiString gui
                                                    fmiString mime, fmiReal timeout, fmiBoolean visible,
                                                    fmiBoolean interactive, fmiCallbackFunctions functions,
                                                    fmiBoolean loggingOn) {
-    (void)guid, (void)location, (void)mime, (void)timeout, (void)visible, (void)interactive, (void)loggingOn;
+    (void)timeout, (void)visible, (void)interactive, (void)loggingOn;
     (void)model_event, (void)model_indicators; /* model exchange's hooks, unused in co-simulation */
-    return make(name, &functions);
+    /* FMI for Co-Simulation 1.0, section 3.3: a stand-alone slave is instantiated with this
+     * MIME type, its location a URL (here a file: URL of the unzipped FMU) */
+    if (!mime || strcmp(mime, "application/x-fmu-sharedlibrary") != 0 || !location ||
+        strncmp(location, "file:", 5) != 0) {
+        if (functions.logger)
+            functions.logger(NULL, name, fmiError, "log", "a stand-alone slave's MIME type and file: location expected");
+        return NULL;
+    }
+    return make(name, guid, &functions);
 }
 
 FMI1_EXPORT fmiStatus FMI1(fmiInitializeSlave)(fmiComponent c, fmiReal start, fmiBoolean stopDefined,
@@ -235,6 +249,7 @@ FMI1_EXPORT fmiStatus FMI1(fmiInitializeSlave)(fmiComponent c, fmiReal start, fm
     Instance *m = c;
     (void)stopDefined, (void)stop;
     ALLOWED(m, IN_INSTANTIATED, "fmiInitializeSlave")
+    INJECTED(m, 1, "fmiInitializeSlave")
     m->last_successful_time = start;
     return initialize(m, start);
 }
@@ -327,9 +342,9 @@ FMI1_EXPORT const char *FMI1(fmiGetModelTypesPlatform)(void) { return "standard3
 
 FMI1_EXPORT fmiComponent FMI1(fmiInstantiateModel)(fmiString name, fmiString guid, fmiCallbackFunctions functions,
                                                    fmiBoolean loggingOn) {
-    (void)guid, (void)loggingOn;
+    (void)loggingOn;
     (void)model_step; /* co-simulation's hook, unused in model exchange */
-    return make(name, &functions);
+    return make(name, guid, &functions);
 }
 
 FMI1_EXPORT void FMI1(fmiFreeModelInstance)(fmiComponent c) { free(c); }
@@ -337,6 +352,7 @@ FMI1_EXPORT void FMI1(fmiFreeModelInstance)(fmiComponent c) { free(c); }
 FMI1_EXPORT fmiStatus FMI1(fmiSetTime)(fmiComponent c, fmiReal t) {
     Instance *m = c;
     ALLOWED(m, IN_INSTANTIATED | IN_RUNNING, "fmiSetTime")
+    INJECTED(m, 4, "fmiSetTime")
     m->time = t;
     return fmiOK;
 }
@@ -355,6 +371,7 @@ FMI1_EXPORT fmiStatus FMI1(fmiInitialize)(fmiComponent c, fmiBoolean toleranceCo
     Instance *m = c;
     (void)toleranceControlled, (void)tolerance;
     ALLOWED(m, IN_INSTANTIATED, "fmiInitialize")
+    INJECTED(m, 1, "fmiInitialize")
     fmiStatus s = initialize(m, m->time);
     if (s <= fmi2Warning)
         event_info(m, info);
@@ -365,6 +382,7 @@ FMI1_EXPORT fmiStatus FMI1(fmiInitialize)(fmiComponent c, fmiBoolean toleranceCo
 FMI1_EXPORT fmiStatus FMI1(fmiEventUpdate)(fmiComponent c, fmiBoolean intermediateResults, fmiEventInfo *info) {
     Instance *m = c;
     ALLOWED(m, IN_RUNNING, "fmiEventUpdate")
+    INJECTED(m, 2, "fmiEventUpdate")
     if (intermediateResults)
         return fail(m, "fmiEventUpdate: intermediate results are not offered");
     model_event(m);
@@ -376,6 +394,7 @@ FMI1_EXPORT fmiStatus FMI1(fmiEventUpdate)(fmiComponent c, fmiBoolean intermedia
 FMI1_EXPORT fmiStatus FMI1(fmiCompletedIntegratorStep)(fmiComponent c, fmiBoolean *callEventUpdate) {
     Instance *m = c;
     ALLOWED(m, IN_RUNNING, "fmiCompletedIntegratorStep")
+    INJECTED(m, 3, "fmiCompletedIntegratorStep")
     *callEventUpdate = 0;
     return fmiOK;
 }
@@ -406,6 +425,7 @@ FMI1_EXPORT fmiStatus FMI1(fmiGetContinuousStates)(fmiComponent c, fmiReal x[], 
 FMI1_EXPORT fmiStatus FMI1(fmiGetDerivatives)(fmiComponent c, fmiReal dx[], size_t nx) {
     Instance *m = c;
     fmiStatus s = states_call(m, nx, "fmiGetDerivatives");
+    INJECTED(m, 5, "fmiGetDerivatives")
     if (s == fmiOK)
         model_update(m);
     for (size_t k = 0; s == fmiOK && k < nx; k++)

@@ -311,12 +311,14 @@ FMI2_EXPORT fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2V
 /* -- model exchange ------------------------------------------------------------------ */
 FMI2_EXPORT fmi2Status fmi2EnterEventMode(fmi2Component c) {
     BEGIN(c, ME_MODES, 'M')
+    INJECTED(m, 1, "fmi2EnterEventMode")
     m->state = ST_EVENT;
     return fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info) {
     BEGIN(c, ST_EVENT, 'M')
+    INJECTED(m, 2, "fmi2NewDiscreteStates")
     model_event(m);
     model_update(m);
     info->newDiscreteStatesNeeded = 0;
@@ -330,6 +332,7 @@ FMI2_EXPORT fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *inf
 
 FMI2_EXPORT fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c) {
     BEGIN(c, ST_EVENT, 'M')
+    INJECTED(m, 3, "fmi2EnterContinuousTimeMode")
     m->state = ST_CONTINUOUS;
     return fmi2OK;
 }
@@ -337,7 +340,8 @@ FMI2_EXPORT fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c) {
 FMI2_EXPORT fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean noSetFMUStatePriorToCurrentPoint,
                                                    fmi2Boolean *enterEventMode, fmi2Boolean *terminateSimulation) {
     BEGIN(c, ST_CONTINUOUS, 'M')
-    (void)m, (void)noSetFMUStatePriorToCurrentPoint;
+    INJECTED(m, 4, "fmi2CompletedIntegratorStep")
+    (void)noSetFMUStatePriorToCurrentPoint;
     *enterEventMode = 0;
     *terminateSimulation = 0;
     return fmi2OK;
@@ -345,6 +349,7 @@ FMI2_EXPORT fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean 
 
 FMI2_EXPORT fmi2Status fmi2SetTime(fmi2Component c, fmi2Real t) {
     BEGIN(c, ST_CONTINUOUS, 'M')
+    INJECTED(m, 5, "fmi2SetTime")
     m->time = t;
     return fmi2OK;
 }
@@ -369,6 +374,7 @@ FMI2_EXPORT fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], si
 
 FMI2_EXPORT fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real dx[], size_t nx) {
     BEGIN(c, IN_STATES, 'M')
+    INJECTED(m, 6, "fmi2GetDerivatives")
     if (nx != (size_t)NX)
         return fail(m, "wrong number of continuous states");
     model_update(m);

@@ -6,3 +6,16 @@ static void model_update(Instance *m);                  /* the outputs and deriv
 static void model_indicators(const Instance *m, double *z);  /* model exchange: the event indicators */
 static void model_event(Instance *m);                   /* model exchange: the event iteration */
 static fmi2Status model_step(Instance *m, double t, double h);  /* co-simulation: one step from t */
+
+/* A failure on demand: a model that defines FAIL_CALL (the value reference of a Real
+ * parameter) makes the call numbered r[FAIL_CALL] fail with an error, logged, so that a
+ * test sees how the master reports each call's failure. The numbers are the shell's. */
+#ifdef FAIL_CALL
+#define INJECTED(m, n, call)                                          \
+    if ((int)(m)->r[FAIL_CALL] == (n)) {                              \
+        logmsg(m, fmi2Error, "injected failure in %s", call);         \
+        return fmi2Error;                                             \
+    }
+#else
+#define INJECTED(m, n, call)
+#endif
