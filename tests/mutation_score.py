@@ -2,7 +2,8 @@
 
     python -m mutmut run && python tests/mutation_score.py [EQUIVALENT_LIST]
 
-Score = killed / (killed + survived + no tests), equivalent mutants left out: they are
+Score = caught / (caught + survived + no tests), caught: killed, timed out or crashed the tests;
+equivalent mutants left out: they are
 named, one per line with the reason after a '#', in tests/equivalent_mutants.txt.
 """
 import subprocess
@@ -27,7 +28,7 @@ def main():
         name, status = (s.strip() for s in line.rsplit(":", 1))
         module = name.split(".x_", 1)[0] if ".x_" in name else name.rsplit(".", 1)[0]
         counts[module]["equivalent" if name in equivalent else status] += 1
-    print("| module | mutants | killed | survived | no tests | equivalent | score |\n|---|---|---|---|---|---|---|")
+    print("| module | mutants | caught | survived | no tests | equivalent | score |\n|---|---|---|---|---|---|---|")
     total = Counter()
     for module, c in sorted(counts.items()):
         total.update(c)

@@ -69,9 +69,9 @@ def repo(c_fmus, fmus, tmp_path_factory):
     # FMI 1.0 (fmus/1.0/): the bouncing ball's analytic height, Dahlquist's e^-t
     _lay_out(repo, "cs", "Dahlquist1", c_fmus["Dahlquist1"], Opt(0, 5, 0.01), {"time": t5, "x": np.exp(-t5)},
              fmi_version="1.0")
-    t3 = np.linspace(0, 2, 201)  # before the Zeno point of its bounces (2.56 s)
+    t2 = np.linspace(0, 2, 201)  # before the Zeno point of its bounces (2.56 s)
     _lay_out(repo, "me", "BouncingBall1", c_fmus["BouncingBall1"], Opt(0, 2, 0.01, 1e-8),
-             {"time": t3, "h": bouncing_ball(t3)}, fmi_version="1.0")
+             {"time": t2, "h": bouncing_ball(t2)}, fmi_version="1.0")
     r = subprocess.run([sys.executable, str(ROOT / "orchestrate.py"), "cross-check", "--out", str(repo)],
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr

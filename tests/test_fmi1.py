@@ -23,7 +23,8 @@ def test_a_co_simulation_fmu_records_what_fmpy_records_by_either_step_loop(c_fmu
     for which in ("c", "python"):
         report: dict = {}
         series[which], error, _ = step_through(resolve(load(tmp_path / "s.yaml")), report=report, core=which)
-        assert error is None and report["core"] == {"path": which} if which == "c" else report["core"]["path"] == which
+        assert error is None and report["core"]["path"] == which
+        assert which == "python" or report["core"] == {"path": "c"}
     c, py = series["c"], series["python"]
     assert c.rows == py.rows == 21 and c.data[:c.rows].tobytes() == py.data[:py.rows].tobytes()
 

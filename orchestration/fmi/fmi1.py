@@ -101,9 +101,10 @@ class Fmi1Base(BaseSlave):
         by_type: dict = {}
         for name, value in values.items():
             v = self.variables[name]
-            vrs, vals = by_type.setdefault(self.SAME_FUNCTIONS.get(v.type, v.type), ([], []))
+            typ = self.SAME_FUNCTIONS.get(v.type, v.type)
+            vrs, vals = by_type.setdefault(typ, ([], []))
             vrs.append(v.valueReference)
-            vals.append(convert[self.SAME_FUNCTIONS.get(v.type, v.type)](value))
+            vals.append(convert[typ](value))
         for typ, (vrs, vals) in by_type.items():
             kind = self.KINDS[typ]
             status = raw(self.c_function(kind.set))(ctypes.c_void_p(self.fmu.component),
