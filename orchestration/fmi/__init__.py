@@ -18,8 +18,10 @@ import collections
 import ctypes
 import os
 import shutil
+import signal
 import sys
 import tempfile
+import threading
 from pathlib import Path
 from typing import Any, Callable, NoReturn
 
@@ -427,7 +429,12 @@ def exit_process(code: int = 0) -> NoReturn:
     pythonfmu's binaries finalize at exit reading memory the C++ runtime has already freed
     (seen: 'corrupted double-linked list', exit 134, after a complete run with the paper's
     FMUs loaded; valgrind names finalizePythonInterpreter). Python's atexit handlers run and
-    the streams are flushed first, so nothing of ours is skipped."""
+    the streams are flushed first, so nothing of ours is skipped. From here a SIGINT or
+    SIGTERM has nothing left to stop: ignored, so that it cannot raise inside an exit handler
+    (seen: SystemExit in the work folder's removal, a traceback on stderr after exit 0)."""
+    if threading.current_thread() is threading.main_thread():
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, signal.SIG_IGN)
     atexit._run_exitfuncs()
     leave_now(code)
 
