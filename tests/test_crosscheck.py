@@ -89,7 +89,7 @@ def test_our_verdicts_are_the_ones_the_fmus_call_for(repo):
     for kind, model in (("cs", "Dahlquist1"), ("me", "BouncingBall1")):
         d = repo / "results" / "1.0" / kind / "linux64" / "tdc-cosim" / "0.1.0" / "tests-c" / "1.0" / model
         assert (d / "passed").is_file() and f"passed    {kind} (FMI 1.0) tests-c 1.0 {model}" in stdout, stdout
-    assert "6 FMUs exported; imported 8: 6 passed, 1 failed, 1 rejected" in stdout
+    assert "8 FMUs exported; imported 8: 6 passed, 1 failed, 1 rejected" in stdout
     me = read_xc_csv(base / "me" / "linux64" / "tdc-cosim" / "0.1.0" / "tests-c" / "1.0" / "Dahlquist" /
                      "Dahlquist_out.csv")
     assert np.abs(me["x"] - np.exp(-me["time"])).max() < 1e-4  # CVode at the _ref.opt's tolerance, not just the band
@@ -100,12 +100,13 @@ def test_fmpys_checker_of_vendor_repositories_passes_on_the_whole(repo):
     fmu_count, result_count, problems = validate_repo(str(repo[0]))
     planted = repo[0] / "fmus/2.0/cs/linux64/tests-c/1.0/VanDerPol/VanDerPol.fmu"
     assert problems == [f"{planted} does not support co-simulation"]
-    assert fmu_count == 6 + len(EXPECTED) + 2 and result_count == len(EXPECTED) + 2  # and the two FMI 1.0 ones
+    assert fmu_count == 8 + len(EXPECTED) + 2 and result_count == len(EXPECTED) + 2  # and the two FMI 1.0 ones
 
 
 @pytest.mark.parametrize("kind, model", [("cs", "HelixTrajectory"), ("cs", "NavigationSensors"), ("cs", "TDCController"),
                                          ("cs", "UnderwaterVehicle"), ("me", "HelixTrajectory"),
-                                         ("me", "UnderwaterVehicle")])
+                                         ("me", "UnderwaterVehicle"), ("cs", "Thrusters_rexrov"),
+                                         ("me", "Thrusters_rexrov")])
 def test_fmpy_as_importer_passes_our_fmus_against_our_references(repo, kind, model):
     d = repo[0] / "fmus" / "2.0" / kind / "linux64" / "tdc-cosim" / "0.1.0" / model
     opt = Opt.read(d / f"{model}_ref.opt")

@@ -95,13 +95,13 @@ class Fmu:
 
 
 KINDS = [2, 3, "py"]  # the native FMI 2.0 and 3.0 FMUs, the pythonfmu ones (FMI 2.0)
-THRUSTERS = "Thrusters_bluerov2_heavy"  # pythonfmu only: no native twin
-CASES = [(n, k) for n in NAMES for k in KINDS] + [(THRUSTERS, "py")]
+THRUSTERS = "Thrusters_rexrov"  # built per vehicle file with thrusters: the one with a lag state
+CASES = [(n, k) for n in NAMES + [THRUSTERS] for k in KINDS]
 
 
 @pytest.fixture(scope="module")
 def built(fmus):
-    native.build(NAMES)
+    native.build(NAMES + [THRUSTERS])
     python_build.build(NAMES + [THRUSTERS])
 
 

@@ -20,7 +20,7 @@ from fmpy.validation import validate_fmu
 from fmus.native import build as native
 from orchestration.resolve import resolve
 from orchestration.run import simulate
-from orchestration.scenario import load
+from orchestration.scenario import load, load_data
 from study.cli import native_swap
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -161,6 +161,23 @@ def test_a_co_simulation_instance_has_no_continuous_states(plant, tmp_path):
     assert dll.fmi2EnterEventMode(c) == 3
 
 
+def _c_host_rk4(fmu, tmp_path, sanitize, inputs, h, n):
+    """The states after n steps of h of tests/c_host/fmi2_me_host.c's RK4 over ``fmu``'s
+    model exchange, compiled from its sources/ (with ``sanitize``: host and FMU under
+    -fsanitize=address,undefined, nothing reported); ``inputs``: name -> value."""
+    flags = c_build.SANITIZE if sanitize else []
+    folder = c_build.unpack_from_sources(fmu, tmp_path / "fmu", "ModelExchange", flags)
+    exe = c_build.host("fmi2_me_host", tmp_path, flags)
+    md = read_model_description(str(fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    run = subprocess.run([str(exe), str(folder), md.modelExchange.modelIdentifier, md.guid,
+                          str(md.numberOfContinuousStates), repr(h), str(n),
+                          *[f"{vr[name]}={value!r}" for name, value in inputs.items()]],
+                         capture_output=True, text=True, env=c_build.SANITIZED_ENV, timeout=300)
+    assert c_build.clean(run), run.stderr[-3000:]
+    return np.array([float(v) for v in run.stdout.split()])
+
+
 @pytest.mark.parametrize("sanitize", [False, True], ids=["plain", "asan-ubsan"])
 def test_a_c_hosts_rk4_over_the_derivatives_is_the_fmus_own_rk4_bit_for_bit(plant, tmp_path, sanitize):
     """tests/c_host/fmi2_me_host.c integrates the model-exchange interface with the textbook
@@ -168,16 +185,7 @@ def test_a_c_hosts_rk4_over_the_derivatives_is_the_fmus_own_rk4_bit_for_bit(plan
     the co-simulation's RK4 (vehicle.c), so the same bits as fmpy's co-simulation run. The
     plant is compiled from its sources/ (and with -fsanitize=address,undefined, the host so
     too: nothing reported)."""
-    flags = c_build.SANITIZE if sanitize else []
-    folder = c_build.unpack_from_sources(plant, tmp_path / "plant", "ModelExchange", flags)
-    exe = c_build.host("fmi2_me_host", tmp_path, flags)
-    md = read_model_description(str(plant))
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    inputs = [f"{vr[f'tau[{k}]']}={t!r}" for k, t in enumerate(TAU, 1)]
-    run = subprocess.run([str(exe), str(folder), md.modelExchange.modelIdentifier, md.guid, "12", "0.01", "2000",
-                          *inputs], capture_output=True, text=True, env=c_build.SANITIZED_ENV, timeout=300)
-    assert c_build.clean(run), run.stderr[-3000:]
-    x = np.array([float(v) for v in run.stdout.split()])
+    x = _c_host_rk4(plant, tmp_path, sanitize, {f"tau[{k}]": t for k, t in enumerate(TAU, 1)}, 0.01, 2000)
     signal = np.array([(0.0, *TAU)], dtype=[("time", float)] + [(f"tau[{k}]", float) for k in range(1, 7)])
     outputs = [f"eta[{k}]" for k in range(1, 7)] + [f"nu[{k}]" for k in range(1, 7)]
     cs = simulate_fmu(str(plant), stop_time=20.0, output_interval=20.0, input=signal, output=outputs)
@@ -276,3 +284,116 @@ def test_the_fmi3_model_exchange_state_machine_is_the_standards(tmp_path, mode, 
     assert call(dll, c) == (0 if allowed else 3)  # fmi3OK, or fmi3Error
     if not allowed:  # an error leaves the instance Terminated (section 2.3): Event Mode is no longer reachable
         assert dll.fmi3EnterContinuousTimeMode(c) == 3
+
+
+# -- the thrusters: a lag state per thruster (Thrusters_<vehicle>) -------------------------
+
+RAW = [3000.0, -2000.0, 1500.0, 200.0, -300.0, 400.0]  # beyond one RexROV thruster's 2000 N
+
+
+def _rexrov_command(tau_c):
+    """(T, u_c, how many saturate) of the command tau_c, from the vehicle file, by numpy's
+    least squares (the allocation's definition: the least-norm u with T u = tau_c)."""
+    from fmus import vehicles
+    t = vehicles.load("rexrov").thrusters
+    r, d = np.array(t["positions"]), np.array(t["directions"])
+    T = np.vstack([d.T, np.cross(r, d).T])
+    raw = np.linalg.lstsq(T, np.array(tau_c), rcond=None)[0]
+    lo, hi = np.array(t["f_min"]), np.array(t["f_max"])
+    return T, np.clip(raw, lo, hi), int(np.sum((raw < lo) | (raw > hi))), t["time_constant"]
+
+
+@pytest.fixture(scope="module", params=[2, 3], ids=["fmi2", "fmi3"])
+def thrusters(fmus, request):
+    native.build(["Thrusters_rexrov", "Thrusters_bluerov2_heavy"])
+    return {v: native.fmu_path(f"Thrusters_{v}", fmi=request.param) for v in ("rexrov", "bluerov2_heavy")}
+
+
+def test_the_thrusters_describe_their_lag_states_and_pass_fmpy_validate(thrusters):
+    md = read_model_description(str(thrusters["rexrov"]))
+    assert md.modelExchange is not None and md.coSimulation is not None
+    assert md.numberOfContinuousStates == 8 and md.numberOfEventIndicators == 0
+    assert [(d.variable.name, d.variable.derivative.name) for d in md.derivatives] == \
+        [(f"thrust_rate[{k}]", f"thrust[{k}]") for k in range(1, 9)]
+    assert validate_fmu(str(thrusters["rexrov"])) == []
+
+
+def test_fmpys_model_exchange_run_of_the_thrusters_is_the_first_order_lag(thrusters):
+    """A constant command beyond one thruster's limit, 0.5 s (ten time constants) from rest:
+    each thrust u_c (1 - e^(-t/T_u)), CVode's gap shrinking with its tolerance (seen:
+    8.1e-3 N and 8.8e-7 N at rtol 1e-6 and 1e-10, of 2000 N); tau = T thrust at every
+    point; the discrete outputs saturated and tau_limited = T u_c from the event iteration
+    after initialization on."""
+    T, u_c, beyond, T_u = _rexrov_command(RAW)
+    assert beyond == 1 and T_u == 0.05
+    outputs = [f"thrust[{k}]" for k in range(1, 9)] + [f"tau[{i}]" for i in range(1, 7)] + \
+        [f"tau_limited[{i}]" for i in range(1, 7)] + ["saturated"]
+    gaps = []
+    for rtol in (1e-6, 1e-10):
+        r = simulate_fmu(str(thrusters["rexrov"]), fmi_type="ModelExchange", stop_time=0.5, output_interval=0.01,
+                         start_values={f"tau_c[{k}]": x for k, x in enumerate(RAW, 1)}, relative_tolerance=rtol,
+                         output=outputs)
+        thrust = np.column_stack([r[f"thrust[{k}]"] for k in range(1, 9)])
+        exact = np.outer(1.0 - np.exp(-r["time"] / T_u), u_c)
+        gaps.append(np.abs(thrust - exact).max())
+        tau = np.column_stack([r[f"tau[{i}]"] for i in range(1, 7)])
+        assert np.allclose(tau, thrust @ T.T, rtol=1e-12, atol=1e-9)
+        assert list(r["saturated"]) == [beyond] * len(r)
+        assert np.allclose(np.column_stack([r[f"tau_limited[{i}]"] for i in range(1, 7)]), T @ u_c, rtol=1e-9)
+    assert gaps[1] < 1e-9 * 2000.0 * 10 and gaps[1] < gaps[0] / 1000, gaps
+
+
+def test_our_masters_model_exchange_thrusters_follow_the_co_simulation_lag(thrusters, tmp_path):
+    """Commands changed at 0.1 s and 0.25 s (the second within every limit): the lag state
+    the master's CVode (rtol 1e-10) integrates equals, at each communication point, the
+    co-simulation FMU's exact lag of the held command to 1e-8 of the largest thrust (seen:
+    2.3e-6 N of 2000 N, the global error of CVode's local tolerance); the discrete outputs
+    follow each change from its communication point on, as the event after new inputs
+    updates them."""
+    T, u_c, beyond, _ = _rexrov_command(RAW)
+    small = [10.0, 0.0, -5.0, 0.0, 1.0, 0.0]
+    runs = {}
+    for interface in ("co-simulation", "model-exchange"):
+        comp = {"fmu": str(thrusters["rexrov"]), "interface": interface}
+        if interface == "model-exchange":
+            comp["solver"] = {"tolerance": 1e-10}
+        data = {"start_time": 0.0, "stop_time": 0.5, "step": 0.01, "components": {"thr": comp},
+                "changes": [{"at": 0.1, "set": {f"thr.tau_c[{k}]": x for k, x in enumerate(RAW, 1)}},
+                            {"at": 0.25, "set": {f"thr.tau_c[{k}]": x for k, x in enumerate(small, 1)}}],
+                "record": [f"thr.thrust[{k}]" for k in range(1, 9)] + ["thr.saturated", "thr.tau_limited[1]"]}
+        s = resolve(load_data(data, tmp_path, interface))
+        series, error = simulate(s)
+        assert error is None, error
+        runs[interface] = series.recorded()
+    (tc, vc), (tm, vm) = runs["co-simulation"], runs["model-exchange"]
+    assert np.array_equal(tc, tm)
+    largest = np.abs(vc[:, :8]).max()
+    assert np.abs(vm[:, :8] - vc[:, :8]).max() < 1e-8 * largest and largest > 1000.0
+    k = np.rint(tm / 0.01).astype(int)
+    assert vm[:, 8].tolist() == np.where((k >= 10) & (k < 25), beyond, 0).tolist()
+    assert np.allclose(vm[k == 20, 9], (T @ u_c)[0], rtol=1e-9)
+
+
+def test_model_exchange_refuses_thrusters_without_a_lag_in_one_line(thrusters, tmp_path):
+    """BlueROV2 Heavy's thrusters have no lag (time_constant 0): no state to integrate."""
+    data = {"start_time": 0.0, "stop_time": 0.1, "step": 0.01,
+            "components": {"thr": {"fmu": str(thrusters["bluerov2_heavy"]), "interface": "model-exchange"}}}
+    series, error = simulate(resolve(load_data(data, tmp_path, "nolag")))
+    assert error is not None
+    message = str(error)
+    assert "model exchange needs time_constant > 0" in message and "\n" not in message.strip(), message
+
+
+@pytest.mark.parametrize("sanitize", [False, True], ids=["plain", "asan-ubsan"])
+def test_a_c_hosts_rk4_over_the_thrusters_is_rk4_of_the_lag_exactly(fmus, tmp_path, sanitize):
+    """tests/c_host/fmi2_me_host.c, RK4 at h = 0.01 s for 0.5 s, on the thrusters compiled
+    from their sources/ (and with the sanitizers: nothing reported): RK4 of the linear
+    T_u x' = u_c - x multiplies x - u_c by R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24, z = -h/T_u,
+    per step, so x_50 = u_c (1 - R^50): to 1e-9 N."""
+    native.build(["Thrusters_rexrov"])
+    x = _c_host_rk4(native.fmu_path("Thrusters_rexrov"), tmp_path, sanitize,
+                    {f"tau_c[{k}]": t for k, t in enumerate(RAW, 1)}, 0.01, 50)
+    _, u_c, _, T_u = _rexrov_command(RAW)
+    z = -0.01 / T_u
+    R = 1 + z + z ** 2 / 2 + z ** 3 / 6 + z ** 4 / 24
+    assert len(x) == 8 and np.abs(x - u_c * (1 - R ** 50)).max() < 1e-9

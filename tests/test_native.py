@@ -3,6 +3,7 @@ that have no Python: the same bits in every paper scenario, the same outputs alo
 random inputs and parameters, the same messages and statuses for bad parameters; a C host
 with nothing but PATH; the FMU's sources/ alone compiled, also under AddressSanitizer and
 UndefinedBehaviorSanitizer; two instances in one process; libcosim."""
+import math
 import random
 import shutil
 import subprocess
@@ -26,7 +27,7 @@ from orchestration.scenario import load
 ROOT = Path(__file__).resolve().parent.parent
 PAPER = sorted(p for p in (ROOT / "scenarios" / "paper").glob("*.yaml") if not p.name.startswith("_"))
 NAMES = ["UnderwaterVehicle", "TDCController", "ComputedTorqueController", "PDController", "HelixTrajectory",
-         "StepTrajectory", "NavigationSensors"]
+         "StepTrajectory", "NavigationSensors", "Thrusters_rexrov", "Thrusters_bluerov2_heavy"]
 
 
 @pytest.fixture(scope="session")
@@ -34,8 +35,10 @@ def twins(fmus):
     """name -> (pythonfmu FMU, native FMU)."""
     built = native.build()
     from fmus import vehicles  # and each vehicle file's plant (tests/test_vehicles.py runs those)
-    assert sorted(built) == sorted(NAMES + [f"{n}_{v}" for n in ("UnderwaterVehicle", "ComputedTorqueController")
-                                           for v in vehicles.names()])
+    with_thrusters = [v for v in vehicles.names() if vehicles.load(v).thrusters is not None]
+    assert with_thrusters == ["bluerov2_heavy", "rexrov"]  # as the vehicle files say
+    assert sorted(built) == sorted(NAMES[:-2] + [f"{n}_{v}" for n in ("UnderwaterVehicle", "ComputedTorqueController")
+                                                for v in vehicles.names()] + [f"Thrusters_{v}" for v in with_thrusters])
     return {n: (fmus[n], built[n]) for n in NAMES}
 
 
@@ -93,8 +96,10 @@ class Alone:
         return self.dll.fmi2ExitInitializationMode(self.c)
 
     def outputs(self):
-        names = [n for n, v in self.vars.items() if v.causality == "output"]
-        return np.array(self.fmu.getReal([self.vars[n].valueReference for n in names]))
+        """The Real outputs, then the Integer ones."""
+        vrs = {t: [v.valueReference for v in self.vars.values() if v.causality == "output" and v.type == t]
+               for t in ("Real", "Integer")}
+        return np.array(self.fmu.getReal(vrs["Real"]) + (self.fmu.getInteger(vrs["Integer"]) if vrs["Integer"] else []))
 
     def step(self, t, h):
         return self.dll.fmi2DoStep(self.c, t, h, 1)
@@ -112,7 +117,8 @@ def random_parameters(name, md, rng):
         start = float(v.start)
         if v.type == "Integer":
             out[v.name] = {"seed": rng.randrange(-2 ** 31, 2 ** 31), "delay_samples": rng.randint(1, 4),
-                           "acceleration_source": rng.randint(0, 1), "applied_feedback": rng.randint(0, 1)}[v.name]
+                           "acceleration_source": rng.randint(0, 1), "applied_feedback": rng.randint(0, 1),
+                           "saturation": rng.randint(0, 1)}[v.name]
         elif v.name == "sample_period" or v.name == "h":
             continue  # the step size is the test's
         elif v.name.startswith("tau_max"):
@@ -200,6 +206,48 @@ def test_the_plant_equals_its_twin_on_random_vehicles_that_switch_on_each_branch
     assert np.abs(py.outputs()).max() > 0.1  # it moved
 
 
+def random_thruster_layout(rng, lag, mode, n=8):
+    """A layout of n thrusters that reaches all six degrees of freedom (a random one almost
+    surely does; the FMU refuses one that does not): positions within 1 m, unit directions,
+    limits of 50 to 500 N forward and reverse; with ``lag`` a time constant of 0.01 to 0.2 s
+    (else none); ``mode``: clip (0) or scale (1)."""
+    out = {}
+    for k in range(1, n + 1):
+        d = [rng.gauss(0.0, 1.0) for _ in range(3)]
+        norm = math.sqrt(sum(x * x for x in d))
+        for j in range(3):
+            out[f"position[{k},{j + 1}]"] = rng.uniform(-1.0, 1.0)
+            out[f"direction[{k},{j + 1}]"] = d[j] / norm
+        out[f"u_max[{k}]"], out[f"u_min[{k}]"] = rng.uniform(50.0, 500.0), -rng.uniform(50.0, 500.0)
+    out["time_constant"] = rng.uniform(0.01, 0.2) if lag else 0.0
+    out["saturation"] = mode
+    return out
+
+
+@pytest.mark.parametrize("trial", range(6))
+def test_the_thrusters_equal_their_twin_on_random_layouts_limits_and_lags(twins, tmp_path, trial):
+    """Bit for bit over 30 steps of random commands, some beyond the limits and some within,
+    at a random step size: each branch of thrusters.c (clip or scale, lag or none), each
+    combination in two layouts."""
+    rng = random.Random(zlib.crc32(f"thrusters {trial}".encode()))
+    py, c = (Alone(p, tmp_path / k) for k, p in zip(("py", "c"), twins["Thrusters_rexrov"]))
+    params = random_thruster_layout(rng, lag=trial % 2, mode=trial // 2 % 2)
+    assert py.initialize(params) == c.initialize(params) == 0, py.log[-3:]
+    assert np.array_equal(py.outputs(), c.outputs())
+    H, t, saturated = rng.choice([0.01, 0.05, 0.1]), 0.0, []
+    for k in range(30):
+        scale = rng.choice([100.0, 2000.0])  # within reach, or beyond
+        values = {f"tau_c[{j}]": rng.uniform(-1, 1) * (scale if j <= 3 else scale / 5) for j in range(1, 7)}
+        for f in (py, c):
+            f.set(values)
+        assert py.step(t, H) == c.step(t, H) == 0
+        t += H
+        out = c.outputs()
+        assert np.array_equal(py.outputs(), out), f"trial {trial}, step {k}"
+        saturated.append(out[-1])
+    assert 0 in saturated and max(saturated) > 0  # both sides of the limits were met
+
+
 BAD = [
     ("UnderwaterVehicle", {"h": 0.0}, "h = 0.0 s: the RK4 step must be at least 1e-06 s"),
     ("UnderwaterVehicle", {"added_mass_coupling[6,6]": 1.0}, "added_mass_coupling[6,6] = 1.0 must be 0: the "
@@ -222,6 +270,14 @@ BAD = [
     ("HelixTrajectory", {"r": -2.0}, "r = -2.0 m must be positive"),
     ("NavigationSensors", {"sigma_eta_dot[6]": -0.01}, "sigma_eta_dot[6] = -0.01 must not be negative"),
     ("StepTrajectory", {"amplitude[1]": float("nan")}, "input amplitude[1] = nan is not finite"),
+    ("Thrusters_rexrov", {"time_constant": -0.1}, "time_constant = -0.1 s must not be negative"),
+    ("Thrusters_rexrov", {"u_max[8]": float("inf")}, "u_max[8] = inf is not finite"),
+    ("Thrusters_rexrov", {"saturation": 2}, "saturation = 2: expected 0 (clip) or 1 (scale)"),
+    ("Thrusters_rexrov", {"u_min[3]": 5.0}, "u_min[3] = 5.0, u_max[3] = 2000.0: expected u_min <= 0 <= u_max"),
+    ("Thrusters_rexrov", {"direction[2,1]": float("nan")}, "direction[2,1] = nan is not finite"),
+    ("Thrusters_rexrov", {f"direction[{k},{j}]": float(j == 1) for k in range(1, 9) for j in range(1, 4)},
+     "the thrusters do not reach all six degrees of freedom (T T^T is singular)"),
+    ("Thrusters_bluerov2_heavy", {"tau_c[4]": float("inf")}, "input tau_c[4] = inf is not finite"),
 ]
 
 
@@ -274,9 +330,14 @@ def test_the_native_fmus_describe_their_twins_and_pass_fmpy_validate(twins):
         mp, mc = read_model_description(str(py)), read_model_description(str(c))
         assert mc.coSimulation.needsExecutionTool is False and mp.coSimulation.needsExecutionTool is True
         assert not mc.coSimulation.canBeInstantiatedOnlyOncePerProcess
-        strip = lambda v: (v.name, v.valueReference, v.type, v.causality, v.variability, v.initial, v.unit,
-                           v.description, v.start)
+        strip = lambda v: (v.name, v.valueReference, v.type, v.causality, v.initial, v.unit, v.description, v.start)
         assert [strip(v) for v in mc.modelVariables] == [strip(v) for v in mp.modelVariables]
+        # what the sampled twin holds between communication points varies between events in
+        # model exchange: "continuous" there (FMI 2.0.4 section 2.2.7), the rest as the twin's
+        twin_variability = {v.name: v.variability for v in mp.modelVariables}
+        varying = {v.name for v in mc.modelVariables if v.variability != twin_variability[v.name]}
+        assert varying == CONTINUOUS_IN_ME.get(name.split("_")[0], set()), name
+        assert all(v.variability == "continuous" for v in mc.modelVariables if v.name in varying)
         assert [(u.variable.name, [d.name for d in u.dependencies or []]) for u in mc.initialUnknowns] == \
             [(u.variable.name, [d.name for d in u.dependencies or []]) for u in mp.initialUnknowns]
         assert validate_fmu(str(c)) == [], name
@@ -284,6 +345,16 @@ def test_the_native_fmus_describe_their_twins_and_pass_fmpy_validate(twins):
             assert f"binaries/linux64/{name}.so" in z.namelist()
         ldd = _ldd(c, name)
         assert "python" not in ldd.lower() and "libm" in ldd, ldd
+
+
+def _vectors(*names, n=6):
+    return {f"{name}[{k}]" for name in names for k in range(1, n + 1)}
+
+
+# the outputs of a native FMU that change between events in its model exchange: the
+# helix's of time, the thrusters' of their lag state (both vehicles have eight)
+CONTINUOUS_IN_ME = {"HelixTrajectory": _vectors("eta_ref", "eta_ref_dot", "eta_ref_ddot"),
+                    "Thrusters": _vectors("tau") | _vectors("u", "thrust", "thrust_rate", n=8)}
 
 
 def _unzip(path, to=None):

@@ -76,6 +76,13 @@ def lag(u, u_c, H, T_u):
     return [c + (x - c) * a for x, c in zip(u, u_c)]
 
 
+def rate(u, u_c, T_u):
+    """u' = (u_c - u) / T_u; T_u = 0: 0 (u is u_c at once)."""
+    if T_u == 0.0:
+        return [0.0] * len(u)
+    return [(c - x) / T_u for x, c in zip(u, u_c)]
+
+
 def applied(T, u):
     """tau = T u (N, N m)."""
     return [sum(t * x for t, x in zip(row, u)) for row in T]

@@ -27,7 +27,6 @@ from typing import Callable, Iterable
 from orchestration.errors import BadInput, RunFailure
 
 from .. import build as python_build
-from .. import vehicles
 from . import descriptions
 from .toolchain import NATIVE, binary_member, compile_binary, platforms, source_files
 
@@ -35,11 +34,12 @@ BUILD_DIR = python_build.ROOT / "build" / "fmus-native"
 
 
 def names() -> list[str]:
-    """The components that have a native twin: fmus/native/<ModelIdentifier>.c, and their
-    per-vehicle variants (fmus/build.py's PER_VEHICLE, such as UnderwaterVehicle_<vehicle>:
-    the same C with its twin's start values)."""
-    base = [p.stem for p in NATIVE.glob("*.c") if p.stem[:1].isupper()]
-    return sorted(base + [f"{b}_{v}" for b in base if b in python_build.PER_VEHICLE for v in vehicles.names()])
+    """The components that have a native twin: fmus/native/<ModelIdentifier>.c, and the
+    per-vehicle variants the Python build makes of it (fmus/build.py's PER_VEHICLE, such as
+    UnderwaterVehicle_<vehicle> or Thrusters_<vehicle with thrusters>: the same C with its
+    twin's start values)."""
+    have_c = {p.stem for p in NATIVE.glob("*.c") if p.stem[:1].isupper()}
+    return sorted(n for n, source in python_build.sources().items() if (source.template or n) in have_c)
 
 
 def template(name: str) -> str:
@@ -111,7 +111,8 @@ def build_one(name: str, build_dir: Path | str = BUILD_DIR, force: bool = False)
             files = _stage_sources(src, name, xml, fmi)
             units, _ = source_files(name, fmi)
             members: dict[str, Path | str] = {}
-            fmi2_xml = descriptions.model_description(xml, units, descriptions.CONTINUOUS_STATES.get(template(name)))
+            fmi2_xml = descriptions.model_description(xml, units, descriptions.CONTINUOUS_STATES.get(template(name)),
+                                                      descriptions.CONTINUOUS_OUTPUTS.get(template(name), ()))
             if fmi == 2:
                 members["modelDescription.xml"] = fmi2_xml
             else:

@@ -63,13 +63,21 @@ def vars_header(xml: str) -> str:
 # the components whose C offers model exchange (MODEL_ME): each state vector and the output
 # vector that is its derivative (none: outputs of time alone)
 CONTINUOUS_STATES: dict[str, dict[str, str]] = {"UnderwaterVehicle": {"eta": "eta_dot", "nu": "nu_dot"},
-                                                "HelixTrajectory": {}, "StepTrajectory": {}}
+                                                "HelixTrajectory": {}, "StepTrajectory": {},
+                                                "Thrusters": {"thrust": "thrust_rate"}}
+# ... and the other outputs that change between events there: variability "continuous"
+# (FMI 2.0.4 section 2.2.7: a "discrete" one changes at events only), where the twin, a
+# sampled co-simulation component, says "discrete"
+CONTINUOUS_OUTPUTS: dict[str, tuple[str, ...]] = {"HelixTrajectory": ("eta_ref", "eta_ref_dot", "eta_ref_ddot"),
+                                                  "Thrusters": ("u", "tau")}
 
 
-def model_description(xml: str, units: list[str], states: dict[str, str] | None = None) -> str:
+def model_description(xml: str, units: list[str], states: dict[str, str] | None = None,
+                      continuous: tuple[str, ...] = ()) -> str:
     """The twin's FMI 2.0 model description, for a binary that needs no tool and whose
     compilation units are listed in <SourceFiles> (FMI 2.0.4 section 4.3.1); with
-    ``states`` (CONTINUOUS_STATES), also model exchange (chapter 3)."""
+    ``states`` (CONTINUOUS_STATES), also model exchange (chapter 3), where the states, their
+    derivatives and the ``continuous`` outputs (CONTINUOUS_OUTPUTS) vary continuously."""
     root = ET.fromstring(xml)
     co = _find(root, "CoSimulation")
     if co.get("needsExecutionTool") != "true":
@@ -82,12 +90,13 @@ def model_description(xml: str, units: list[str], states: dict[str, str] | None 
     for unit in units:
         ET.SubElement(files, "File", {"name": unit})
     if states is not None:
-        _add_model_exchange(root, co, states)
+        _add_model_exchange(root, co, states, continuous)
     ET.indent(root, "\t")
     return XML_HEAD + ET.tostring(root, encoding="unicode") + "\n"
 
 
-def _add_model_exchange(root: ET.Element, co: ET.Element, states: dict[str, str]) -> None:
+def _add_model_exchange(root: ET.Element, co: ET.Element, states: dict[str, str],
+                        continuous: tuple[str, ...]) -> None:
     """<ModelExchange> beside <CoSimulation> (the schema's order puts it first; the same
     binary and sources), each state's derivative="<its index>" on the output that is its
     derivative (FMI 2.0.4 section 2.2.7), and those outputs as <Derivatives> (section 2.2.8)."""
@@ -98,7 +107,11 @@ def _add_model_exchange(root: ET.Element, co: ET.Element, states: dict[str, str]
     for f in _find(co, "SourceFiles"):
         ET.SubElement(files, "File", dict(f.attrib))
     root.insert(list(root).index(co), me)
-    variables = {sv.get("name"): (k + 1, sv) for k, sv in enumerate(root.iter("ScalarVariable"))}
+    variables = {_get(sv, "name"): (k + 1, sv) for k, sv in enumerate(root.iter("ScalarVariable"))}
+    varying = set(continuous) | set(states) | set(states.values())
+    for name, (_, sv) in variables.items():
+        if name.partition("[")[0] in varying:
+            sv.set("variability", "continuous")
     derivatives = []
     for state, derivative in states.items():
         k = 1

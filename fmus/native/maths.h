@@ -88,6 +88,16 @@ void arc_length(double t, double *s, double *sd, double *sdd);
 void helix(double t, double r, double b, const double center[3], double psi_offset, double k,
            double eta[6], double eta_dot[6], double eta_ddot[6]);
 
+/* thrusters.py: T (6 x n) and T^+ (n x 6) row-major; positions r and directions d n x 3 */
+enum { THRUST_CLIP = 0, THRUST_SCALE = 1 };
+void allocation_matrix(const double *r, const double *d, size_t n, double *T);
+int pseudo_inverse(const double *T, size_t n, double *T_pinv);  /* -1: T T^T singular */
+int beyond_limits(const double *u, const double *lo, const double *hi, size_t n);
+void saturate_thrust(const double *u, const double *lo, const double *hi, size_t n, int mode, double *out);
+void lag(double *u, const double *u_c, size_t n, double H, double T_u);  /* u after H, in place */
+void mean_over_step(const double *u, const double *u_c, size_t n, double H, double T_u, double *out);
+void thrust_rate(const double *u, const double *u_c, size_t n, double T_u, double *out);
+
 /* noise.py: MT19937 seeded as Python's random.seed(int), random() and the Box-Muller
  * pairs of Python 3's random.gauss */
 typedef struct {

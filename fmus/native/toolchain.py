@@ -10,7 +10,8 @@ from pathlib import Path
 from orchestration.errors import RunFailure
 
 NATIVE = Path(__file__).resolve().parent
-MATHS = ["linalg.c", "kinematics.c", "kinetics.c", "vehicle.c", "control.c", "trajectory.c", "noise.c", "pyrepr.c"]
+MATHS = ["linalg.c", "kinematics.c", "kinetics.c", "vehicle.c", "control.c", "trajectory.c", "noise.c", "thrusters.c",
+         "pyrepr.c"]
 HEADERS = ["maths.h", "model.h", "controller.h", "vehicle_parameters.h", "shell.h"]
 SHELLS = {2: ("fmi2_shell.c", "fmi2.h"), 3: ("fmi3_shell.c", "fmi3.h")}  # FMI version: its shell unit and types
 CFLAGS = ["-std=c99", "-O2", "-ffp-contract=off", "-Wall", "-Wextra", "-Werror"]  # no FMA: the twins' bits
