@@ -2,12 +2,17 @@
 workers, and what a worker saves by keeping its FMUs loaded between runs.
 
     python benchmarks/campaigns.py [--runs N] [--stop S] [--rounds R]
+    python benchmarks/campaigns.py --shipped [--rounds R]
 
 The campaign: N variations (Monte Carlo over added mass, damping and current) of the
 paper's lambda = 0.01 s helix, S s each. Each configuration runs R times, interleaved
 (1 worker, 2 workers, Dask, 1 worker, ...), and the median is reported; the scaling
 efficiency is (runs/min with 2) / (2 x runs/min with 1), measured in the same run. The
 Dask scheduler and workers are started here on 127.0.0.1 (2 processes, 1 thread each).
+
+``--shipped``: the Monte Carlo campaign shipped in scenarios/campaigns/ (200 runs of 32 s)
+with the native FMUs on 2 local workers, each run's step loop Python (before the compiled
+core) and C, R interleaved rounds: wall time and runs per second.
 """
 import argparse
 import statistics
@@ -71,13 +76,40 @@ def loading_saved(stop):
     return min(fresh), min(kept)
 
 
+def shipped(rounds):
+    """The shipped Monte Carlo campaign, native, 2 local workers: {step loop: [wall times]}."""
+    from study.cli import native_swap
+    path = ROOT / "scenarios" / "campaigns" / "tdc_monte_carlo.yaml"
+    plan = campaign.read(path, (), native_swap())
+    walls = {"python": [], "c": []}
+    with tempfile.TemporaryDirectory() as d:
+        for r in range(rounds):
+            for core in walls:
+                t0 = time.perf_counter()
+                report = campaign.run_campaign(plan, Path(d) / f"{core}-{r}", campaign.LocalPool(2), quiet=True,
+                                               core=core)
+                walls[core].append(time.perf_counter() - t0)
+                assert report.failed == 0 and report.recorded == len(plan.runs), report
+    print(f"{path.relative_to(ROOT)}: {len(plan.runs)} runs of 32 s, native, 2 local workers, median of {rounds} "
+          f"interleaved rounds\n")
+    print("| each run's step loop | wall time (s, median) | spread (s) | runs/s |\n|---|---|---|---|")
+    for core, ws in walls.items():
+        m = statistics.median(ws)
+        name = "Python (before the compiled core)" if core == "python" else "the compiled step core"
+        print(f"| {name} | {m:.1f} | {min(ws):.1f}-{max(ws):.1f} | {len(plan.runs) / m:.1f} |")
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--runs", type=int, default=24)
     p.add_argument("--stop", type=float, default=4.0, help="simulated seconds per run")
     p.add_argument("--rounds", type=int, default=3)
+    p.add_argument("--shipped", action="store_true", help="the shipped Monte Carlo campaign, native, Python and C")
     args = p.parse_args()
     build()
+    if args.shipped:
+        shipped(args.rounds)
+        fmi.exit_process(0)
     with tempfile.TemporaryDirectory() as d:
         f = Path(d) / "campaign.yaml"
         f.write_text(CAMPAIGN.format(base=ROOT / "scenarios" / "paper" / "helix_lambda0.01.yaml", stop=args.stop,

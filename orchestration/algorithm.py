@@ -76,12 +76,11 @@ class GaussSeidel:
                 c.advance(t, H)
 
     def _plain_plan(self) -> tuple:
-        """The usual loop (every component steps every tick, no input file, no direct
-        feedthrough) as tuples of what the step calls, for _plain_step; () where the
-        general step is needed."""
-        if not all(c.step_multiple == 1 and not c.table_links and not c.feedthrough for c in self.order):
+        """The usual loop (every component steps every tick, no direct feedthrough) as
+        tuples of what the step calls, for _plain_step; () where the general step is needed."""
+        if not all(c.step_multiple == 1 and not c.feedthrough for c in self.order):
             return ()
-        first = [(c.links, c.inputs.write, c.sampled, c.slave.do_step, c.outputs.read, c) for c in self.order]
+        first = [(c.pull, c.inputs.write, c.sampled, c.slave.do_step, c.outputs.read, c) for c in self.order]
         then = [(c.outputs.to_row, c.row, c.slave.do_step, c.outputs.read, c) for c in self.after]
         return first, then
 
@@ -92,9 +91,8 @@ class GaussSeidel:
         ex = self.execution
         t, H = ex.start_time + k * ex.step, ex.step
         first, then = part or self.plain
-        for links, write, sampled, do_step, read, c in first:  # inputs in order; a sampled one steps at once
-            for src, si, dst, di, transform in links:
-                dst[di] = src[si] if transform is None else src[si] * transform[0] + transform[1]
+        for pull, write, sampled, do_step, read, c in first:  # inputs in order; a sampled one steps at once
+            pull(k)
             write()
             if sampled:
                 if do_step(t, H) is STOP:

@@ -168,11 +168,15 @@ def _run_parser() -> argparse.ArgumentParser:
                         "and the rows so far (repeatable)")
     p.add_argument("--from-checkpoint", metavar="FILE",
                    help="go on from a checkpoint of this scenario: the same results as the run without a break")
-    p.add_argument("--core", choices=("auto", "c", "python"), default="auto",
-                   help="the step loop: auto (the compiled core where it can step the run, the default), c (the "
-                        "core, or one line saying why it cannot), python")
+    core_option(p)
     p.add_argument("--debug", action="store_true", help="show tracebacks")
     return p
+
+
+def core_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--core", choices=("auto", "c", "python"), default="auto",
+                   help="the step loop: auto (the compiled core where it can step the run, the default), c (the "
+                        "core, or one line saying why it cannot), python; the same results bit for bit")
 
 
 def cmd_run(cli: Cli, argv: list[str]) -> int:
@@ -300,6 +304,7 @@ def cmd_campaign(cli: Cli, argv: list[str]) -> int:
     p.add_argument("--workers", type=int, dest="jobs", help="the same as --jobs")
     p.add_argument("--resume", action="store_true", help="a campaign file: run only the runs OUT lacks")
     p.add_argument("--overwrite", action="store_true", help="a campaign file: discard the results OUT holds first")
+    core_option(p)
     args = p.parse_args(argv)
     from . import campaign  # here: start-up time (as above)
     from .campaign import NOT_RUN, not_run, run_many, summary_table  # here: start-up time
@@ -313,7 +318,8 @@ def cmd_campaign(cli: Cli, argv: list[str]) -> int:
     except KeyboardInterrupt:  # before any run started: the summary still lists each, as not run
         results = [not_run(p.resolve()) for p in paths]
     else:
-        results = run_many(paths, args.out, args.jobs, args.set, args.quiet, args.scheduler, swap=cli.swap)
+        results = run_many(paths, args.out, args.jobs, args.set, args.quiet, args.scheduler, swap=cli.swap,
+                           core=args.core)
     table = summary_table(results, args.out, analysis.headline())
     failed = [r for r in results if r.error]
     print(f"{len(results) - len(failed)} of {len(results)} runs finished; summary in {table}"
@@ -329,7 +335,7 @@ def campaign_file(cli: Cli, args: argparse.Namespace, argv: list[str]) -> int:
     plan = campaign.read(args.scenarios[0], args.set, cli.swap)
     pool = campaign.DaskPool(args.scheduler) if args.scheduler else campaign.LocalPool(args.jobs)
     report = campaign.run_campaign(plan, args.out, pool, args.resume, args.quiet,
-                                   ["python orchestrate.py campaign", *argv], cli.prepare, args.overwrite)
+                                   ["python orchestrate.py campaign", *argv], cli.prepare, args.overwrite, args.core)
     print(f"{report.recorded} of {report.total} runs recorded ({report.new} new, {report.failed} did not finish); "
           f"{report.out / 'runs.csv'}, {report.out / 'summary.md'}")
     if report.interrupted:

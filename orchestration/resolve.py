@@ -473,7 +473,10 @@ def _changes(data: dict, comps: dict[str, ComponentSpec], driven: dict, start: f
 
 
 def _start(mv: Any) -> float:
-    """An input's start value as a number (fmpy gives it as text for FMI 2.0 Booleans)."""
+    """An input's start value as a number (fmpy gives it as text for FMI 2.0 Booleans; an
+    FMI 3.0 array element's is its place in the array's start values)."""
+    if isinstance(mv, Element):
+        return float(arrays.start_values(mv.variable, mv.size)[mv.index])
     s = mv.start
     if isinstance(s, str):
         return 1.0 if s.strip().lower() in ("true", "1") else 0.0 if s.strip().lower() in ("false", "0", "") \

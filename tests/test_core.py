@@ -11,6 +11,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -107,6 +108,28 @@ def test_a_stop_or_a_failure_ends_the_run_as_the_python_loop_does(c_fmus, tmp_pa
         assert "fmi2DoStep returned error" in error and "fail_at = 1.05 s reached" in error and series.rows == 10  # rows 0 .. 9: t = 1 s failed
 
 
+@pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
+def test_inputs_from_a_file_and_changes_step_in_c_to_the_same_bits(c_fmus, tmp_path, algorithm):
+    """A third component's inputs from a CSV (interpolated between its rows) and from
+    ``changes`` (held from their communication point on): the core copies the input
+    table's row of each tick, as Component.pull does."""
+    (tmp_path / "u.csv").write_text('"time","u[1]"\n0.0,1.0\n0.45,3.0\n2.0,-1.5\n')
+    path = _scenario(tmp_path, c_fmus, algorithm=algorithm)
+    data = yaml.safe_load(path.read_text())
+    data["components"]["src"] = {"fmu": str(c_fmus["StateSpace3"]), "input_file": str(tmp_path / "u.csv"),
+                                 "parameters": {"n": 2, "A": [[0.0, 0.0], [0.0, 0.0]], "B": [[1.0, 0.0], [0.0, 1.0]],
+                                                "x0": [0.0, 0.0]}}
+    data["changes"] = [{"at": 1.25, "set": {"src.u[2]": 0.75}}, {"at": 2.0, "set": {"src.u[2]": -2.0}}]
+    data["record"] = ["src.y", "ss.y", "ss2.y", "d.x"]
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    python, c = both(path)
+    same(python, c)
+    series = c[0]
+    y = series.data[:series.rows, series.names.index("src.y[2]")]
+    u = [0.0 if k < 13 else 0.75 if k < 20 else -2.0 for k in range(30)]  # held from t_13 = 1.3 s, t_20 = 2 s
+    assert np.allclose(y, np.concatenate([[0.0], np.cumsum(np.array(u) * 0.1)]), rtol=1e-13, atol=1e-15)
+
+
 def test_what_the_core_does_not_step_is_said_and_core_c_refuses_it(c_fmus, tmp_path):
     path = _scenario(tmp_path, c_fmus)
     for overrides, why in ((["algorithm=jacobi", "components.d.step_multiple=2"], "the jacobi algorithm with a step"),
@@ -133,8 +156,9 @@ def test_without_a_c_compiler_the_python_path_runs_and_says_so(c_fmus, tmp_path,
 
 
 def test_the_core_is_clean_under_address_and_undefined_behaviour_sanitizers(swaps, tmp_path):
-    """The native paper loop, the core built with -fsanitize=address,undefined (errors fatal),
-    loaded into a Python that preloads ASan: exit 0 and the Python path's results.csv."""
+    """The native paper loop with a change of current at 1 s (an input table), the core
+    built with -fsanitize=address,undefined (errors fatal), loaded into a Python that
+    preloads ASan: exit 0 and the Python path's results.csv."""
     libasan = subprocess.run(["gcc", "-print-file-name=libasan.so"], capture_output=True, text=True).stdout.strip()
     env = dict(os.environ, TDC_COSIM_CORE_CFLAGS="-g -fsanitize=address,undefined -fno-sanitize-recover=all",
                LD_PRELOAD=libasan, ASAN_OPTIONS="detect_leaks=0")
@@ -142,7 +166,8 @@ def test_the_core_is_clean_under_address_and_undefined_behaviour_sanitizers(swap
     for which, environment in (("python", os.environ), ("c", env)):
         outs[which] = tmp_path / which
         r = subprocess.run([sys.executable, str(ROOT / "orchestrate.py"), str(PAPER[0]), "--native", "--core", which,
-                            "--set", "stop_time=4", "--out", str(outs[which]), "--plots", "none", "--quiet"],
+                            "--set", "stop_time=4", "--set", "changes=[{at: 1.0, set: {plant.current: [0.3, 0, 0]}}]",
+                            "--out", str(outs[which]), "--plots", "none", "--quiet"],
                            capture_output=True, text=True, env=environment, timeout=300)
         assert r.returncode == 0, r.stderr[-2000:]
     assert json.loads((outs["c"] / "metrics.json").read_text())["core"] == {"path": "c"}
@@ -164,3 +189,26 @@ def test_ctrl_c_ends_a_run_in_the_core_at_the_end_of_a_block(swaps, tmp_path):
     assert result.interrupted == "SIGINT" and result.metrics["core"] == {"path": "c"}
     assert result.stopped.endswith(f"the run ends at t = {core.BLOCK * 0.01:g} s")
     assert result.series.rows == core.BLOCK + 1
+
+
+def test_a_campaigns_runs_take_the_step_loop_asked_for_with_the_same_rows(swaps, tmp_path):
+    """``campaign --core``: each run's metrics.json says the path it took (kept runs), and
+    runs.csv is the same under both but for the wall times."""
+    import csv
+
+    (tmp_path / "c.yaml").write_text(f"base: {PAPER[0]}\nset: [stop_time=1]\nseed: 3\nkeep_runs: true\n"
+                                     "monte_carlo:\n  samples: 3\n  draws:\n    k: {uniform: [0.5, 1.5]}\n"
+                                     "derive:\n  plant.added_mass: k * nominal('plant.added_mass')\n")
+    (tmp_path / "map.yaml").write_text(yaml.safe_dump(swaps[2]))
+    tables = {}
+    for which in ("python", "c"):
+        out = tmp_path / which
+        done = subprocess.run([sys.executable, str(ROOT / "orchestrate.py"), "campaign", str(tmp_path / "c.yaml"),
+                               "--out", str(out), "--core", which, "--fmu-map", str(tmp_path / "map.yaml"),
+                               "--jobs", "1", "--quiet"], capture_output=True, text=True, timeout=600)
+        assert done.returncode == 0, done.stderr
+        paths = {json.loads(m.read_text())["core"]["path"] for m in out.glob("runs/*/metrics.json")}
+        assert paths == {which}
+        with open(out / "runs.csv") as f:
+            tables[which] = [{k: v for k, v in row.items() if "wall" not in k} for row in csv.DictReader(f)]
+    assert len(tables["c"]) == 3 and tables["c"] == tables["python"]

@@ -53,10 +53,12 @@ class Unrecorded(Exception):
 
 
 def run_campaign(campaign: Any, out: Path | str, pool: Any, resume: bool = False, quiet: bool = False,
-                 argv: Iterable[str] = (), prepare: Callable | None = None, overwrite: bool = False) -> Report:
+                 argv: Iterable[str] = (), prepare: Callable | None = None, overwrite: bool = False,
+                 core: str = "auto") -> Report:
     """Run the campaign's runs that ``out`` does not hold yet; -> Report. ``prepare``: the
     CLI's hook, called with each grid point's first scenario (it builds our FMUs);
-    ``overwrite``: first remove what an earlier campaign wrote into ``out`` (OWN)."""
+    ``overwrite``: first remove what an earlier campaign wrote into ``out`` (OWN); ``core``:
+    each run's step loop (run.step_through; the same results, so not in the plan)."""
     out = Path(out).resolve()
     out.mkdir(parents=True, exist_ok=True)
     lock = _lock(out)
@@ -74,7 +76,7 @@ def run_campaign(campaign: Any, out: Path | str, pool: Any, resume: bool = False
         remote = isinstance(pool, DaskPool)
         blobs = {sha: Path(p).read_bytes() for p, sha in files.items()} if remote else None
         tasks = [Task(r.index, r.id, scenarios.get(r.index) or r.scenario(), campaign.timeout, campaign.keep_runs,
-                      files if remote else None, from_checkpoint=str(prefix) if prefix else None)
+                      files if remote else None, from_checkpoint=str(prefix) if prefix else None, core=core)
                  for r in campaign.runs if r.id not in done]
         recorder = _Recorder(campaign, out, table, done, quiet)
         interrupted = unrecorded = None

@@ -54,9 +54,10 @@ def not_run(path: Path) -> CaseResult:
 
 def run_many(paths_given: Iterable[Path | str], out_root: Path | str, jobs: int | None = None,
              overrides: Iterable[str] = (), quiet: bool = False, scheduler: str | None = None,
-             timeout: float = DEFAULT_TIMEOUT, swap: dict | None = None) -> list[CaseResult]:
+             timeout: float = DEFAULT_TIMEOUT, swap: dict | None = None, core: str = "auto") -> list[CaseResult]:
     """Every scenario of ``paths`` run, its folder in out_root; one CaseResult each, in order;
-    ``swap``: FMU files swapped for others (scenario.load)."""
+    ``swap``: FMU files swapped for others (scenario.load); ``core``: each run's step loop
+    (run.step_through)."""
     paths = [Path(p).resolve() for p in paths_given]
     out_root = Path(out_root).resolve()
     results: dict[int, CaseResult] = {}  # filled as runs finish: an interruption keeps every finished one
@@ -66,7 +67,7 @@ def run_many(paths_given: Iterable[Path | str], out_root: Path | str, jobs: int 
         tasks = []
         for i, (p, folder) in enumerate(zip(paths, folders)):
             try:
-                tasks.append(Task(i, folder, load(p, overrides, swap), timeout, keep=True))
+                tasks.append(Task(i, folder, load(p, overrides, swap), timeout, keep=True, core=core))
             except BadInput as e:
                 results[i] = CaseResult(p.stem, str(p), "", error=f"bad input: {e}")
         blobs = None

@@ -39,6 +39,7 @@ class Task:
     files: dict | None = None  # {path on the client: sha256}: files the worker gets as blobs
     analyses: list = field(default_factory=analysis.modules)  # the client's analyses, imported here too
     from_checkpoint: str | None = None  # a shared prefix's checkpoint to go on from (its path on the client)
+    core: str = "auto"        # the step loop: auto, c or python (run.step_through)
 
 
 @dataclass
@@ -88,11 +89,12 @@ def execute(task: Task, blobs: dict | None = None) -> Outcome:
         if task.keep:
             with tempfile.TemporaryDirectory(prefix="tdc-cosim-run-") as d:
                 r = run(resolved, Path(d) / task.id, plots="none", progress=progress, loader=_reuse().load,
-                        from_checkpoint=cp)
+                        from_checkpoint=cp, core=task.core)
                 series, error, stopped = r.series, r.error, r.stopped
                 folder = {p.name: p.read_bytes() for p in (Path(d) / task.id).iterdir() if p.is_file()}
         else:
-            series, error, stopped = step_through(resolved, progress, loader=_reuse().load, start=start)
+            series, error, stopped = step_through(resolved, progress, loader=_reuse().load, start=start,
+                                                  core=task.core)
     except RunTimeout:
         return Outcome(task.index, task.id, TIMEOUT, f"longer than timeout = {task.timeout:g} s of wall time",
                        wall_s=time.perf_counter() - t0)

@@ -1,6 +1,6 @@
 """The compiled step core: the macro steps of the usual execution in C (stepcore.c), under
-Gauss-Seidel or Jacobi, the same calls in the same order as the Python step loop, so the
-same bits.
+Gauss-Seidel or Jacobi, input tables (input files, ``changes``) included, the same calls in
+the same order as the Python step loop, so the same bits.
 
     why = unsuited(execution)          # None, or why this execution steps in Python
     last = run(execution, progress, start, end)   # as Execution.run
@@ -46,11 +46,16 @@ class _Link(Structure):
                 ("f", c_void_p), ("o", c_void_p), ("n", c_size_t)]
 
 
+class _TableLink(Structure):
+    _fields_ = [("dst", c_void_p), ("di", c_void_p), ("col", c_void_p), ("n", c_size_t)]
+
+
 class _Component(Structure):
     _fields_ = [("instance", c_void_p), ("do_step", c_void_p), ("fmi3", c_int), ("sampled", c_int),
                 ("row_is_buffer", c_int), ("outputs", POINTER(_Port)), ("inputs", POINTER(_Port)),
                 ("n_outputs", c_size_t), ("n_inputs", c_size_t), ("links", POINTER(_Link)),
-                ("n_links", c_size_t), ("row", c_void_p)]
+                ("n_links", c_size_t), ("table", c_void_p), ("table_columns", c_size_t),
+                ("table_links", POINTER(_TableLink)), ("n_table_links", c_size_t), ("row", c_void_p)]
 
 
 class _Record(Structure):
@@ -112,9 +117,9 @@ def unsuited(ex: Any) -> str | None:
         if alg.plain is None:
             alg.plain = alg._plain_plan()
         if not alg.plain:
-            return "a step multiple, an input file, a feedthrough component or an algebraic loop"
-    elif alg.name != "jacobi" or any(c.step_multiple > 1 or c.table_links for c in alg.order):
-        return f"the {alg.name} algorithm with a step multiple or an input file"
+            return "a step multiple, a feedthrough component or an algebraic loop"
+    elif alg.name != "jacobi" or any(c.step_multiple > 1 for c in alg.order):
+        return f"the {alg.name} algorithm with a step multiple"
     for c in ex.components.values():
         if not isinstance(c.slave, BaseSlave) or isinstance(c.slave, ModelExchange):
             return f"component '{c.name}' (a remote slave or model exchange)"
@@ -190,11 +195,21 @@ class _Core:
                              _address(f) if f is not None else None, _address(o) if o is not None else None,
                              len(si))
         self._keep(links)
+        table, columns, tables = None, 0, (_TableLink * max(1, len(c.table_links)))()
+        if c.table_links:
+            table = self._keep(np.ascontiguousarray(c.table[0], dtype=float))
+            columns = table.shape[1]
+            for i, (values, di, cols) in enumerate(c.table_links):
+                di, cols = self._keep(_indices(di)), self._keep(_indices(cols))
+                tables[i] = _TableLink(_address(values), _address(di), _address(cols), len(di))
+        self._keep(tables)
         fmi3 = s.version == "3.0"
         step = s.fmu.dll.fmi3DoStep if fmi3 else s._do_step
         return _Component(s.fmu.component, ctypes.cast(step, c_void_p).value, int(fmi3), int(sampled),
                           int(c.row_is_buffer), self._ports(c.outputs), self._ports(c.inputs),
-                          len(c.outputs.ports), len(c.inputs.ports), links, len(c.links), _address(c.row))
+                          len(c.outputs.ports), len(c.inputs.ports), links, len(c.links),
+                          _address(table) if table is not None else None, columns, tables, len(c.table_links),
+                          _address(c.row))
 
 
 def run(ex: Any, progress: Callable[[int], None] | None = None, start: int = 0, end: int | None = None) -> int:

@@ -1,5 +1,5 @@
 /* The master's step loop in C for the usual execution (orchestration/core): every component
- * steps every macro step, no input file, every exchanged and recorded variable a Float64
+ * steps every macro step, every exchanged, tabled and recorded variable a Float64
  * (FMI 2.0 Real, FMI 3.0 Float64); under Gauss-Seidel none is direct feedthrough. The same
  * calls in the same order as GaussSeidel._plain_step (Jacobi.step: all take their inputs,
  * none steps in the first pass, then all step) and TimeSeries.step_complete, so the same
@@ -36,6 +36,12 @@ typedef struct {  /* dst[di[j]] = src[si[j]], or src[si[j]] * f[j] + o[j] */
     size_t n;
 } Link;
 
+typedef struct {  /* dst[di[j]] = table[k][col[j]]: an input file's (or changes') values of tick k */
+    double *dst;
+    const long *di, *col;
+    size_t n;
+} TableLink;
+
 typedef struct {
     void *instance;
     void *do_step;
@@ -45,6 +51,10 @@ typedef struct {
     size_t n_outputs, n_inputs;
     Link *links;
     size_t n_links;
+    const double *table;  /* the input table, a row per tick (NULL: none) */
+    size_t table_columns;
+    TableLink *table_links;
+    size_t n_table_links;
     double *row;
 } Component;
 
@@ -96,7 +106,8 @@ static int set_inputs(const Component *c) {
     return 0;
 }
 
-static void gather(const Component *c) {
+/* Component.pull: the inputs of tick k from the sources' outputs, then from the table */
+static void gather(const Component *c, long k) {
     for (size_t i = 0; i < c->n_links; i++) {
         const Link *l = &c->links[i];
         if (l->f)
@@ -105,6 +116,14 @@ static void gather(const Component *c) {
         else
             for (size_t j = 0; j < l->n; j++)
                 l->dst[l->di[j]] = l->src[l->si[j]];
+    }
+    if (c->table) {
+        const double *row = c->table + (size_t)k * c->table_columns;
+        for (size_t i = 0; i < c->n_table_links; i++) {
+            const TableLink *l = &c->table_links[i];
+            for (size_t j = 0; j < l->n; j++)
+                l->dst[l->di[j]] = row[l->col[j]];
+        }
     }
 }
 
@@ -153,7 +172,7 @@ long core_run(Plan *plan, long k0, long k1) {
         const double t = plan->start + (double)k * h;
         for (size_t i = 0; i < plan->n_first; i++) {  /* inputs in order; a sampled one steps at once */
             const Component *c = &plan->first[i];
-            gather(c);
+            gather(c, k);
             int s = set_inputs(c);
             if (s)
                 return fail(plan, (long)i, CALL_SET, s, k);
