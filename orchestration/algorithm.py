@@ -76,33 +76,40 @@ class GaussSeidel:
                 c.advance(t, H)
 
     def _plain_plan(self) -> tuple:
-        """The usual loop (every component steps every tick, no direct feedthrough) as
-        tuples of what the step calls, for _plain_step; () where the general step is needed."""
-        if not all(c.step_multiple == 1 and not c.feedthrough for c in self.order):
+        """The loop without algebraic loops as tuples of what the step calls, for
+        _plain_step; () where the general step is needed (a loop to solve)."""
+        if self.loops:
             return ()
-        first = [(c.pull, c.inputs.write, c.sampled, c.slave.do_step, c.outputs.read, c) for c in self.order]
-        then = [(c.outputs.to_row, c.row, c.slave.do_step, c.outputs.read, c) for c in self.after]
+        first = [(c.pull, c.inputs.write, c.sampled, c.feedthrough, c.step_multiple, c.slave.do_step, c.outputs.read,
+                  c) for c in self.order]
+        then = [(c.outputs.to_row, c.row, c.step_multiple, c.slave.do_step, c.outputs.read, c) for c in self.after]
         return first, then
 
     def _plain_step(self, k: int, part: tuple | None = None) -> None:
-        """step() specialized for the usual loop: the same calls in the same order, looked up
-        once (about a tenth of the step loop's time with native FMUs, docs/performance.md).
+        """step() without algebraic loops: the same calls in the same order, looked up once
+        (about a tenth of the step loop's time with native FMUs, docs/performance.md).
         ``part``: (first, then), a tail of the plan (resume)."""
         ex = self.execution
         t, H = ex.start_time + k * ex.step, ex.step
         first, then = part or self.plain
-        for pull, write, sampled, do_step, read, c in first:  # inputs in order; a sampled one steps at once
+        for pull, write, sampled, feedthrough, m, do_step, read, c in first:  # inputs in order
+            if m != 1 and k % m:
+                continue
             pull(k)
             write()
-            if sampled:
-                if do_step(t, H) is STOP:
+            if sampled:  # steps at once
+                if do_step(t, m * H) is STOP:
                     c.stops.append((c.name, c.slave.stop_time))
                 read()
                 if not c.row_is_buffer:
                     c.outputs.to_row(c.row)
-        for to_row, row, do_step, read, c in then:  # the others, from t_k once all have their inputs
+            elif feedthrough:
+                read()  # its outputs of t_k follow its inputs of t_k
+        for to_row, row, m, do_step, read, c in then:  # the others, from t_k once all have their inputs
+            if m != 1 and k % m:
+                continue
             to_row(row)
-            if do_step(t, H) is STOP:
+            if do_step(t, m * H) is STOP:
                 c.stops.append((c.name, c.slave.stop_time))
             read()
 

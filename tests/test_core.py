@@ -130,10 +130,50 @@ def test_inputs_from_a_file_and_changes_step_in_c_to_the_same_bits(c_fmus, tmp_p
     assert np.allclose(y, np.concatenate([[0.0], np.cumsum(np.array(u) * 0.1)]), rtol=1e-13, atol=1e-15)
 
 
+@pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
+def test_step_multiples_and_a_feedthrough_component_step_in_c_to_the_same_bits(c_fmus, tmp_path, algorithm):
+    """d steps every 3 macro steps, ss2 (sampled) every 2; a Feedthrough FMU passes ss.y[1]
+    on within the step under Gauss-Seidel (its output read again once its input is set):
+    its recorded output is its input's source at every communication point."""
+    path = _scenario(tmp_path, c_fmus, algorithm=algorithm, stop_time=3.0)
+    data = yaml.safe_load(path.read_text())
+    data["components"]["d"]["step_multiple"] = 3
+    data["components"]["ss2"]["step_multiple"] = 2
+    data["components"]["ft"] = {"fmu": str(c_fmus["Feedthrough"])}
+    data["connections"].append("ss.y[1] -> ft.real_in")
+    data["record"] = ["d.x", "ss.y", "ss2.y", "ft.real_out"]
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    python, c = both(path)
+    same(python, c)
+    series = c[0]
+    column = lambda name: series.data[:series.rows, series.names.index(name)]
+    # Dahlquist x' = -0.7 x by forward Euler at 3 H = 0.3 s; between its steps the row holds
+    # what its last step gave (Execution.run)
+    x = column("d.x")
+    assert np.allclose(x, 0.79 ** np.ceil(np.arange(series.rows) / 3), rtol=1e-12)
+    if algorithm == "gauss-seidel":
+        assert np.array_equal(column("ft.real_out"), column("ss.y[1]"))
+
+
+@pytest.mark.parametrize("who", ["d", "ss2"])
+def test_a_stop_between_a_lagging_components_steps_ends_the_run_as_the_python_loop_does(c_fmus, tmp_path, who):
+    """A stop request of d (every 3 macro steps) or of ss2 (sampled, every 2), with the other
+    lagging: the step finished by Python, the lagging one's row held, the same rows."""
+    stop = {"d": ({"stop_at": 1.25}, {}), "ss2": ({}, {"stop_at": 0.45})}[who]
+    path = _scenario(tmp_path, c_fmus, stop[0], {}, stop[1], stop_time=300.0)
+    data = yaml.safe_load(path.read_text())
+    data["components"]["d"]["step_multiple"] = 3
+    data["components"]["ss2"]["step_multiple"] = 2
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    python, c = both(path)
+    same(python, c)
+    assert c[1] is None and f"component '{who}' asked to end the simulation" in c[2]
+
+
 def test_what_the_core_does_not_step_is_said_and_core_c_refuses_it(c_fmus, tmp_path):
     path = _scenario(tmp_path, c_fmus)
-    for overrides, why in ((["algorithm=jacobi", "components.d.step_multiple=2"], "the jacobi algorithm with a step"),
-                           (["components.d.step_multiple=2"], "a step multiple"),
+    for overrides, why in ((["components.d.interface=model-exchange"], "component 'd' (a remote slave or model "
+                                                                        "exchange)"),
                            (["real_time=1000"], "an observer of every macro step")):
         report = {}
         series, error, _ = step_through(resolve(load(path, overrides)), report=report)

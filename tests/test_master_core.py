@@ -288,9 +288,13 @@ def test_a_sampled_fmu_that_asks_to_stop_is_recorded_after_its_step_and_named(c_
 
 def test_the_usual_loop_takes_the_specialized_step_and_an_unusual_one_the_general(c_fmus, tmp_path):
     """The specialized Gauss-Seidel step (docs/performance.md) is chosen at the first step
-    for a loop without step multiples, input files or feedthrough, and not otherwise."""
-    for extra, plain in (({}, True), ({"step_multiple": 2}, False)):
-        resolved = scenario(tmp_path, {"a": integrator(c_fmus, u=1.0), "b": integrator(c_fmus, **extra)}, ["a.y -> b.u"])
+    for an execution without algebraic loops (a step multiple included), and not for one
+    with a loop (two affine feedthrough blocks that feed each other)."""
+    affine = {"fmu": str(c_fmus["Affine"]), "parameters": {"k": 0.5, "c3": 0.0, "b": 1.0, "slope": 2.0}}
+    for comps, conns, plain in (
+            ({"a": integrator(c_fmus, u=1.0), "b": integrator(c_fmus, step_multiple=2)}, ["a.y -> b.u"], True),
+            ({"a": affine, "b": dict(affine)}, ["a.y -> b.u", "b.y -> a.u"], False)):
+        resolved = scenario(tmp_path, comps, conns, **({} if plain else {"loops": {"solver": "newton"}}))
         ex = build_execution(resolved)
         try:
             ex.initialize()

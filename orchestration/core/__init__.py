@@ -1,6 +1,7 @@
-"""The compiled step core: the macro steps of the usual execution in C (stepcore.c), under
-Gauss-Seidel or Jacobi, input tables (input files, ``changes``) included, the same calls in
-the same order as the Python step loop, so the same bits.
+"""The compiled step core: the macro steps of an execution without algebraic loops in C
+(stepcore.c), under Gauss-Seidel or Jacobi, with step multiples, feedthrough components and
+input tables (input files, ``changes``), the same calls in the same order as the Python
+step loop, so the same bits.
 
     why = unsuited(execution)          # None, or why this execution steps in Python
     last = run(execution, progress, start, end)   # as Execution.run
@@ -51,8 +52,9 @@ class _TableLink(Structure):
 
 
 class _Component(Structure):
-    _fields_ = [("instance", c_void_p), ("do_step", c_void_p), ("fmi3", c_int), ("sampled", c_int),
-                ("row_is_buffer", c_int), ("outputs", POINTER(_Port)), ("inputs", POINTER(_Port)),
+    _fields_ = [("instance", c_void_p), ("do_step", c_void_p), ("multiple", c_long), ("fmi3", c_int),
+                ("sampled", c_int), ("feedthrough", c_int), ("row_is_buffer", c_int), ("outputs", POINTER(_Port)),
+                ("inputs", POINTER(_Port)),
                 ("n_outputs", c_size_t), ("n_inputs", c_size_t), ("links", POINTER(_Link)),
                 ("n_links", c_size_t), ("table", c_void_p), ("table_columns", c_size_t),
                 ("table_links", POINTER(_TableLink)), ("n_table_links", c_size_t), ("row", c_void_p)]
@@ -117,9 +119,9 @@ def unsuited(ex: Any) -> str | None:
         if alg.plain is None:
             alg.plain = alg._plain_plan()
         if not alg.plain:
-            return "a step multiple, a feedthrough component or an algebraic loop"
-    elif alg.name != "jacobi" or any(c.step_multiple > 1 for c in alg.order):
-        return f"the {alg.name} algorithm with a step multiple"
+            return "an algebraic loop"
+    elif alg.name != "jacobi":
+        return f"the {alg.name} algorithm"
     for c in ex.components.values():
         if not isinstance(c.slave, BaseSlave) or isinstance(c.slave, ModelExchange):
             return f"component '{c.name}' (a remote slave or model exchange)"
@@ -155,8 +157,8 @@ class _Core:
         jacobi = alg.name == "jacobi"  # all take their inputs, then all step (none stepped in the first pass)
         after = order if jacobi else alg.after
         comps = (_Component * len(order))()
-        for i, c in enumerate(order):
-            comps[i] = self._component(c, sampled=c.sampled and not jacobi)
+        for i, c in enumerate(order):  # under Jacobi none steps or reads in the first pass
+            comps[i] = self._component(c, sampled=c.sampled and not jacobi, feedthrough=c.feedthrough and not jacobi)
         index = {c.name: i for i, c in enumerate(order)}
         then = (POINTER(_Component) * max(1, len(after)))()
         for j, c in enumerate(after):
@@ -183,7 +185,7 @@ class _Core:
             at += p.n
         return self._keep(out)
 
-    def _component(self, c: Any, sampled: bool) -> _Component:
+    def _component(self, c: Any, sampled: bool, feedthrough: bool) -> _Component:
         s = c.slave
         links = (_Link * max(1, len(c.links)))()
         for i, (src, si, dst, di, transform) in enumerate(c.links):
@@ -205,8 +207,9 @@ class _Core:
         self._keep(tables)
         fmi3 = s.version == "3.0"
         step = s.fmu.dll.fmi3DoStep if fmi3 else s._do_step
-        return _Component(s.fmu.component, ctypes.cast(step, c_void_p).value, int(fmi3), int(sampled),
-                          int(c.row_is_buffer), self._ports(c.outputs), self._ports(c.inputs),
+        return _Component(s.fmu.component, ctypes.cast(step, c_void_p).value, c.step_multiple, int(fmi3),
+                          int(sampled), int(feedthrough), int(c.row_is_buffer), self._ports(c.outputs),
+                          self._ports(c.inputs),
                           len(c.outputs.ports), len(c.inputs.ports), links, len(c.links),
                           _address(table) if table is not None else None, columns, tables, len(c.table_links),
                           _address(c.row))
@@ -228,6 +231,9 @@ def run(ex: Any, progress: Callable[[int], None] | None = None, start: int = 0, 
             _times(ex, k)
             series.rows = k
             _failed(core, k, logged)  # raises, or the FMU asked to stop: the step finished here
+            for c in ex.components.values():  # as Execution.run: between its steps a component holds its outputs
+                if not c.due(k):
+                    c.to_row()
             series.step_complete(k, ex.time(k))
             if progress:
                 progress(k + 1)
@@ -249,9 +255,10 @@ def run(ex: Any, progress: Callable[[int], None] | None = None, start: int = 0, 
 
 
 def _times(ex: Any, k: int) -> None:
-    """Each slave's time as its do_step would have left it after macro step k."""
+    """Each slave's time as its do_step would have left it after macro step k: the start of
+    its last step."""
     for c in ex.components.values():
-        c.slave.time = ex.time(k)
+        c.slave.time = ex.time(k - k % c.step_multiple)
 
 
 def _failed(core: _Core, k: int, logged: dict) -> None:
@@ -267,7 +274,7 @@ def _failed(core: _Core, k: int, logged: dict) -> None:
         s.check(kind.get if p.failed_call == 1 else kind.set, p.failed_status, t)
     if s.version == "3.0":
         if p.terminate in (1, 3):
-            s.stop_time = p.last_time if p.terminate == 3 else t + ex.step
+            s.stop_time = p.last_time if p.terminate == 3 else t + c.step_multiple * ex.step
         elif p.terminate == 2:
             s.log.append((3, f"fmi3DoStep returned early at t = {p.last_time:g} s, which the master did not allow"))
             s.check("fmi3DoStep", 3, t)

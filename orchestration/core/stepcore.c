@@ -1,9 +1,9 @@
-/* The master's step loop in C for the usual execution (orchestration/core): every component
- * steps every macro step, every exchanged, tabled and recorded variable a Float64
- * (FMI 2.0 Real, FMI 3.0 Float64); under Gauss-Seidel none is direct feedthrough. The same
- * calls in the same order as GaussSeidel._plain_step (Jacobi.step: all take their inputs,
- * none steps in the first pass, then all step) and TimeSeries.step_complete, so the same
- * bits. Python builds the plan (function pointers, instances, buffers), calls
+/* The master's step loop in C for the usual execution (orchestration/core): every exchanged,
+ * tabled and recorded variable a Float64 (FMI 2.0 Real, FMI 3.0 Float64), no algebraic
+ * loop. The same calls in the same order as GaussSeidel._plain_step (step multiples, a
+ * sampled component stepped in the first pass, a feedthrough one's outputs read again
+ * there; Jacobi.step: all due take their inputs, none steps in the first pass, then all
+ * due step) and TimeSeries.step_complete, so the same bits. Python builds the plan (function pointers, instances, buffers), calls
  * core_run(plan, k0, k1) for a block of macro steps and does everything else.
  *
  * A call that does not return OK or warning ends the block at once: the plan says which
@@ -45,7 +45,9 @@ typedef struct {  /* dst[di[j]] = table[k][col[j]]: an input file's (or changes'
 typedef struct {
     void *instance;
     void *do_step;
+    long multiple;       /* steps at the ticks k with k % multiple == 0, by multiple macro steps */
     int fmi3, sampled;
+    int feedthrough;     /* its outputs read again once its inputs are set (Gauss-Seidel) */
     int row_is_buffer;  /* its row is its one output port's buffer */
     Port *outputs, *inputs;
     size_t n_outputs, n_inputs;
@@ -172,26 +174,37 @@ long core_run(Plan *plan, long k0, long k1) {
         const double t = plan->start + (double)k * h;
         for (size_t i = 0; i < plan->n_first; i++) {  /* inputs in order; a sampled one steps at once */
             const Component *c = &plan->first[i];
+            if (c->multiple != 1 && k % c->multiple)
+                continue;
             gather(c, k);
             int s = set_inputs(c);
             if (s)
                 return fail(plan, (long)i, CALL_SET, s, k);
             if (c->sampled) {
-                if ((s = do_step(plan, c, t, h)) != 0)
+                if ((s = do_step(plan, c, t, (double)c->multiple * h)) != 0)
                     return fail(plan, (long)i, CALL_STEP, s, k);
                 if ((s = get_outputs(c)) != 0)
                     return fail(plan, (long)i, CALL_GET, s, k);
                 to_row(c);
+            } else if (c->feedthrough && (s = get_outputs(c)) != 0) {
+                return fail(plan, (long)i, CALL_GET, s, k);
             }
         }
         for (size_t i = 0; i < plan->n_then; i++) {  /* the others, from t_k */
             const Component *c = plan->then[i];
+            if (c->multiple != 1 && k % c->multiple)
+                continue;
             to_row(c);
-            int s = do_step(plan, c, t, h);
+            int s = do_step(plan, c, t, (double)c->multiple * h);
             if (s)
                 return fail(plan, (long)(c - plan->first), CALL_STEP, s, k);
             if ((s = get_outputs(c)) != 0)
                 return fail(plan, (long)(c - plan->first), CALL_GET, s, k);
+        }
+        for (size_t i = 0; i < plan->n_first; i++) {  /* between its steps a component holds its outputs */
+            const Component *c = &plan->first[i];
+            if (c->multiple != 1 && k % c->multiple)
+                to_row(c);
         }
         double *row = plan->data + (size_t)k * plan->n_columns;
         for (size_t r = 0; r < plan->n_record; r++) {
