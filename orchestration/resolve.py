@@ -21,7 +21,7 @@ import numpy as np
 from . import archive, fmi
 from .errors import BadInput, ScenarioError
 from .fmi import arrays, binaries
-from .fmi.types import INTERFACES, TEXT, connectable, direct_inputs, interface_element, is_real, typed
+from .fmi.types import INTEGER_RANGE, INTERFACES, TEXT, connectable, direct_inputs, interface_element, is_real, typed
 from .loops import DEFAULTS as LOOP_DEFAULTS
 from .loops import order_with_loops, tears
 from .remote import wine
@@ -411,6 +411,10 @@ def _input_table(spec: ComponentSpec, comp: dict, driven: dict, start: float, st
             raise ScenarioError(f"{w}: {key}: {path}: column '{name}': {mv.type} inputs do not come from files")
         if (cname, name) in driven:
             raise ScenarioError(f"{w}: {key}: {path}: column '{name}': the input is driven by {driven[(cname, name)]}")
+        if not is_real(mv):
+            for i, x in enumerate(rows[:, header.index(name)].tolist()):
+                if (why := _not_tabled(x, mv)) is not None:
+                    raise ScenarioError(f"{w}: {key}: {path}: row {i + 2}, column '{name}': {x!r}: {why}")
     ticks = start + np.arange(n + 1) * step
     last = np.clip(np.searchsorted(t, ticks, side="right") - 1, 0, len(t) - 1)  # the row at or before t_k
     columns = []
@@ -455,7 +459,10 @@ def _changes(data: dict, comps: dict[str, ComponentSpec], driven: dict, start: f
                 table = comps[cname].input_table
                 if table is not None and v in table[0]:
                     raise ScenarioError(f"{w}: {what}: {cname}.{v} comes from the input file")
-                columns.setdefault(cname, {}).setdefault(v, []).append((k, typed(x, mv, w, what)))
+                x = typed(x, mv, w, what)
+                if not is_real(mv) and (why := _not_tabled(x, mv)) is not None:
+                    raise ScenarioError(f"{w}: {what}: {cname}.{v} = {x!r}: {why}")
+                columns.setdefault(cname, {}).setdefault(v, []).append((k, x))
     for cname, inputs in columns.items():
         spec = comps[cname]
         rows = np.empty((n + 1, len(inputs)))
@@ -470,6 +477,22 @@ def _changes(data: dict, comps: dict[str, ComponentSpec], driven: dict, start: f
         if spec.input_table is not None:
             names, rows = spec.input_table[0] + names, np.column_stack([spec.input_table[1], rows])
         spec.input_table = (names, rows)
+
+
+EXACT = 2 ** 53  # the integers a float64 holds exactly, every one up to it
+
+
+def _not_tabled(x: float | int, mv: Any) -> str | None:
+    """Why ``x`` cannot be the value of the integer or Boolean input ``mv`` in an input
+    table, whose values are float64 (cast to the input's type at each tick); None if it can."""
+    if mv.type == "Boolean":
+        return None if x in (0, 1) else "expected 0 or 1 (a Boolean input)"
+    lo, hi = INTEGER_RANGE.get(mv.type, (-EXACT, EXACT))
+    lo, hi = max(lo, -EXACT), min(hi, EXACT)
+    if x != int(x) or not lo <= x <= hi:
+        return (f"expected a whole number from {lo} to {hi} (the input is {mv.type}, and an input table holds "
+                f"float64 values, exact up to 2^53)")
+    return None
 
 
 def _start(mv: Any) -> float:

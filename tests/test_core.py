@@ -170,6 +170,41 @@ def test_a_stop_between_a_lagging_components_steps_ends_the_run_as_the_python_lo
     assert c[1] is None and f"component '{who}' asked to end the simulation" in c[2]
 
 
+@pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
+def test_every_numeric_type_steps_in_c_to_the_same_bits(c_fmus, tmp_path, algorithm):
+    """FMI 2.0 Integer and Boolean into FMI 3.0 Int32 and Boolean, an Integer into a Float64
+    through a factor and an offset, and changes of every other FMI 3.0 numeric input
+    (Float32, the signed and unsigned integers of 8 to 64 bits, an Enumeration): recorded as
+    the Python path records them (numpy's conversions), the same bits."""
+    data = {"step": 0.1, "stop_time": 1.0, "algorithm": algorithm,
+            "components": {"a": {"fmu": str(c_fmus["Feedthrough"])}, "b": {"fmu": str(c_fmus["Feedthrough3"])}},
+            "connections": ["a.int_out -> b.int32_in", "a.bool_out -> b.boolean_in",
+                            {"from": "a.int_out", "to": "b.float64_in", "factor": 0.5, "offset": 0.25}],
+            "changes": [{"at": 0.2, "set": {"a.int_in": -7, "a.bool_in": True, "a.real_in": 2.5}},
+                        {"at": 0.5, "set": {"a.int_in": 2 ** 31 - 1, "a.bool_in": False}},
+                        {"at": 0.3, "set": {"b.float32_in": 0.1, "b.int8_in": -128, "b.uint8_in": 255,
+                                            "b.int16_in": -32768, "b.uint16_in": 65535, "b.uint32_in": 2 ** 32 - 1,
+                                            "b.int64_in": -2 ** 53, "b.uint64_in": 2 ** 53, "b.enum_in": 3}}],
+            "record": ["a.int_out", "a.bool_out", "a.real_out", "b.float64_out", "b.float32_out", "b.int8_out",
+                       "b.uint8_out", "b.int16_out", "b.uint16_out", "b.int32_out", "b.uint32_out", "b.int64_out",
+                       "b.uint64_out", "b.boolean_out", "b.enum_out"]}
+    path = tmp_path / "types.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    python, c = both(path)
+    same(python, c)
+    series = c[0]
+    last = {n: series.data[series.rows - 1, i] for i, n in enumerate(series.names)}
+    # under Jacobi a row holds the outputs before the step (those of the inputs of the tick
+    # before), and b takes a's outputs of the tick before: two steps from a.bool_in to the row
+    lag = 2 if algorithm == "jacobi" else 0
+    assert last["b.int32_out"] == 2 ** 31 - 1 and last["b.float64_out"] == (2 ** 31 - 1) * 0.5 + 0.25
+    assert last["b.uint64_out"] == 2.0 ** 53 and last["b.int64_out"] == -2.0 ** 53 and last["b.int8_out"] == -128.0
+    assert last["b.float32_out"] == float(np.float32(0.1)) and last["b.enum_out"] == 3.0
+    k = series.names.index("b.boolean_out")
+    assert series.data[:series.rows, k].tolist() == [float(2 + lag <= j < 5 + lag) for j in range(series.rows)], \
+        series.data[:series.rows, k].tolist()
+
+
 def test_what_the_core_does_not_step_is_said_and_core_c_refuses_it(c_fmus, tmp_path):
     path = _scenario(tmp_path, c_fmus)
     for overrides, why in ((["components.d.interface=model-exchange"], "component 'd' (a remote slave or model "

@@ -476,6 +476,27 @@ def test_a_bad_change_is_one_line(c_fmus, tmp_path, changes, says):
     assert says in str(e.value) and "\n" not in str(e.value)
 
 
+@pytest.mark.parametrize("table, changes, says", [
+    ('"time","int_in"\n0.0,1\n0.5,2.5\n', [], "row 3, column 'int_in': 2.5: expected a whole number from "
+                                                "-2147483648 to 2147483647 (the input is Integer"),
+    ('"time","bool_in"\n0.0,1\n0.5,2\n', [], "row 3, column 'bool_in': 2.0: expected 0 or 1 (a Boolean input)"),
+    (None, [{"at": 0.1, "set": {"b.uint64_in": 2 ** 53 + 1}}],
+     "b.uint64_in = 9007199254740993: expected a whole number from 0 to 9007199254740992 (the input is UInt64, "
+     "and an input table holds float64 values, exact up to 2^53)"),
+])
+def test_an_integer_an_input_table_cannot_hold_is_one_line(c_fmus, tmp_path, table, changes, says):
+    """An input table holds float64 values, cast to the input's type at each tick: an integer
+    input's value must be whole, in its range and exact in a float64 (a Boolean's 0 or 1),
+    or the run would get another value than the file or the change says."""
+    comps = {"ft": {"fmu": str(c_fmus["Feedthrough"])}, "b": {"fmu": str(c_fmus["Feedthrough3"])}}
+    if table:
+        (tmp_path / "in.csv").write_text(table)
+        comps["ft"]["input_file"] = str(tmp_path / "in.csv")
+    with pytest.raises(BadInput) as e:
+        scenario(tmp_path, comps, [], changes=changes)
+    assert says in str(e.value) and "\n" not in str(e.value), str(e.value)
+
+
 def test_a_model_description_is_read_once_per_version_of_its_file(c_fmus, tmp_path):
     """fmi.model_description caches by path, size and modification time: the same file gives
     the same object; a file written anew at the same path is read again."""

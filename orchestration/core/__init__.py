@@ -37,18 +37,23 @@ FLAGS = ["-std=c99", "-O2", "-ffp-contract=off", "-fPIC", "-shared", "-Wall", "-
 BLOCK = 256  # macro steps per call: Python sees progress, Ctrl-C and stop requests between blocks
 
 
+# how the core reads a buffer: its numpy dtype as stepcore.c's T_* codes
+TYPES = {np.dtype(t): code for code, t in enumerate(
+    ("float64", "float32", "int8", "uint8", "int16", "uint16", "int32", "uint32", "int64", "uint64", "bool"))}
+
+
 class _Port(Structure):
     _fields_ = [("get", c_void_p), ("set", c_void_p), ("vr", c_void_p), ("nvr", c_size_t),
-                ("values", c_void_p), ("n", c_size_t), ("at", c_size_t)]
+                ("values", c_void_p), ("type", c_int), ("n", c_size_t), ("at", c_size_t)]
 
 
 class _Link(Structure):
-    _fields_ = [("src", c_void_p), ("dst", c_void_p), ("si", c_void_p), ("di", c_void_p),
-                ("f", c_void_p), ("o", c_void_p), ("n", c_size_t)]
+    _fields_ = [("src", c_void_p), ("dst", c_void_p), ("st", c_int), ("dt", c_int), ("si", c_void_p),
+                ("di", c_void_p), ("f", c_void_p), ("o", c_void_p), ("n", c_size_t)]
 
 
 class _TableLink(Structure):
-    _fields_ = [("dst", c_void_p), ("di", c_void_p), ("col", c_void_p), ("n", c_size_t)]
+    _fields_ = [("dst", c_void_p), ("dt", c_int), ("di", c_void_p), ("col", c_void_p), ("n", c_size_t)]
 
 
 class _Component(Structure):
@@ -61,7 +66,7 @@ class _Component(Structure):
 
 
 class _Record(Structure):
-    _fields_ = [("src", c_void_p), ("idx", c_void_p), ("col", c_void_p), ("n", c_size_t)]
+    _fields_ = [("src", c_void_p), ("type", c_int), ("idx", c_void_p), ("col", c_void_p), ("n", c_size_t)]
 
 
 class _Plan(Structure):
@@ -125,8 +130,8 @@ def unsuited(ex: Any) -> str | None:
     for c in ex.components.values():
         if not isinstance(c.slave, BaseSlave) or isinstance(c.slave, ModelExchange):
             return f"component '{c.name}' (a remote slave or model exchange)"
-        if any(p.kind.name not in ("Real", "Float64") for p in (*c.outputs.ports, *c.inputs.ports)):
-            return f"component '{c.name}' exchanges variables that are not Float64"
+        if any(p.kind.text or p.values.dtype not in TYPES for p in (*c.outputs.ports, *c.inputs.ports)):
+            return f"component '{c.name}' exchanges strings, binaries or FMI 1.0 Booleans"
     if any(not isinstance(o, TimeSeries) for o in ex.observers):
         return "an observer of every macro step (real time, checkpoints)"
     try:
@@ -166,7 +171,7 @@ class _Core:
         records = (_Record * max(1, len(series._plan)))()
         for j, (array, idx, cols) in enumerate(series._plan):
             idx, cols = self._keep(_indices(idx, len(array))), self._keep(_indices(cols, len(series.signals)))
-            records[j] = _Record(_address(array), _address(idx), _address(cols), len(idx))
+            records[j] = _Record(_address(array), TYPES[array.dtype], _address(idx), _address(cols), len(idx))
         self.plan = _Plan(ex.start_time, ex.step, comps, len(order), then, len(after), records,
                           len(series._plan), _address(series.time), _address(series.data), len(series.signals))
         self.keep += [comps, then, records]
@@ -176,12 +181,13 @@ class _Core:
         return a
 
     def _ports(self, ports: Any) -> Any:
-        """Float64 ports only: each one's place in the row follows the one before (Ports.numeric)."""
+        """Numeric ports only: each one's place in the row follows the one before (Ports.numeric)."""
         out = (_Port * max(1, len(ports.ports)))()
         at = 0
         for i, p in enumerate(ports.ports):
             out[i] = _Port(ctypes.cast(p._get, c_void_p).value, ctypes.cast(p._set, c_void_p).value,
-                           ctypes.cast(p._vr, c_void_p).value, p.nvr, _address(p.values), p.n, at)
+                           ctypes.cast(p._vr, c_void_p).value, p.nvr, _address(p.values), TYPES[p.values.dtype], p.n,
+                           at)
             at += p.n
         return self._keep(out)
 
@@ -193,7 +199,8 @@ class _Core:
             f = o = None
             if transform is not None:
                 f, o = (self._keep(np.ascontiguousarray(x, dtype=float)) for x in transform)
-            links[i] = _Link(_address(src), _address(dst), _address(si), _address(di),
+            links[i] = _Link(_address(src), _address(dst), TYPES[src.dtype], TYPES[dst.dtype], _address(si),
+                             _address(di),
                              _address(f) if f is not None else None, _address(o) if o is not None else None,
                              len(si))
         self._keep(links)
@@ -203,7 +210,7 @@ class _Core:
             columns = table.shape[1]
             for i, (values, di, cols) in enumerate(c.table_links):
                 di, cols = self._keep(_indices(di)), self._keep(_indices(cols))
-                tables[i] = _TableLink(_address(values), _address(di), _address(cols), len(di))
+                tables[i] = _TableLink(_address(values), TYPES[values.dtype], _address(di), _address(cols), len(di))
         self._keep(tables)
         fmi3 = s.version == "3.0"
         step = s.fmu.dll.fmi3DoStep if fmi3 else s._do_step

@@ -1,6 +1,6 @@
-/* The master's step loop in C for the usual execution (orchestration/core): every exchanged,
- * tabled and recorded variable a Float64 (FMI 2.0 Real, FMI 3.0 Float64), no algebraic
- * loop. The same calls in the same order as GaussSeidel._plain_step (step multiples, a
+/* The master's step loop in C for the usual execution (orchestration/core): numeric variables
+ * of any FMI 2.0 or 3.0 type exchanged, tabled and recorded (converted as numpy converts
+ * them on the Python path), no algebraic loop. The same calls in the same order as GaussSeidel._plain_step (step multiples, a
  * sampled component stepped in the first pass, a feedthrough one's outputs read again
  * there; Jacobi.step: all due take their inputs, none steps in the first pass, then all
  * due step) and TimeSeries.step_complete, so the same bits. Python builds the plan (function pointers, instances, buffers), calls
@@ -10,34 +10,90 @@
  * (component, call, status) and Python, which knows FMI's rules for each status, takes
  * over from there. No global state: a plan is all it reads. */
 #include <stddef.h>
+#include <stdint.h>
 #include <string.h>
 
-typedef int (*get2_t)(void *, const unsigned *, size_t, double *);
-typedef int (*set2_t)(void *, const unsigned *, size_t, const double *);
-typedef int (*get3_t)(void *, const unsigned *, size_t, double *, size_t);
-typedef int (*set3_t)(void *, const unsigned *, size_t, const double *, size_t);
+/* the get and set functions of every type: the same arguments, the values' pointer typed
+ * by the FMI type (FMI 3.0 adds the number of values) */
+typedef int (*get2_t)(void *, const unsigned *, size_t, void *);
+typedef int (*set2_t)(void *, const unsigned *, size_t, const void *);
+typedef int (*get3_t)(void *, const unsigned *, size_t, void *, size_t);
+typedef int (*set3_t)(void *, const unsigned *, size_t, const void *, size_t);
 typedef int (*step2_t)(void *, double, double, int);
 typedef int (*step3_t)(void *, double, double, int, int *, int *, int *, double *);
 
-typedef struct {  /* one FMI call's worth of Float64 variables, into or out of values[0..n) */
+/* how a buffer's values are stored (its numpy dtype on the Python side); FMI 2.0 Integer and
+ * Boolean are int32, FMI 3.0 Boolean a one-byte bool */
+enum { T_F64, T_F32, T_I8, T_U8, T_I16, T_U16, T_I32, T_U32, T_I64, T_U64, T_BOOL };
+
+static double as_double(const void *a, int type, size_t i) {
+    switch (type) {
+    case T_F32: return ((const float *)a)[i];
+    case T_I8: return ((const int8_t *)a)[i];
+    case T_U8: return ((const uint8_t *)a)[i];
+    case T_I16: return ((const int16_t *)a)[i];
+    case T_U16: return ((const uint16_t *)a)[i];
+    case T_I32: return ((const int32_t *)a)[i];
+    case T_U32: return ((const uint32_t *)a)[i];
+    case T_I64: return (double)((const int64_t *)a)[i];
+    case T_U64: return (double)((const uint64_t *)a)[i];
+    case T_BOOL: return ((const uint8_t *)a)[i] ? 1.0 : 0.0;
+    default: return ((const double *)a)[i];
+    }
+}
+
+/* numpy's cast of a float64 into the type (unsafe casting: truncation toward zero; a bool is
+ * its value's truth) */
+static void from_double(void *a, int type, size_t i, double v) {
+    switch (type) {
+    case T_F32: ((float *)a)[i] = (float)v; break;
+    case T_I8: ((int8_t *)a)[i] = (int8_t)v; break;
+    case T_U8: ((uint8_t *)a)[i] = (uint8_t)v; break;
+    case T_I16: ((int16_t *)a)[i] = (int16_t)v; break;
+    case T_U16: ((uint16_t *)a)[i] = (uint16_t)v; break;
+    case T_I32: ((int32_t *)a)[i] = (int32_t)v; break;
+    case T_U32: ((uint32_t *)a)[i] = (uint32_t)v; break;
+    case T_I64: ((int64_t *)a)[i] = (int64_t)v; break;
+    case T_U64: ((uint64_t *)a)[i] = (uint64_t)v; break;
+    case T_BOOL: ((uint8_t *)a)[i] = v != 0.0; break;
+    default: ((double *)a)[i] = v;
+    }
+}
+
+static const size_t SIZE[] = {8, 4, 1, 1, 2, 2, 4, 4, 8, 8, 1};
+
+/* dst[j] = src[i] between the types a connection allows (scenario types.connectable): the
+ * same storage copied, else through a float64 (an integer or Float32 into a Float64, a
+ * Boolean between FMI versions) */
+static void copy_value(void *dst, int dt, size_t j, const void *src, int st, size_t i) {
+    if (dt == st)
+        memcpy((char *)dst + j * SIZE[dt], (const char *)src + i * SIZE[st], SIZE[dt]);
+    else
+        from_double(dst, dt, j, as_double(src, st, i));
+}
+
+typedef struct {  /* one FMI call's worth of variables of one type, into or out of values[0..n) */
     void *get, *set;
     const unsigned *vr;
     size_t nvr;
-    double *values;
+    void *values;
+    int type;
     size_t n;
     size_t at;  /* where they go in the component's row */
 } Port;
 
-typedef struct {  /* dst[di[j]] = src[si[j]], or src[si[j]] * f[j] + o[j] */
-    const double *src;
-    double *dst;
+typedef struct {  /* dst[di[j]] = src[si[j]], or src[si[j]] * f[j] + o[j] (a Real destination) */
+    const void *src;
+    void *dst;
+    int st, dt;
     const long *si, *di;
     const double *f, *o;  /* NULL: a plain copy */
     size_t n;
 } Link;
 
 typedef struct {  /* dst[di[j]] = table[k][col[j]]: an input file's (or changes') values of tick k */
-    double *dst;
+    void *dst;
+    int dt;
     const long *di, *col;
     size_t n;
 } TableLink;
@@ -60,8 +116,9 @@ typedef struct {
     double *row;
 } Component;
 
-typedef struct {  /* TimeSeries: data[k][col[j]] = src[idx[j]] */
-    const double *src;
+typedef struct {  /* TimeSeries: data[k][col[j]] = src[idx[j]] (a row, or an input port's values) */
+    const void *src;
+    int type;
     const long *idx, *col;
     size_t n;
 } Record;
@@ -114,17 +171,18 @@ static void gather(const Component *c, long k) {
         const Link *l = &c->links[i];
         if (l->f)
             for (size_t j = 0; j < l->n; j++)
-                l->dst[l->di[j]] = l->src[l->si[j]] * l->f[j] + l->o[j];
+                from_double(l->dst, l->dt, (size_t)l->di[j], as_double(l->src, l->st, (size_t)l->si[j]) * l->f[j] +
+                            l->o[j]);
         else
             for (size_t j = 0; j < l->n; j++)
-                l->dst[l->di[j]] = l->src[l->si[j]];
+                copy_value(l->dst, l->dt, (size_t)l->di[j], l->src, l->st, (size_t)l->si[j]);
     }
     if (c->table) {
         const double *row = c->table + (size_t)k * c->table_columns;
         for (size_t i = 0; i < c->n_table_links; i++) {
             const TableLink *l = &c->table_links[i];
             for (size_t j = 0; j < l->n; j++)
-                l->dst[l->di[j]] = row[l->col[j]];
+                from_double(l->dst, l->dt, (size_t)l->di[j], row[l->col[j]]);
         }
     }
 }
@@ -132,8 +190,14 @@ static void gather(const Component *c, long k) {
 static void to_row(const Component *c) {
     if (c->row_is_buffer)
         return;
-    for (size_t i = 0; i < c->n_outputs; i++)
-        memcpy(c->row + c->outputs[i].at, c->outputs[i].values, c->outputs[i].n * sizeof(double));
+    for (size_t i = 0; i < c->n_outputs; i++) {
+        const Port *p = &c->outputs[i];
+        if (p->type == T_F64)
+            memcpy(c->row + p->at, p->values, p->n * sizeof(double));
+        else
+            for (size_t j = 0; j < p->n; j++)
+                c->row[p->at + j] = as_double(p->values, p->type, j);
+    }
 }
 
 /* doStep(t, H): 0, or the status that ends the block (FMI 3.0's terminateSimulation and
@@ -210,7 +274,7 @@ long core_run(Plan *plan, long k0, long k1) {
         for (size_t r = 0; r < plan->n_record; r++) {
             const Record *rec = &plan->record[r];
             for (size_t j = 0; j < rec->n; j++)
-                row[rec->col[j]] = rec->src[rec->idx[j]];
+                row[rec->col[j]] = as_double(rec->src, rec->type, (size_t)rec->idx[j]);
         }
         plan->time[k] = t;
     }

@@ -15,7 +15,7 @@
 #define N_BOOL 2
 #define N_STR 2
 #define N_BIN 2
-#define IS_INPUT(vr) ((vr) % 1000 == 0) /* each type's *_in */
+#define IS_INPUT(vr) ((vr) % 1000 == 0 || (vr) == 8002) /* each type's *_in, and enum_in */
 #include "fmi3_shell.c"
 
 static void model_start(Instance *m) {
