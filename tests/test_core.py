@@ -170,12 +170,7 @@ def test_a_stop_between_a_lagging_components_steps_ends_the_run_as_the_python_lo
     assert c[1] is None and f"component '{who}' asked to end the simulation" in c[2]
 
 
-@pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
-def test_every_numeric_type_steps_in_c_to_the_same_bits(c_fmus, tmp_path, algorithm):
-    """FMI 2.0 Integer and Boolean into FMI 3.0 Int32 and Boolean, an Integer into a Float64
-    through a factor and an offset, and changes of every other FMI 3.0 numeric input
-    (Float32, the signed and unsigned integers of 8 to 64 bits, an Enumeration): recorded as
-    the Python path records them (numpy's conversions), the same bits."""
+def _types_scenario(c_fmus, tmp_path, algorithm):
     data = {"step": 0.1, "stop_time": 1.0, "algorithm": algorithm,
             "components": {"a": {"fmu": str(c_fmus["Feedthrough"])}, "b": {"fmu": str(c_fmus["Feedthrough3"])}},
             "connections": ["a.int_out -> b.int32_in", "a.bool_out -> b.boolean_in",
@@ -188,9 +183,18 @@ def test_every_numeric_type_steps_in_c_to_the_same_bits(c_fmus, tmp_path, algori
             "record": ["a.int_out", "a.bool_out", "a.real_out", "b.float64_out", "b.float32_out", "b.int8_out",
                        "b.uint8_out", "b.int16_out", "b.uint16_out", "b.int32_out", "b.uint32_out", "b.int64_out",
                        "b.uint64_out", "b.boolean_out", "b.enum_out"]}
-    path = tmp_path / "types.yaml"
+    path = tmp_path / f"types-{algorithm}.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False))
-    python, c = both(path)
+    return path
+
+
+@pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
+def test_every_numeric_type_steps_in_c_to_the_same_bits(c_fmus, tmp_path, algorithm):
+    """FMI 2.0 Integer and Boolean into FMI 3.0 Int32 and Boolean, an Integer into a Float64
+    through a factor and an offset, and changes of every other FMI 3.0 numeric input
+    (Float32, the signed and unsigned integers of 8 to 64 bits, an Enumeration): recorded as
+    the Python path records them (numpy's conversions), the same bits."""
+    python, c = both(_types_scenario(c_fmus, tmp_path, algorithm))
     same(python, c)
     series = c[0]
     last = {n: series.data[series.rows - 1, i] for i, n in enumerate(series.names)}
@@ -230,23 +234,27 @@ def test_without_a_c_compiler_the_python_path_runs_and_says_so(c_fmus, tmp_path,
         core.library.cache_clear()
 
 
-def test_the_core_is_clean_under_address_and_undefined_behaviour_sanitizers(swaps, tmp_path):
-    """The native paper loop with a change of current at 1 s (an input table), the core
-    built with -fsanitize=address,undefined (errors fatal), loaded into a Python that
-    preloads ASan: exit 0 and the Python path's results.csv."""
+def test_the_core_is_clean_under_address_and_undefined_behaviour_sanitizers(swaps, c_fmus, tmp_path):
+    """The native paper loop with a change of current at 1 s (an input table), and every
+    numeric type between C test FMUs, the core built with -fsanitize=address,undefined
+    (errors fatal), loaded into a Python that preloads ASan: exit 0 and the Python path's
+    results.csv."""
     libasan = subprocess.run(["gcc", "-print-file-name=libasan.so"], capture_output=True, text=True).stdout.strip()
     env = dict(os.environ, TDC_COSIM_CORE_CFLAGS="-g -fsanitize=address,undefined -fno-sanitize-recover=all",
                LD_PRELOAD=libasan, ASAN_OPTIONS="detect_leaks=0")
-    outs = {}
-    for which, environment in (("python", os.environ), ("c", env)):
-        outs[which] = tmp_path / which
-        r = subprocess.run([sys.executable, str(ROOT / "orchestrate.py"), str(PAPER[0]), "--native", "--core", which,
-                            "--set", "stop_time=4", "--set", "changes=[{at: 1.0, set: {plant.current: [0.3, 0, 0]}}]",
-                            "--out", str(outs[which]), "--plots", "none", "--quiet"],
-                           capture_output=True, text=True, env=environment, timeout=300)
-        assert r.returncode == 0, r.stderr[-2000:]
-    assert json.loads((outs["c"] / "metrics.json").read_text())["core"] == {"path": "c"}
-    assert (outs["c"] / "results.csv").read_bytes() == (outs["python"] / "results.csv").read_bytes()
+    runs = {"paper": [str(PAPER[0]), "--native", "--set", "stop_time=4",
+                      "--set", "changes=[{at: 1.0, set: {plant.current: [0.3, 0, 0]}}]"],
+            "types": [str(_types_scenario(c_fmus, tmp_path, "gauss-seidel"))]}
+    for name, args in runs.items():
+        outs = {}
+        for which, environment in (("python", os.environ), ("c", env)):
+            outs[which] = tmp_path / name / which
+            r = subprocess.run([sys.executable, str(ROOT / "orchestrate.py"), *args, "--core", which,
+                                "--out", str(outs[which]), "--plots", "none", "--quiet"],
+                               capture_output=True, text=True, env=environment, timeout=300)
+            assert r.returncode == 0, r.stderr[-2000:]
+        assert json.loads((outs["c"] / "metrics.json").read_text())["core"] == {"path": "c"}
+        assert (outs["c"] / "results.csv").read_bytes() == (outs["python"] / "results.csv").read_bytes()
 
 
 def test_ctrl_c_ends_a_run_in_the_core_at_the_end_of_a_block(swaps, tmp_path):
