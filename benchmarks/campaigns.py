@@ -11,8 +11,8 @@ efficiency is (runs/min with 2) / (2 x runs/min with 1), measured in the same ru
 Dask scheduler and workers are started here on 127.0.0.1 (2 processes, 1 thread each).
 
 ``--shipped``: the Monte Carlo campaign shipped in scenarios/campaigns/ (200 runs of 32 s)
-with the native FMUs on 2 local workers, each run's step loop Python (before the compiled
-core) and C, R interleaved rounds: wall time and runs per second.
+with the native FMUs on 2 local workers, each run's step loop the Python one (as before the
+compiled core) and the core, R interleaved rounds: wall time and runs per second.
 """
 import argparse
 import statistics
@@ -95,7 +95,7 @@ def shipped(rounds):
     print("| each run's step loop | wall time (s, median) | spread (s) | runs/s |\n|---|---|---|---|")
     for core, ws in walls.items():
         m = statistics.median(ws)
-        name = "Python (before the compiled core)" if core == "python" else "the compiled step core"
+        name = "the Python step loop (--core python)" if core == "python" else "the compiled step core (--core c)"
         print(f"| {name} | {m:.1f} | {min(ws):.1f}-{max(ws):.1f} | {len(plan.runs) / m:.1f} |")
 
 
