@@ -3,8 +3,11 @@ headers for each FMI version, the compilers of each platform, and the one gcc ca
 makes a binary of exactly what an FMU's ``sources/`` folder holds."""
 from __future__ import annotations
 
+import hashlib
+import os
 import shutil
 import subprocess
+import tempfile
 from pathlib import Path
 
 from orchestration.errors import RunFailure
@@ -42,12 +45,48 @@ def binary_member(name: str, platform: str, fmi: int) -> str:
     return f"binaries/{folder}/{name}{PLATFORMS[platform][1]}"
 
 
+OBJECTS = NATIVE.parents[1] / "build" / "native-objects"  # the shared units' objects, by content
+
+
 def compile_binary(sources_dir: Path, name: str, platform: str, out: Path, fmi: int = 2) -> None:
-    """gcc of exactly the compilation units in ``sources_dir``; raises with gcc's message."""
+    """gcc of exactly the compilation units in ``sources_dir``, each unit compiled alone and
+    the objects linked (as one gcc call over all of them does); the units every component
+    shares (the maths and the shells, which never include the component's ``<id>_vars.h``)
+    are compiled once per content, compiler and flags, and kept under build/native-objects/.
+    Raises with gcc's message."""
     cc, _, flags = PLATFORMS[platform]
-    units, _ = source_files(name, fmi)
-    cmd = [cc, *CFLAGS, *flags, "-shared", "-I", str(sources_dir), *[str(Path(sources_dir) / u) for u in units],
-           "-o", str(out), "-lm"]
+    units, headers = source_files(name, fmi)
+    sources_dir = Path(sources_dir)
+    shared = hashlib.sha256(" ".join([cc, *CFLAGS, *flags]).encode())
+    for h in headers[1:]:  # all but the component's <id>_vars.h
+        shared.update(h.encode() + (sources_dir / h).read_bytes())
+    objects = []
+    with tempfile.TemporaryDirectory(prefix="objects_") as tmp:
+        for k, unit in enumerate(units):
+            text = (sources_dir / unit).read_bytes()
+            if k == 0:  # the component's own file: this FMU's alone
+                objects.append(_compile(cc, flags, sources_dir, unit, Path(tmp) / f"{Path(unit).stem}.o", name, fmi,
+                                        platform))
+                continue
+            key = shared.copy()
+            key.update(unit.encode() + text)
+            cached = OBJECTS / f"{Path(unit).stem}-{key.hexdigest()[:24]}.o"
+            if not cached.is_file():
+                cached.parent.mkdir(parents=True, exist_ok=True)
+                made = _compile(cc, flags, sources_dir, unit, Path(tmp) / f"{Path(unit).stem}.o", name, fmi, platform)
+                os.replace(made, cached)  # whole or not at all, when two builds make it at once
+            objects.append(cached)
+        _gcc([cc, *flags, "-shared", *map(str, objects), "-o", str(out), "-lm"], name, fmi, platform)
+
+
+def _compile(cc: str, flags: list[str], sources_dir: Path, unit: str, obj: Path, name: str, fmi: int,
+             platform: str) -> Path:
+    _gcc([cc, *CFLAGS, *flags, "-I", str(sources_dir), "-c", str(sources_dir / unit), "-o", str(obj)], name, fmi,
+         platform)
+    return obj
+
+
+def _gcc(cmd: list[str], name: str, fmi: int, platform: str) -> None:
     run = subprocess.run(cmd, capture_output=True, text=True)
     if run.returncode != 0:
         raise NativeBuildError(f"compiling {name} (FMI {fmi}.0) for {platform} failed:\n{run.stderr.strip()}")
