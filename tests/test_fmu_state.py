@@ -67,6 +67,12 @@ class Fmu:
         get = self.fmu.getReal if self.fmi == 2 else self.fmu.getFloat64
         return np.array(get(self.outputs))
 
+    def integers(self):
+        """Every Integer (FMI 3.0 Int32) a Get may read: parameters and outputs."""
+        vrs = [v.valueReference for v in self.md.modelVariables
+               if v.type in ("Integer", "Int32") and v.causality in ("parameter", "output")]
+        return list((self.fmu.getInteger if self.fmi == 2 else self.fmu.getInt32)(vrs)) if vrs else []
+
     def steps(self, rng_seed, n):
         """n steps on inputs drawn from rng_seed: the outputs after each."""
         rng = random.Random(rng_seed)
@@ -111,7 +117,9 @@ def test_restoring_a_state_repeats_the_same_steps_bit_for_bit(built, tmp_path, n
     f = Fmu(name, fmi, tmp_path)
     f.initialize()
     f.steps(seed, 20)
+    ints = f.integers()
     s, t, at_save = f.get_state(), f.t, f.read()
+    assert f.integers() == ints  # taking a state changes no variable
     first = f.steps(seed + 1, 15)
     for _ in range(2):  # a state set twice: setting it, and stepping on, leaves it as it was
         f.set_state(s)

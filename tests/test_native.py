@@ -248,6 +248,10 @@ def test_the_thrusters_equal_their_twin_on_random_layouts_limits_and_lags(twins,
     assert 0 in saturated and max(saturated) > 0  # both sides of the limits were met
 
 
+_rng = random.Random(1)
+NEARLY_PARALLEL = {f"direction[{k},{j}]": 1.0 if j == 1 else 1e-10 * _rng.uniform(-1.0, 1.0)
+                   for k in range(1, 9) for j in range(1, 4)}
+
 BAD = [
     ("UnderwaterVehicle", {"h": 0.0}, "h = 0.0 s: the RK4 step must be at least 1e-06 s"),
     ("UnderwaterVehicle", {"added_mass_coupling[6,6]": 1.0}, "added_mass_coupling[6,6] = 1.0 must be 0: the "
@@ -257,6 +261,7 @@ BAD = [
     ("UnderwaterVehicle", {"D_quad_coupling[6,5]": float("inf")}, "D_quad_coupling[6,5] = inf is not finite"),
     ("UnderwaterVehicle", {"m": -1.0}, "m = -1.0 must be positive"),
     ("UnderwaterVehicle", {"D_lin[2]": -3.5}, "D_lin[2] = -3.5 must not be negative"),
+    ("UnderwaterVehicle", {"added_mass[4]": -0.5}, "added_mass[4] = -0.5 must not be negative"),
     ("UnderwaterVehicle", {"eta0[5]": float("nan")}, "eta0[5] = nan is not finite"),
     ("UnderwaterVehicle", {"I[1]": -1.0}, "I[1] = -1.0 must be positive"),
     ("TDCController", {"delay_samples": 0}, "delay_samples = 0 must be from 1 to 100000"),
@@ -278,6 +283,9 @@ BAD = [
     ("Thrusters_rexrov", {f"direction[{k},{j}]": float(j == 1) for k in range(1, 9) for j in range(1, 4)},
      "the thrusters do not reach all six degrees of freedom (T T^T is singular)"),
     ("Thrusters_bluerov2_heavy", {"tau_c[4]": float("inf")}, "input tau_c[4] = inf is not finite"),
+    # nearly parallel, 1e-10 off the x axis: T T^T inverts to finite values that are not its
+    # inverse (A inv is 1e-6 or more from I), so only that check refuses it
+    ("Thrusters_rexrov", NEARLY_PARALLEL, "the thrusters do not reach all six degrees of freedom (T T^T is singular)"),
 ]
 
 
@@ -304,6 +312,54 @@ def test_a_failing_step_gives_the_twins_message_and_discard(twins, tmp_path):
     assert [m for s, m in py.log if s >= 3] == [m for s, m in c.log if s >= 3]
     assert c.step(0.0, 0.01) == 3
     assert c.log[-1] == (3, "TDCController 'alone': fmi2DoStep is not allowed in state step failed")
+
+
+@pytest.mark.parametrize("params, tau, words", [
+    ({"eta0[5]": 1.5, "nu0[5]": 2.0}, 0.0, "pitch theta = 89."),  # climbing through 89 deg
+    ({}, 1e13, "the state blew up: eta = ["),                    # a surge force no vehicle survives
+], ids=["pitch limit", "blow-up"])
+def test_a_plant_step_that_fails_gives_the_twins_message_and_discard(twins, tmp_path, params, tau, words):
+    """The plant's own failures in a step (docs/plant.md): each twin discards the same step
+    with the same words, the states in them included."""
+    py, c = (Alone(p, tmp_path / k) for k, p in zip(("py", "c"), twins["UnderwaterVehicle"]))
+    assert py.initialize(params) == c.initialize(params) == 0
+    for f in (py, c):
+        f.set({"tau[1]": tau})
+    for k in range(400):
+        status = py.step(0.01 * k, 0.01)
+        assert c.step(0.01 * k, 0.01) == status
+        if status:
+            break
+    assert status == 2  # fmi2Discard, after steps that went well
+    first = [next(m for s, m in f.log if s >= 2) for f in (py, c)]
+    assert first[0] == first[1] and words in first[1], first
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_a_host_with_another_guid_gets_no_instance_and_is_told_why(twins, tmp_path, fmi):
+    """FMI 2.0.4 section 2.1.5 (fmi2Instantiate's fmuGUID), FMI 3.0 section 2.3.1
+    (instantiationToken): a binary given another model description's GUID returns NULL."""
+    import ctypes
+
+    from fmpy.fmi3 import FMU3Slave
+    path = native.fmu_path("PDController", fmi=fmi)
+    md = read_model_description(str(path))
+    folder = extract(str(path), unzipdir=tmp_path / "pd")
+    log = []
+    if fmi == 2:
+        fmu = FMU2Slave(guid="{not-this-one}", unzipDirectory=folder, modelIdentifier="PDController")
+        cb = fmi2CallbackFunctions()
+        logger = fmi2CallbackLoggerTYPE(lambda env, inst, status, cat, msg: log.append(msg.decode()))
+        cb.logger, cb.allocateMemory, cb.freeMemory = logger, defaultCallbacks.allocateMemory, \
+            defaultCallbacks.freeMemory
+        with pytest.raises(Exception):
+            fmu.instantiate(callbacks=cb, loggingOn=True)
+    else:
+        fmu = FMU3Slave(guid="{not-this-one}", unzipDirectory=folder, modelIdentifier="PDController")
+        with pytest.raises(Exception):
+            fmu.instantiate(loggingOn=True, logMessage=lambda env, status, cat, msg: log.append(msg.decode()))
+    assert fmu.component is None or not ctypes.c_void_p(fmu.component).value
+    assert any("{not-this-one} does not match this binary's" in m and md.guid in m for m in log), log
 
 
 def test_two_instances_in_one_process_do_not_disturb_each_other(twins, tmp_path):

@@ -1,0 +1,273 @@
+"""Mutation testing of the native FMUs' C (fmus/native/, docs/testing.md): each mutant of a C
+file, made by universalmutator's C rules and kept if it compiles as the build compiles
+(-std=c99 -Wall -Wextra -Werror), put into a copy of this checkout, and the tests that
+exercise the native FMUs run there against it (they rebuild the FMUs from the mutated C).
+
+    python tests/c_mutation.py [FILE ...] [--jobs 2] [--sample N] [--seed S] [--out DIR]
+    python tests/c_mutation.py --smoke        # CI: the fixed sample of tests/c_mutants_smoke.txt
+    python tests/c_mutation.py --score        # the table of DIR/results.jsonl
+
+A mutant is killed when the tests fail (or run past ten times their time on the original),
+survives when they pass. Results go one line per mutant into DIR/results.jsonl (default
+build/c-mutation/); a second run with the same DIR skips the mutants it holds (resumable).
+Score = killed / (killed + survived), per file, equivalent mutants left out. A mutant is
+named by its file, its line's text and the mutated text (``file | line | mutated``), which
+stay true while other lines change: tests/equivalent_c_mutants.txt lists the equivalent
+ones so, with the reason after a '#'; ``--smoke`` runs those of tests/c_mutants_smoke.txt,
+each seen killed, and fails if one survives, so that a change that weakens the tests shows
+up in CI without a full run.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import random
+import shutil
+import subprocess
+import sys
+import tarfile
+import tempfile
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+NATIVE = ROOT / "fmus" / "native"
+sys.path.insert(0, str(ROOT))
+from fmus.native.toolchain import CFLAGS  # noqa: E402
+
+# the maths and the shells (issue 28); every native FMU compiles all of them
+FILES = ["kinematics.c", "kinetics.c", "vehicle.c", "control.c", "trajectory.c", "noise.c", "linalg.c", "thrusters.c",
+         "fmi2_shell.c", "fmi3_shell.c", "shell_common.c"]
+# what exercises the native C: the twins' parity, messages and statuses, the sources compiled
+# under ASan and UBSan (what only a sanitizer sees: a read out of bounds), model exchange and
+# FMU state; not the slow hosts (wine, libcosim, the C hosts, validate)
+TESTS = ["tests/test_native.py", "tests/test_model_exchange.py", "tests/test_fmu_state.py", "-k",
+         "not windows and not wine and not libcosim and not c_host and not orchestrate and not validate and not ssp"]
+EQUIVALENT = Path(__file__).with_name("equivalent_c_mutants.txt")
+SMOKE = Path(__file__).with_name("c_mutants_smoke.txt")
+
+
+def compiles(mutant: Path) -> bool:
+    """The mutant compiles as the build compiles it (warnings are errors there too)."""
+    return subprocess.run(["gcc", *CFLAGS, "-fsyntax-only", "-I", str(NATIVE), str(mutant)],
+                          capture_output=True).returncode == 0
+
+
+def mutants(file: str, folder: Path, check: bool = True) -> list[Path]:
+    """The mutants of fmus/native/``file`` that compile as the build compiles, in ``folder``
+    (universalmutator's C rules; its --cmd check drops the others; ``check`` False: all it
+    makes, unchecked, in a second)."""
+    src, stem = folder / file, Path(file).stem
+    made = sorted(folder.glob(f"{stem}.mutant.*.c"), key=lambda p: int(p.name.split(".")[-2]))
+    if made and src.is_file() and src.read_bytes() == (NATIVE / file).read_bytes():
+        return made  # made before from the same C
+    shutil.rmtree(folder, ignore_errors=True)
+    folder.mkdir(parents=True)
+    shutil.copy2(NATIVE / file, src)
+    # the command compiles the file in place (universalmutator 1.14.1 moves each mutant there;
+    # a command naming MUTANT fails in its clean-up)
+    gcc = " ".join(["gcc", *CFLAGS, "-fsyntax-only", "-I", str(NATIVE), str(src)])
+    subprocess.run([sys.executable, "-c", "import sys; from universalmutator.genmutants import main; sys.exit(main())",
+                    str(src), "c", "--mutantDir", str(folder), *(["--cmd", gcc] if check else ["--noCheck"])],
+                   cwd=folder, capture_output=True, text=True, check=True)
+    return sorted(folder.glob(f"{stem}.mutant.*.c"), key=lambda p: int(p.name.split(".")[-2]))
+
+
+def diff_line(original: Path, mutant: Path) -> tuple[int, str, str]:
+    """(line, its text, the mutated text) of a mutant: universalmutator changes one line."""
+    a, b = original.read_text().splitlines(), mutant.read_text().splitlines()
+    for k, (x, y) in enumerate(zip(a, b), 1):
+        if x != y:
+            return k, x.strip(), y.strip()
+    return 0, "", ""
+
+
+def named(text: str) -> dict[tuple[str, str, str], str]:
+    """{(file, line, mutated): the comment} of a list of mutants, one per line as
+    ``file | line | mutated  # why``."""
+    out = {}
+    for line in text.splitlines():
+        entry, _, why = line.partition("  #")
+        if entry.strip() and not entry.lstrip().startswith("#"):
+            file, original, mutated = (s.strip() for s in entry.split(" | "))
+            out[(file, original, mutated)] = why.strip()
+    return out
+
+
+def key(r: dict) -> tuple[str, str, str]:
+    """A result's name: its file, line text and mutated text (the line text read back from
+    the file by its number for the lines of an earlier format)."""
+    original = r.get("original") or (NATIVE / r["file"]).read_text().splitlines()[r["line"] - 1].strip()
+    return r["file"], original, r["mutated"]
+
+
+def _copied(t: tarfile.TarInfo) -> tarfile.TarInfo | None:
+    """What a worker's copy takes of build/: the pythonfmu FMUs and the native objects, not
+    the native FMUs (rebuilt from the mutant), the other tools' caches or earlier runs."""
+    parts = t.name.split("/")
+    return None if parts[0] == "build" and len(parts) > 1 and parts[1] not in ("fmus", "native-objects") else t
+
+
+class Worker:
+    """A copy of this checkout (no .git, no .venv; the pythonfmu FMUs already built) in which
+    one mutant at a time replaces its file."""
+
+    def __init__(self, base: Path, index: int):
+        self.root = base / f"worker-{index}"
+        if not (self.root / ".copied").exists():  # a copy left half made is made again
+            shutil.rmtree(self.root, ignore_errors=True)
+            self.root.mkdir(parents=True)
+            with tempfile.TemporaryFile() as buf:
+                with tarfile.open(fileobj=buf, mode="w") as tar:
+                    for p in sorted(ROOT.iterdir()):
+                        if p.name not in (".git", ".venv", "results") and not p.name.startswith(".mutmut"):
+                            tar.add(p, arcname=p.name, filter=_copied)
+                buf.seek(0)
+                with tarfile.open(fileobj=buf) as tar:
+                    tar.extractall(self.root, filter="data")
+            (self.root / ".copied").touch()
+        self.env = dict(os.environ, PYTHONPATH=str(self.root), PYTHONDONTWRITEBYTECODE="1")
+
+    def test(self, file: str, mutant: Path | None, timeout: float | None) -> tuple[str, float]:
+        """("killed", "survived" or "timeout"; seconds) of the tests with ``mutant`` in
+        place of ``file`` (None: the original)."""
+        target = self.root / "fmus" / "native" / file
+        original = (NATIVE / file).read_bytes()
+        if mutant is not None:
+            target.write_bytes(mutant.read_bytes())
+        t0 = time.perf_counter()
+        try:
+            r = subprocess.run([sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *TESTS],
+                               cwd=self.root, env=self.env, capture_output=True, text=True, timeout=timeout)
+            status = "survived" if r.returncode == 0 else "killed" if r.returncode == 1 else \
+                "crashed" if r.returncode < 0 else f"error {r.returncode}"  # a signal: the tests crashed
+            if mutant is None and r.returncode != 0:
+                raise SystemExit(f"the tests fail on the original C:\n{r.stdout[-3000:]}")
+        except subprocess.TimeoutExpired:
+            status = "timeout"
+        finally:
+            target.write_bytes(original)
+        return status, time.perf_counter() - t0
+
+
+def _caught(status: str) -> bool:
+    """Killed: the tests failed, ran past their time or crashed (a signal; "error -6" in
+    the results of the first version)."""
+    return status in ("killed", "timeout", "crashed") or status.startswith("error -")
+
+
+def score(results: list[dict]) -> str:
+    """The table of docs/testing.md: per file, killed (timeouts and crashes included), survived,
+    score."""
+    same = named(EQUIVALENT.read_text()) if EQUIVALENT.exists() else {}
+    rows = ["| C file | mutants run | killed | survived | equivalent | score |", "|---|---|---|---|---|---|"]
+    for file in sorted({r["file"] for r in results}):
+        mine = [r for r in results if r["file"] == file]
+        eq = sum(key(r) in same for r in mine)
+        killed = sum(_caught(r["status"]) for r in mine if key(r) not in same)
+        survived = sum(r["status"] == "survived" for r in mine if key(r) not in same)
+        pct = f"{100.0 * killed / (killed + survived):.1f} %" if killed + survived else "-"
+        rows.append(f"| {file} | {len(mine)} | {killed} | {survived} | {eq} | {pct} |")
+    return "\n".join(rows)
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("files", nargs="*", help=f"C files of fmus/native/ (default: {' '.join(FILES)})")
+    p.add_argument("--jobs", type=int, default=2)
+    p.add_argument("--sample", type=int, help="this many mutants per file, drawn with --seed")
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--out", default=str(ROOT / "build" / "c-mutation"))
+    p.add_argument("--smoke", action="store_true", help="the fixed sample of tests/c_mutants_smoke.txt")
+    p.add_argument("--score", action="store_true", help="only print the table of DIR/results.jsonl")
+    args = p.parse_args(argv)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    log = out / ("smoke.jsonl" if args.smoke else "results.jsonl")
+    if args.smoke and log.exists():
+        log.unlink()
+    results = [json.loads(x) for x in log.read_text().splitlines()] if log.exists() else []
+    if args.score:
+        print(score(results))
+        return 0
+    work = _smoke_work(out) if args.smoke else _work(out, args.files or FILES, args.sample, args.seed, results)
+    workers = [Worker(out, k) for k in range(args.jobs)]
+    _, t_base = workers[0].test(FILES[0], None, None)  # the tests pass on the original: what a kill means
+    print(f"{len(work)} mutants to run; the tests take {t_base:.0f} s on the original C", flush=True)
+    lock, free = threading.Lock(), list(workers)
+
+    def one(item: tuple[str, Path]) -> None:
+        file, mutant = item
+        with lock:
+            w = free.pop()
+        try:
+            status, seconds = w.test(file, mutant, timeout=10 * t_base + 60)
+        finally:
+            with lock:
+                free.append(w)
+        line, original, mutated = diff_line(NATIVE / file, mutant)
+        r = {"file": file, "mutant": int(mutant.name.split(".")[-2]), "line": line, "original": original,
+             "mutated": mutated, "status": status, "seconds": round(seconds, 1)}
+        with lock:
+            with open(log, "a") as f:
+                f.write(json.dumps(r) + "\n")
+            results.append(r)
+            print(f"{status:9} {file} | {original} | {mutated}  (line {line})", flush=True)
+
+    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        list(pool.map(one, work))
+    print(score(results))
+    if args.smoke:
+        survivors = [" | ".join(key(r)) for r in results if r["status"] == "survived"]
+        if survivors:
+            print(f"survived, though the smoke sample is of mutants the tests killed: {survivors}", file=sys.stderr)
+            return 1
+    return 0
+
+
+def _number(m: Path) -> int:
+    return int(m.name.split(".")[-2])
+
+
+def _work(out: Path, files: list[str], sample: int | None, seed: int, results: list[dict]) -> list[tuple[str, Path]]:
+    """The mutants of ``files`` not run yet (``sample`` of each, drawn with ``seed``)."""
+    done = {key(r) for r in results}
+    work = []
+    for file in files:
+        if sample:  # drawn from all it makes, checked one by one: a file's thousands need not all compile
+            made = mutants(file, out / "sampled" / Path(file).stem, check=False)
+            random.Random(f"{seed} {file}").shuffle(made)
+            picked = []
+            for m in made:
+                if len(picked) == sample:
+                    break
+                if compiles(m):
+                    picked.append(m)
+            made = sorted(picked, key=_number)
+        else:
+            made = mutants(file, out / "mutants" / Path(file).stem)
+        work += [(file, m) for m in made if (file, *diff_line(NATIVE / file, m)[1:]) not in done]
+    return work
+
+
+def _smoke_work(out: Path) -> list[tuple[str, Path]]:
+    """The mutants tests/c_mutants_smoke.txt names, found among those universalmutator makes."""
+    wanted = named(SMOKE.read_text())
+    work = []
+    for file in sorted({f for f, _, _ in wanted}):
+        for m in mutants(file, out / "smoke-mutants" / Path(file).stem, check=False):
+            _, original, mutated = diff_line(NATIVE / file, m)
+            if (file, original, mutated) in wanted:
+                work.append((file, m))
+    found = {(f, *diff_line(NATIVE / f, m)[1:]) for f, m in work}
+    missing = [" | ".join(k) for k in wanted if k not in found]
+    if missing:
+        raise SystemExit(f"{SMOKE}: no such mutant of the C as it is now (a line changed?): {missing}")
+    return work
+
+
+if __name__ == "__main__":
+    sys.exit(main())
