@@ -184,7 +184,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--smoke", action="store_true", help="the fixed sample of tests/c_mutants_smoke.txt")
     p.add_argument("--score", action="store_true", help="only print the table of DIR/results.jsonl")
     args = p.parse_args(argv)
-    out = Path(args.out)
+    out = Path(args.out).resolve()  # universalmutator runs in the mutants' folder
     out.mkdir(parents=True, exist_ok=True)
     log = out / ("smoke.jsonl" if args.smoke else "results.jsonl")
     if args.smoke and log.exists():
