@@ -7,8 +7,8 @@ exercise the native FMUs run there against it (they rebuild the FMUs from the mu
     python tests/c_mutation.py --smoke        # CI: the fixed sample of tests/c_mutants_smoke.txt
     python tests/c_mutation.py --score        # the table of DIR/results.jsonl
 
-A mutant is killed when the tests fail (or run past ten times their time on the original),
-survives when they pass. Results go one line per mutant into DIR/results.jsonl (default
+A mutant is killed when the tests fail, run past ten times their time on the original or
+crash (a signal); it survives when they pass. Results go one line per mutant into DIR/results.jsonl (default
 build/c-mutation/); a second run with the same DIR skips the mutants it holds (resumable).
 Score = killed / (killed + survived), per file, equivalent mutants left out. A mutant is
 named by its file, its line's text and the mutated text (``file | line | mutated``), which

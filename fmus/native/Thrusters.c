@@ -49,6 +49,13 @@ static int check_parameter(Instance *in, const char *name, const double *v, int 
     return FAIL(in, "%s[%d,%d] = %s is not finite", name, k / columns + 1, k % columns + 1, x);
 }
 
+/* the command's discrete outputs: how many thrusters it saturates, and T u_c */
+static void limited_outputs(Instance *in)
+{
+    I(in, saturated) = STATE(in)->beyond;
+    matvec(STATE(in)->T, 6, NT, STATE(in)->u_c, R(in, tau_limited));
+}
+
 int model_setup(Instance *in)
 {
     State *s = STATE(in);
@@ -99,8 +106,7 @@ int model_step(Instance *in, double t, double H)
     double T_u = *R(in, time_constant);
     if (command(in))
         return -1;
-    I(in, saturated) = s->beyond;
-    matvec(s->T, 6, NT, s->u_c, R(in, tau_limited));
+    limited_outputs(in);
     mean_over_step(s->x, s->u_c, NT, H, T_u, R(in, u));
     lag(s->x, s->u_c, NT, H, T_u);
     matvec(s->T, 6, NT, R(in, u), R(in, tau));
@@ -151,9 +157,7 @@ static void derivatives(Instance *in, double *dx) { copy(dx, R(in, thrust_rate),
 /* Event Mode: the discrete outputs take the command as it is now */
 static double event(Instance *in)
 {
-    State *s = STATE(in);
-    I(in, saturated) = s->beyond;
-    matvec(s->T, 6, NT, s->u_c, R(in, tau_limited));
+    limited_outputs(in);
     return INFINITY;
 }
 

@@ -173,6 +173,9 @@ static void gather(const Component *c, long k) {
             for (size_t j = 0; j < l->n; j++)
                 from_double(l->dst, l->dt, (size_t)l->di[j], as_double(l->src, l->st, (size_t)l->si[j]) * l->f[j] +
                             l->o[j]);
+        else if (l->st == T_F64 && l->dt == T_F64)  /* the usual link: no conversion to choose per value */
+            for (size_t j = 0; j < l->n; j++)
+                ((double *)l->dst)[l->di[j]] = ((const double *)l->src)[l->si[j]];
         else
             for (size_t j = 0; j < l->n; j++)
                 copy_value(l->dst, l->dt, (size_t)l->di[j], l->src, l->st, (size_t)l->si[j]);
@@ -273,8 +276,12 @@ long core_run(Plan *plan, long k0, long k1) {
         double *row = plan->data + (size_t)k * plan->n_columns;
         for (size_t r = 0; r < plan->n_record; r++) {
             const Record *rec = &plan->record[r];
-            for (size_t j = 0; j < rec->n; j++)
-                row[rec->col[j]] = as_double(rec->src, rec->type, (size_t)rec->idx[j]);
+            if (rec->type == T_F64)
+                for (size_t j = 0; j < rec->n; j++)
+                    row[rec->col[j]] = ((const double *)rec->src)[rec->idx[j]];
+            else
+                for (size_t j = 0; j < rec->n; j++)
+                    row[rec->col[j]] = as_double(rec->src, rec->type, (size_t)rec->idx[j]);
         }
         plan->time[k] = t;
     }
