@@ -6,6 +6,7 @@
 #   scripts/setup.sh --dev    to run the tests as well, which also need:
 #                               bubblewrap             the sandbox (orchestration/sandbox.py)
 #                               gcc                    the native and test FMUs
+#                               valgrind               memcheck over C hosts (tests/test_shell_errors.py)
 #                               gcc-mingw-w64-x86-64   the Windows DLLs of the native FMUs
 #                               wine64, wine           to run those DLLs
 #                               util-linux             unshare, setpriv (tests confine what they signal)
@@ -22,6 +23,7 @@ python3 -m venv --help >/dev/null 2>&1 && python3 -c "import ensurepip" 2>/dev/n
 if [ $dev = 1 ]; then
     command -v bwrap >/dev/null || need+=(bubblewrap)
     command -v gcc >/dev/null || need+=(gcc)
+    command -v valgrind >/dev/null || need+=(valgrind)
     command -v x86_64-w64-mingw32-gcc >/dev/null || need+=(gcc-mingw-w64-x86-64)
     command -v wine >/dev/null || need+=(wine64 wine)
     { command -v unshare && command -v setpriv; } >/dev/null || need+=(util-linux)

@@ -42,9 +42,11 @@ from fmus.native.toolchain import CFLAGS  # noqa: E402
 FILES = ["kinematics.c", "kinetics.c", "vehicle.c", "control.c", "trajectory.c", "noise.c", "linalg.c", "thrusters.c",
          "fmi2_shell.c", "fmi3_shell.c", "shell_common.c"]
 # what exercises the native C: the twins' parity, messages and statuses, the sources compiled
-# under ASan and UBSan (what only a sanitizer sees: a read out of bounds), model exchange and
-# FMU state; not the slow hosts (wine, libcosim, the C hosts, validate)
-TESTS = ["tests/test_native.py", "tests/test_model_exchange.py", "tests/test_fmu_state.py", "-k",
+# under ASan and UBSan (what only a sanitizer sees: a read out of bounds) and two hosts under
+# valgrind (a read of memory never written), model exchange, FMU state, the allowed-state
+# checks and the shells' own errors; not the slow hosts (wine, libcosim, the C hosts, validate)
+TESTS = ["tests/test_native.py", "tests/test_model_exchange.py", "tests/test_fmu_state.py", "tests/test_fmi_states.py",
+         "tests/test_shell_errors.py", "-k",
          "not windows and not wine and not libcosim and not c_host and not orchestrate and not validate and not ssp"]
 EQUIVALENT = Path(__file__).with_name("equivalent_c_mutants.txt")
 SMOKE = Path(__file__).with_name("c_mutants_smoke.txt")

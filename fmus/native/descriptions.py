@@ -159,9 +159,17 @@ def model_description_fmi3(xml: str) -> str:
         "canBeInstantiatedOnlyOncePerProcess": "false", "canHandleVariableCommunicationStepSize": "true",
         "canGetAndSetFMUState": "true", "canSerializeFMUState": "true", "providesIntermediateUpdate": "false",
         "hasEventMode": "false", "canReturnEarlyAfterIntermediateUpdate": "false"})
-    for tag in ("UnitDefinitions", "DefaultExperiment"):
-        if (element := root.find(tag)) is not None:
-            out.append(element)
+    if (element := root.find("UnitDefinitions")) is not None:
+        out.append(element)
+    # the categories the shell logs under (FMI 3.0 section 2.4.5: "If an FMU supports one of
+    # these log categories, then an element <Category> with this name must be added")
+    categories = ET.SubElement(out, "LogCategories")
+    for category in _find(root, "LogCategories"):
+        ET.SubElement(categories, "Category", {
+            "name": _get(category, "name"),
+            "description": category.get("description", "").replace("fmi2", "fmi3")})
+    if (element := root.find("DefaultExperiment")) is not None:
+        out.append(element)
     variables = ET.SubElement(out, "ModelVariables")
     vr_of_index = {str(index): _get(sv, "valueReference") for index, sv in enumerate(_find(root, "ModelVariables"), 1)}
     nv = max(int(_get(sv, "valueReference")) for sv in _find(root, "ModelVariables")) + 1

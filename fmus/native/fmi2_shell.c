@@ -83,7 +83,7 @@ void log_status(const Instance *in, int status, const char *fmt, ...)
     message[k] = '\0';
     fmi2CallbackLogger logger = (fmi2CallbackLogger)in->logger;
     if (logger)
-        logger(in->env, in->name, (fmi2Status)status, status >= fmi2Error ? "logStatusError" : "logAll", message);
+        logger(in->env, in->name, (fmi2Status)status, log_category(status), message);
 }
 
 FMI2_EXPORT const char *fmi2GetTypesPlatform(void) { return "default"; }

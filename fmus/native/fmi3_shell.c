@@ -76,7 +76,7 @@ void log_status(const Instance *in, int status, const char *fmt, ...)
     va_end(ap);
     fmi3LogMessageCallback logger = (fmi3LogMessageCallback)in->logger;
     if (logger)
-        logger(in->env, (fmi3Status)status, status >= fmi3Error ? "logStatusError" : "logAll", text);
+        logger(in->env, (fmi3Status)status, log_category(status), text);
 }
 
 FMI3_EXPORT const char *fmi3GetVersion(void) { return "3.0"; }

@@ -28,6 +28,8 @@ enum {
 };
 
 INTERNAL void log_status(const Instance *in, int status, const char *fmt, ...);
+/* the log category of a message of `status`, one the model descriptions declare */
+INTERNAL const char *log_category(int status);
 
 /* 1 if `fn` may be called in the instance's state (the bits of `allowed`); else 0, logged,
  * and the instance in its error state: a call out of sequence is an error (FMI 2.0.4

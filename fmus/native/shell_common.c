@@ -44,9 +44,11 @@ int returned(Instance *in, int status)
     return status;
 }
 
-static void log_failure(const Instance *in, const char *where)
+/* logged with the status the call returns (FMI 3.0 section 2.3.1: "it must provide the
+ * reason by calling logMessage at least once with this status") */
+static void log_failure(const Instance *in, int status, const char *where)
 {
-    log_status(in, S_ERROR, "%s '%s', %s: %s", MODEL_INFO.name, in->name, where, in->msg);
+    log_status(in, status, "%s '%s', %s: %s", MODEL_INFO.name, in->name, where, in->msg);
 }
 
 static void start_values(Instance *in)
@@ -105,7 +107,7 @@ void reset_instance(Instance *in)
 int exit_initialization(Instance *in)
 {
     if (model_setup(in)) {
-        log_failure(in, "exitInitializationMode");
+        log_failure(in, S_FATAL, "exitInitializationMode");
         return returned(in, S_FATAL);
     }
     in->initialized = 1;
@@ -120,7 +122,9 @@ int step_instance(Instance *in, double t, double H)
     if (model_step(in, t, H)) {
         char where[64];
         snprintf(where, sizeof where, "doStep at t = %.6g s", t);
-        log_failure(in, where);
+        log_failure(in, S_ERROR, where);  /* as the twin logs it: an error, so a master tells a failed
+                                           * step from a requested stop (pythonfmu sets fmi2Terminated
+                                           * on every discard) */
         return S_DISCARD;
     }
     return S_OK;
@@ -147,13 +151,20 @@ void reals_set(Instance *in, const char *call)
     if (in->initialized && !in->stepped && model_before_first_step(in)) {
         char where[64];
         snprintf(where, sizeof where, "%s before the first step", call);
-        log_failure(in, where);
+        log_failure(in, S_ERROR, where);
     }
+}
+
+const char *log_category(int status)
+{
+    /* the standard's names (FMI 2.0.4 section 2.2.4, FMI 3.0 section 2.4.5) */
+    return status == S_DISCARD ? "logStatusDiscard" : status == S_ERROR ? "logStatusError"
+         : status == S_FATAL ? "logStatusFatal" : "logAll";
 }
 
 int hook_failed(Instance *in, const char *where)
 {
-    log_failure(in, where);
+    log_failure(in, S_ERROR, where);
     return returned(in, S_ERROR);
 }
 
@@ -258,7 +269,7 @@ int state_set(Instance *in, const FmuState *s)
     in->mode = h.mode, in->initialized = h.initialized, in->stepped = h.stepped;
     in->start_time = h.start_time, in->time = h.time;
     if (MODEL_INFO.heap && MODEL_INFO.heap->load(in, p, h.heap_size)) {
-        log_failure(in, "setFMUstate");
+        log_failure(in, S_ERROR, "setFMUstate");
         return returned(in, S_ERROR);  /* in its error state: a reset is the way on */
     }
     return S_OK;

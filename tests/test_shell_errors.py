@@ -1,0 +1,307 @@
+"""What the native FMUs' shells (fmus/native/fmi2_shell.c, fmi3_shell.c, shell_common.c)
+say when a call is wrong, through the raw C functions: each error names the FMU, the
+instance as the host named it, the call and what was wrong, with the numbers the host
+gave, and goes to the logger under a category the model description declares (FMI 2.0.4
+section 2.1.5, "category ... of the LogCategories"; FMI 3.0 section 2.3.1). The words and
+numbers are the test's own, written from what each call was given, not read from the C.
+
+Also what valgrind's memcheck sees of two C hosts' runs: no read of memory the shell did
+not write (ASan, in the other tests, does not see those). And: the calls the standard allows with no values (a count of 0 and no array, FMI 2.0.4
+section 3.2.2: "nx = 0 and nz = 0 ... the functions may be called with NULL pointers")
+on an FMU without states or event indicators, and an FMU state whose header is of
+another size (the GUID alike) or a buffer of the wrong size for a serialization."""
+import ctypes
+import struct
+import subprocess
+
+import c_build
+import pytest
+from fmpy import extract, read_model_description
+
+from fmus.native import build as native
+
+LOGGED2 = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_char_p)
+LOGGED3 = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_char_p)
+ERROR = 3
+# FMI 2.0.4 section 2.2.4 and FMI 3.0 section 2.4.5: the standard's category of each status
+CATEGORY = {1: "logStatusWarning", 2: "logStatusDiscard", 3: "logStatusError", 4: "logStatusFatal"}
+NAME = "host's %s %% name"  # printf directives in it: a name used as a format would lose them
+
+
+def printf(message):
+    """An FMI 2.0 message as the host prints it: a format string (FMI 2.0.4 section 2.1.5,
+    "message ... with the same syntax as printf") given no arguments, so with no directive
+    but "%%"."""
+    text = message.replace("%%", "")
+    assert "%" not in text, f"a printf directive in an FMI 2.0 message given no arguments: {message!r}"
+    return message.replace("%%", "%")
+
+
+class CallbackFunctions(ctypes.Structure):  # fmi2CallbackFunctions, FMI 2.0.4 section 2.1.5
+    _fields_ = [("logger", LOGGED2), ("allocateMemory", ctypes.c_void_p), ("freeMemory", ctypes.c_void_p),
+                ("stepFinished", ctypes.c_void_p), ("componentEnvironment", ctypes.c_void_p)]
+
+
+def uints(*v):
+    return (ctypes.c_uint * len(v))(*v)
+
+
+def doubles(*v):
+    return (ctypes.c_double * len(v))(*v)
+
+
+class Binary:
+    """One native FMU's binary, FMI 2.0 or 3.0, unpacked; what it logged: (status, category, text)."""
+
+    def __init__(self, name, fmi, tmp):
+        path = native.fmu_path(name, fmi=fmi)
+        self.md = read_model_description(str(path))
+        self.name, self.fmi, self.log = name, fmi, []
+        self.categories = {c.name for c in self.md.logCategories}
+        platform = "linux64" if fmi == 2 else "x86_64-linux"
+        self.dll = ctypes.CDLL(f"{extract(str(path), unzipdir=tmp)}/binaries/{platform}/{name}.so")
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        if fmi == 2:
+            self.logger = LOGGED2(lambda env, inst, status, cat, msg:
+                                  self.log.append((status, cat.decode(), printf(msg.decode()))))
+            self.callbacks = CallbackFunctions(self.logger, None, None, None, None)
+            f = self.dll.fmi2Instantiate
+            f.restype = ctypes.c_void_p
+            f.argtypes = [ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_char_p,
+                          ctypes.POINTER(CallbackFunctions), ctypes.c_int, ctypes.c_int]
+        else:
+            self.logger = LOGGED3(lambda env, status, cat, msg: self.log.append((status, cat.decode(), msg.decode())))
+            for f in (self.dll.fmi3InstantiateModelExchange, self.dll.fmi3InstantiateCoSimulation):
+                f.restype = ctypes.c_void_p
+            self.dll.fmi3InstantiateModelExchange.argtypes = [
+                ctypes.c_char_p, ctypes.c_char_p, ctypes.c_char_p, ctypes.c_bool, ctypes.c_bool, ctypes.c_void_p,
+                LOGGED3]
+
+    def instantiate(self, kind="cs", token=None, name=NAME):
+        """An instance (None if refused); ``kind``: cs, me, or an fmi2Type number."""
+        token = (token or self.md.guid).encode()
+        if self.fmi == 2:
+            t = {"me": 0, "cs": 1}.get(kind, kind)
+            c = self.dll.fmi2Instantiate(name.encode(), t, token, b"", self.callbacks, 0, 1)
+        elif kind == "me":
+            c = self.dll.fmi3InstantiateModelExchange(name.encode(), token, b"", False, True, None, self.logger)
+        else:
+            raise AssertionError("only model exchange here in FMI 3.0")
+        self.c = ctypes.c_void_p(c) if c else None
+        return self.c
+
+    def initialize(self):
+        """Through initialization; a model-exchange instance on into Continuous-Time Mode."""
+        d = self.dll
+        if self.fmi == 2:
+            assert d.fmi2SetupExperiment(self.c, 0, ctypes.c_double(0), ctypes.c_double(0), 0, ctypes.c_double(0)) == 0
+            assert d.fmi2EnterInitializationMode(self.c) == 0
+            assert d.fmi2ExitInitializationMode(self.c) == 0
+        else:
+            assert d.fmi3EnterInitializationMode(self.c, ctypes.c_bool(False), ctypes.c_double(0), ctypes.c_double(0),
+                                                 ctypes.c_bool(False), ctypes.c_double(0)) == 0
+            assert d.fmi3ExitInitializationMode(self.c) == 0
+
+    def continuous_time(self):
+        """From Event Mode after initialization into Continuous-Time Mode: no event to iterate."""
+        d = self.dll
+        if self.fmi == 2:
+            info = ctypes.create_string_buffer(64)  # fmi2EventInfo, zeroed
+            assert d.fmi2NewDiscreteStates(self.c, info) == 0
+            assert d.fmi2EnterContinuousTimeMode(self.c) == 0
+        else:
+            flags = [ctypes.byref(ctypes.c_bool()) for _ in range(5)]
+            assert d.fmi3UpdateDiscreteStates(self.c, *flags, ctypes.byref(ctypes.c_double())) == 0
+            assert d.fmi3EnterContinuousTimeMode(self.c) == 0
+
+    def errors(self):
+        """The texts logged at status error; each message's category the standard's for its
+        status, and declared."""
+        for status, cat, _ in self.log:
+            assert cat == CATEGORY.get(status, "logAll") and cat in self.categories, (self.log, self.categories)
+        return [text for status, _, text in self.log if status >= ERROR]
+
+    def free(self):
+        getattr(self.dll, f"fmi{self.fmi}FreeInstance")(self.c)
+
+
+@pytest.fixture(scope="module")
+def binaries(tmp_path_factory):
+    names = ["TDCController", "UnderwaterVehicle", "HelixTrajectory", "Thrusters_rexrov"]
+    native.build(names)
+
+    def make(name, fmi):
+        return Binary(name, fmi, tmp_path_factory.mktemp(f"{name}{fmi}"))
+    return make
+
+
+def test_fmi2_instantiate_with_an_unknown_type_is_refused_and_named(binaries):
+    b = binaries("TDCController", 2)
+    assert b.instantiate(kind=7) is None
+    assert b.errors() == ["TDCController: fmi2Instantiate with an unknown fmi2Type 7"]
+    assert b.instantiate(kind="me") is None  # a co-simulation FMU only
+    assert b.errors()[-1] == "TDCController is a co-simulation FMU; it has no model-exchange interface"
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_a_model_exchange_instance_of_another_guid_is_refused_and_both_are_named(binaries, fmi):
+    b = binaries("UnderwaterVehicle", fmi)
+    assert b.instantiate(kind="me", token="{not-this-one}") is None
+    what = "GUID" if fmi == 2 else "instantiation token"
+    assert b.errors() == [f"{what} {{not-this-one}} does not match this binary's {b.md.guid}"]
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_the_instance_name_is_the_hosts_verbatim_in_every_message(binaries, fmi):
+    b = binaries("UnderwaterVehicle", fmi)
+    assert b.instantiate(kind="me")
+    b.initialize()
+    x = ctypes.c_double * 5
+    get = b.dll.fmi2GetContinuousStates if fmi == 2 else b.dll.fmi3GetContinuousStates
+    assert get(b.c, x(), ctypes.c_size_t(5)) == ERROR
+    call, count = ("fmi2GetContinuousStates", "nx = 5") if fmi == 2 else ("fmi3GetContinuousStates", "5 values")
+    assert b.errors() == [f"UnderwaterVehicle '{NAME}': {call} with {count}; it has 12 continuous states"]
+    b.free()
+
+
+def test_fmi2_set_boolean_names_the_first_value_reference_it_cannot_set(binaries):
+    """The TDC has no Boolean: the first value reference is the one named."""
+    b = binaries("TDCController", 2)
+    assert b.instantiate()
+    first, second = next(v.valueReference for v in b.md.modelVariables if v.type == "Real"), 10 ** 6
+    assert b.dll.fmi2SetBoolean(b.c, uints(first, second), ctypes.c_size_t(2), (ctypes.c_int * 2)(1, 0)) == ERROR
+    assert b.errors() == [f"TDCController '{NAME}': value reference {first} is not a Boolean variable of "
+                          "TDCController"]
+    b.free()
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_a_state_not_finite_is_refused_by_set_continuous_states_and_named(binaries, fmi):
+    b = binaries("Thrusters_rexrov", fmi)
+    n = b.md.numberOfContinuousStates
+    assert b.instantiate(kind="me")
+    b.initialize()
+    b.continuous_time()
+    x = doubles(float("nan"), *([0.0] * (n - 1)))
+    set_ = b.dll.fmi2SetContinuousStates if fmi == 2 else b.dll.fmi3SetContinuousStates
+    assert set_(b.c, x, ctypes.c_size_t(n)) == ERROR
+    assert b.errors() == [f"Thrusters_rexrov '{NAME}', setContinuousStates: state thrust[1] = nan is not finite"]
+    b.free()
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_no_states_and_no_indicators_are_asked_for_with_null_arrays(binaries, fmi):
+    """FMI 2.0.4 section 3.2.2 (and FMI 3.0 section 3.2.1): with nx = 0 and nz = 0 the
+    arrays may be NULL; the helix has neither."""
+    b = binaries("HelixTrajectory", fmi)
+    assert b.instantiate(kind="me")
+    b.initialize()
+    b.continuous_time()
+    d, null, zero = b.dll, ctypes.c_void_p(None), ctypes.c_size_t(0)
+    calls = ["fmi2GetContinuousStates", "fmi2GetDerivatives", "fmi2GetEventIndicators",
+             "fmi2GetNominalsOfContinuousStates", "fmi2SetContinuousStates"] if fmi == 2 else \
+        ["fmi3GetContinuousStates", "fmi3GetContinuousStateDerivatives", "fmi3GetEventIndicators",
+                 "fmi3GetNominalsOfContinuousStates", "fmi3SetContinuousStates"]
+    for call in calls:
+        assert getattr(d, call)(b.c, null, zero) == 0, (call, b.log)
+    assert b.errors() == []
+    one = ctypes.c_size_t(1)
+    assert getattr(d, f"fmi{fmi}GetEventIndicators")(b.c, doubles(0.0), one) == ERROR
+    count = "nz = 1" if fmi == 2 else "1 values"  # each version's argument: nz, nEventIndicators
+    assert b.errors() == [f"HelixTrajectory '{NAME}': fmi{fmi}GetEventIndicators with {count}; it has none"]
+    b.free()
+
+
+# -- FMU state: the header of shell_common.c (its layout is the C's struct StateHeader: the
+# format's magic text with its NUL, the GUID in 64 bytes, then size_t nv, state_size, heap_size)
+MAGIC = b"tdc-cosim native FMU state, format 1\0"
+NV_AT = (len(MAGIC) + 64 + 7) // 8 * 8  # size_t's alignment on x86_64
+
+
+def _state(b):
+    """The TDC's serialized state after initialization, and its FMU state pointer."""
+    d = b.dll
+    s = ctypes.c_void_p()
+    assert d.fmi2GetFMUstate(b.c, ctypes.byref(s)) == 0
+    size = ctypes.c_size_t()
+    assert d.fmi2SerializedFMUstateSize(b.c, s, ctypes.byref(size)) == 0
+    buf = (ctypes.c_char * size.value)()
+    assert d.fmi2SerializeFMUstate(b.c, s, buf, size) == 0
+    return bytes(buf), s
+
+
+@pytest.mark.parametrize("field", [0, 1], ids=["nv", "state_size"])
+def test_a_state_of_this_guid_whose_header_says_another_size_is_refused(binaries, field):
+    """A state of the same GUID from a binary whose value count or State size differs (an
+    edited or miscompiled state): refused before it is read, the instance as it was."""
+    b = binaries("TDCController", 2)
+    assert b.instantiate()
+    b.initialize()
+    blob, _ = _state(b)
+    assert blob.startswith(MAGIC) and b.md.guid.encode() in blob[len(MAGIC):NV_AT]
+    at = NV_AT + 8 * field
+    (value,) = struct.unpack_from("<Q", blob, at)
+    edited = bytearray(blob)
+    struct.pack_into("<Q", edited, at, value + 1)
+    s = ctypes.c_void_p()
+    data = (ctypes.c_char * len(edited)).from_buffer(edited)
+    assert b.dll.fmi2DeSerializeFMUstate(b.c, data, ctypes.c_size_t(len(edited)), ctypes.byref(s)) == ERROR
+    (error,) = b.errors()
+    assert f"the FMU state ({len(blob)} bytes, GUID {b.md.guid}) has the wrong size" in error, error
+    b.free()
+
+
+@pytest.mark.parametrize("delta", [-1, 1])
+def test_a_serialization_into_a_buffer_of_another_size_is_refused(binaries, delta):
+    """FMI 2.0.4 section 2.1.8: the buffer has the size fmi2SerializedFMUstateSize gave."""
+    b = binaries("TDCController", 2)
+    assert b.instantiate()
+    b.initialize()
+    blob, s = _state(b)
+    buf = (ctypes.c_char * (len(blob) + 1))()
+    n = len(blob) + delta
+    assert b.dll.fmi2SerializeFMUstate(b.c, s, buf, ctypes.c_size_t(n)) == ERROR
+    assert b.errors() == [f"TDCController '{NAME}': a buffer of {n} bytes for a serialized FMU state of {len(blob)}"]
+    b.free()
+
+
+# -- memory: what valgrind's memcheck sees (ASan, in the other tests, does not see a read of
+# memory never written)
+
+def _memcheck(exe, args):
+    run = subprocess.run(["valgrind", "--error-exitcode=99", "-q", "--track-origins=yes", str(exe), *args],
+                         capture_output=True, text=True, env=c_build.SANITIZED_ENV, timeout=600)
+    assert run.returncode == 0 and run.stderr == "", run.stderr[-4000:]
+    return run.stdout
+
+
+def test_a_model_exchange_host_reads_nothing_the_shell_left_unwritten(binaries, tmp_path):
+    """tests/c_host/fmi2_me_host.c under memcheck over the plant from its sources/: inputs set
+    in Instantiated (the shell reads its own flags there), the event iteration, 20 RK4
+    steps; memcheck reports nothing, and the states are the plain run's."""
+    plant = native.fmu_path("UnderwaterVehicle")
+    folder = c_build.unpack_from_sources(plant, tmp_path / "fmu", "ModelExchange", ["-g"])
+    exe = c_build.host("fmi2_me_host", tmp_path, ["-g"])
+    md = read_model_description(str(plant))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    args = [str(folder), md.modelExchange.modelIdentifier, md.guid, "12", "0.01", "20",
+            f"{vr['tau[1]']}=100.0", f"{vr['tau[6]']}=-5.0"]
+    checked = _memcheck(exe, args)
+    plain = subprocess.run([str(exe), *args], capture_output=True, text=True, timeout=60)
+    assert checked == plain.stdout and len(checked.split()) == 12
+
+
+def test_a_state_host_reads_nothing_the_shell_left_unwritten(binaries, tmp_path):
+    """tests/c_host/fmi2_state_host.c under memcheck over the TDC from its sources/: 20
+    steps, a state serialized, 15 steps, a fresh instance from the bytes, the same 15."""
+    tdc = native.fmu_path("TDCController")
+    folder = c_build.unpack_from_sources(tdc, tmp_path / "fmu", "CoSimulation", ["-g"])
+    exe = c_build.host("fmi2_state_host", tmp_path, ["-g"])
+    md = read_model_description(str(tdc))
+    real = ("Real", "Float64")
+    ins = [v.valueReference for v in md.modelVariables if v.causality == "input" and v.type in real]
+    outs = [v.valueReference for v in md.modelVariables if v.causality == "output" and v.type in real]
+    delay = [f"{v.valueReference}=3" for v in md.modelVariables if v.name == "delay_samples"]
+    first, again = _memcheck(exe, [str(folder), md.coSimulation.modelIdentifier, md.guid, "0.01", "20", "15",
+                                   ",".join(map(str, ins)), ",".join(map(str, outs)), *delay]).split("\n")[:2]
+    assert first == again and len(first.split()) == len(outs)
