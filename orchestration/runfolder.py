@@ -110,9 +110,9 @@ def read_csv(path: Path | str) -> tuple[np.ndarray, dict]:
     path = Path(path)
     with open(path) as f:
         names = [n.strip().strip('"') for n in f.readline().rstrip("\n").split(",")]
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    if data.shape[0] == 0:
-        data = np.zeros((0, len(names)))
+        rows = f.readline().strip() != ""
+    # a run stopped before its first row has the header alone (numpy would warn of no data)
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2) if rows else np.zeros((0, len(names)))
     columns = {n: data[:, i] for i, n in enumerate(names)}
     return columns.pop("time"), columns
 

@@ -5,6 +5,7 @@ exercise the native FMUs run there against it (they rebuild the FMUs from the mu
 
     python tests/c_mutation.py [FILE ...] [--jobs 2] [--sample N] [--seed S] [--out DIR]
     python tests/c_mutation.py --smoke        # CI: the fixed sample of tests/c_mutants_smoke.txt
+    python tests/c_mutation.py --again        # the survivors of DIR/results.jsonl, run again
     python tests/c_mutation.py --score        # the table of DIR/results.jsonl
 
 A mutant is killed when the tests fail, run past ten times their time on the original or
@@ -32,6 +33,7 @@ import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
+from typing import Callable, Iterable
 
 ROOT = Path(__file__).resolve().parent.parent
 NATIVE = ROOT / "fmus" / "native"
@@ -79,11 +81,16 @@ def mutants(file: str, folder: Path, check: bool = True) -> list[Path]:
 
 
 def diff_line(original: Path, mutant: Path) -> tuple[int, str, str]:
-    """(line, its text, the mutated text) of a mutant: universalmutator changes one line."""
+    """(line, its text, the mutated text) of a mutant: universalmutator changes one line. A
+    text the file has on more than one line is told by its place, ``text  [2 of 3]``, so
+    that alike lines are alike mutants no more."""
     a, b = original.read_text().splitlines(), mutant.read_text().splitlines()
     for k, (x, y) in enumerate(zip(a, b), 1):
         if x != y:
-            return k, x.strip(), y.strip()
+            text = x.strip()
+            alike = [n for n, line in enumerate(a, 1) if line.strip() == text]
+            place = f"  [{alike.index(k) + 1} of {len(alike)}]" if len(alike) > 1 else ""
+            return k, text + place, y.strip()
     return 0, "", ""
 
 
@@ -99,10 +106,21 @@ def named(text: str) -> dict[tuple[str, str, str], str]:
     return out
 
 
+def equivalent() -> Callable[[tuple[str, str, str]], bool]:
+    """Whether a mutant is listed in tests/equivalent_c_mutants.txt: by its name, or by its
+    line's bare text (the reason then holds on every line of that text)."""
+    listed = set(named(EQUIVALENT.read_text()))
+    return lambda k: k in listed or (k[0], k[1].split("  [")[0], k[2]) in listed
+
+
 def key(r: dict) -> tuple[str, str, str]:
     """A result's name: its file, line text and mutated text (the line text read back from
     the file by its number for the lines of an earlier format)."""
-    original = r.get("original") or (NATIVE / r["file"]).read_text().splitlines()[r["line"] - 1].strip()
+    lines = [x.strip() for x in (NATIVE / r["file"]).read_text().splitlines()]
+    original = r.get("original") or lines[r["line"] - 1]
+    if "  [" not in original and lines.count(original) > 1 and lines[r["line"] - 1] == original:
+        alike = [n for n, x in enumerate(lines, 1) if x == original]  # a result of before places: its line's
+        original += f"  [{alike.index(r['line']) + 1} of {len(alike)}]"
     return r["file"], original, r["mutated"]
 
 
@@ -114,23 +132,22 @@ def _copied(t: tarfile.TarInfo) -> tarfile.TarInfo | None:
 
 
 class Worker:
-    """A copy of this checkout (no .git, no .venv; the pythonfmu FMUs already built) in which
-    one mutant at a time replaces its file."""
+    """A copy of this checkout as it is now (no .git, no .venv; the pythonfmu FMUs already
+    built), made anew for each run so that the tests and C are the checkout's, in which one
+    mutant at a time replaces its file."""
 
     def __init__(self, base: Path, index: int):
         self.root = base / f"worker-{index}"
-        if not (self.root / ".copied").exists():  # a copy left half made is made again
-            shutil.rmtree(self.root, ignore_errors=True)
-            self.root.mkdir(parents=True)
-            with tempfile.TemporaryFile() as buf:
-                with tarfile.open(fileobj=buf, mode="w") as tar:
-                    for p in sorted(ROOT.iterdir()):
-                        if p.name not in (".git", ".venv", "results") and not p.name.startswith(".mutmut"):
-                            tar.add(p, arcname=p.name, filter=_copied)
-                buf.seek(0)
-                with tarfile.open(fileobj=buf) as tar:
-                    tar.extractall(self.root, filter="data")
-            (self.root / ".copied").touch()
+        shutil.rmtree(self.root, ignore_errors=True)
+        self.root.mkdir(parents=True)
+        with tempfile.TemporaryFile() as buf:
+            with tarfile.open(fileobj=buf, mode="w") as tar:
+                for p in sorted(ROOT.iterdir()):
+                    if p.name not in (".git", ".venv", "results") and not p.name.startswith(".mutmut"):
+                        tar.add(p, arcname=p.name, filter=_copied)
+            buf.seek(0)
+            with tarfile.open(fileobj=buf) as tar:
+                tar.extractall(self.root, filter="data")
         self.env = dict(os.environ, PYTHONPATH=str(self.root), PYTHONDONTWRITEBYTECODE="1")
 
     def test(self, file: str, mutant: Path | None, timeout: float | None) -> tuple[str, float]:
@@ -164,13 +181,13 @@ def _caught(status: str) -> bool:
 def score(results: list[dict]) -> str:
     """The table of docs/testing.md: per file, killed (timeouts and crashes included), survived,
     score."""
-    same = named(EQUIVALENT.read_text()) if EQUIVALENT.exists() else {}
+    same = equivalent()
     rows = ["| C file | mutants run | killed | survived | equivalent | score |", "|---|---|---|---|---|---|"]
     for file in sorted({r["file"] for r in results}):
         mine = [r for r in results if r["file"] == file]
-        eq = sum(key(r) in same for r in mine)
-        killed = sum(_caught(r["status"]) for r in mine if key(r) not in same)
-        survived = sum(r["status"] == "survived" for r in mine if key(r) not in same)
+        eq = sum(same(key(r)) for r in mine)
+        killed = sum(_caught(r["status"]) for r in mine if not same(key(r)))
+        survived = sum(r["status"] == "survived" for r in mine if not same(key(r)))
         pct = f"{100.0 * killed / (killed + survived):.1f} %" if killed + survived else "-"
         rows.append(f"| {file} | {len(mine)} | {killed} | {survived} | {eq} | {pct} |")
     return "\n".join(rows)
@@ -185,6 +202,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", default=str(ROOT / "build" / "c-mutation"))
     p.add_argument("--smoke", action="store_true", help="the fixed sample of tests/c_mutants_smoke.txt")
     p.add_argument("--score", action="store_true", help="only print the table of DIR/results.jsonl")
+    p.add_argument("--again", action="store_true", help="run the survivors of DIR/results.jsonl again (new tests)")
     args = p.parse_args(argv)
     out = Path(args.out).resolve()  # universalmutator runs in the mutants' folder
     out.mkdir(parents=True, exist_ok=True)
@@ -195,7 +213,15 @@ def main(argv: list[str] | None = None) -> int:
     if args.score:
         print(score(results))
         return 0
-    work = _smoke_work(out) if args.smoke else _work(out, args.files or FILES, args.sample, args.seed, results)
+    if args.smoke:
+        work = _by_name(out / "smoke-mutants", named(SMOKE.read_text()), SMOKE)
+    elif args.again:  # their results are replaced by the new ones
+        again = {key(r) for r in results if r["status"] == "survived"}
+        work = _by_name(out / "again-mutants", again, log)
+        results[:] = [r for r in results if key(r) not in again]
+        log.write_text("".join(json.dumps(r) + "\n" for r in results))
+    else:
+        work = _work(out, args.files or FILES, args.sample, args.seed, results)
     workers = [Worker(out, k) for k in range(args.jobs)]
     _, t_base = workers[0].test(FILES[0], None, None)  # the tests pass on the original: what a kill means
     print(f"{len(work)} mutants to run; the tests take {t_base:.0f} s on the original C", flush=True)
@@ -255,19 +281,19 @@ def _work(out: Path, files: list[str], sample: int | None, seed: int, results: l
     return work
 
 
-def _smoke_work(out: Path) -> list[tuple[str, Path]]:
-    """The mutants tests/c_mutants_smoke.txt names, found among those universalmutator makes."""
-    wanted = named(SMOKE.read_text())
-    work = []
+def _by_name(folder: Path, wanted: Iterable[tuple[str, str, str]], source: Path) -> list[tuple[str, Path]]:
+    """The mutants named (file, line, mutated) by ``source``, found among those universalmutator
+    makes of the C as it is now (one per name: two alike lines share one)."""
+    wanted, work, found = set(wanted), [], set()
     for file in sorted({f for f, _, _ in wanted}):
-        for m in mutants(file, out / "smoke-mutants" / Path(file).stem, check=False):
-            _, original, mutated = diff_line(NATIVE / file, m)
-            if (file, original, mutated) in wanted:
+        for m in mutants(file, folder / Path(file).stem, check=False):
+            name = (file, *diff_line(NATIVE / file, m)[1:])
+            if name in wanted and name not in found:
                 work.append((file, m))
-    found = {(f, *diff_line(NATIVE / f, m)[1:]) for f, m in work}
+                found.add(name)
     missing = [" | ".join(k) for k in wanted if k not in found]
     if missing:
-        raise SystemExit(f"{SMOKE}: no such mutant of the C as it is now (a line changed?): {missing}")
+        raise SystemExit(f"{source}: no such mutant of the C as it is now (a line changed?): {missing}")
     return work
 
 

@@ -76,9 +76,13 @@ class Binary:
             self.dll.fmi3InstantiateModelExchange.argtypes = [
                 ctypes.c_char_p, ctypes.c_char_p, ctypes.c_char_p, ctypes.c_bool, ctypes.c_bool, ctypes.c_void_p,
                 LOGGED3]
+            self.dll.fmi3InstantiateCoSimulation.argtypes = [
+                ctypes.c_char_p, ctypes.c_char_p, ctypes.c_char_p, ctypes.c_bool, ctypes.c_bool, ctypes.c_bool,
+                ctypes.c_bool, ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p, LOGGED3, ctypes.c_void_p]
 
-    def instantiate(self, kind="cs", token=None, name=NAME):
-        """An instance (None if refused); ``kind``: cs, me, or an fmi2Type number."""
+    def instantiate(self, kind="cs", token=None, name=NAME, event_mode=False):
+        """An instance (None if refused); ``kind``: cs, me, or an fmi2Type number;
+        ``event_mode``: FMI 3.0 co-simulation's eventModeUsed."""
         token = (token or self.md.guid).encode()
         if self.fmi == 2:
             t = {"me": 0, "cs": 1}.get(kind, kind)
@@ -86,7 +90,8 @@ class Binary:
         elif kind == "me":
             c = self.dll.fmi3InstantiateModelExchange(name.encode(), token, b"", False, True, None, self.logger)
         else:
-            raise AssertionError("only model exchange here in FMI 3.0")
+            c = self.dll.fmi3InstantiateCoSimulation(name.encode(), token, b"", False, True, event_mode, False, None,
+                                                     0, None, self.logger, None)
         self.c = ctypes.c_void_p(c) if c else None
         return self.c
 
@@ -137,16 +142,25 @@ def binaries(tmp_path_factory):
 
 def test_fmi2_instantiate_with_an_unknown_type_is_refused_and_named(binaries):
     b = binaries("TDCController", 2)
-    assert b.instantiate(kind=7) is None
-    assert b.errors() == ["TDCController: fmi2Instantiate with an unknown fmi2Type 7"]
+    for kind in (7, -1, 2):  # fmi2ModelExchange is 0, fmi2CoSimulation 1 (fmi2TypesPlatform.h)
+        assert b.instantiate(kind=kind) is None
+        assert b.errors()[-1] == f"TDCController: fmi2Instantiate with an unknown fmi2Type {kind}"
     assert b.instantiate(kind="me") is None  # a co-simulation FMU only
     assert b.errors()[-1] == "TDCController is a co-simulation FMU; it has no model-exchange interface"
 
 
+def test_fmi3_a_co_simulation_instance_that_would_use_event_mode_is_refused(binaries):
+    """FMI 3.0 section 4.2.1: eventModeUsed only where hasEventMode; our FMUs have none."""
+    b = binaries("TDCController", 3)
+    assert b.instantiate(event_mode=True) is None
+    assert b.errors() == ["TDCController has no event mode"]
+
+
+@pytest.mark.parametrize("kind", ["cs", "me"])
 @pytest.mark.parametrize("fmi", [2, 3])
-def test_a_model_exchange_instance_of_another_guid_is_refused_and_both_are_named(binaries, fmi):
+def test_an_instance_of_another_guid_is_refused_and_both_are_named(binaries, fmi, kind):
     b = binaries("UnderwaterVehicle", fmi)
-    assert b.instantiate(kind="me", token="{not-this-one}") is None
+    assert b.instantiate(kind=kind, token="{not-this-one}") is None
     what = "GUID" if fmi == 2 else "instantiation token"
     assert b.errors() == [f"{what} {{not-this-one}} does not match this binary's {b.md.guid}"]
 
@@ -164,12 +178,51 @@ def test_the_instance_name_is_the_hosts_verbatim_in_every_message(binaries, fmi)
     b.free()
 
 
-def test_fmi2_set_boolean_names_the_first_value_reference_it_cannot_set(binaries):
+@pytest.mark.parametrize("kind", ["cs", "me"])
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_a_value_reference_not_of_the_type_is_named_with_the_instance(binaries, fmi, kind):
+    b = binaries("UnderwaterVehicle", fmi)
+    assert b.instantiate(kind=kind)
+    set_ = b.dll.fmi2SetReal if fmi == 2 else b.dll.fmi3SetFloat64
+    extra = [] if fmi == 2 else [ctypes.c_size_t(1)]  # FMI 3.0's count of values
+    assert set_(b.c, uints(10 ** 6), ctypes.c_size_t(1), doubles(0.0), *extra) == ERROR
+    type_name = "a Real" if fmi == 2 else "a Float64"
+    assert b.errors() == [f"UnderwaterVehicle '{NAME}': value reference 1000000 is not {type_name} variable of "
+                          "UnderwaterVehicle"]
+    b.free()
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_an_instance_without_a_logger_fails_its_calls_in_silence(binaries, fmi):
+    """FMI 3.0 section 2.3.1: "error logging is always enabled unless the logMessage callback
+    function pointer is NULL"; FMI 2.0 hosts pass a logger, but one that passes NULL (or no
+    callbacks at all) gets the statuses without a crash."""
+    b = binaries("TDCController", fmi)
+    if fmi == 2:
+        no_logger = CallbackFunctions(ctypes.cast(None, LOGGED2), None, None, None, None)
+        instances = [b.dll.fmi2Instantiate(b"quiet", 1, b.md.guid.encode(), b"", no_logger, 0, 1),
+                     b.dll.fmi2Instantiate(b"quiet", 1, b.md.guid.encode(), b"", None, 0, 1)]
+    else:
+        instances = [b.dll.fmi3InstantiateCoSimulation(b"quiet", b.md.guid.encode(), b"", False, True, False, False,
+                                                       None, 0, None, ctypes.cast(None, LOGGED3), None)]
+    for c in instances:
+        assert c
+        c = ctypes.c_void_p(c)
+        set_ = b.dll.fmi2SetReal if fmi == 2 else b.dll.fmi3SetFloat64
+        extra = [] if fmi == 2 else [ctypes.c_size_t(1)]
+        assert set_(c, uints(10 ** 6), ctypes.c_size_t(1), doubles(0.0), *extra) == ERROR
+        getattr(b.dll, f"fmi{fmi}FreeInstance")(c)
+    assert b.log == []
+
+
+@pytest.mark.parametrize("call", ["fmi2SetBoolean", "fmi2GetBoolean"])
+def test_fmi2_booleans_name_the_first_value_reference_they_cannot_take(binaries, call):
     """The TDC has no Boolean: the first value reference is the one named."""
     b = binaries("TDCController", 2)
     assert b.instantiate()
+    b.initialize()
     first, second = next(v.valueReference for v in b.md.modelVariables if v.type == "Real"), 10 ** 6
-    assert b.dll.fmi2SetBoolean(b.c, uints(first, second), ctypes.c_size_t(2), (ctypes.c_int * 2)(1, 0)) == ERROR
+    assert getattr(b.dll, call)(b.c, uints(first, second), ctypes.c_size_t(2), (ctypes.c_int * 2)(1, 0)) == ERROR
     assert b.errors() == [f"TDCController '{NAME}': value reference {first} is not a Boolean variable of "
                           "TDCController"]
     b.free()
@@ -269,26 +322,35 @@ def test_a_serialization_into_a_buffer_of_another_size_is_refused(binaries, delt
 # memory never written)
 
 def _memcheck(exe, args):
+    """(stdout, stderr) of ``exe`` under memcheck, which reported nothing (its reports begin
+    with ==pid==)."""
     run = subprocess.run(["valgrind", "--error-exitcode=99", "-q", "--track-origins=yes", str(exe), *args],
                          capture_output=True, text=True, env=c_build.SANITIZED_ENV, timeout=600)
-    assert run.returncode == 0 and run.stderr == "", run.stderr[-4000:]
-    return run.stdout
+    assert run.returncode == 0 and "==" not in run.stderr, run.stderr[-4000:]
+    return run.stdout, run.stderr
 
 
-def test_a_model_exchange_host_reads_nothing_the_shell_left_unwritten(binaries, tmp_path):
-    """tests/c_host/fmi2_me_host.c under memcheck over the plant from its sources/: inputs set
-    in Instantiated (the shell reads its own flags there), the event iteration, 20 RK4
-    steps; memcheck reports nothing, and the states are the plain run's."""
+@pytest.mark.parametrize("checker", ["memcheck", "asan-ubsan"])
+def test_a_model_exchange_host_reads_nothing_the_shell_left_unwritten(binaries, tmp_path, checker):
+    """tests/c_host/fmi2_me_host.c over the plant from its sources/, under valgrind's
+    memcheck or with both compiled under ASan and UBSan: a set the FMU refuses (so a
+    message is made and logged), a reset, inputs set in Instantiated (the shell reads its
+    own flags there), the event iteration, 20 RK4 steps. Nothing reported, the message the
+    standard's, and the states the plain run's."""
+    flags = ["-g"] if checker == "memcheck" else c_build.SANITIZE
     plant = native.fmu_path("UnderwaterVehicle")
-    folder = c_build.unpack_from_sources(plant, tmp_path / "fmu", "ModelExchange", ["-g"])
-    exe = c_build.host("fmi2_me_host", tmp_path, ["-g"])
+    folder = c_build.unpack_from_sources(plant, tmp_path / "fmu", "ModelExchange", flags)
+    exe = c_build.host("fmi2_me_host", tmp_path, flags)
     md = read_model_description(str(plant))
     vr = {v.name: v.valueReference for v in md.modelVariables}
-    args = [str(folder), md.modelExchange.modelIdentifier, md.guid, "12", "0.01", "20",
+    args = [str(folder), md.modelExchange.modelIdentifier, md.guid, "12", "0.01", "20", "1000000!1.0",
             f"{vr['tau[1]']}=100.0", f"{vr['tau[6]']}=-5.0"]
-    checked = _memcheck(exe, args)
-    plain = subprocess.run([str(exe), *args], capture_output=True, text=True, timeout=60)
-    assert checked == plain.stdout and len(checked.split()) == 12
+    said = "[me 3] UnderwaterVehicle 'me': value reference 1000000 is not a Real variable of UnderwaterVehicle\n"
+    plain = subprocess.run([str(exe), *args], capture_output=True, text=True, env=c_build.SANITIZED_ENV, timeout=300)
+    assert c_build.clean(plain) and plain.stderr == said, plain.stderr[-3000:]
+    assert len(plain.stdout.split()) == 12
+    if checker == "memcheck":
+        assert _memcheck(exe, args) == (plain.stdout, said)
 
 
 def test_a_state_host_reads_nothing_the_shell_left_unwritten(binaries, tmp_path):
@@ -302,6 +364,7 @@ def test_a_state_host_reads_nothing_the_shell_left_unwritten(binaries, tmp_path)
     ins = [v.valueReference for v in md.modelVariables if v.causality == "input" and v.type in real]
     outs = [v.valueReference for v in md.modelVariables if v.causality == "output" and v.type in real]
     delay = [f"{v.valueReference}=3" for v in md.modelVariables if v.name == "delay_samples"]
-    first, again = _memcheck(exe, [str(folder), md.coSimulation.modelIdentifier, md.guid, "0.01", "20", "15",
-                                   ",".join(map(str, ins)), ",".join(map(str, outs)), *delay]).split("\n")[:2]
+    out, _ = _memcheck(exe, [str(folder), md.coSimulation.modelIdentifier, md.guid, "0.01", "20", "15",
+                             ",".join(map(str, ins)), ",".join(map(str, outs)), *delay])
+    first, again = out.split("\n")[:2]
     assert first == again and len(first.split()) == len(outs)

@@ -5,7 +5,10 @@
  * fmi2GetDerivatives per stage, fmi2CompletedIntegratorStep per step. For an FMU without
  * events (it fails otherwise). Prints the states after the run, %.17g, one line.
  *
- *   fmi2_me_host UNZIPDIR MODEL_IDENTIFIER GUID NX H N [VR=VALUE ...]
+ *   fmi2_me_host UNZIPDIR MODEL_IDENTIFIER GUID NX H N [VR!VALUE ...] [VR=VALUE ...]
+ *
+ * VR=VALUE is set before initialization; VR!VALUE is a set the FMU must refuse (it logs
+ * why), after which the host resets the instance: give those first.
  *
  * Build: gcc -std=c99 -O1 -o fmi2_me_host fmi2_me_host.c -ldl
  */
@@ -25,6 +28,7 @@ typedef struct {
     void (*free_instance)(fmi2Component);
     int (*setup)(fmi2Component, int, double, double, int, double);
     int (*enter_init)(fmi2Component), (*exit_init)(fmi2Component), (*terminate)(fmi2Component);
+    int (*reset)(fmi2Component);
     int (*enter_ct)(fmi2Component);
     int (*set_real)(fmi2Component, const fmi2ValueReference *, size_t, const double *);
     int (*new_discrete_states)(fmi2Component, fmi2EventInfo *);
@@ -48,6 +52,7 @@ static int load(Fmu *f, const char *dir, const char *id)
     *(void **)&f->enter_init = sym(f->lib, "fmi2EnterInitializationMode", &missing);
     *(void **)&f->exit_init = sym(f->lib, "fmi2ExitInitializationMode", &missing);
     *(void **)&f->terminate = sym(f->lib, "fmi2Terminate", &missing);
+    *(void **)&f->reset = sym(f->lib, "fmi2Reset", &missing);
     *(void **)&f->enter_ct = sym(f->lib, "fmi2EnterContinuousTimeMode", &missing);
     *(void **)&f->set_real = sym(f->lib, "fmi2SetReal", &missing);
     *(void **)&f->new_discrete_states = sym(f->lib, "fmi2NewDiscreteStates", &missing);
@@ -97,7 +102,7 @@ int main(int argc, char **argv)
     int enter_event = 0, stop = 0;
     char location[4200];
     if (argc < 7)
-        return fail("usage: fmi2_me_host UNZIPDIR MODEL_IDENTIFIER GUID NX H N [VR=VALUE ...]");
+        return fail("usage: fmi2_me_host UNZIPDIR MODEL_IDENTIFIER GUID NX H N [VR!VALUE ...] [VR=VALUE ...]");
     memset(&f, 0, sizeof f);
     if (load(&f, argv[1], argv[2]))
         return 1;
@@ -117,9 +122,14 @@ int main(int argc, char **argv)
         return fail("fmi2Instantiate returned NULL");
     for (k = 7; k < argc; k++) {
         fmi2ValueReference vr = (fmi2ValueReference)strtoul(argv[k], NULL, 10);
-        const char *eq = strchr(argv[k], '=');
-        double v = eq ? atof(eq + 1) : 0.0;
-        if (!eq || f.set_real(f.c, &vr, 1, &v))
+        const char *eq = strchr(argv[k], '='), *no = strchr(argv[k], '!');
+        double v = eq ? atof(eq + 1) : no ? atof(no + 1) : 0.0;
+        if (no) {
+            if (f.set_real(f.c, &vr, 1, &v) != 3 /* fmi2Error */)
+                return fail("a VR!VALUE argument was not refused");
+            if (f.reset(f.c))  /* out of the error state (FMI 2.0.4 section 2.1.6) */
+                return fail("fmi2Reset failed");
+        } else if (!eq || f.set_real(f.c, &vr, 1, &v))
             return fail("a VR=VALUE argument was refused");
     }
     if (f.setup(f.c, 0, 0.0, 0.0, 0, 0.0) || f.enter_init(f.c) || f.exit_init(f.c))
