@@ -13,7 +13,7 @@ from orchestration.fmi import load as load_slave
 from orchestration.loops import order_with_loops, tears
 from orchestration.observer import TimeSeries
 from orchestration.resolve import resolve
-from orchestration.run import build_execution, simulate, step_through
+from orchestration.run import build_execution, step_through
 from orchestration.scenario import load
 
 H = 0.1
@@ -37,8 +37,15 @@ def scenario(tmp_path, components, connections, algorithm="gauss-seidel", steps=
     return resolve(load(path))
 
 
+def python_loop(resolved, **kw):
+    """step_through on the Python step loop (algorithm.py, execution.py: the code this file
+    checks); the compiled core, which steps most of these executions by default, gives the
+    same bits (tests/test_core.py)."""
+    return step_through(resolved, core="python", **kw)
+
+
 def run(tmp_path, *args, **kw):
-    series, error = simulate(scenario(tmp_path, *args, **kw))
+    series, error, _ = python_loop(scenario(tmp_path, *args, **kw))
     assert error is None, error
     t, rows = series.recorded()
     return t, {n: rows[:, i] for i, n in enumerate(series.names)}
@@ -200,7 +207,7 @@ def test_the_recording_row_is_the_output_buffer_only_for_a_single_float64_port_a
              "ft": {"fmu": str(c_fmus["Feedthrough"]), "sampled": True}}
     resolved = scenario(tmp_path, comps, ["a.y[1] -> ft.real_in", "n.counter -> ft.int_in"],
                         record=["a.y", "b.y", "n.counter", "ft.real_out", "ft.int_out"])
-    series, error = simulate(resolved)
+    series, error, _ = python_loop(resolved)
     assert error is None
     ex = build_execution(resolved)
     try:
@@ -272,7 +279,7 @@ def test_a_sampled_fmu_that_asks_to_stop_is_recorded_after_its_step_and_named(c_
     elsewhere the general step does the same as the specialized one."""
     comps = {"n": {"fmu": str(c_fmus["Counter"]), "parameters": {"stop_at": 3}, "sampled": True},
              "b": integrator(c_fmus, u=1.0, **other.get("b", {}))}
-    series, error, stopped = step_through(scenario(tmp_path, comps, [], step=0.5, stop_time=10.0))
+    series, error, stopped = python_loop(scenario(tmp_path, comps, [], step=0.5, stop_time=10.0))
     t, rows = series.recorded()
     assert error is None and t.tolist() == [0.5 * k for k in range(7)]
     assert rows[:, series.names.index("n.counter")].tolist() == [0, 1, 1, 2, 2, 3, 3]  # floor(t_k + h)

@@ -37,6 +37,12 @@ def printf(message):
     return message.replace("%%", "%")
 
 
+class EventInfo(ctypes.Structure):  # fmi2EventInfo, FMI 2.0.4 section 3.2.2
+    _fields_ = [("newDiscreteStatesNeeded", ctypes.c_int), ("terminateSimulation", ctypes.c_int),
+                ("nominalsOfContinuousStatesChanged", ctypes.c_int), ("valuesOfContinuousStatesChanged", ctypes.c_int),
+                ("nextEventTimeDefined", ctypes.c_int), ("nextEventTime", ctypes.c_double)]
+
+
 class CallbackFunctions(ctypes.Structure):  # fmi2CallbackFunctions, FMI 2.0.4 section 2.1.5
     _fields_ = [("logger", LOGGED2), ("allocateMemory", ctypes.c_void_p), ("freeMemory", ctypes.c_void_p),
                 ("stepFinished", ctypes.c_void_p), ("componentEnvironment", ctypes.c_void_p)]
@@ -108,16 +114,23 @@ class Binary:
             assert d.fmi3ExitInitializationMode(self.c) == 0
 
     def continuous_time(self):
-        """From Event Mode after initialization into Continuous-Time Mode: no event to iterate."""
+        """From Event Mode after initialization into Continuous-Time Mode, in one event
+        iteration; what it said: (new discrete states needed, terminate, nominals changed,
+        states changed, next event time defined, next event time)."""
         d = self.dll
         if self.fmi == 2:
-            info = ctypes.create_string_buffer(64)  # fmi2EventInfo, zeroed
-            assert d.fmi2NewDiscreteStates(self.c, info) == 0
+            info = EventInfo(1, 1, 1, 1, 1, -1.0)  # what the FMU does not write stays wrong
+            assert d.fmi2NewDiscreteStates(self.c, ctypes.byref(info)) == 0
+            said = tuple(getattr(info, name) for name, _ in EventInfo._fields_)
             assert d.fmi2EnterContinuousTimeMode(self.c) == 0
         else:
-            flags = [ctypes.byref(ctypes.c_bool()) for _ in range(5)]
-            assert d.fmi3UpdateDiscreteStates(self.c, *flags, ctypes.byref(ctypes.c_double())) == 0
+            flags = [ctypes.c_bool(True) for _ in range(5)]
+            when = ctypes.c_double(-1.0)
+            assert d.fmi3UpdateDiscreteStates(self.c, *map(ctypes.byref, flags), ctypes.byref(when)) == 0
+            # FMI 3.0: discreteStatesNeedUpdate, terminateSimulation, nominalsChanged, valuesChanged, defined
+            said = (*(int(f.value) for f in flags), when.value)
             assert d.fmi3EnterContinuousTimeMode(self.c) == 0
+        return said
 
     def errors(self):
         """The texts logged at status error; each message's category the standard's for its
@@ -249,7 +262,8 @@ def test_no_states_and_no_indicators_are_asked_for_with_null_arrays(binaries, fm
     b = binaries("HelixTrajectory", fmi)
     assert b.instantiate(kind="me")
     b.initialize()
-    b.continuous_time()
+    said = b.continuous_time()
+    assert said[:5] == (0, 0, 0, 0, 0)  # no event to come: nextEventTimeDefined false
     d, null, zero = b.dll, ctypes.c_void_p(None), ctypes.c_size_t(0)
     calls = ["fmi2GetContinuousStates", "fmi2GetDerivatives", "fmi2GetEventIndicators",
              "fmi2GetNominalsOfContinuousStates", "fmi2SetContinuousStates"] if fmi == 2 else \
