@@ -143,14 +143,13 @@ class RunFolder:
             if self._made and not any(self.path.iterdir()):  # nothing written: no folder either
                 self.path.rmdir()
 
-    def write(self, result: Any, resolved: Any, mat: bool = False, plots: str = "summary",
-              painter: Any = None) -> str | None:
+    def write(self, result: Any, resolved: Any, mat: bool, plots: str, painter: Any = None) -> str | None:
         """Every file of the run; the figures by ``painter`` (plots.Painter) while the
         results are written, if one is given, else after them. Returns None, or why the
         figures are missing."""
         out = self.path
         out.mkdir(parents=True, exist_ok=True)
-        stale = [p for p in (out / "plots").glob("*.png") if not p.name.startswith(".")]  # an earlier run's
+        stale = list((out / "plots").glob("*.png"))  # an earlier run's, and any a killed run half drew
         jobs = self.figures(result.series, resolved, plots) if plots != "none" and result.series.rows else []
         drawn = [args[-1] for _, args in jobs]  # each figure is drawn to a hidden name, renamed after the commit
         jobs = [(name, args[:-1] + (_hidden(args[-1]),)) for name, args in jobs]

@@ -5,10 +5,16 @@ columns of another campaign refused, a folder or a file replaced whole or not at
 resume refused when the plan or an FMU changed (one line naming the file and the hashes).
 A run log is written by hand here, not by a campaign."""
 import hashlib
+import importlib.metadata as im
 import os
+import platform
+import subprocess
+import sys
 from pathlib import Path
 from types import SimpleNamespace
 
+import fmpy
+import numpy as np
 import pytest
 import yaml
 
@@ -16,12 +22,13 @@ from orchestration.campaign import store
 from orchestration.campaign.store import RunsTable, StoreError
 
 COLUMNS = ["run", "status", "pass", "reason", "wall_s", "gain"]
+ROOT = Path(__file__).resolve().parent.parent
 
 
 @pytest.mark.parametrize("value, text", [
     (True, "true"), (False, "false"), (0.1, "0.1"), (1 / 3, "0.3333333333333333"), (1e-300, "1e-300"),
     (3, "3"), (None, ""), ("a,b", "a,b"), ([1.5, 2], "[1.5, 2]"), ((0.1, "x"), '[0.1, "x"]'),
-    (float("inf"), "inf"),
+    (float("inf"), "inf"), ([np.float64(0.1), np.float64(1 / 3)], "[0.1, 0.3333333333333333]"),
 ])
 def test_a_cell_is_the_value_as_runs_csv_shows_it(value, text):
     """Floats as repr, which float() reads back exactly; lists as JSON; None empty."""
@@ -139,10 +146,26 @@ def test_a_file_that_cannot_be_written_leaves_the_old_one(tmp_path, monkeypatch)
     assert path.read_text() == "the old one\n"
 
 
+@pytest.mark.parametrize("left", [".r3.partial", ".r3.old"])
+def test_a_runs_folder_goes_in_place_over_what_a_killed_write_left(tmp_path, left):
+    """A write killed between its steps leaves its stage (.r3.partial) or the folder it was
+    replacing (.r3.old): the next write of the run goes through, and leaves neither."""
+    folder = tmp_path / "runs" / "r3"
+    store.write_folder(folder, {"results.csv": b"first"})
+    (folder.parent / left).mkdir()
+    (folder.parent / left / "junk").write_bytes(b"junk")
+    store.write_folder(folder, {"results.csv": b"second"})
+    assert _tree(folder.parent) == {"r3/results.csv": b"second"}
+
+
+def _tree(folder):
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
 def test_a_runs_folder_is_put_in_place_whole(tmp_path):
     """The worker's files replace what the folder held: an old file not sent is gone; a
     name with folders in it is written by its last part, inside the folder."""
-    folder = tmp_path / "runs" / "r3"
+    folder = tmp_path / "runs" / "grid" / "r3"  # folders made as needed
     store.write_folder(folder, {"results.csv": b"old", "stale.png": b"x"})
     store.write_folder(folder, {"results.csv": b"time\n0.0\n", "../../escape.txt": b"inside"})
     assert sorted(p.name for p in folder.iterdir()) == ["escape.txt", "results.csv"]
@@ -159,14 +182,42 @@ def _campaign(tmp_path):
                            runs=[f"r{i}" for i in range(6)], samples=3, plan_hash=lambda: "ab" * 32)
 
 
-def test_provenance_names_the_files_by_their_sha256(tmp_path):
+def _git(*args):
+    return subprocess.run(["git", "-C", str(ROOT), *args], capture_output=True, text=True).stdout.strip()
+
+
+def test_provenance_names_the_files_by_their_sha256_and_the_software_and_machine(tmp_path):
     c = _campaign(tmp_path)
     prov = store.provenance(c, {"plant.fmu": "cd" * 32}, ["orchestrate.py", "campaign", "c.yaml"])
-    assert prov["campaign_sha256"] == hashlib.sha256(b"runs: 6\n").hexdigest()
-    assert prov["base_sha256"] == hashlib.sha256(b"name: base\n").hexdigest()
-    assert (prov["runs"], prov["grid_points"], prov["samples_per_point"]) == (6, 2, 3)
-    assert prov["plan_sha256"] == "ab" * 32 and prov["files"] == {"plant.fmu": "cd" * 32}
-    assert prov["command"] == "orchestrate.py campaign c.yaml" and prov["definition"] == {"samples": 3}
+    commit = _git("rev-parse", "HEAD") or None
+    assert prov == {
+        "campaign": str(c.file), "campaign_sha256": hashlib.sha256(b"runs: 6\n").hexdigest(),
+        "base": str(c.base_file), "base_sha256": hashlib.sha256(b"name: base\n").hexdigest(),
+        "definition": {"samples": 3}, "runs": 6, "grid_points": 2, "samples_per_point": 3,
+        "plan_sha256": "ab" * 32, "files": {"plant.fmu": "cd" * 32}, "command": "orchestrate.py campaign c.yaml",
+        "software": {"tdc-cosim": im.version("tdc-cosim"), "commit": commit,
+                     "uncommitted_changes": bool(_git("status", "--porcelain")) if commit else None,
+                     "python": platform.python_version(), "numpy": np.__version__, "fmpy": fmpy.__version__,
+                     "pythonfmu": im.version("pythonfmu")},
+        "machine": {"system": platform.platform(), "cpus": os.cpu_count(), "executable": sys.executable}}
+
+
+def test_provenance_without_git_or_a_package_says_none(tmp_path, monkeypatch):
+    """Not in a git checkout (git missing, or failing), a package not installed: None."""
+    def no_git(*args, **kwargs):
+        raise FileNotFoundError(2, "No such file or directory: 'git'")
+    real = store.im.version
+
+    def version(pkg):
+        if pkg == "pythonfmu":
+            raise store.im.PackageNotFoundError(pkg)
+        return real(pkg)
+    monkeypatch.setattr(store.subprocess, "run", no_git)
+    monkeypatch.setattr(store.im, "version", version)
+    prov = store.provenance(_campaign(tmp_path), {}, [])
+    soft = prov["software"]
+    assert (soft["commit"], soft["uncommitted_changes"], soft["pythonfmu"]) == (None, None, None)
+    assert soft["fmpy"] == fmpy.__version__ and prov["command"] == ""
 
 
 def _resumable(tmp_path, old):

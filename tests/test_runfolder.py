@@ -8,10 +8,13 @@ sees them (tests/test_faults.py does the same end to end, on a real full file sy
 import errno
 import hashlib
 import json
+import platform
 import shutil
 import sys
 from pathlib import Path
+from types import SimpleNamespace
 
+import fmpy
 import numpy as np
 import pytest
 import yaml
@@ -56,12 +59,14 @@ def _copy(runs, tmp_path):
     return out, held, result, second
 
 
-def _fail_at(monkeypatch, name, fault):
-    """``fault`` raised where the folder writes ``name`` (its staged file, .<name>.partial)."""
+def _fail_at(monkeypatch, name, fault, half=True):
+    """``fault`` raised where the folder writes ``name`` (its staged file, .<name>.partial),
+    after part of it is written (``half``: a full disk), or before it exists."""
     def failing(write):
         def call(path, *args, **kwargs):
             if Path(path).name == f".{name}.partial":
-                Path(path).write_bytes(b"half")  # what a full disk leaves: part of the file
+                if half:
+                    Path(path).write_bytes(b"half")
                 raise fault
             return write(path, *args, **kwargs)
         return call
@@ -70,24 +75,72 @@ def _fail_at(monkeypatch, name, fault):
     monkeypatch.setattr(Path, "write_text", failing(Path.write_text))
 
 
-@pytest.mark.parametrize("fault", ["full disk", "ctrl-c"])
+@pytest.mark.parametrize("fault", ["full disk", "read-only", "ctrl-c"])
 @pytest.mark.parametrize("name", FILES)
 def test_a_fault_at_any_file_leaves_the_folder_as_it_was(runs, tmp_path, monkeypatch, name, fault):
     out, held, result, second = _copy(runs, tmp_path)
-    error = OSError(errno.ENOSPC, "No space left on device") if fault == "full disk" else KeyboardInterrupt()
-    _fail_at(monkeypatch, name, error)
-    with pytest.raises(RunFailure if fault == "full disk" else KeyboardInterrupt) as e:
+    error = {"full disk": OSError(errno.ENOSPC, "No space left on device"),
+             "read-only": OSError(errno.EROFS, "Read-only file system"), "ctrl-c": KeyboardInterrupt()}[fault]
+    _fail_at(monkeypatch, name, error, half=fault != "read-only")  # read-only: the staged file never made
+    with pytest.raises(KeyboardInterrupt if fault == "ctrl-c" else RunFailure) as e:
         RunFolder(out).write(result, second, mat=True, plots="summary")
     monkeypatch.undo()
-    if fault == "full disk":
-        assert str(e.value) == (f"{out}: cannot write the run's files: No space left on device; nothing of this "
+    if fault != "ctrl-c":
+        assert str(e.value) == (f"{out}: cannot write the run's files: {error.strerror}; nothing of this "
                                 "run was written, and what the folder held is as it was")
     assert _files(out) == held  # byte for byte, and no staged file left
 
 
+def test_a_figure_removed_while_the_files_are_written_is_no_error(runs, tmp_path, monkeypatch):
+    """The earlier run's figures are listed first and removed with the commit: one gone
+    meanwhile (the user, another tool) does not fail the run."""
+    out, held, result, second = _copy(runs, tmp_path)
+    figure = next(out / n for n in held if n.startswith("plots/"))
+    write_csv = runfolder.write_csv
+
+    def meanwhile(path, series):
+        figure.unlink()
+        write_csv(path, series)
+    monkeypatch.setattr(runfolder, "write_csv", meanwhile)
+    assert RunFolder(out).write(result, second, mat=False, plots="none") is None
+    assert not list((out / "plots").iterdir())
+
+
+def test_a_figure_a_killed_run_half_drew_goes_with_the_next_commit(runs, tmp_path):
+    out, held, result, second = _copy(runs, tmp_path)
+    (out / "plots" / ".errors.partial.png").write_bytes(b"half a figure")
+    RunFolder(out).write(result, second, mat=False, plots="summary")
+    assert not [p.name for p in (out / "plots").iterdir() if p.name.startswith(".")]
+
+
+def test_a_run_into_a_folder_of_new_folders_makes_them(runs, tmp_path):
+    _, _, result, second = runs
+    deep = tmp_path / "a" / "b" / "c"
+    folder = RunFolder(deep).lock()
+    folder.write(result, second, mat=False, plots="none")
+    folder.unlock()
+    assert sorted(p.name for p in deep.iterdir()) == ["metrics.json", "results.csv", "scenario.resolved.yaml"]
+    RunFolder(tmp_path / "d" / "e").write(result, second, mat=False, plots="none")  # without a lock too
+    assert (tmp_path / "d" / "e" / "results.csv").exists()
+
+
+def test_all_the_figures_are_more_than_the_summary_and_carry_the_runs_name(runs, tmp_path):
+    """plots: summary draws the tracking errors; all adds the path and the command
+    (study/tracking.py); each titled with the scenario's name."""
+    _, _, result, second = runs
+    folder = RunFolder(tmp_path / "out")
+    summary = folder.figures(result.series, second, "summary")
+    every = folder.figures(result.series, second, "all")
+    assert [name for name, _ in summary] == ["errors_figure"]
+    assert [name for name, _ in every] == ["errors_figure", "path_figure", "control_figure"]
+    for _, args in every:
+        assert any(isinstance(a, str) and a.startswith(f"{second.name}: ") for a in args), args
+        assert args[-1].parent == tmp_path / "out" / "plots"
+
+
 def test_a_run_written_over_another_replaces_its_files_and_figures(runs, tmp_path):
     out, held, result, second = _copy(runs, tmp_path)
-    assert RunFolder(out).write(result, second, plots="summary") is None
+    assert RunFolder(out).write(result, second, mat=False, plots="summary") is None
     now = _files(out)
     figures = sorted(n for n in held if n.startswith("plots/"))
     assert sorted(n for n in now if n.startswith("plots/")) == figures  # the same figures, none hidden
@@ -102,7 +155,7 @@ def test_a_run_written_over_another_replaces_its_files_and_figures(runs, tmp_pat
 def test_a_run_without_figures_removes_the_earlier_runs(runs, tmp_path):
     """A figure in the folder is always of the results beside it."""
     out, held, result, second = _copy(runs, tmp_path)
-    RunFolder(out).write(result, second, plots="none")
+    RunFolder(out).write(result, second, mat=False, plots="none")
     assert not list((out / "plots").glob("*.png")) and not list((out / "plots").glob(".*"))
 
 
@@ -154,6 +207,51 @@ def test_a_results_csv_without_rows_reads_as_empty_columns(tmp_path):
     (tmp_path / "results.csv").write_text('"time","a[1]","b"\n')
     t, columns = runfolder.read_csv(tmp_path / "results.csv")
     assert t.shape == (0,) and sorted(columns) == ["a[1]", "b"] and columns["b"].shape == (0,)
+
+
+@pytest.mark.parametrize("header", ['"time","aX","X"', "time,aX,X", ' "time" , "aX" ,X'])
+def test_a_results_csv_of_one_row_reads_as_columns_of_one(tmp_path, header):
+    """Names quoted (ours) or not (the cross-check's CSV files, FMI cross-check rules), with
+    the letters a careless strip would eat."""
+    (tmp_path / "results.csv").write_text(f"{header}\n0.5,1.25,-2.0\n")
+    t, columns = runfolder.read_csv(tmp_path / "results.csv")
+    assert t.tolist() == [0.5] and columns == {"aX": pytest.approx([1.25]), "X": pytest.approx([-2.0])}
+
+
+def test_a_signal_is_its_elements_one_to_n_in_order(tmp_path):
+    """plant.x[1] alone, y[1]..y[3]: an N x 1 and an N x 3 (an odd count of elements too)."""
+    t = np.arange(4.0)
+    cols = {"x[1]": t + 1, "y[1]": t + 2, "y[2]": t + 3, "y[3]": t + 4, "z": t}
+    data = runfolder.RunData(tmp_path, t, cols, {}, {"metrics": {"actual": "y"}})
+    assert np.array_equal(data.signal("x"), (t + 1)[:, None])
+    assert np.array_equal(data.signal("y"), np.column_stack([t + 2, t + 3, t + 4]))
+    assert np.array_equal(data.signal("z"), t) and np.array_equal(data.metric_signal("actual"), data.signal("y"))
+
+
+def test_the_provenance_is_every_fmu_the_software_and_the_machine(tmp_path):
+    """resolved_yaml of a structure made here: the scenario's keys first, in its order, then
+    the provenance, exactly; a component compiled from its sources says where."""
+    plant, ctrl = tmp_path / "plant.fmu", tmp_path / "ctrl.fmu"
+    plant.write_bytes(b"plant bytes")
+    ctrl.write_bytes(b"controller bytes")
+
+    def component(name, fmu, compiled):
+        return SimpleNamespace(name=name, fmu=fmu, compiled=compiled,
+                               model_description=SimpleNamespace(guid=f"{{{name}}}", generationTool=f"{name} tool"))
+    resolved = SimpleNamespace(
+        data={"stop_time": 1.0, "name": "s", "components": {}}, file=str(tmp_path / "s.yaml"), seed=7,
+        components={"plant": component("plant", plant, None), "ctrl": component("ctrl", ctrl, tmp_path / "ctrl.so")})
+    text = runfolder.resolved_yaml(resolved, 0.5)
+    data = yaml.safe_load(text)
+    assert list(data) == ["stop_time", "name", "components", "provenance"]  # not sorted
+    assert data["provenance"] == {
+        "scenario_file": str(tmp_path / "s.yaml"),
+        "fmus": {"plant": {"path": str(plant), "sha256": hashlib.sha256(b"plant bytes").hexdigest(),
+                           "guid": "{plant}", "generation_tool": "plant tool"},
+                 "ctrl": {"path": str(ctrl), "sha256": hashlib.sha256(b"controller bytes").hexdigest(),
+                          "guid": "{ctrl}", "generation_tool": "ctrl tool", "compiled_here": str(tmp_path / "ctrl.so")}},
+        "versions": {"python": platform.python_version(), "fmpy": fmpy.__version__, "numpy": np.__version__},
+        "seed": 7, "wall_time_s": 0.5, "platform": platform.platform(), "command": " ".join(sys.argv)}
 
 
 def test_the_resolved_scenario_says_where_the_run_came_from(runs, tmp_path):

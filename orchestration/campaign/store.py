@@ -42,7 +42,7 @@ def cell(v: Any) -> str:
     if isinstance(v, float):
         return repr(v)
     if isinstance(v, (list, tuple)):
-        return json.dumps([float(x) if isinstance(x, float) else x for x in v])
+        return json.dumps(list(v))  # a float (numpy's too) as its repr
     return "" if v is None else str(v)
 
 
