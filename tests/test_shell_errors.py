@@ -228,6 +228,52 @@ def test_an_instance_without_a_logger_fails_its_calls_in_silence(binaries, fmi):
     assert b.log == []
 
 
+FMI2_TYPES = ["Real", "Integer", "Boolean", "String"]
+FMI3_TYPES = ["Float32", "Float64", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64",
+              "Boolean", "String", "Binary"]
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_nothing_asked_of_any_type_is_no_error(binaries, fmi):
+    """Every getter and setter with no value reference and NULL arrays (what a generic host
+    sends for a type its FMU lacks): fmi2OK, fmi3OK, nothing logged; one value reference of
+    a type the TDC has none of: an error naming the type."""
+    b = binaries("TDCController", fmi)
+    assert b.instantiate()
+    b.initialize()
+    null, zero = ctypes.c_void_p(None), ctypes.c_size_t(0)
+    for t in FMI2_TYPES if fmi == 2 else FMI3_TYPES:
+        for way in ("Get", "Set"):
+            if fmi == 2:
+                args = [null, zero, null]  # vr, nvr, values
+            elif t == "Binary":
+                args = [null, zero, null, null, zero]  # vr, nvr, sizes, values, nValues
+            else:
+                args = [null, zero, null, zero]  # vr, nvr, values, nValues
+            assert getattr(b.dll, f"fmi{fmi}{way}{t}")(b.c, *args) == 0, (way, t, b.log)
+    assert b.log == []
+    if fmi == 3:  # the TDC has Float64 and Int32 variables only
+        one = ctypes.c_size_t(1)
+        assert b.dll.fmi3GetUInt16(b.c, uints(0), one, (ctypes.c_uint16 * 1)(), one) == ERROR
+        assert b.errors() == [f"TDCController '{NAME}': fmi3GetUInt16 (no UInt16 variables) is not supported"]
+    b.free()
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_an_integer_value_reference_not_of_the_type_is_named(binaries, fmi):
+    b = binaries("TDCController", fmi)
+    assert b.instantiate()
+    b.initialize()
+    get = b.dll.fmi2GetInteger if fmi == 2 else b.dll.fmi3GetInt32
+    extra = [] if fmi == 2 else [ctypes.c_size_t(1)]
+    real = next(v.valueReference for v in b.md.modelVariables if v.type in ("Real", "Float64"))
+    assert get(b.c, uints(real), ctypes.c_size_t(1), (ctypes.c_int * 1)(), *extra) == ERROR
+    type_name = "an Integer" if fmi == 2 else "an Int32"
+    assert b.errors() == [f"TDCController '{NAME}': value reference {real} is not {type_name} variable of "
+                          "TDCController"]
+    b.free()
+
+
 @pytest.mark.parametrize("call", ["fmi2SetBoolean", "fmi2GetBoolean"])
 def test_fmi2_booleans_name_the_first_value_reference_they_cannot_take(binaries, call):
     """The TDC has no Boolean: the first value reference is the one named."""

@@ -271,20 +271,22 @@ FMI3_EXPORT fmi3Status fmi3DoStep(fmi3Instance c, fmi3Float64 t, fmi3Float64 H, 
 }
 
 /* the other typed accessors: no variable of these types, so any value reference is wrong */
+/* a type of which the FMU has no variable: nothing asked (nvr = 0, the arrays may be NULL) is
+ * no error; anything else is */
 #define NO_VARIABLES(T, ctype)                                                                                 \
     FMI3_EXPORT fmi3Status fmi3Get##T(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr, ctype v[],     \
                                       size_t n)                                                                \
     {                                                                                                          \
         BEGIN(Get)                                                                                 \
-        (void)vr, (void)nvr, (void)v, (void)n;                                                                 \
-        return (fmi3Status)unsupported(in, "fmi3Get" #T " (no " #T " variables)");                            \
+        (void)vr, (void)v, (void)n;                                                                            \
+        return nvr ? (fmi3Status)unsupported(in, "fmi3Get" #T " (no " #T " variables)") : fmi3OK;             \
     }                                                                                                          \
     FMI3_EXPORT fmi3Status fmi3Set##T(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr, const ctype v[], \
                                       size_t n)                                                                \
     {                                                                                                          \
         BEGIN(Set)                                                                                 \
-        (void)vr, (void)nvr, (void)v, (void)n;                                                                 \
-        return (fmi3Status)unsupported(in, "fmi3Set" #T " (no " #T " variables)");                            \
+        (void)vr, (void)v, (void)n;                                                                            \
+        return nvr ? (fmi3Status)unsupported(in, "fmi3Set" #T " (no " #T " variables)") : fmi3OK;             \
     }
 NO_VARIABLES(Float32, fmi3Float32)
 NO_VARIABLES(Int8, fmi3Int8)
@@ -301,15 +303,15 @@ FMI3_EXPORT fmi3Status fmi3GetBinary(fmi3Instance c, const fmi3ValueReference vr
                                      fmi3Binary v[], size_t n)
 {
     BEGIN(Get)
-    (void)vr, (void)nvr, (void)sizes, (void)v, (void)n;
-    return (fmi3Status)unsupported(in, "fmi3GetBinary (no Binary variables)");
+    (void)vr, (void)sizes, (void)v, (void)n;
+    return nvr ? (fmi3Status)unsupported(in, "fmi3GetBinary (no Binary variables)") : fmi3OK;
 }
 FMI3_EXPORT fmi3Status fmi3SetBinary(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr,
                                      const size_t sizes[], const fmi3Binary v[], size_t n)
 {
     BEGIN(Set)
-    (void)vr, (void)nvr, (void)sizes, (void)v, (void)n;
-    return (fmi3Status)unsupported(in, "fmi3SetBinary (no Binary variables)");
+    (void)vr, (void)sizes, (void)v, (void)n;
+    return nvr ? (fmi3Status)unsupported(in, "fmi3SetBinary (no Binary variables)") : fmi3OK;
 }
 FMI3_EXPORT fmi3Status fmi3GetClock(fmi3Instance c, const fmi3ValueReference vr[], size_t nvr, fmi3Clock v[])
 {
