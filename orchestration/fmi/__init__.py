@@ -101,7 +101,7 @@ class Port:
             self.values[:] = [(b or b"").decode("utf-8", errors="replace") for b in self._buf]
 
     def write(self) -> None:
-        self.slave.inputs_changed = True  # a model-exchange slave takes it as an event
+        self.slave.before_inputs()
         if self.kind.text:
             self._buf[:] = [str(s).encode("utf-8") for s in self.values]
         status = self._set(*self._args)
@@ -186,6 +186,10 @@ class Slave:
 
     def ports(self, names: list[str]) -> Ports:
         return Ports(self, names)
+
+    def before_inputs(self) -> None:
+        """Inputs are about to be set (a model-exchange slave takes them as an event)."""
+        self.inputs_changed = True
 
     def check(self, call: str, status: int, time: float | None = None) -> int:
         if status > 1:

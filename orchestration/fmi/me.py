@@ -3,9 +3,10 @@ integrates the FMU from t to t + H with CVode (fmpy.sundials), its inputs held, 
 state events (event indicators), time events (nextEventTime) and step events
 (completedIntegratorStep) as FMI 2.0 and 3.0 prescribe: event mode, the discrete states
 updated until none need it, continuous-time mode, the solver restarted. Inputs set since
-the last step are an event too. A version's slave gives ``_new_discrete_states()`` (the
-6-tuple of fmpy's newDiscreteStates / updateDiscreteStates) and ``_derivatives()``; FMI 1.0
-(fmi1.py), which has no event mode, gives the other hooks too.
+the last step are an event too, entered before they are set: a discrete input may be set in
+Event Mode only (FMI 2.0.4 section 3.2.3, FMI 3.0 section 3.2.1). A version's slave gives
+``_new_discrete_states()`` (the 6-tuple of fmpy's newDiscreteStates / updateDiscreteStates)
+and ``_derivatives()``; FMI 1.0 (fmi1.py), which has no event mode, gives the other hooks too.
 """
 from __future__ import annotations
 
@@ -37,6 +38,13 @@ class ModelExchange(BaseSlave):
         self.tolerance, self.max_step = tolerance, max_step
         self.solver = None
         self.next_event = None
+        self.continuous_time = False  # in Continuous-Time Mode (else initializing, or in Event Mode)
+
+    def before_inputs(self) -> None:
+        if self.continuous_time:
+            self._enter_event_mode()
+            self.continuous_time = False
+        self.inputs_changed = True
 
     def _new_discrete_states(self) -> tuple:
         """The version's newDiscreteStates / updateDiscreteStates: (needed, terminate, ...)."""
@@ -70,6 +78,7 @@ class ModelExchange(BaseSlave):
             self.note("the model asked to terminate in its initial event iteration")
             self.check("the initial event iteration", 3, self.time)
         self._enter_continuous_mode()
+        self.continuous_time = True
         self.inputs_changed = False
 
     def _discrete_update(self, time: float | None) -> str | None:
@@ -84,11 +93,15 @@ class ModelExchange(BaseSlave):
         return None
 
     def _event(self, time: float) -> str | None:
-        self._enter_event_mode()
+        if self.continuous_time:  # else entered already, for inputs
+            self._enter_event_mode()
+            self.continuous_time = False
         if self._discrete_update(time) is STOP:
             return STOP
         self._enter_continuous_mode()
-        self.solver.reset(time)
+        self.continuous_time = True
+        if self.solver is not None:
+            self.solver.reset(time)
         return None
 
     def _make_solver(self, t: float, H: float) -> None:
@@ -104,11 +117,11 @@ class ModelExchange(BaseSlave):
     def do_step(self, t: float, H: float) -> str | None:
         self.time = t
         end = t + H
-        if self.solver is None:
-            self._make_solver(t, H)
-        elif self.inputs_changed and self._event(t) is STOP:
+        if self.inputs_changed and self._event(t) is STOP:
             return STOP
         self.inputs_changed = False
+        if self.solver is None:
+            self._make_solver(t, H)
         time, eps = t, 1e-12 * max(1.0, abs(end))
         events = 0
         while time < end - eps:

@@ -155,7 +155,7 @@ class RemotePort(fmi.Port):
         self.wanted = False  # an input: not read back after each step
         self.slave.pending[self.id] = (wire.pack_texts(self.values) if self.kind.text else bytes(self.raw))
         self.slave.generation += 1
-        self.slave.inputs_changed = True
+        self.slave.before_inputs()
 
     def take(self, data: memoryview, at: int) -> int:
         if self.kind.text:
