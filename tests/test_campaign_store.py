@@ -202,6 +202,26 @@ def test_provenance_names_the_files_by_their_sha256_and_the_software_and_machine
         "machine": {"system": platform.platform(), "cpus": os.cpu_count(), "executable": sys.executable}}
 
 
+@pytest.mark.parametrize("status, dirty", [(" M orchestration/run.py\n", True), ("", False)])
+def test_provenance_asks_git_of_this_checkout(tmp_path, monkeypatch, status, dirty):
+    """git -C <the checkout> rev-parse HEAD, then status --porcelain: changes not committed
+    are said (a campaign run from edited code is not the commit it names)."""
+    asked = []
+
+    def git(args, **kwargs):
+        asked.append((args, kwargs))
+        out = "0123abcd\n" if args[3] == "rev-parse" else status
+        return subprocess.CompletedProcess(args, 0, stdout=out, stderr="")
+    monkeypatch.setattr(store.subprocess, "run", git)
+    prov = store.provenance(_campaign(tmp_path), {}, [])
+    monkeypatch.undo()
+    assert [a for a, _ in asked] == [["git", "-C", str(ROOT), "rev-parse", "HEAD"],
+                                     ["git", "-C", str(ROOT), "status", "--porcelain"]]
+    assert all(k == {"capture_output": True, "text": True, "timeout": 10} for _, k in asked)
+    assert (prov["software"]["commit"], prov["software"]["uncommitted_changes"]) == ("0123abcd", dirty)
+    assert type(prov["grid_points"]) is int  # a count, not 2.0
+
+
 def test_provenance_without_git_or_a_package_says_none(tmp_path, monkeypatch):
     """Not in a git checkout (git missing, or failing), a package not installed: None."""
     def no_git(*args, **kwargs):

@@ -5,6 +5,7 @@ earlier run's figures gone with its results; one run at a time in a folder; a ru
 back as it was written. Faults are injected at each file the folder writes (a full disk,
 OSError ENOSPC; a Ctrl-C, KeyboardInterrupt), in this process, where the mutation run
 sees them (tests/test_faults.py does the same end to end, on a real full file system)."""
+import dataclasses
 import errno
 import hashlib
 import json
@@ -152,6 +153,26 @@ def test_a_run_written_over_another_replaces_its_files_and_figures(runs, tmp_pat
     assert now["results.mat"] == held["results.mat"]  # not asked for: the earlier one stays
 
 
+def test_a_run_from_a_checkpoint_says_so_in_its_folder(runs, tmp_path):
+    """The resolved scenario of the folder names the wall time and the checkpoint."""
+    out, held, result, second = _copy(runs, tmp_path)
+    checkpoint = tmp_path / "at.ckpt"
+    checkpoint.write_bytes(b"state")
+    RunFolder(out).write(dataclasses.replace(result, from_checkpoint=checkpoint), second, mat=False, plots="none")
+    prov = yaml.safe_load((out / "scenario.resolved.yaml").read_text())["provenance"]
+    assert prov["wall_time_s"] == result.wall_time and prov["from_checkpoint"]["path"] == str(checkpoint)
+
+
+def test_a_run_with_all_its_figures_draws_them_all(runs, tmp_path):
+    out, held, result, second = _copy(runs, tmp_path)
+    RunFolder(out).write(result, second, mat=False, plots="all")
+    assert sorted(p.name for p in (out / "plots").iterdir()) == ["control.png", "errors.png", "path.png"]
+
+
+def test_the_default_folder_is_under_results():
+    assert runfolder.default_folder("helix") == Path("results") / "helix"
+
+
 def test_a_run_without_figures_removes_the_earlier_runs(runs, tmp_path):
     """A figure in the folder is always of the results beside it."""
     out, held, result, second = _copy(runs, tmp_path)
@@ -181,6 +202,7 @@ def test_unlocking_removes_only_an_empty_folder_the_run_made(tmp_path):
     (tmp_path / "written" / "results.csv").write_text("time\n")
     written.unlock()
     written.unlock()  # a second unlock does nothing
+    RunFolder(tmp_path / "never").unlock()  # nor one without a lock
     assert (tmp_path / "written" / "results.csv").exists()
 
 
