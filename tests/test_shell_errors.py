@@ -173,9 +173,10 @@ def test_fmi3_a_co_simulation_instance_that_would_use_event_mode_is_refused(bina
 @pytest.mark.parametrize("fmi", [2, 3])
 def test_an_instance_of_another_guid_is_refused_and_both_are_named(binaries, fmi, kind):
     b = binaries("UnderwaterVehicle", fmi)
-    assert b.instantiate(kind=kind, token="{not-this-one}") is None
     what = "GUID" if fmi == 2 else "instantiation token"
-    assert b.errors() == [f"{what} {{not-this-one}} does not match this binary's {b.md.guid}"]
+    for token in ("{not-this-one}", "0", b.md.guid[:-1]):  # after it, before it, a prefix of it
+        assert b.instantiate(kind=kind, token=token) is None
+        assert b.errors()[-1] == f"{what} {token} does not match this binary's {b.md.guid}"
 
 
 @pytest.mark.parametrize("fmi", [2, 3])
@@ -202,6 +203,29 @@ def test_a_value_reference_not_of_the_type_is_named_with_the_instance(binaries, 
     type_name = "a Real" if fmi == 2 else "a Float64"
     assert b.errors() == [f"UnderwaterVehicle '{NAME}': value reference 1000000 is not {type_name} variable of "
                           "UnderwaterVehicle"]
+    b.free()
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_after_a_fatal_initialization_only_freeing_is_allowed(binaries, fmi):
+    """A setup that fails ends the instance with fmi2Fatal / fmi3Fatal (as pythonfmu ends its
+    twin); then "the model computations are irreparably corrupted for all FMU instances"
+    (FMI 2.0.4 section 2.1.3, FMI 3.0 section 2.2.3): a reset is refused, naming the state."""
+    b = binaries("TDCController", fmi)
+    assert b.instantiate()
+    d = b.dll
+    if fmi == 2:
+        assert d.fmi2SetupExperiment(b.c, 0, ctypes.c_double(0), ctypes.c_double(0), 0, ctypes.c_double(0)) == 0
+        assert d.fmi2EnterInitializationMode(b.c) == 0
+    else:
+        assert d.fmi3EnterInitializationMode(b.c, ctypes.c_bool(False), ctypes.c_double(0), ctypes.c_double(0),
+                                             ctypes.c_bool(False), ctypes.c_double(0)) == 0
+    set_ = d.fmi2SetReal if fmi == 2 else d.fmi3SetFloat64
+    extra = [] if fmi == 2 else [ctypes.c_size_t(1)]
+    assert set_(b.c, uints(b.vr["sample_period"]), ctypes.c_size_t(1), doubles(-1.0), *extra) == 0
+    assert getattr(d, f"fmi{fmi}ExitInitializationMode")(b.c) == 4
+    assert getattr(d, f"fmi{fmi}Reset")(b.c) == ERROR
+    assert b.errors()[-1] == f"TDCController '{NAME}': fmi{fmi}Reset is not allowed in state fatal"
     b.free()
 
 
