@@ -356,7 +356,7 @@ NV_AT = (len(MAGIC) + 64 + 7) // 8 * 8  # size_t's alignment on x86_64
 
 
 def _state(b):
-    """The TDC's serialized state after initialization, and its FMU state pointer."""
+    """The instance's serialized state, and its FMU state pointer."""
     d = b.dll
     s = ctypes.c_void_p()
     assert d.fmi2GetFMUstate(b.c, ctypes.byref(s)) == 0
@@ -385,6 +385,24 @@ def test_a_state_of_this_guid_whose_header_says_another_size_is_refused(binaries
     assert b.dll.fmi2DeSerializeFMUstate(b.c, data, ctypes.c_size_t(len(edited)), ctypes.byref(s)) == ERROR
     (error,) = b.errors()
     assert f"the FMU state ({len(blob)} bytes, GUID {b.md.guid}) has the wrong size" in error, error
+    b.free()
+
+
+@pytest.mark.parametrize("made, into", [("me", "cs"), ("cs", "me")])
+def test_a_state_of_the_other_interface_is_refused(binaries, made, into):
+    """The plant's state of a model-exchange instance (Event Mode, the integrator's states)
+    is not one of a co-simulation instance (its RK4 and step counter), nor the reverse."""
+    b = binaries("UnderwaterVehicle", 2)
+    assert b.instantiate(kind=made)
+    b.initialize()
+    blob, _ = _state(b)
+    b.free()
+    assert b.instantiate(kind=into)
+    s = ctypes.c_void_p()
+    data = (ctypes.c_char * len(blob)).from_buffer_copy(blob)
+    assert b.dll.fmi2DeSerializeFMUstate(b.c, data, ctypes.c_size_t(len(blob)), ctypes.byref(s)) == ERROR
+    kind = "model-exchange" if made == "me" else "co-simulation"
+    assert b.errors()[-1].endswith(f") is of a {kind} instance; this FMU's GUID is {b.md.guid}")
     b.free()
 
 
