@@ -125,6 +125,7 @@ def test_restoring_a_state_repeats_the_same_steps_bit_for_bit(built, tmp_path, n
         f.set_state(s)
         f.t = t
         assert np.array_equal(f.read(), at_save)  # the variables too: what a master reads at once
+        assert f.integers() == ints
         assert np.array_equal(f.steps(seed + 1, 15), first)
     if f.inputs:  # the comparison has teeth: other inputs from the same state, other outputs
         f.set_state(s)
@@ -157,14 +158,16 @@ def test_the_model_descriptions_say_they_can(built):
 
 
 @pytest.mark.parametrize("fmi", [2, 3])
-@pytest.mark.parametrize("case", ["another FMU", "another format", "cut short"])
+@pytest.mark.parametrize("case", ["another FMU", "another FMU the other way", "another format", "cut short"])
 def test_a_state_of_another_fmu_or_format_or_cut_short_is_refused_in_one_line(built, tmp_path, fmi, case):
-    tdc = Fmu("TDCController", fmi, tmp_path / "tdc")
+    made = "UnderwaterVehicle" if case == "another FMU the other way" else "TDCController"
+    tdc = Fmu(made, fmi, tmp_path / "tdc")  # GUIDs that sort before and after the receiver's
     tdc.initialize()
     tdc.steps(1, 3)
     blob = bytes(tdc.serialize(tdc.get_state()))
     name, data, words = {
         "another FMU": ("UnderwaterVehicle", blob, "is a state of another FMU or version"),
+        "another FMU the other way": ("TDCController", blob, "is a state of another FMU or version"),
         "another format": ("TDCController", b"X" + blob[1:], "is not a state of a tdc-cosim native FMU"),
         "cut short": ("TDCController", blob[:-8], "has the wrong size"),
     }[case]
@@ -174,7 +177,7 @@ def test_a_state_of_another_fmu_or_format_or_cut_short_is_refused_in_one_line(bu
         f.deserialize(data)
     errors = [m for status, m in f.log if status >= 3]
     assert len(errors) == 1 and words in errors[0] and f.md.guid in errors[0], errors
-    if case == "another FMU":
+    if case.startswith("another FMU"):
         assert tdc.md.guid in errors[0]  # both named
 
 

@@ -367,14 +367,18 @@ def _state(b):
     return bytes(buf), s
 
 
+@pytest.mark.parametrize("into", ["cs", "me"])
 @pytest.mark.parametrize("field", [0, 1], ids=["nv", "state_size"])
-def test_a_state_of_this_guid_whose_header_says_another_size_is_refused(binaries, field):
+def test_a_state_of_this_guid_whose_header_says_another_size_is_refused(binaries, field, into):
     """A state of the same GUID from a binary whose value count or State size differs (an
-    edited or miscompiled state): refused before it is read, the instance as it was."""
-    b = binaries("TDCController", 2)
+    edited or miscompiled state): refused before it is read, the instance as it was; the
+    size is what is said, whatever kind of instance it is given to."""
+    b = binaries("UnderwaterVehicle", 2)
     assert b.instantiate()
     b.initialize()
     blob, _ = _state(b)
+    b.free()
+    assert b.instantiate(kind=into)
     assert blob.startswith(MAGIC) and b.md.guid.encode() in blob[len(MAGIC):NV_AT]
     at = NV_AT + 8 * field
     (value,) = struct.unpack_from("<Q", blob, at)
@@ -385,6 +389,44 @@ def test_a_state_of_this_guid_whose_header_says_another_size_is_refused(binaries
     assert b.dll.fmi2DeSerializeFMUstate(b.c, data, ctypes.c_size_t(len(edited)), ctypes.byref(s)) == ERROR
     (error,) = b.errors()
     assert f"the FMU state ({len(blob)} bytes, GUID {b.md.guid}) has the wrong size" in error, error
+    b.free()
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_a_reset_instance_runs_as_a_fresh_one(binaries, fmi):
+    """FMI 2.0.4 section 2.1.6 (FMI 3.0 section 2.3.1): after fmi2Reset the instance is as
+    instantiated; the TDC's State (its delayed commands, its last rate) zeroed with it, so a
+    second run is the first bit for bit."""
+    b = binaries("TDCController", fmi)
+    assert b.instantiate()
+    d = b.dll
+    ins = [v.valueReference for v in b.md.modelVariables if v.causality == "input"]
+    outs = [v.valueReference for v in b.md.modelVariables if v.causality == "output"
+            and v.type in ("Real", "Float64")]
+    period = next(float(v.start) for v in b.md.modelVariables if v.name == "sample_period")
+    set_, get = (d.fmi2SetReal, d.fmi2GetReal) if fmi == 2 else (d.fmi3SetFloat64, d.fmi3GetFloat64)
+
+    def run():
+        b.initialize()
+        rows = []
+        for k in range(12):
+            values = doubles(*[0.1 * ((k * 7 + j * 3) % 11 - 5) for j in range(len(ins))])
+            n = [ctypes.c_size_t(len(ins))] * (1 if fmi == 2 else 2)
+            assert set_(b.c, uints(*ins), n[0], values, *n[1:]) == 0
+            if fmi == 2:
+                assert d.fmi2DoStep(b.c, ctypes.c_double(k * period), ctypes.c_double(period), 1) == 0
+            else:
+                flags = [ctypes.byref(ctypes.c_bool()) for _ in range(3)]
+                assert d.fmi3DoStep(b.c, ctypes.c_double(k * period), ctypes.c_double(period), ctypes.c_bool(True),
+                                    *flags, ctypes.byref(ctypes.c_double())) == 0
+            out = (ctypes.c_double * len(outs))()
+            m = [ctypes.c_size_t(len(outs))] * (1 if fmi == 2 else 2)
+            assert get(b.c, uints(*outs), m[0], out, *m[1:]) == 0
+            rows.append(list(out))
+        return rows
+    first = run()
+    assert getattr(d, f"fmi{fmi}Reset")(b.c) == 0
+    assert run() == first and first[0] != first[-1]
     b.free()
 
 
