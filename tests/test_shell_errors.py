@@ -459,6 +459,9 @@ def test_a_serialization_into_a_buffer_of_another_size_is_refused(binaries, delt
     n = len(blob) + delta
     assert b.dll.fmi2SerializeFMUstate(b.c, s, buf, ctypes.c_size_t(n)) == ERROR
     assert b.errors() == [f"TDCController '{NAME}': a buffer of {n} bytes for a serialized FMU state of {len(blob)}"]
+    assert b.dll.fmi2Reset(b.c) == 0  # out of the error state
+    assert b.dll.fmi2SerializeFMUstate(b.c, ctypes.c_void_p(None), buf, ctypes.c_size_t(n)) == ERROR  # no state
+    assert b.errors()[-1] == f"TDCController '{NAME}': a buffer of {n} bytes for a serialized FMU state of 0"
     b.free()
 
 
