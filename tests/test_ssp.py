@@ -167,7 +167,7 @@ def test_a_hand_written_ssd_with_a_binding_file_and_a_prefix(c_fmus, tmp_path):
   <ssv:Parameter name="param"><ssv:Real value="1.5"/></ssv:Parameter>
   <ssv:Parameter name="int_param"><ssv:Integer value="-4"/></ssv:Parameter>
 </ssv:Parameters></ssv:ParameterSet>""")
-    elements = f"""<ssd:Component name="a" source="resources/Dahlquist.fmu"/>
+    elements = """<ssd:Component name="a" source="resources/Dahlquist.fmu"/>
       <ssd:Component name="ft" source="resources/Feedthrough.fmu">
         <ssd:ParameterBindings>
           <ssd:ParameterBinding source="ft.ssv" prefix="real_"/>
