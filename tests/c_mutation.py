@@ -114,8 +114,8 @@ def equivalent() -> Callable[[tuple[str, str, str]], bool]:
 
 
 def key(r: dict) -> tuple[str, str, str]:
-    """A result's name: its file, line text and mutated text (the line text read back from
-    the file by its number for the lines of an earlier format)."""
+    """A result's name: its file, line text and mutated text (for a result of an earlier
+    format, the line's text read back by its number, and its place among alike lines)."""
     lines = [x.strip() for x in (NATIVE / r["file"]).read_text().splitlines()]
     original = r.get("original") or lines[r["line"] - 1]
     if "  [" not in original and lines.count(original) > 1 and lines[r["line"] - 1] == original:
@@ -215,8 +215,9 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     if args.smoke:
         work = _by_name(out / "smoke-mutants", named(SMOKE.read_text()), SMOKE)
-    elif args.again:  # their results are replaced by the new ones
-        again = {key(r) for r in results if r["status"] == "survived"}
+    elif args.again:  # their results are replaced by the new ones; the equivalent ones stay
+        same = equivalent()
+        again = {key(r) for r in results if r["status"] == "survived" and not same(key(r))}
         work = _by_name(out / "again-mutants", again, log)
         results[:] = [r for r in results if key(r) not in again]
         log.write_text("".join(json.dumps(r) + "\n" for r in results))
@@ -236,7 +237,7 @@ def main(argv: list[str] | None = None) -> int:
         finally:
             with lock:
                 free.append(w)
-        line, original, mutated = diff_line(NATIVE / file, mutant)
+        line, original, mutated = diff_line(mutant.parent / file, mutant)  # the C it was made from
         r = {"file": file, "mutant": int(mutant.name.split(".")[-2]), "line": line, "original": original,
              "mutated": mutated, "status": status, "seconds": round(seconds, 1)}
         with lock:
