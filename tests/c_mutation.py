@@ -184,7 +184,7 @@ def score(results: list[dict]) -> str:
     same = equivalent()
     rows = ["| C file | mutants run | killed | survived | equivalent | score |", "|---|---|---|---|---|---|"]
     for file in sorted({r["file"] for r in results}):
-        mine = [r for r in results if r["file"] == file]
+        mine = [r for r in results if r["file"] == file and r["status"] != "no longer compiles"]
         eq = sum(same(key(r)) for r in mine)
         killed = sum(_caught(r["status"]) for r in mine if not same(key(r)))
         survived = sum(r["status"] == "survived" for r in mine if not same(key(r)))
@@ -230,13 +230,16 @@ def main(argv: list[str] | None = None) -> int:
 
     def one(item: tuple[str, Path]) -> None:
         file, mutant = item
-        with lock:
-            w = free.pop()
-        try:
-            status, seconds = w.test(file, mutant, timeout=10 * t_base + 60)
-        finally:
+        if not compiles(mutant):  # found by name (--smoke, --again) in the C as it is now: it may no longer
+            status, seconds = "no longer compiles", 0.0
+        else:
             with lock:
-                free.append(w)
+                w = free.pop()
+            try:
+                status, seconds = w.test(file, mutant, timeout=10 * t_base + 60)
+            finally:
+                with lock:
+                    free.append(w)
         line, original, mutated = diff_line(mutant.parent / file, mutant)  # the C it was made from
         r = {"file": file, "mutant": int(mutant.name.split(".")[-2]), "line": line, "original": original,
              "mutated": mutated, "status": status, "seconds": round(seconds, 1)}
@@ -250,9 +253,9 @@ def main(argv: list[str] | None = None) -> int:
         list(pool.map(one, work))
     print(score(results))
     if args.smoke:
-        survivors = [" | ".join(key(r)) for r in results if r["status"] == "survived"]
+        survivors = [f"{' | '.join(key(r))} ({r['status']})" for r in results if not _caught(r["status"])]
         if survivors:
-            print(f"survived, though the smoke sample is of mutants the tests killed: {survivors}", file=sys.stderr)
+            print(f"not killed, though the smoke sample is of mutants the tests killed: {survivors}", file=sys.stderr)
             return 1
     return 0
 
