@@ -282,13 +282,19 @@ def test_after_a_refused_call_only_what_the_error_state_allows(tdc):
 
 def test_fmi3_an_error_leaves_the_instance_terminated_and_a_discard_in_step_mode(tdc):
     """FMI 3.0 section 2.3.1: an fmi3Error in FMU State Settable enters Terminated; section
-    2.2.3: after fmi3Discard "the FMU is in the same state as before the call"."""
+    2.2.3: after fmi3Discard "the FMU is in the same state as before the call", so its
+    internal time, lastSuccessfulTime (section 4.2.1: "the internal time of the FMU when
+    fmi3DoStep returns"), is still the step's start; a step that succeeds ends at t + h."""
     fmu = Fmi3(*tdc[3])
     fmu.reach("step mode (step complete)")
     t, h = ctypes.c_double(0.0), ctypes.c_double(2 * fmu.period)  # not the sample period: discarded
     flags = [ctypes.byref(ctypes.c_bool()) for _ in range(3)]
-    assert fmu.dll.fmi3DoStep(fmu.c, t, h, ctypes.c_bool(True), *flags, ctypes.byref(ctypes.c_double())) == 2
-    assert fmu.call("DoStep", "step") == 0  # still in Step Mode
+    reached = ctypes.c_double(-1.0)
+    assert fmu.dll.fmi3DoStep(fmu.c, t, h, ctypes.c_bool(True), *flags, ctypes.byref(reached)) == 2
+    assert reached.value == 0.0
+    ok = ctypes.c_double(fmu.period)
+    assert fmu.dll.fmi3DoStep(fmu.c, t, ok, ctypes.c_bool(True), *flags, ctypes.byref(reached)) == 0
+    assert reached.value == fmu.period  # still in Step Mode, and stepped
     bad = (ctypes.c_uint * 1)(10 ** 6)
     assert fmu.dll.fmi3SetFloat64(fmu.c, bad, ctypes.c_size_t(1), (ctypes.c_double * 1)(0.0), ctypes.c_size_t(1)) == 3
     assert fmu.call("DoStep", "step") == 3
