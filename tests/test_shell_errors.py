@@ -448,6 +448,16 @@ def test_a_state_of_the_other_interface_is_refused(binaries, made, into):
     b.free()
 
 
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_setting_no_state_is_refused(binaries, fmi):
+    b = binaries("TDCController", fmi)
+    assert b.instantiate()
+    call = "fmi2SetFMUstate" if fmi == 2 else "fmi3SetFMUState"
+    assert getattr(b.dll, call)(b.c, ctypes.c_void_p(None)) == ERROR
+    assert b.errors() == [f"TDCController '{NAME}': no FMU state given (NULL)"]
+    b.free()
+
+
 @pytest.mark.parametrize("delta", [-1, 1])
 def test_a_serialization_into_a_buffer_of_another_size_is_refused(binaries, delta):
     """FMI 2.0.4 section 2.1.8: the buffer has the size fmi2SerializedFMUstateSize gave."""
