@@ -296,3 +296,81 @@ def test_an_ssd_without_a_system_or_not_found(c_fmus, tmp_path):
     path.write_text(f'<ssd:SystemStructureDescription xmlns:ssd="{NS["ssd"]}" name="x" version="1.0"/>')
     _refused(path, f"{path}: SystemStructure.ssd has no ssd:System")
     _refused(tmp_path / "none.ssd", f"{tmp_path / 'none.ssd'}: SystemStructure.ssd: not found at the archive's root")
+
+
+def _ssp_dirs():
+    from orchestration.fmi import work_folder
+    return sorted(p.name for p in work_folder().glob("*"))
+
+
+def test_an_archive_that_is_not_one_or_whose_ssd_is_wrong_leaves_nothing_unpacked(c_fmus, tmp_path):
+    """The unpacked archive goes in this process's work folder as ssp_*, and is removed when
+    loading fails; a file that is not a zip is said to be no SSP archive."""
+    before = _ssp_dirs()
+    (tmp_path / "x.ssp").write_bytes(b"not a zip")
+    with pytest.raises(Exception) as e:
+        ssp.load(tmp_path / "x.ssp")
+    assert str(e.value).startswith(f"{tmp_path / 'x.ssp'}: not a readable SSP archive (a zip file): ")
+    with zipfile.ZipFile(tmp_path / "y.ssp", "w") as z:
+        z.writestr("SystemStructure.ssd", "<not-closed")
+    with pytest.raises(SSPError):
+        ssp.load(tmp_path / "y.ssp")
+    assert _ssp_dirs() == before
+    _, resolved = _scenario(c_fmus, tmp_path)
+    with ssp.load(ssp.export(resolved, tmp_path / "pair.ssp")) as s:
+        assert Path(s.workdir).name.startswith("ssp_") and Path(s.workdir).parent.name.startswith("tdc-cosim-")
+        assert (s.file, s.source is not None) == ((tmp_path / "pair.ssp").resolve(), True)
+
+
+def test_an_ssd_that_fails_the_scenario_schema_is_named(c_fmus, tmp_path):
+    path = _ssd(tmp_path, c_fmus)
+    with pytest.raises(Exception) as e:
+        ssp.load(path, ["algorithm=sideways"])
+    assert str(e.value).startswith(f"{path}: ") and "algorithm" in str(e.value), str(e.value)
+
+
+def test_the_rest_of_what_another_tool_may_write(c_fmus, tmp_path):
+    """An annotation of another type holding a StepSizeHint (not ours to read), a hint
+    shorter than the step (one step), an offset without a factor (factor 1), a start time
+    left out (0), an empty ParameterSet, an Integer read as an int, a binding source
+    outside the archive when allowed, our annotation empty or with every key."""
+    outside = tmp_path.parent / f"{tmp_path.name}-outside.ssv"
+    outside.write_text(f'<ssv:ParameterSet xmlns:ssv="{NS["ssv"]}" version="1.0" name="p"><ssv:Parameters>'
+                       '<ssv:Parameter name="int_param"><ssv:Integer value="7"/></ssv:Parameter>'
+                       '</ssv:Parameters></ssv:ParameterSet>')
+    elements = f"""<ssd:Component name="a" source="resources/Dahlquist.fmu"><ssd:Annotations>
+        <ssc:Annotation type="org.other"><osp:StepSizeHint value="0.5"/></ssc:Annotation></ssd:Annotations>
+        <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version="1.0" name="e"/>
+        </ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings></ssd:Component>
+      <ssd:Component name="ft" source="resources/Feedthrough.fmu"><ssd:Annotations>
+        <ssc:Annotation type="com.opensimulationplatform"><osp:StepSizeHint value="0.01"/></ssc:Annotation>
+        </ssd:Annotations><ssd:ParameterBindings><ssd:ParameterBinding source="{outside}"/></ssd:ParameterBindings>
+      </ssd:Component>"""
+    connections = ('<ssd:Connection startElement="a" startConnector="x" endElement="ft" endConnector="real_in">'
+                   '<ssc:LinearTransformation offset="-0.25"/></ssd:Connection>')
+    ours = {"algorithm": "jacobi", "order": ["ft", "a"], "metrics": {"actual": "a.x"}, "labels": {"figures": [1]}}
+    experiment = EXPERIMENT.replace('startTime="0.5" ', "").replace(
+        "</ssd:Annotations>", f'<ssc:Annotation type="org.tdc-cosim.scenario"><tdc:Scenario '
+        f'xmlns:tdc="https://tdc-cosim.org/ssp/scenario">{json.dumps(ours)}</tdc:Scenario></ssc:Annotation>'
+        "</ssd:Annotations>")
+    path = _ssd(tmp_path, c_fmus, elements, connections, experiment)
+    with ssp.load(path, outside_sources=True) as s:
+        d = s.data
+    assert "step_multiple" not in d["components"]["a"] and d["components"]["ft"]["step_multiple"] == 1
+    assert d["components"]["a"]["parameters"] == {}
+    assert d["components"]["ft"]["parameters"] == {"int_param": 7}
+    assert type(d["components"]["ft"]["parameters"]["int_param"]) is int
+    assert d["connections"][0]["factor"] == 1.0 and d["connections"][0]["offset"] == -0.25
+    assert d["start_time"] == 0.0 and {k: d[k] for k in ours} == ours
+    _refused(path, f"{path}: component 'ft': parameter binding source {str(outside)!r} points outside the archive; "
+                   "an SSP's files are its own (--ssp-outside-sources allows it)")
+    empty = EXPERIMENT.replace("</ssd:Annotations>", '<ssc:Annotation type="org.tdc-cosim.scenario"/>'
+                               "</ssd:Annotations>")
+    with ssp.load(_ssd(tmp_path, c_fmus, experiment=empty)) as s:
+        assert s.data["step"] == 0.05  # the OSP base step: our annotation says nothing
+
+
+def test_an_ssd_that_is_a_folder_is_named_at_the_archives_root(tmp_path):
+    (tmp_path / "SystemStructure.ssd").mkdir()
+    _refused(tmp_path / "SystemStructure.ssd",
+             f"{tmp_path / 'SystemStructure.ssd'}: SystemStructure.ssd: not a regular file at the archive's root")
