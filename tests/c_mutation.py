@@ -164,7 +164,8 @@ class Worker:
             status = "survived" if r.returncode == 0 else "killed" if r.returncode == 1 else \
                 "crashed" if r.returncode < 0 else f"error {r.returncode}"  # a signal: the tests crashed
             if mutant is None and r.returncode != 0:
-                raise SystemExit(f"the tests fail on the original C:\n{r.stdout[-3000:]}")
+                raise SystemExit(f"the tests fail on the original C (exit {r.returncode}):\n{r.stdout[-3000:]}\n"
+                                 f"{r.stderr[-3000:]}")
         except subprocess.TimeoutExpired:
             status = "timeout"
         finally:

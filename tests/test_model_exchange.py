@@ -239,7 +239,9 @@ def test_the_step_for_model_exchange_is_a_time_event_at_t_step(references):
 def _fmi3_in_mode(tmp_path, mode):
     """The plant's FMI 3.0 FMU instantiated for model exchange, brought to "instantiated",
     "event" or "continuous" (FMI 3.0 section 2.3: exitInitializationMode leaves a
-    model-exchange instance in Event Mode); its raw library and instance."""
+    model-exchange instance in Event Mode): the FMU object (which must outlive the calls: it
+    holds the logger callback the FMU calls; dropped, the FMU calls freed memory), its raw
+    library and instance."""
     from fmpy.fmi3 import FMU3Model
     path = native.fmu_path("UnderwaterVehicle", fmi=3)
     d = tmp_path / mode
@@ -254,7 +256,7 @@ def _fmi3_in_mode(tmp_path, mode):
     if mode == "continuous":
         fmu.updateDiscreteStates()
         fmu.enterContinuousTimeMode()
-    return fmu.dll, ctypes.c_void_p(fmu.component)
+    return fmu, fmu.dll, ctypes.c_void_p(fmu.component)
 
 
 B = ctypes.c_bool
@@ -280,10 +282,11 @@ B = ctypes.c_bool
      False),
 ])
 def test_the_fmi3_model_exchange_state_machine_is_the_standards(tmp_path, mode, call, allowed):
-    dll, c = _fmi3_in_mode(tmp_path, mode)
+    fmu, dll, c = _fmi3_in_mode(tmp_path, mode)
     assert call(dll, c) == (0 if allowed else 3)  # fmi3OK, or fmi3Error
     if not allowed:  # an error leaves the instance Terminated (section 2.3): Event Mode is no longer reachable
         assert dll.fmi3EnterContinuousTimeMode(c) == 3
+    fmu.freeInstance()
 
 
 # -- the thrusters: a lag state per thruster (Thrusters_<vehicle>) -------------------------
