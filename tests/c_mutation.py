@@ -211,17 +211,17 @@ def main(argv: list[str] | None = None) -> int:
     if args.smoke and log.exists():
         log.unlink()
     results = [json.loads(x) for x in log.read_text().splitlines()] if log.exists() else []
+    results = list({key(r): r for r in results}.values())  # a mutant run again: its last result
     if args.score:
         print(score(results))
         return 0
     if args.smoke:
         work = _by_name(out / "smoke-mutants", named(SMOKE.read_text()), SMOKE)
-    elif args.again:  # their results are replaced by the new ones; the equivalent ones stay
+    elif args.again:  # their new results are appended, and count (the last of a name does)
         same = equivalent()
         again = {key(r) for r in results if r["status"] == "survived" and not same(key(r))}
         work = _by_name(out / "again-mutants", again, log)
         results[:] = [r for r in results if key(r) not in again]
-        log.write_text("".join(json.dumps(r) + "\n" for r in results))
     else:
         work = _work(out, args.files or FILES, args.sample, args.seed, results)
     workers = [Worker(out, k) for k in range(args.jobs)]
