@@ -374,3 +374,49 @@ def test_an_ssd_that_is_a_folder_is_named_at_the_archives_root(tmp_path):
     (tmp_path / "SystemStructure.ssd").mkdir()
     _refused(tmp_path / "SystemStructure.ssd",
              f"{tmp_path / 'SystemStructure.ssd'}: SystemStructure.ssd: not a regular file at the archive's root")
+
+
+def test_an_export_is_utf8_xml_with_only_the_ports_and_exact_tags(c_fmus, tmp_path):
+    """The SSD opens with an XML declaration naming UTF-8 (SSP 1.0 section 5.1) and keeps a
+    description that is not ASCII; connectors for inputs, outputs and parameters only, under
+    the standard's tag names; a Real given as an integer written as a Real; text kept as it
+    is; the labels in our annotation; no description: an empty one."""
+    data, resolved = _scenario(c_fmus, tmp_path, description="Fossen's vehicle, ø and é", labels={"figures": [3]})
+    data["components"]["ft"]["parameters"].update(real_param=3, string_param="Mixed Case")
+    (tmp_path / "pair.yaml").write_text(yaml.safe_dump(data))
+    resolved = resolve(load(tmp_path / "pair.yaml"))
+    with zipfile.ZipFile(ssp.export(resolved, tmp_path / "p.ssp")) as z:
+        raw = z.read("SystemStructure.ssd")
+        info = z.getinfo("SystemStructure.ssd")
+    assert raw.startswith(b"<?xml version='1.0' encoding='UTF-8'?>") and info.compress_type == zipfile.ZIP_DEFLATED
+    root = ET.fromstring(raw)
+    system = root.find("ssd:System", NS)
+    assert system.get("description") == "Fossen's vehicle, ø and é"
+    comps = {c.get("name"): c for c in system.find("ssd:Elements", NS)}
+    assert {c.tag for c in comps.values()} == {f"{{{NS['ssd']}}}Component"}
+    kinds = {v.causality for v in resolved.components["a"].model_description.modelVariables}
+    assert "local" in kinds  # Dahlquist has a local der(x): no connector for it
+    connectors = comps["a"].find("ssd:Connectors", NS)
+    assert {c.tag for c in connectors} == {f"{{{NS['ssd']}}}Connector"}
+    assert sorted(c.get("name") for c in connectors) == ["fail_at", "fail_call", "k", "stop_at", "x"]
+    (conn,) = system.find("ssd:Connections", NS)
+    assert conn.tag == f"{{{NS['ssd']}}}Connection"
+    params = {p.get("name"): p[0].get("value") for p in comps["ft"].iter(f"{{{NS['ssv']}}}Parameter")}
+    assert params["real_param"] == "3.0" and params["string_param"] == "Mixed Case"
+    ours = json.loads(root.find("ssd:DefaultExperiment/ssd:Annotations", NS)[1][0].text)
+    assert ours["labels"] == {"figures": [3]}
+    data.pop("description")
+    (tmp_path / "pair.yaml").write_text(yaml.safe_dump(data))
+    with zipfile.ZipFile(ssp.export(resolve(load(tmp_path / "pair.yaml")), tmp_path / "q.ssp")) as z:
+        assert ET.fromstring(z.read("SystemStructure.ssd")).find("ssd:System", NS).get("description") == ""
+
+
+def test_the_metrics_roles_go_by_their_vectors_names(fmus, tmp_path):
+    """The paper's helix: metrics.actual is plant.eta (eta[1]..eta[6] when resolved), and the
+    annotation gives the vector's name back, as the scenario file has it."""
+    helix = Path(__file__).resolve().parent.parent / "scenarios" / "paper" / "helix_lambda0.01.yaml"
+    resolved = resolve(load(helix, ["stop_time=0.1"]))
+    with zipfile.ZipFile(ssp.export(resolved, tmp_path / "h.ssp")) as z:
+        root = ET.fromstring(z.read("SystemStructure.ssd"))
+    ours = json.loads(root.find("ssd:DefaultExperiment/ssd:Annotations", NS)[1][0].text)
+    assert ours["metrics"] == {"actual": "plant.eta", "reference": "reference.eta_ref", "command": "controller.tau"}
