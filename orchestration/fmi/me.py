@@ -36,6 +36,10 @@ class ModelExchange(BaseSlave):
 
     def init_solver(self, tolerance: float = 1e-6, max_step: float | None = None) -> None:
         self.tolerance, self.max_step = tolerance, max_step
+        self._fresh()
+
+    def _fresh(self) -> None:
+        super()._fresh()  # and the integration's, for the next instance of a reused slave (Reuse)
         self.solver = None
         self.next_event = None
         self.continuous_time = False  # in Continuous-Time Mode (else initializing, or in Event Mode)
