@@ -36,7 +36,6 @@ class ModelExchange(BaseSlave):
 
     def init_solver(self, tolerance: float = 1e-6, max_step: float | None = None) -> None:
         self.tolerance, self.max_step = tolerance, max_step
-        self._fresh()
 
     def _fresh(self) -> None:
         super()._fresh()  # and the integration's, for the next instance of a reused slave (Reuse)
