@@ -82,7 +82,8 @@ def export(resolved: Any, path: Path | str) -> Path:
             variables = {v.name: v for v in md.modelVariables}
             for vname, value in values.items():
                 typ = SSV_TYPES[variables[vname].type]
-                text = _num(value) if typ == "Real" else (str(value).lower() if typ == "Boolean" else str(value))
+                # a Real's value is a float (types.typed): its str is the shortest text of its bits
+                text = str(value).lower() if typ == "Boolean" else str(value)
                 ET.SubElement(ET.SubElement(params, q("ssv:Parameter"), {"name": vname}), q(f"ssv:{typ}"),
                               {"value": text})
         if spec.step_multiple != 1:
@@ -108,11 +109,15 @@ def export(resolved: Any, path: Path | str) -> Path:
     ET.SubElement(ET.SubElement(anns, q("ssc:Annotation"), {"type": OURS}), q("tdc:Scenario")).text = json.dumps(ours)
     ET.indent(root)
     tmp = path.with_suffix(".ssp.partial")
-    with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
-        z.writestr("SystemStructure.ssd", ET.tostring(root, encoding="UTF-8", xml_declaration=True))
-        for fmu, arc in sources.items():
-            z.write(fmu, arc)
-    tmp.replace(path)
+    try:  # the archive appears whole or not at all; an earlier one stays until then
+        with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
+            z.writestr("SystemStructure.ssd", ET.tostring(root, encoding="UTF-8", xml_declaration=True))
+            for fmu, arc in sources.items():
+                z.write(fmu, arc)
+        tmp.replace(path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
     return path
 
 
@@ -169,7 +174,7 @@ def load(path: Path | str, overrides: Iterable[str] = (), outside_sources: bool 
     return Scenario(data, Source(), path, workdir)
 
 
-def _scenario_data(path: Path, ssd: Path, outside: bool = False) -> dict:
+def _scenario_data(path: Path, ssd: Path, outside: bool) -> dict:
     """The scenario form (scenario.py's data) of a SystemStructure.ssd."""
     root = _xml(ssd, f"{path}: SystemStructure.ssd", "at the archive's root")
     system = root.find(q("ssd:System"))
@@ -251,7 +256,7 @@ def _number(text: Any, what: str, kind: Callable = float) -> Any:
     return value
 
 
-def _inside(base: Path, relative: str, what: str, outside: bool = False) -> Path:
+def _inside(base: Path, relative: str, what: str, outside: bool) -> Path:
     """``relative`` under the folder ``base``, or an SSPError: an SSP refers only to its own
     files, unless the user allowed others (``outside``, --ssp-outside-sources)."""
     target = (base / str(relative)).resolve()

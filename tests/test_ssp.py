@@ -104,16 +104,19 @@ def test_two_fmu_files_of_one_name_are_two_resources(c_fmus, tmp_path):
     other = tmp_path / "copy" / "Dahlquist.fmu"
     other.parent.mkdir()
     other.write_bytes(c_fmus["Dahlquist"].read_bytes() + b"")  # another file, the same name
+    third = tmp_path / "copy" / "c_Dahlquist.fmu"  # a name that clashes with nothing, kept
+    third.write_bytes(other.read_bytes())
     _, resolved = _scenario(c_fmus, tmp_path, components={
-        "a": {"fmu": str(c_fmus["Dahlquist"])}, "b": {"fmu": str(other)}, "c": {"fmu": str(c_fmus["Dahlquist"])}},
-        connections=[], record=["a.x"])
+        "a": {"fmu": str(c_fmus["Dahlquist"])}, "b": {"fmu": str(other)}, "c": {"fmu": str(c_fmus["Dahlquist"])},
+        "d": {"fmu": str(third)}}, connections=[], record=["a.x"])
     with zipfile.ZipFile(ssp.export(resolved, tmp_path / "p.ssp")) as z:
         sources = {c.get("name"): c.get("source") for c in ET.fromstring(z.read("SystemStructure.ssd")).iter(
             f"{{{NS['ssd']}}}Component")}
         names = sorted(z.namelist())
     assert sources == {"a": "resources/Dahlquist.fmu", "b": "resources/b_Dahlquist.fmu",
-                       "c": "resources/Dahlquist.fmu"}  # one file, one resource
-    assert names == ["SystemStructure.ssd", "resources/Dahlquist.fmu", "resources/b_Dahlquist.fmu"]
+                       "c": "resources/Dahlquist.fmu", "d": "resources/c_Dahlquist.fmu"}  # one file, one resource
+    assert names == ["SystemStructure.ssd", "resources/Dahlquist.fmu", "resources/b_Dahlquist.fmu",
+                     "resources/c_Dahlquist.fmu"]
 
 
 def test_an_export_loads_as_the_same_scenario(c_fmus, tmp_path):
@@ -244,8 +247,13 @@ PARAM = ('<ssd:Component name="ft" source="resources/Feedthrough.fmu"><ssd:Param
     (None, '<ssd:Connection startElement="a" startConnector="x" endElement="a" endConnector="k">'
      '<ssc:LinearTransformation offset="inf"/></ssd:Connection>', EXPERIMENT,
      "connection a.x -> a.k: ssc:LinearTransformation offset = 'inf': expected a finite number"),
+    (None, '<ssd:Connection startElement="a" startConnector="x" endElement="a" endConnector="k">'
+     '<ssc:LinearTransformation factor="twice"/></ssd:Connection>', EXPERIMENT,
+     "connection a.x -> a.k: ssc:LinearTransformation factor = 'twice': expected a number"),
     (None, "", EXPERIMENT.replace('stopTime="2.5"', 'stopTime="later"'),
      "DefaultExperiment stopTime = 'later': expected a number"),
+    (None, "", EXPERIMENT.replace('startTime="0.5"', 'startTime="soon"'),
+     "DefaultExperiment startTime = 'soon': expected a number"),
     (None, "", EXPERIMENT.replace('baseStepSize="0.05"', ""),
      "osp:FixedStepAlgorithm baseStepSize = None: expected a number"),
     (None, "", EXPERIMENT.replace('stopTime="2.5"', ""),
@@ -420,3 +428,20 @@ def test_the_metrics_roles_go_by_their_vectors_names(fmus, tmp_path):
         root = ET.fromstring(z.read("SystemStructure.ssd"))
     ours = json.loads(root.find("ssd:DefaultExperiment/ssd:Annotations", NS)[1][0].text)
     assert ours["metrics"] == {"actual": "plant.eta", "reference": "reference.eta_ref", "command": "controller.tau"}
+
+
+@pytest.mark.parametrize("call", ["__init__", "write"])  # before the part exists, and while it is written
+def test_an_export_that_fails_leaves_the_earlier_archive_and_no_part(c_fmus, tmp_path, monkeypatch, call):
+    _, resolved = _scenario(c_fmus, tmp_path)
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "pair.ssp").write_bytes(b"the earlier export")
+
+    def full(*args, **kwargs):
+        raise OSError(28, "No space left on device")
+    monkeypatch.setattr(zipfile.ZipFile, call, full)
+    with pytest.raises(OSError, match="No space left") as raised:
+        ssp.export(resolved, out / "pair.ssp")
+    assert raised.value.errno == 28  # the fault itself, not one of the cleaning up
+    assert sorted(p.name for p in out.iterdir()) == ["pair.ssp"]
+    assert (out / "pair.ssp").read_bytes() == b"the earlier export"
