@@ -423,6 +423,7 @@ folder = sys.argv[1]
 runs = {"Dahlquist": {}, "Feedthrough": {"start_values": {"string_in": "abc", "int_in": 3}}, "Counter": {},
         "BouncingBall": {}, "VanDerPol": {}, "Feedthrough3": {"start_values": {"binary_in": "0a1b", "stop_at": 0.3}},
         "StateSpace3": {}, "BouncingBall3": {}, "Dahlquist1": {}, "BouncingBall1": {}, "TimeEvent": {},
+        "Events": {"start_values": {"step_event_at": 0.35, "terminate_at": 0.75}},
         "Feedthrough1": {"start_values": {"string_in": "abc", "int_in": 3, "bool_in": True}}}
 for name, kw in runs.items():
     simulate_fmu(f"{folder}/{name}.fmu", stop_time=1.0, output_interval=0.1, **kw)
@@ -446,7 +447,7 @@ def test_the_test_fmus_are_clean_under_address_and_undefined_behaviour_sanitizer
     env = {**os.environ, "LD_PRELOAD": " ".join(runtimes), "ASAN_OPTIONS": "detect_leaks=0"}
     out = subprocess.run([sys.executable, "-c", SANITIZED_RUNS, str(tmp_path)], capture_output=True, text=True,
                          env=env, cwd=Path(__file__).parent.parent, timeout=300)
-    assert out.returncode == 0 and "ran 12" in out.stdout, out.stderr[-3000:]
+    assert out.returncode == 0 and "ran 13" in out.stdout, out.stderr[-3000:]
     assert "AddressSanitizer" not in out.stderr and "runtime error" not in out.stderr, out.stderr[-3000:]
 
 

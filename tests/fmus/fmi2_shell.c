@@ -344,6 +344,9 @@ FMI2_EXPORT fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean 
     (void)noSetFMUStatePriorToCurrentPoint;
     *enterEventMode = 0;
     *terminateSimulation = 0;
+#ifdef MODEL_COMPLETED_STEP /* a model that asks for step events, or to terminate, here */
+    model_completed_step(m, enterEventMode, terminateSimulation);
+#endif
     return fmi2OK;
 }
 

@@ -6,6 +6,9 @@ static void model_update(Instance *m);                  /* the outputs and deriv
 static void model_indicators(const Instance *m, double *z);  /* model exchange: the event indicators */
 static void model_event(Instance *m);                   /* model exchange: the event iteration */
 static fmi2Status model_step(Instance *m, double t, double h);  /* co-simulation: one step from t */
+#ifdef MODEL_COMPLETED_STEP /* FMI 2.0 model exchange: after each completed integrator step */
+static void model_completed_step(Instance *m, fmi2Boolean *enter_event_mode, fmi2Boolean *terminate);
+#endif
 
 /* A failure on demand: a model that defines FAIL_CALL (the value reference of a Real
  * parameter) makes the call numbered r[FAIL_CALL] fail with an error, logged, so that a
