@@ -11,6 +11,7 @@ import csv
 import io
 import math
 import re
+import warnings
 import zipfile
 from pathlib import Path
 from typing import Any, Callable
@@ -347,8 +348,8 @@ def _connections(data: dict, names: dict, where: Where) -> tuple[list[Connection
         if len(s_vars) != len(d_vars):
             raise ScenarioError(f"{w}: connection {a} -> {b}: {len(s_vars)} outputs to {len(d_vars)} inputs; "
                                 f"vector shorthand needs equal lengths")
-        factors = _per_element(factor, len(s_vars), w, "factor")
-        offsets = _per_element(offset, len(s_vars), w, "offset")
+        factors = _per_element(factor, len(s_vars), w, f"connections[{i}].factor")
+        offsets = _per_element(offset, len(s_vars), w, f"connections[{i}].offset")
         for sv, dv, f, o in zip(s_vars, d_vars, factors, offsets):
             smv, dmv = names[sc].vars[sv], names[dc].vars[dv]
             if smv.causality != "output":
@@ -386,7 +387,9 @@ def _input_table(spec: ComponentSpec, comp: dict, driven: dict, start: float, st
         raise ScenarioError(f"{w}: {key}: {e}")
     header = next(csv.reader(io.StringIO(text)), [])
     try:
-        rows = np.loadtxt(io.StringIO(text), delimiter=",", skiprows=1, ndmin=2)
+        with warnings.catch_warnings():  # a header alone: no rows, refused below, not warned of
+            warnings.simplefilter("ignore", UserWarning)
+            rows = np.loadtxt(io.StringIO(text), delimiter=",", skiprows=1, ndmin=2)
     except ValueError as e:
         raise ScenarioError(f"{w}: {key}: {path}: expected numbers under the header: {e}")
     header = [h.strip() for h in header]
@@ -439,8 +442,9 @@ def _changes(data: dict, comps: dict[str, ComponentSpec], driven: dict, start: f
     columns: dict[str, dict[str, list]] = {}  # component -> input -> [(first tick, value)]
     for i, change in enumerate(data.get("changes") or []):
         w, at = where("changes", i), change["at"]
-        k = math.ceil((at - start) / step - 1e-9)  # the first communication point at or after it
-        if not (math.isfinite(at) and 0 <= k <= n):
+        finite = isinstance(at, (int, float)) and math.isfinite(at)
+        k = math.ceil((at - start) / step - 1e-9) if finite else -1  # the first tick at or after it
+        if not 0 <= k <= n:
             raise ScenarioError(f"{w}: changes[{i}].at = {at!r}: expected a time from {start:g} s to "
                                 f"{start + n * step:g} s")
         for key, value in change["set"].items():
