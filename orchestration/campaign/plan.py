@@ -250,7 +250,7 @@ def _nominal(base: Scenario) -> Callable[[str], Any]:
         head, _, rest = key.partition(".")
         comps = base.data.get("components") or {}
         if not rest:
-            if head not in base.data or head not in TOP_KEYS:
+            if head not in base.data or not _is_scenario_key(head, base.data):
                 raise expressions.ExpressionError(f"nominal({key!r}): the base scenario has no key {head!r}")
             value = base.data[head]
         elif head in comps and rest not in COMPONENT_KEYS:

@@ -1,0 +1,218 @@
+"""A campaign's plan (orchestration/campaign/plan.py) in this process, without running it:
+campaign files written by hand over a base scenario of the C test FMUs, their runs' ids,
+values and overrides against docs/campaigns.md (the last grid axis fastest; sample j's
+draws from numpy.random.default_rng(SeedSequence([seed, j])) in the file's order, the same
+at every grid point; run g x N + j), derived values and nominal(), the plan's hash, and
+every refusal in one line naming the file, the line and the key."""
+import numpy as np
+import pytest
+import yaml
+
+from orchestration.campaign import plan
+from orchestration.errors import CampaignError
+
+
+def base(tmp_path, c_fmus):
+    (tmp_path / "base.yaml").write_text(yaml.safe_dump({
+        "name": "base", "step": 0.1, "stop_time": 1.0, "seed": 3,
+        "components": {"d": {"fmu": str(c_fmus["Dahlquist"]), "parameters": {"k": -0.5}},
+                       "ss": {"fmu": str(c_fmus["StateSpace3"]), "parameters": {"x0": [1.0, 2.0, 3.0]}},
+                       "ft": {"fmu": str(c_fmus["Feedthrough"])}}}))
+
+
+def campaign(tmp_path, c_fmus, text):
+    base(tmp_path, c_fmus)
+    (tmp_path / "c.yaml").write_text("base: base.yaml\n" + text)
+    return plan.read(tmp_path / "c.yaml")
+
+
+def refused(tmp_path, c_fmus, text, *words):
+    with pytest.raises(CampaignError) as raised:
+        campaign(tmp_path, c_fmus, text)
+    message = str(raised.value)
+    assert "\n" not in message and message.startswith(f"{tmp_path / 'c.yaml'}:"), message
+    for w in words:
+        assert w in message, message
+    return message
+
+
+def numpy_draws(seed, j, draws):
+    """docs/campaigns.md's definition, with numpy alone."""
+    rng = np.random.default_rng(np.random.SeedSequence([seed, j]))
+    out = {}
+    for name, (kind, (a, b)) in draws.items():
+        out[name] = (float(rng.uniform(a, b)) if kind == "uniform" else float(rng.normal(a, b)) if kind == "normal"
+                     else int(rng.integers(a, b, endpoint=True)))
+    return out
+
+
+def test_a_grid_is_every_combination_the_last_axis_fastest(c_fmus, tmp_path):
+    c = campaign(tmp_path, c_fmus, "grid:\n  d.k: [-1.0, -2.0]\n  step: [0.1, 0.05, 0.025]\n")
+    assert [r.values for r in c.runs] == [{"d.k": k, "step": h} for k in (-1.0, -2.0) for h in (0.1, 0.05, 0.025)]
+    assert [r.id for r in c.runs] == [f"run{i}" for i in range(6)] and [r.index for r in c.runs] == list(range(6))
+    assert all(r.overrides == r.values for r in c.runs) and c.axes == ["d.k", "step"] and c.samples == 1
+
+
+@pytest.mark.parametrize("n, first, last", [(10, "run0", "run9"), (11, "run00", "run10")])
+def test_run_ids_are_as_wide_as_the_last_runs_number(c_fmus, tmp_path, n, first, last):
+    c = campaign(tmp_path, c_fmus, f"grid:\n  d.k: {[-float(i) for i in range(n)]}\n")
+    assert (c.runs[0].id, c.runs[-1].id, len(c.runs)) == (first, last, n)
+
+
+def test_each_sample_draws_from_its_own_generator_the_same_at_every_grid_point(c_fmus, tmp_path):
+    draws = {"d.k": ("uniform", [-2.0, -1.0]), "noise": ("normal", [0.0, 0.5]), "seed": ("integers", [1, 6])}
+    c = campaign(tmp_path, c_fmus, "seed: 2026\ngrid:\n  stop_time: [1.0, 2.0]\nmonte_carlo:\n  samples: 3\n  draws:\n"
+                                   "    d.k: {uniform: [-2.0, -1.0]}\n    noise: {normal: [0.0, 0.5]}\n"
+                                   "    seed: {integers: [1, 6]}\nderive:\n  ss.x0[1]: noise\n")
+    assert len(c.runs) == 6 and c.axes == ["stop_time", "d.k", "noise", "seed", "ss.x0[1]"]
+    for g, stop in enumerate((1.0, 2.0)):
+        for j in range(3):
+            r = c.runs[g * 3 + j]
+            expected = numpy_draws(2026, j, draws)
+            assert r.values == {"stop_time": stop, **expected, "ss.x0[1]": expected["noise"]}, (g, j)
+            assert r.overrides == {"stop_time": stop, "d.k": expected["d.k"], "seed": expected["seed"],
+                                   "ss.x0[1]": expected["noise"]}
+            assert type(r.values["seed"]) is int and type(r.values["d.k"]) is float
+    # the first samples of a longer campaign are those of a shorter one
+    longer = campaign(tmp_path, c_fmus, "seed: 2026\nmonte_carlo:\n  samples: 5\n  draws:\n"
+                                        "    d.k: {uniform: [-2.0, -1.0]}\n")
+    shorter = campaign(tmp_path, c_fmus, "seed: 2026\nmonte_carlo:\n  samples: 2\n  draws:\n"
+                                         "    d.k: {uniform: [-2.0, -1.0]}\n")
+    assert [r.values for r in longer.runs[:2]] == [r.values for r in shorter.runs]
+    assert campaign(tmp_path, c_fmus, "monte_carlo:\n  samples: 1\n  draws:\n    d.k: {uniform: [-2.0, -1.0]}\n"
+                    ).runs[0].values == {"d.k": numpy_draws(0, 0, {"d.k": ("uniform", [-2.0, -1.0])})["d.k"]}
+
+
+def test_a_bound_may_be_an_expression_and_bounds_may_be_equal(c_fmus, tmp_path):
+    c = campaign(tmp_path, c_fmus, "monte_carlo:\n  samples: 2\n  draws:\n    d.k: {uniform: [-pi, -pi]}\n"
+                                   "    seed: {integers: [4, 4]}\n    ft.real_in: {normal: [1.5, 0]}\n")
+    assert [r.values for r in c.runs] == [{"d.k": -np.pi, "seed": 4, "ft.real_in": 1.5}] * 2
+    assert c.draws == {"d.k": ("uniform", [-np.pi, -np.pi]), "seed": ("integers", [4, 4]),
+                       "ft.real_in": ("normal", [1.5, 0])}
+
+
+def test_derived_values_read_the_axes_the_draws_and_the_nominal_values(c_fmus, tmp_path):
+    """nominal('d.k'): the base's -0.5; nominal('ss.x0[2]'): an element of the base's list;
+    nominal('ss.B'): the FMU's start values; nominal('step'): a top-level key."""
+    c = campaign(tmp_path, c_fmus, "grid:\n  scale: [2.0, 3.0]\nderive:\n  d.k: scale * nominal('d.k')\n"
+                                   "  ss.x0:\n    - nominal('ss.x0[2]')\n    - scale\n    - 0\n"
+                                   "  stop_time: 10 * nominal('step')\n"
+                                   "  ft.real_in: 1.5\n")
+    assert [r.values for r in c.runs] == [{"scale": s, "d.k": -0.5 * s, "ss.x0": [2.0, s, 0], "stop_time": 1.0,
+                                           "ft.real_in": 1.5} for s in (2.0, 3.0)]
+    assert "scale" not in c.runs[0].overrides and c.runs[0].overrides["d.k"] == -1.0
+
+
+def test_nominal_falls_back_to_the_fmus_start_values(c_fmus, tmp_path):
+    from fmpy import read_model_description
+    md = read_model_description(str(c_fmus["Dahlquist"]))
+    starts = {v.name: float(v.start) for v in md.modelVariables if v.start is not None}
+    c = campaign(tmp_path, c_fmus, "grid:\n  s: [1.0]\nderive:\n  d.stop_at: s * nominal('d.stop_at')\n")
+    assert c.runs[0].values["d.stop_at"] == starts["stop_at"]
+
+
+@pytest.mark.parametrize("expression, words", [
+    ("nominal('nothing')", "nominal('nothing'): the base scenario has no key 'nothing'"),
+    ("nominal('components')", "nominal('components'): the base scenario has no key 'components'"),
+    ("nominal('nobody.k')", "nominal('nobody.k'): expected a top-level key or component.parameter of the base "
+                            "scenario (its components: d, ft, ss)"),
+    ("nominal('d.fmu')", "nominal('d.fmu'): expected a top-level key or component.parameter"),
+    ("nominal('d.nothing')", "has no variable nothing with a start value"),
+])
+def test_a_nominal_of_nothing_is_named(c_fmus, tmp_path, expression, words):
+    refused(tmp_path, c_fmus, f"grid:\n  s: [1.0]\nderive:\n  d.k: s * {expression}\n", "derive.d.k", words)
+
+
+def test_a_run_scenario_is_the_base_with_its_values(c_fmus, tmp_path):
+    c = campaign(tmp_path, c_fmus, "set: [stop_time=2.0]\ngrid:\n  d.k: [-1.0, -2.0]\n")
+    s = c.runs[1].scenario()
+    assert s.data["components"]["d"]["parameters"]["k"] == -2.0 and s.data["stop_time"] == 2.0
+    assert s.data["name"] == "run1" and c.base_data["components"]["d"]["parameters"]["k"] == -0.5  # not changed
+
+
+def test_from_time_makes_the_values_changes_of_inputs(c_fmus, tmp_path):
+    c = campaign(tmp_path, c_fmus, "from_time: 0.5\ngrid:\n  ft.real_in: [1.0, 2.0]\n")
+    s = c.runs[1].scenario()
+    assert s.data["changes"] == [{"at": 0.5, "set": {"ft.real_in": 2.0}}] and c.from_time == 0.5
+    assert "parameters" not in s.data["components"]["ft"] and c.shared_prefix is True
+
+
+def test_the_plan_hash_changes_with_the_runs_and_with_from_time(c_fmus, tmp_path):
+    def hashed(text):
+        return campaign(tmp_path, c_fmus, text).plan_hash()
+    one = hashed("grid:\n  ft.real_in: [1.0, 2.0]\n")
+    assert one == hashed("grid:\n  ft.real_in: [1.0, 2.0]\n") and len(one) == 64
+    assert one != hashed("grid:\n  ft.real_in: [1.0, 3.0]\n")
+    assert one != hashed("from_time: 0.5\ngrid:\n  ft.real_in: [1.0, 2.0]\n")
+    assert hashed("from_time: 0.5\ngrid:\n  ft.real_in: [1.0, 2.0]\n") != \
+        hashed("from_time: 0.6\ngrid:\n  ft.real_in: [1.0, 2.0]\n")
+
+
+def test_the_defaults(c_fmus, tmp_path):
+    c = campaign(tmp_path, c_fmus, "grid:\n  d.k: [-1.0]\n")
+    assert (c.seed, c.timeout, c.keep_runs, c.from_time, c.passes, c.derive) == (0, 3600.0, False, None, {}, {})
+    assert type(c.timeout) is float
+
+
+@pytest.mark.parametrize("text, key, words", [
+    ("monte_carlo:\n  samples: 2\n  draws:\n    d.k: {normal: [0.0, -0.1]}\n", "monte_carlo.draws.d.k.normal",
+     "[0.0, -0.1]: the second number may not be below the zero"),
+    ("monte_carlo:\n  samples: 2\n  draws:\n    d.k: {uniform: [1.0, 0.5]}\n", "monte_carlo.draws.d.k.uniform",
+     "[1.0, 0.5]: the second number may not be below the first"),
+    ("monte_carlo:\n  samples: 2\n  draws:\n    seed: {integers: [5, 4]}\n", "monte_carlo.draws.seed.integers",
+     "[5, 4]: the second number may not be below the first"),
+    ("monte_carlo:\n  samples: 2\n  draws:\n    d.k: {uniform: [0, .inf]}\n", "monte_carlo.draws.d.k.uniform",
+     "expected finite numbers, not [0, inf]"),
+    ("monte_carlo:\n  samples: 2\n  draws:\n    d.k: {uniform: [0, nope]}\n", "monte_carlo.draws.d.k.uniform", ""),
+    ("grid:\n  d.k: [1.0]\nmonte_carlo:\n  samples: 2\n  draws:\n    d.k: {uniform: [0, 1]}\n",
+     "monte_carlo.draws.d.k", "is a grid axis too"),
+    ("grid:\n  s: [1.0]\nderive:\n  nothing: s\n", "derive.nothing", "expected a scenario key"),
+    ("grid:\n  d.k: [1.0]\nderive:\n  d.k: 2\n", "derive.d.k", "is a grid axis or a draw too"),
+    ("grid:\n  s: [1.0]\nderive:\n  d.k: s * t\n", "derive.d.k",
+     "'s * t' reads t, which is neither a grid axis nor a draw (they are: s)"),
+    ("derive:\n  d.k: t\n", "derive.d.k", "'t' reads t, which is neither a grid axis nor a draw (they are: none)"),
+    ("grid:\n  s: [1.0]\nderive:\n  d.k: s +\n", "derive.d.k", ""),
+    ("grid:\n  s: [1.0]\n", "grid.s", "is neither a scenario key (a top-level key or component.parameter) nor read "
+                                      "by any derive expression"),
+    ("monte_carlo:\n  samples: 2\n  draws:\n    s: {uniform: [0, 1]}\n", "monte_carlo.draws.s", "is neither a "
+                                                                                            "scenario key"),
+    ("grid:\n  d.k: [1.0]\npass:\n  x_error_max: .nan\n", "pass.x_error_max", "expected a finite number, not nan"),
+    ("grid:\n  d.k: [1.0]\ntimeout: .inf\n", "timeout", "expected finite seconds > 0, not inf"),
+    ("from_time: .inf\ngrid:\n  ft.real_in: [1.0]\n", "from_time", "expected a finite time in s, not inf"),
+    ("from_time: 0.5\ngrid:\n  stop_time: [1.0]\n", "from_time",
+     "the runs may differ only in inputs set from from_time on; stop_time is a top-level key of the scenario"),
+    ("base: nothing.yaml\n", "base", "no file"),
+])
+def test_what_a_campaign_may_not_say_is_one_line_naming_the_key(c_fmus, tmp_path, text, key, words):
+    if text.startswith("base: "):
+        base(tmp_path, c_fmus)
+        (tmp_path / "c.yaml").write_text(text)
+        with pytest.raises(CampaignError) as raised:
+            plan.read(tmp_path / "c.yaml")
+        assert f": {key}: {words}" in str(raised.value)
+        return
+    refused(tmp_path, c_fmus, text, f": {key}: {words}")
+
+
+@pytest.mark.parametrize("runs, ok", [(4, True), (5, False)])
+def test_the_number_of_runs_is_bounded_at_its_value(c_fmus, tmp_path, monkeypatch, runs, ok):
+    monkeypatch.setattr(plan, "MAX_RUNS", 4)
+    text = f"grid:\n  d.k: {[-1.0] * runs}\n"
+    if ok:
+        assert len(campaign(tmp_path, c_fmus, text).runs) == 4
+    else:
+        refused(tmp_path, c_fmus, text, ": grid: 5 runs (at most 4)")
+    text = f"monte_carlo:\n  samples: {runs}\n  draws:\n    d.k: {{uniform: [0, 1]}}\n"
+    if ok:
+        assert len(campaign(tmp_path, c_fmus, text).runs) == 4
+    else:
+        refused(tmp_path, c_fmus, text, ": monte_carlo.samples: 5 runs (at most 4)")
+
+
+def test_a_campaign_file_is_a_mapping_with_a_base(c_fmus, tmp_path):
+    base(tmp_path, c_fmus)
+    (tmp_path / "c.yaml").write_text("base: base.yaml\ngrid: {d.k: [1.0]}\n")
+    (tmp_path / "list.yaml").write_text("- a\n- b\n")
+    assert plan.is_campaign_file(tmp_path / "c.yaml")
+    assert not plan.is_campaign_file(tmp_path / "base.yaml")  # a scenario
+    assert not plan.is_campaign_file(tmp_path / "list.yaml") and not plan.is_campaign_file(tmp_path / "none.yaml")
