@@ -169,27 +169,32 @@ def test_a_model_that_chatters_at_a_zeno_point_fails_in_one_line_not_forever(c_f
     assert zeno - 0.02 < rows["time"][-1] < zeno
 
 
-@pytest.mark.parametrize("model, number, named, logged", [
-    ("BouncingBall", 1, "enterEventMode returned error", "fmi2EnterEventMode"),
-    ("BouncingBall", 2, "fmi2NewDiscreteStates returned error", "fmi2NewDiscreteStates"),
-    ("BouncingBall", 3, "enterContinuousTimeMode returned error", "fmi2EnterContinuousTimeMode"),
-    ("BouncingBall", 4, "completedIntegratorStep returned error", "fmi2CompletedIntegratorStep"),
-    ("BouncingBall", 5, "CVode returned error", "fmi2SetTime"),  # CVode sets the time first, in its right-hand side
-    ("BouncingBall", 6, "CVode returned error", "fmi2GetDerivatives"),
-    ("BouncingBall1", 1, "fmiInitialize returned error", "fmiInitialize"),
-    ("BouncingBall1", 2, "fmiEventUpdate returned error", "fmiEventUpdate"),
-    ("BouncingBall1", 3, "fmiCompletedIntegratorStep returned error", "fmiCompletedIntegratorStep"),
-    ("BouncingBall1", 4, "CVode returned error", "fmiSetTime"),
-    ("BouncingBall1", 5, "CVode returned error", "fmiGetDerivatives"),
-    ("Dahlquist1", 1, "fmiInitializeSlave returned error", "fmiInitializeSlave"),
+@pytest.mark.parametrize("model, number, named, at, logged", [
+    ("BouncingBall", 1, "enterEventMode", 0.45, "fmi2EnterEventMode"),
+    ("BouncingBall", 2, "fmi2NewDiscreteStates", 0, "fmi2NewDiscreteStates"),
+    ("BouncingBall", 3, "enterContinuousTimeMode", 0, "fmi2EnterContinuousTimeMode"),
+    ("BouncingBall", 4, "completedIntegratorStep", 0, "fmi2CompletedIntegratorStep"),
+    ("BouncingBall", 5, "CVode", 0, "fmi2SetTime"),  # CVode sets the time first, in its right-hand side
+    ("BouncingBall", 6, "CVode", 0, "fmi2GetDerivatives"),
+    ("BouncingBall1", 1, "fmiInitialize", 0, "fmiInitialize"),
+    ("BouncingBall1", 2, "fmiEventUpdate", 0.45, "fmiEventUpdate"),
+    ("BouncingBall1", 3, "fmiCompletedIntegratorStep", 0, "fmiCompletedIntegratorStep"),
+    ("BouncingBall1", 4, "CVode", 0, "fmiSetTime"),
+    ("BouncingBall1", 5, "CVode", 0, "fmiGetDerivatives"),
+    ("Dahlquist1", 1, "fmiInitializeSlave", 0, "fmiInitializeSlave"),
 ])
-def test_each_calls_failure_is_named_with_the_fmus_words(c_fmus, tmp_path, capsys, model, number, named, logged):
+def test_each_calls_failure_is_named_with_the_fmus_words(c_fmus, tmp_path, capsys, model, number, named, at, logged):
     """The shells fail the call numbered fail_call on demand (tests/fmus/hooks.h): the run
-    ends with exit 1 and one line naming the component, the call that failed and what the
-    FMU logged, FMI 1.0 and 2.0, model exchange and co-simulation, in initialization and in
-    a step (the ball's first impact, at 0.45 s, is its first event)."""
+    ends with exit 1 and one line naming the component, the call that failed, the time (of
+    initialization, or the start of the macro step it failed in) and what the FMU logged,
+    FMI 1.0 and 2.0, model exchange and co-simulation, in initialization and in a step (the
+    ball's first impact, at 0.45 s, is its first event). CVode's failure names CVode's own
+    words after the FMU's."""
     run(tmp_path, f"step: 0.01\nstop_time: 1.0\ncomponents:\n  c:\n    fmu: {c_fmus[model]}\n"
                   f"    parameters: {{fail_call: {number}}}\n", code=1)
     err = capsys.readouterr().err.strip()
-    assert f"component 'c' ({c_fmus[model]}): {named}" in err and f"injected failure in {logged}" in err, err
+    assert err.startswith(f"error: component 'c' ({c_fmus[model]}): {named} returned error at t = {at:g} s; the FMU "
+                          f"logged: injected failure in {logged}"), err
     assert err.count("\n") == 0, err
+    if named == "CVode":
+        assert " | CVode error (code " in err, err

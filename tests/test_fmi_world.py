@@ -518,13 +518,17 @@ def test_model_exchange_time_events_are_met_at_the_announced_time(c_fmus, tmp_pa
     assert rows["e.x"] == pytest.approx(t, abs=1e-12)
 
 
-def test_model_exchange_sets_a_discrete_input_in_event_mode(c_fmus, tmp_path):
-    """InputEvent's Integer input n may be set only in Event Mode once initialized (FMI 2.0.4
-    section 3.2.3: in Continuous-Time Mode only continuous Real inputs), and its strict
-    shell refuses it elsewhere. Set from a table at each communication point and held over
-    the step: x(t_k) = sum over j < k of n_j h, n = 1 from 0 s, 3 from 0.3 s, -2 from 0.6 s."""
+@pytest.mark.parametrize("model", ["InputEvent", "InputEvent3"])
+def test_model_exchange_sets_a_discrete_input_in_event_mode(c_fmus, tmp_path, model):
+    """InputEvent's Integer input n (InputEvent3's Int32) may be set only in Event Mode once
+    initialized (FMI 2.0.4 section 3.2.3 and FMI 3.0 section 3.2.1: in Continuous-Time Mode
+    only continuous Real inputs), and its strict shell refuses it elsewhere; FMI 3.0's shell
+    also refuses fmi3EnterEventMode in Event Mode (section 3.2: from Continuous-Time Mode
+    only), so the master enters it once per step. Set from a table at each communication
+    point and held over the step: x(t_k) = sum over j < k of n_j h, n = 1 from 0 s, 3 from
+    0.3 s, -2 from 0.6 s."""
     (tmp_path / "n.csv").write_text("time,n\n0,1\n0.3,3\n0.6,-2\n")
-    rows = run(tmp_path, f"step: 0.1\nstop_time: 1.0\ncomponents:\n  e: {{fmu: {c_fmus['InputEvent']}, "
+    rows = run(tmp_path, f"step: 0.1\nstop_time: 1.0\ncomponents:\n  e: {{fmu: {c_fmus[model]}, "
                          f"input_file: n.csv}}\n")
     n = [1, 1, 1, 3, 3, 3, -2, -2, -2, -2]
     x = np.concatenate([[0.0], np.cumsum(np.array(n) * 0.1)])

@@ -107,3 +107,40 @@ def test_the_chatter_guard_allows_its_bound_of_events_in_a_step_and_not_one_more
                       f"as at a Zeno point; nothing was written"
     else:
         assert list(rows["e.count"]) == [0.0, 4.0] and err == ""
+
+
+def test_a_failing_set_time_after_cvode_is_named_with_the_macro_steps_time(c_fmus, tmp_path, capsys):
+    """fmi2SetTime refused at exactly 0.30000000000000004 s (0.2 + 0.1, the end of the third
+    macro step), where the master sets the time CVode returned; CVode's own calls, inside
+    the step, never land on it."""
+    fmu = c_fmus["Events"]
+    events(tmp_path, fmu, "{fail_set_time_at: 0.30000000000000004}", code=1)
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(f"error: component 'e' ({fmu}): setTime returned error at t = 0.2 s; the FMU logged: "
+                          f"fmi2SetTime(0.30000000000000004) refused, as asked"), err
+    assert err.count("\n") == 0
+
+
+def _edge(H):
+    """The master's tolerance of one time for another, at the end H of a step from 0."""
+    return 1e-12 * max(1.0, abs(H))
+
+
+@pytest.mark.parametrize("H, period, at_end", [
+    (0.5, 0.5 - 0.5e-12, True), (0.5, 0.5 - 1.5e-12, False),      # eps = 1e-12 up to |t| = 1
+    (100.0, 100.0 - 5e-11, True), (100.0, 100.0 - 2e-10, False),  # 1e-12 |t| beyond: 1e-10 at 100 s
+    (0.5, 0.5 - _edge(0.5), True), (0.5, 0.5 + _edge(0.5), True),  # its bounds, exactly
+    (0.5, 0.5 + 2 * _edge(0.5), False),
+])
+def test_an_announced_time_within_the_tolerance_of_a_steps_end_is_met_at_the_end(c_fmus, tmp_path, H, period,
+                                                                                at_end):
+    """TimeEvent announces its first event at `period` (nextEventTime). Within 1e-12 max(1, |t|)
+    of the macro step's end it happens at the end, as the FMU sees the time (t_last = H);
+    further before, at its own time; further after, not in this step."""
+    fmu = c_fmus["TimeEvent"]
+    rows = run(tmp_path, f"step: {H!r}\nstop_time: {H!r}\ncomponents:\n  e: {{fmu: {fmu}, "
+                         f"parameters: {{period: {period!r}}}}}\n")
+    if period < H and not at_end:
+        assert (rows["e.count"][-1], rows["e.t_last"][-1]) == (1.0, period)
+    else:
+        assert (rows["e.count"][-1], rows["e.t_last"][-1]) == ((1.0, H) if at_end else (0.0, -1.0))

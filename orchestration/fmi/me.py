@@ -34,20 +34,22 @@ class ModelExchange(BaseSlave):
     solver: Any
     next_event: float | None
 
-    def init_solver(self, tolerance: float = 1e-6, max_step: float | None = None) -> None:
+    def init_solver(self, tolerance: float, max_step: float | None) -> None:
         self.tolerance, self.max_step = tolerance, max_step
 
     def _fresh(self) -> None:
         super()._fresh()  # and the integration's, for the next instance of a reused slave (Reuse)
         self.solver = None
-        self.next_event = None
         self.continuous_time = False  # in Continuous-Time Mode (else initializing, or in Event Mode)
 
     def before_inputs(self) -> None:
-        if self.continuous_time:
+        self._to_event_mode()
+        self.inputs_changed = True
+
+    def _to_event_mode(self) -> None:
+        if self.continuous_time:  # else there already, or initializing
             self._enter_event_mode()
             self.continuous_time = False
-        self.inputs_changed = True
 
     def _new_discrete_states(self) -> tuple:
         """The version's newDiscreteStates / updateDiscreteStates: (needed, terminate, ...)."""
@@ -77,29 +79,27 @@ class ModelExchange(BaseSlave):
         self._after_initialization()
 
     def _after_initialization(self) -> None:
-        if self._discrete_update(self.time) is STOP:  # the initial event iteration
+        if self._discrete_update() is STOP:  # the initial event iteration
             self.note("the model asked to terminate in its initial event iteration")
             self.check("the initial event iteration", 3, self.time)
         self._enter_continuous_mode()
         self.continuous_time = True
         self.inputs_changed = False
 
-    def _discrete_update(self, time: float | None) -> str | None:
+    def _discrete_update(self) -> str | None:
         """The discrete states updated until none need it; STOP if the model asks to terminate."""
         needed = True
         while needed:
             needed, terminate, _, _, defined, next_time = self._new_discrete_states()
             if terminate:
-                self.stop_time = time
                 return STOP
         self.next_event = next_time if defined else None
         return None
 
     def _event(self, time: float) -> str | None:
-        if self.continuous_time:  # else entered already, for inputs
-            self._enter_event_mode()
-            self.continuous_time = False
-        if self._discrete_update(time) is STOP:
+        self._to_event_mode()
+        if self._discrete_update() is STOP:
+            self.stop_time = time
             return STOP
         self._enter_continuous_mode()
         self.continuous_time = True
@@ -125,10 +125,13 @@ class ModelExchange(BaseSlave):
         self.inputs_changed = False
         if self.solver is None:
             self._make_solver(t, H)
+        # times within eps of each other are one: an announced time that close to the step's
+        # end is met at the end, so the step never ends with a sliver of integration
         time, eps = t, 1e-12 * max(1.0, abs(end))
         events = 0
         while time < end - eps:
-            target = end if self.next_event is None or self.next_event >= end - eps else self.next_event
+            announced = self.next_event
+            target = announced if announced is not None and announced < end - eps else end
             try:
                 state_event, _, time = self.solver.step(time, target)
             except RuntimeError as e:
@@ -139,7 +142,7 @@ class ModelExchange(BaseSlave):
             if terminate:
                 self.stop_time = time
                 return STOP
-            time_event = self.next_event is not None and abs(time - self.next_event) <= eps
+            time_event = announced is not None and time >= announced - eps  # reached, or passed
             if state_event or time_event or step_event:
                 events += 1
                 if events > MAX_EVENTS_PER_STEP:

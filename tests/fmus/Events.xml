@@ -12,6 +12,7 @@
     <ScalarVariable name="iterations" valueReference="6" causality="output" variability="discrete" initial="exact"><Real start="0"/></ScalarVariable>
     <ScalarVariable name="t_event" valueReference="7" causality="output" variability="discrete" initial="exact"><Real start="-1"/></ScalarVariable>
     <ScalarVariable name="evaluations" valueReference="8" causality="output" variability="discrete" initial="exact"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="fail_set_time_at" valueReference="9" causality="parameter" variability="fixed" initial="exact"><Real start="-1"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs><Unknown index="1" dependencies=""/><Unknown index="6" dependencies=""/><Unknown index="7" dependencies=""/><Unknown index="8" dependencies=""/><Unknown index="9" dependencies=""/></Outputs>

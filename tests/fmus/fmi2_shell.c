@@ -353,6 +353,10 @@ FMI2_EXPORT fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean 
 FMI2_EXPORT fmi2Status fmi2SetTime(fmi2Component c, fmi2Real t) {
     BEGIN(c, ST_CONTINUOUS, 'M')
     INJECTED(m, 5, "fmi2SetTime")
+#ifdef MODEL_SET_TIME /* a model that refuses a time */
+    if (model_set_time(m, t) > fmi2Warning)
+        return fmi2Error;
+#endif
     m->time = t;
     return fmi2OK;
 }

@@ -35,6 +35,9 @@ enum { BASE_F64 = 0, BASE_F32 = 1000, BASE_I8 = 2000, BASE_U8 = 3000, BASE_I16 =
 #ifndef IS_INPUT
 #define IS_INPUT(vr) 0
 #endif
+#ifndef IS_DISCRETE_INPUT /* may be set in Event Mode, not in Continuous-Time Mode (FMI 3.0 section 3.2.1) */
+#define IS_DISCRETE_INPUT(vr) 0
+#endif
 
 /* the states of the state machines, as bits of a mask */
 typedef enum {
@@ -118,13 +121,14 @@ static int refused(Instance *m, unsigned allowed, char interface, const char *ca
     if (refused(m, (mask), (interface), __func__)) \
         return fmi3Error;
 
-/* a set after initialization: inputs and tunable parameters only */
+/* a set after initialization: inputs and tunable parameters only, discrete inputs not in
+ * Continuous-Time Mode */
 static int not_settable(Instance *m, const unsigned vr[], size_t nvr) {
     char text[160];
     if (m->state & (ST_INSTANTIATED | ST_CONFIGURATION | ST_INITIALIZATION))
         return 0;
     for (size_t k = 0; k < nvr; k++) {
-        if (!IS_INPUT(vr[k])) {
+        if (!IS_INPUT(vr[k]) || (m->state == ST_CONTINUOUS && IS_DISCRETE_INPUT(vr[k]))) {
             snprintf(text, sizeof text, "value reference %u may not be set in %s", vr[k], state_name(m->state));
             fail(m, text);
             return 1;

@@ -9,6 +9,9 @@ static fmi2Status model_step(Instance *m, double t, double h);  /* co-simulation
 #ifdef MODEL_COMPLETED_STEP /* FMI 2.0 model exchange: after each completed integrator step */
 static void model_completed_step(Instance *m, fmi2Boolean *enter_event_mode, fmi2Boolean *terminate);
 #endif
+#ifdef MODEL_SET_TIME /* FMI 2.0 model exchange: fmi2SetTime, before the time is set */
+static fmi2Status model_set_time(Instance *m, double t);
+#endif
 
 /* A failure on demand: a model that defines FAIL_CALL (the value reference of a Real
  * parameter) makes the call numbered r[FAIL_CALL] fail with an error, logged, so that a
