@@ -91,17 +91,21 @@ def test_model_exchange_bouncing_ball_against_the_analytic_impacts(c_fmus, tmp_p
         assert 0 < seen - impact <= 0.01
 
 
+@pytest.mark.parametrize("core", ["c", "python"])
 @pytest.mark.parametrize("parameter, logged", [("fail_at", "fail_at = 0.25 s reached"),
                                                ("stop_at", "the model asks to terminate at t = 0.3 s")])
 def test_a_failed_or_discarded_step_ends_the_run_with_the_fmus_words_and_keeps_the_rows(c_fmus, tmp_path, capsys,
-                                                                                       parameter, logged):
+                                                                                       parameter, logged, core):
     """FMI 1.0 co-simulation has no way to ask to end the simulation (FMI 2.0 added
     fmi2Terminated): a discarded step is a failure, as fmpy has it. Either way the rows
-    recorded before the failing macro step (the one from t = 0.2 s) are kept, as for FMI 2.0."""
+    recorded before the failing macro step (the one from t = 0.2 s) are kept, as for FMI 2.0;
+    the compiled step core and the Python step loop say it in the same words."""
     rows = run(tmp_path, f"step: 0.1\nstop_time: 1.0\ncomponents:\n  d:\n    fmu: {c_fmus['Dahlquist1']}\n"
-                         f"    parameters: {{{parameter}: 0.25}}\n", code=1)
+                         f"    parameters: {{{parameter}: 0.25}}\n", "--core", core, code=1)
     err = capsys.readouterr().err
-    assert "component 'd'" in err and "fmiDoStep returned" in err and logged in err, err
+    status = "error" if parameter == "fail_at" else "discard"
+    assert err.startswith(f"error: component 'd' ({c_fmus['Dahlquist1']}): fmiDoStep returned {status} at t = 0.2 s; "
+                          f"the FMU logged: {logged}"), err
     assert list(rows["time"]) == pytest.approx([0.0, 0.1]) and list(rows["d.x"]) == [1.0, 0.9]
     m = json.loads((tmp_path / "out" / "metrics.json").read_text())
     assert "fmiDoStep" in m["error"]
@@ -198,3 +202,76 @@ def test_each_calls_failure_is_named_with_the_fmus_words(c_fmus, tmp_path, capsy
     assert err.count("\n") == 0, err
     if named == "CVode":
         assert " | CVode error (code " in err, err
+
+
+def _initialized(path, values=(), on_log=None, **solver):
+    s = fmi.load(path, "s", on_log=on_log, **({"interface": "model-exchange", "solver": solver} if solver else {}))
+    s.instantiate()
+    s.enter_initialization(0.0, 1.0)
+    s.set_values(dict(values))
+    s.exit_initialization()
+    return s
+
+
+@pytest.mark.parametrize("value", [True, False])
+def test_a_boolean_is_fmi_true_or_fmi_false_and_a_string_utf8(c_fmus, value):
+    """fmiBoolean is fmiTrue (1) or fmiFalse (0), nothing else (the strict shell refuses other
+    chars); fmiString is a C string: UTF-8 in, read back as set."""
+    s = _initialized(c_fmus["Feedthrough1"], {"bool_in": value, "string_in": "Hélène ∂"})
+    try:
+        ports = s.ports(["bool_out", "string_out"])
+        ports.read()
+        values = {name: ports.where[name][0].values[ports.where[name][1]] for name in ("bool_out", "string_out")}
+        assert values == {"bool_out": int(value), "string_out": "Hélène ∂"}
+    finally:
+        s.close()
+
+
+def test_the_fmus_log_reaches_the_callback_with_its_status_and_category(c_fmus):
+    """fmiCallbackLogger(c, instanceName, status, category, message): each message reaches
+    on_log as (slave, status, category, message), and the errors are counted."""
+    seen = []
+    s = _initialized(c_fmus["Dahlquist1"], {"fail_at": 0.15}, on_log=lambda slave, *rest: seen.append(rest))
+    try:
+        s.do_step(0.0, 0.1)
+        with pytest.raises(fmi.FMIError):
+            s.do_step(0.1, 0.1)
+        assert seen == [(3, "log", "fail_at = 0.15 s reached")] and s.errors_logged == 1
+    finally:
+        s.close()
+
+
+def test_a_refused_set_names_the_call_and_the_time(c_fmus):
+    s = _initialized(c_fmus["Dahlquist1"])
+    try:
+        with pytest.raises(fmi.FMIError) as e:
+            s.set_values({"k": 2.0})
+        assert str(e.value) == (f"component 's' ({c_fmus['Dahlquist1']}): fmiSetReal returned error at t = 0 s; the FMU "
+                                "logged: value reference 2 (R) is not an input: it may be set only before initialization")
+    finally:
+        s.worst = 3
+        s.close()
+
+
+def test_the_solver_settings_reach_the_model_exchange_slave(c_fmus):
+    s = _initialized(c_fmus["BouncingBall1"], tolerance=1e-9, max_step=0.002)
+    try:
+        assert (s.tolerance, s.max_step) == (1e-9, 0.002)
+    finally:
+        s.close()
+
+
+def test_a_model_exchange_instance_that_is_not_made_is_one_line(c_fmus, tmp_path):
+    """fmiInstantiateModel gives NULL for another GUID (fmpy 0.3.32 returns quietly): one
+    line, not a crash in the next call."""
+    from test_fmi_world import _rewritten
+    fmu = _rewritten(c_fmus["BouncingBall1"], tmp_path / "Other.fmu",
+                     lambda xml: xml.replace(b'guid="', b'guid="another-', 1))
+    s = fmi.load(fmu, "s", interface="model-exchange")
+    try:
+        with pytest.raises(fmi.FMIError) as e:
+            s.instantiate()
+        assert str(e.value) == (f"component 's' ({fmu}): fmiInstantiateModel returned error; the FMU logged: the GUID "
+                                f"is not this FMU's")
+    finally:
+        s.close()

@@ -30,6 +30,27 @@ def test_a_step_before_initialization_is_refused(c_fmus, model, step_call):
         close(s)
 
 
+@pytest.mark.parametrize("model, step_call", [("Dahlquist", "fmi2DoStep"), ("Feedthrough3", "fmi3DoStep"),
+                                              ("Dahlquist1", "fmiDoStep")])
+def test_a_step_from_another_time_than_the_fmus_is_refused(c_fmus, model, step_call):
+    """The FMU is at 0.1 s after its first step; a step from 0.2 s skips one (the Reference
+    FMUs refuse it alike), within 1e-9 (1 + |t|) it is the same time."""
+    s = fmi.load(c_fmus[model], "s")
+    try:
+        s.instantiate()
+        s.enter_initialization(0.0, 1.0)
+        s.exit_initialization()
+        s.do_step(0.0, 0.1)
+        s.do_step(0.1 + 1e-10, 0.1)  # the time the master computes, not the FMU's sum: the same time
+        with pytest.raises(fmi.FMIError) as e:
+            s.do_step(0.3, 0.1)
+        assert f"{step_call} returned error at t = 0.3 s" in str(e.value), str(e.value)
+        at = (0.1 + 1e-10) + 0.1  # where the FMU is: the step before's start plus its size
+        assert f"currentCommunicationPoint = {0.3:.17g}, but the FMU is at t = {at:.17g}" in str(e.value), str(e.value)
+    finally:
+        close(s)
+
+
 @pytest.mark.parametrize("model, name, words", [
     ("Dahlquist", "k", "value reference 2 (R) may not be set in stepComplete"),
     ("Feedthrough", "real_param", "value reference 2 (R) may not be set in stepComplete"),
@@ -121,3 +142,61 @@ def test_an_fmi1_slave_is_instantiated_with_the_stand_alone_mime_type_and_its_gu
         assert s.fmu.component
     finally:
         s.close()
+
+
+SHUTDOWN = [("Dahlquist1", ""), ("BouncingBall1", ""), ("Dahlquist", ""), ("Dahlquist", "model-exchange"),
+            ("Feedthrough3", ""), ("BouncingBall3", "")]
+
+
+def _traced(tmp_path, monkeypatch, text, code):
+    from test_fmi_world import run
+    trace = tmp_path / "trace.txt"
+    monkeypatch.setenv("TEST_FMU_TRACE", str(trace))  # tests/fmus/shells.h
+    run(tmp_path, text, code=code)
+    return trace.read_text().splitlines()
+
+
+# the run's end as the master computes its ticks, t_k = t_0 + k h (docs/scenarios.md): 3 x 0.1 s
+STOP = f"{0.0 + 3 * 0.1:.17g}"
+
+
+@pytest.mark.parametrize("model, interface", SHUTDOWN)
+def test_an_instance_that_ran_is_terminated_then_freed(c_fmus, tmp_path, monkeypatch, model, interface):
+    """FMI 1.0 (fmiTerminateSlave / fmiTerminate), 2.0 and 3.0, co-simulation and model
+    exchange: the instance is told the run's start and stop time (FMI 1.0 model exchange has
+    no stop time, but the integrator's tolerance: the solver's default, 1e-6); after the
+    last step the master terminates it, then frees it (a Simulink FMU writes its To File
+    data at the termination)."""
+    entry = f"    interface: {interface}\n" if interface else ""
+    lines = _traced(tmp_path, monkeypatch, f"step: 0.1\nstop_time: 0.3\ncomponents:\n  c:\n    fmu: {c_fmus[model]}\n"
+                                           f"{entry}", 0)
+    start = f"c initialize from 0, tolerance {1e-6:.17g}" if model == "BouncingBall1" else f"c initialize from 0 to {STOP}"
+    assert lines == ["c instantiate", start, "c terminate", "c free"]
+
+
+@pytest.mark.parametrize("model, parameter", [("Dahlquist1", "fail_at: 0.15"), ("Dahlquist", "fail_at: 0.15"),
+                                              ("FailInit", "")])
+def test_an_instance_that_failed_is_freed_without_terminating(c_fmus, tmp_path, monkeypatch, model, parameter):
+    """After an error only freeing (FMI 2.0.4 section 2.1.3: Terminate is not allowed in the
+    error state; FMI 1.0 likewise after a failed step), in a step or in initialization."""
+    lines = _traced(tmp_path, monkeypatch, f"step: 0.1\nstop_time: 0.3\ncomponents:\n  c:\n    fmu: {c_fmus[model]}\n"
+                                           f"    parameters: {{{parameter}}}\n", 1)
+    assert lines == ["c instantiate", f"c initialize from 0 to {STOP}", "c free"]
+
+
+def test_a_kept_instance_is_terminated_and_reset_between_runs_and_freed_once(c_fmus, tmp_path, monkeypatch):
+    trace = tmp_path / "trace.txt"
+    monkeypatch.setenv("TEST_FMU_TRACE", str(trace))
+    keep = fmi.Reuse()
+    try:
+        for _ in range(2):
+            s = keep.load(c_fmus["Dahlquist1"], "d")
+            s.instantiate()
+            s.enter_initialization(0.0, 1.0)
+            s.exit_initialization()
+            s.do_step(0.0, 0.1)
+            s.close()
+    finally:
+        keep.close()
+    assert trace.read_text().splitlines() == ["d instantiate", "d initialize from 0 to 1", "d terminate", "d reset",
+                                              "d initialize from 0 to 1", "d terminate", "d free"]

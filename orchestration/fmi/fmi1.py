@@ -87,6 +87,11 @@ class Fmi1Base(BaseSlave):
         self.fmu = fmu
         self._callbacks = self._make_callbacks()
 
+    def _instantiated(self, call: str, fn: Callable, *args: Any) -> None:
+        self._call(call, fn, *args)
+        if not self.fmu.component:  # fmpy 0.3.32 returns quietly when the FMU gives NULL
+            self.check(call, 3)
+
     def enter_initialization(self, start_time: float, stop_time: float | None = None) -> None:
         """FMI 1.0 has no initialization mode: what follows sets start values, and
         exit_initialization initializes."""
@@ -124,20 +129,19 @@ RETURN_STATUS = ("fmi1InitializeSlave", "fmi1DoStep", "fmi1CancelStep", "fmi1Set
 class Fmi1Slave(Fmi1Base):
     """An FMI for Co-Simulation 1.0 FMU."""
 
+    _do_step: Any  # the C function fmiDoStep, set at instantiation
+
     def __init__(self, path: Any, name: str, md: Any, on_log: Callable | None = None):
         super().__init__(path, name, md, on_log)
         self._attach(FMU1Slave(guid=md.guid, unzipDirectory=self.unzipdir,
                                modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name))
         for f in RETURN_STATUS:
             self.fmu._functions[f].restype = ctypes.c_int
-        self._do_step: Any = None
 
     def instantiate(self) -> None:
-        self.reset_or_instantiate(lambda: self._call("fmiInstantiateSlave", self.fmu.instantiate,
-                                                     "application/x-fmu-sharedlibrary", 0, b"\x00", b"\x00",
-                                                     self._callbacks, False))
-        if not self.fmu.component:  # fmpy 0.3.32 returns quietly when fmiInstantiateSlave gives NULL
-            self.check("fmiInstantiateSlave", 3)
+        self.reset_or_instantiate(lambda: self._instantiated("fmiInstantiateSlave", self.fmu.instantiate,
+                                                             "application/x-fmu-sharedlibrary", 0, b"\x00", b"\x00",
+                                                             self._callbacks, False))
         self.state = "instantiated"
         # the step loop's hot path: the C function, its arguments built once (fmi.raw)
         self._do_step = raw(self.c_function("fmiDoStep"))
@@ -165,16 +169,17 @@ class Fmi1Slave(Fmi1Base):
 class Fmi1ModelExchangeSlave(ModelExchange, Fmi1Base):
     """An FMI for Model Exchange 1.0 FMU stepped by the master (me.py)."""
 
+    _initial_info: tuple | None  # fmiInitialize's event info, until the initial event iteration takes it
+
     def __init__(self, path: Any, name: str, md: Any, on_log: Callable | None = None, tolerance: float = 1e-6,
                  max_step: float | None = None):
         BaseSlave.__init__(self, path, name, md, on_log)
         self._attach(FMU1Model(guid=md.guid, unzipDirectory=self.unzipdir,
                                modelIdentifier=md.modelExchange.modelIdentifier, instanceName=name))
         self.init_solver(tolerance, max_step)
-        self._initial_info: tuple | None = None
 
     def instantiate(self) -> None:
-        self._call("fmiInstantiateModel", self.fmu.instantiate, self._callbacks, False)
+        self._instantiated("fmiInstantiateModel", self.fmu.instantiate, self._callbacks, False)
         self.state = "instantiated"
 
     def enter_initialization(self, start_time: float, stop_time: float | None = None) -> None:

@@ -38,12 +38,13 @@ def build(name, out, extra_flags=(), platform="linux64"):
 
 def source_fmu(name, out, drop=()):
     """The source-code FMU of folder <name>/: its model description, and every other file of
-    the folder with fmi3_shell.c under sources/, but those in ``drop``."""
+    the folder with fmi3_shell.c and shells.h under sources/, but those in ``drop``."""
     folder = HERE / name
     fmu = Path(out) / f"{name}.fmu"
     with zipfile.ZipFile(fmu, "w") as z:
         z.write(folder / "modelDescription.xml", "modelDescription.xml")
         z.write(HERE / "fmi3_shell.c", "sources/fmi3_shell.c")
+        z.write(HERE / "shells.h", "sources/shells.h")
         for f in sorted(folder.rglob("*")):
             rel = f.relative_to(folder).as_posix()
             if f.is_file() and rel != "modelDescription.xml" and rel not in drop:

@@ -19,6 +19,8 @@ typedef unsigned int fmiValueReference;
 typedef double fmiReal;
 typedef int fmiInteger;
 typedef char fmiBoolean;
+#define fmiTrue 1
+#define fmiFalse 0
 typedef const char *fmiString;
 /* the hooks speak FMI 2.0's status names: FMI 1.0's fmiStatus has the same values */
 typedef enum { fmi2OK, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal, fmi2Pending } fmi2Status;
@@ -93,6 +95,7 @@ static void logmsg(const Instance *m, fmiStatus status, const char *fmt, ...) {
 }
 
 #include "hooks.h"
+#include "shells.h"
 
 static fmiStatus fail(Instance *m, const char *what) {
     logmsg(m, fmiError, "%s", what);
@@ -125,6 +128,7 @@ static Instance *make(fmiString name, fmiString guid, const fmiCallbackFunctions
     snprintf(m->name, sizeof m->name, "%s", name ? name : "");
     m->state = ST_INSTANTIATED;
     model_start(m);
+    trace(m->name, "instantiate");
     return m;
 }
 
@@ -187,13 +191,15 @@ static int not_settable(const Instance *m, char kind, fmiValueReference vr) {
             CHECK_VR(m, vr[k], count, #Name)                                                                      \
             if (not_settable(m, kind, vr[k]))                                                                     \
                 return fmiError;                                                                                  \
+            if ((kind) == 'B' && v[k] != fmiTrue && v[k] != fmiFalse)                                             \
+                return fail(m, "fmiSetBoolean: a value neither fmiTrue (1) nor fmiFalse (0)");                    \
             m->field[vr[k]] = set_as(v[k]);                                                                       \
         }                                                                                                         \
         return fmiOK;                                                                                             \
     }
 
 #define AS_IS(x) (x)
-#define AS_INT(x) ((x) != 0)                 /* fmiBoolean in: any non-zero char is true */
+#define AS_INT(x) ((x) != 0)                 /* fmiBoolean in: 0 or 1, checked above */
 #define AS_CHAR(x) ((fmiBoolean)((x) != 0))  /* out: fmiTrue is 1 */
 ACCESSORS(Real, fmiReal, r, NR, 'R', AS_IS, AS_IS)
 ACCESSORS(Integer, fmiInteger, i, NI, 'I', AS_IS, AS_IS)
@@ -247,8 +253,8 @@ FMI1_EXPORT fmiComponent FMI1(fmiInstantiateSlave)(fmiString name, fmiString gui
 FMI1_EXPORT fmiStatus FMI1(fmiInitializeSlave)(fmiComponent c, fmiReal start, fmiBoolean stopDefined,
                                                fmiReal stop) {
     Instance *m = c;
-    (void)stopDefined, (void)stop;
     ALLOWED(m, IN_INSTANTIATED, "fmiInitializeSlave")
+    trace_start(m->name, start, stopDefined, stop);
     INJECTED(m, 1, "fmiInitializeSlave")
     m->last_successful_time = start;
     return initialize(m, start);
@@ -257,6 +263,7 @@ FMI1_EXPORT fmiStatus FMI1(fmiInitializeSlave)(fmiComponent c, fmiReal start, fm
 FMI1_EXPORT fmiStatus FMI1(fmiTerminateSlave)(fmiComponent c) {
     Instance *m = c;
     ALLOWED(m, IN_RUNNING, "fmiTerminateSlave")
+    trace(m->name, "terminate");
     m->state = ST_TERMINATED;
     return fmiOK;
 }
@@ -264,13 +271,19 @@ FMI1_EXPORT fmiStatus FMI1(fmiTerminateSlave)(fmiComponent c) {
 FMI1_EXPORT fmiStatus FMI1(fmiResetSlave)(fmiComponent c) {
     Instance *m = c;
     ALLOWED(m, IN_ANY_BUT_FAILED, "fmiResetSlave")
+    trace(m->name, "reset");
     model_start(m);
     m->state = ST_INSTANTIATED;
     m->terminate = 0;
     return fmiOK;
 }
 
-FMI1_EXPORT void FMI1(fmiFreeSlaveInstance)(fmiComponent c) { free(c); }
+FMI1_EXPORT void FMI1(fmiFreeSlaveInstance)(fmiComponent c) {
+    if (!c) /* FMI 2.0.4 section 2.1.5: a NULL instance is ignored */
+        return;
+    trace(((Instance *)c)->name, "free");
+    free(c);
+}
 
 FMI1_EXPORT fmiStatus FMI1(fmiSetRealInputDerivatives)(fmiComponent c, const fmiValueReference vr[], size_t n,
                                                        const fmiInteger order[], const fmiReal v[]) {
@@ -294,6 +307,9 @@ FMI1_EXPORT fmiStatus FMI1(fmiDoStep)(fmiComponent c, fmiReal t, fmiReal h, fmiB
     ALLOWED(m, IN_RUNNING, "fmiDoStep")
     if (m->terminate)
         return fail(m, "fmiDoStep after the model asked to stop");
+    char text[160];
+    if (!at_time(t, m->time, text, sizeof text))
+        return fail(m, text);
     fmiStatus s = model_step(m, t, h);
     if (s > fmi2Warning) {
         m->state = ST_FAILED;
@@ -347,7 +363,12 @@ FMI1_EXPORT fmiComponent FMI1(fmiInstantiateModel)(fmiString name, fmiString gui
     return make(name, guid, &functions);
 }
 
-FMI1_EXPORT void FMI1(fmiFreeModelInstance)(fmiComponent c) { free(c); }
+FMI1_EXPORT void FMI1(fmiFreeModelInstance)(fmiComponent c) {
+    if (!c) /* FMI 2.0.4 section 2.1.5: a NULL instance is ignored */
+        return;
+    trace(((Instance *)c)->name, "free");
+    free(c);
+}
 
 FMI1_EXPORT fmiStatus FMI1(fmiSetTime)(fmiComponent c, fmiReal t) {
     Instance *m = c;
@@ -369,8 +390,13 @@ static void event_info(const Instance *m, fmiEventInfo *info) {
 FMI1_EXPORT fmiStatus FMI1(fmiInitialize)(fmiComponent c, fmiBoolean toleranceControlled, fmiReal tolerance,
                                           fmiEventInfo *info) {
     Instance *m = c;
-    (void)toleranceControlled, (void)tolerance;
+    char text[96];
     ALLOWED(m, IN_INSTANTIATED, "fmiInitialize")
+    if (toleranceControlled)
+        snprintf(text, sizeof text, "initialize from %.17g, tolerance %.17g", m->time, tolerance);
+    else
+        snprintf(text, sizeof text, "initialize from %.17g", m->time);
+    trace(m->name, text);
     INJECTED(m, 1, "fmiInitialize")
     fmiStatus s = initialize(m, m->time);
     if (s <= fmi2Warning)
@@ -462,6 +488,7 @@ FMI1_EXPORT fmiStatus FMI1(fmiGetEventIndicators)(fmiComponent c, fmiReal z[], s
 FMI1_EXPORT fmiStatus FMI1(fmiTerminate)(fmiComponent c) {
     Instance *m = c;
     ALLOWED(m, IN_RUNNING, "fmiTerminate")
+    trace(m->name, "terminate");
     m->state = ST_TERMINATED;
     return fmiOK;
 }

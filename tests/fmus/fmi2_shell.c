@@ -65,6 +65,7 @@ static void logmsg(const Instance *m, fmi2Status status, const char *fmt, ...) {
 }
 
 #include "hooks.h"
+#include "shells.h"
 
 /* an error: logged, and the instance in its error state */
 static fmi2Status fail(Instance *m, const char *what) {
@@ -133,10 +134,16 @@ FMI2_EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2St
     m->me = type == fmi2ModelExchange;
     m->state = ST_INSTANTIATED;
     model_start(m);
+    trace(m->name, "instantiate");
     return m;
 }
 
-FMI2_EXPORT void fmi2FreeInstance(fmi2Component c) { free(c); }
+FMI2_EXPORT void fmi2FreeInstance(fmi2Component c) {
+    if (!c) /* FMI 2.0.4 section 2.1.5: a NULL instance is ignored */
+        return;
+    trace(((Instance *)c)->name, "free");
+    free(c);
+}
 
 FMI2_EXPORT fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n, const fmi2String cat[]) {
     BEGIN(c, ANY, 0)
@@ -147,7 +154,8 @@ FMI2_EXPORT fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size
 FMI2_EXPORT fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tolDefined, fmi2Real tol, fmi2Real start,
                                            fmi2Boolean stopDefined, fmi2Real stop) {
     BEGIN(c, ST_INSTANTIATED, 0)
-    (void)tolDefined, (void)tol, (void)stopDefined, (void)stop;
+    trace_start(m->name, start, stopDefined, stop);
+    (void)tolDefined, (void)tol;
     m->time = start;
     return fmi2OK;
 }
@@ -172,12 +180,14 @@ FMI2_EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
 
 FMI2_EXPORT fmi2Status fmi2Terminate(fmi2Component c) {
     BEGIN(c, ST_STEP_COMPLETE | ST_STEP_FAILED | ME_MODES, 0)
+    trace(m->name, "terminate");
     m->state = ST_TERMINATED;
     return fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component c) {
     BEGIN(c, ANY, 0)
+    trace(m->name, "reset");
     model_start(m);
     m->state = ST_INSTANTIATED;
     m->terminate = 0;
@@ -425,6 +435,9 @@ FMI2_EXPORT fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2V
 FMI2_EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSetPrior) {
     BEGIN(c, ST_STEP_COMPLETE, 'C')
     (void)noSetPrior;
+    char text[160];
+    if (!at_time(t, m->time, text, sizeof text))
+        return fail(m, text);
     fmi2Status s = model_step(m, t, h);
     if (s > fmi2Warning) {
         m->state = ST_ERROR;

@@ -20,6 +20,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "shells.h"
+
 #define EXPORT __attribute__((visibility("default")))
 #define AT_LEAST_1(n) ((n) > 0 ? (n) : 1)
 #define STRLEN 256
@@ -151,6 +153,7 @@ static Instance *new_instance(const char *name, void *env, fmi3LogMessageCallbac
     snprintf(m->name, sizeof m->name, "%s", name ? name : "");
     m->env = env, m->log = log, m->state = ST_INSTANTIATED, m->me = me;
     model_start(m);
+    trace(m->name, "instantiate");
     return m;
 }
 
@@ -170,12 +173,18 @@ EXPORT void *fmi3InstantiateCoSimulation(const char *name, const char *token, co
     return new_instance(name, env, log, false);
 }
 
-EXPORT void fmi3FreeInstance(void *c) { free(c); }
+EXPORT void fmi3FreeInstance(void *c) {
+    if (!c) /* FMI 2.0.4 section 2.1.5: a NULL instance is ignored */
+        return;
+    trace(((Instance *)c)->name, "free");
+    free(c);
+}
 
 EXPORT fmi3Status fmi3EnterInitializationMode(void *c, bool tolDefined, double tol, double start, bool stopDefined,
                                               double stop) {
     BEGIN(c, ST_INSTANTIATED, 0)
-    (void)tolDefined, (void)tol, (void)stopDefined, (void)stop;
+    trace_start(m->name, start, stopDefined, stop);
+    (void)tolDefined, (void)tol;
     m->time = start, m->state = ST_INITIALIZATION;
     return fmi3OK;
 }
@@ -206,12 +215,14 @@ EXPORT fmi3Status fmi3ExitConfigurationMode(void *c) {
 
 EXPORT fmi3Status fmi3Terminate(void *c) {
     BEGIN(c, ST_STEP | ME_MODES, 0)
+    trace(m->name, "terminate");
     m->state = ST_TERMINATED;
     return fmi3OK;
 }
 
 EXPORT fmi3Status fmi3Reset(void *c) {
     BEGIN(c, ANY, 0)
+    trace(m->name, "reset");
     model_start(m);
     m->state = ST_INSTANTIATED, m->terminate = false;
     return fmi3OK;
@@ -318,6 +329,9 @@ EXPORT fmi3Status fmi3DoStep(void *c, double t, double h, bool noSetFMUStatePrio
                              double *lastSuccessfulTime) {
     BEGIN(c, ST_STEP, 'C')
     (void)noSetFMUStatePriorToCurrentPoint;
+    char text[160];
+    if (!at_time(t, m->time, text, sizeof text))
+        return fail(m, text);
     fmi3Status s = model_step(m, t, h);
     if (s > fmi3Warning) {
         m->state = ST_TERMINATED;
