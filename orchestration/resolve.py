@@ -419,7 +419,7 @@ def _input_table(spec: ComponentSpec, comp: dict, driven: dict, start: float, st
                 if (why := _not_tabled(x, mv)) is not None:
                     raise ScenarioError(f"{w}: {key}: {path}: row {i + 2}, column '{name}': {x!r}: {why}")
     ticks = start + np.arange(n + 1) * step
-    last = np.clip(np.searchsorted(t, ticks, side="right") - 1, 0, len(t) - 1)  # the row at or before t_k
+    last = np.maximum(np.searchsorted(t, ticks, side="right") - 1, 0)  # the row at or before t_k (or the first)
     columns = []
     for j, name in enumerate(header[1:], 1):
         held = rows[last, j]

@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 from orchestration.campaign import plan
-from orchestration.errors import CampaignError
+from orchestration.errors import BadInput, CampaignError
 
 
 def base(tmp_path, c_fmus):
@@ -216,3 +216,64 @@ def test_a_campaign_file_is_a_mapping_with_a_base(c_fmus, tmp_path):
     assert plan.is_campaign_file(tmp_path / "c.yaml")
     assert not plan.is_campaign_file(tmp_path / "base.yaml")  # a scenario
     assert not plan.is_campaign_file(tmp_path / "list.yaml") and not plan.is_campaign_file(tmp_path / "none.yaml")
+
+
+def test_a_one_element_list_derived_is_its_element_and_a_key_of_no_component_is_refused(c_fmus, tmp_path):
+    c = campaign(tmp_path, c_fmus, "grid:\n  s: [2.0]\nderive:\n  d.k:\n    - s * 3\n")
+    assert c.runs[0].values["d.k"] == [6.0]  # a list given is a list
+    c = campaign(tmp_path, c_fmus, "grid:\n  s: [2.0]\nderive:\n  d.k: '[s * 3]'\n")
+    assert c.runs[0].values["d.k"] == 6.0  # an expression whose value is a list of one: its element
+    refused(tmp_path, c_fmus, "grid:\n  s: [1.0]\nderive:\n  nobody.k: s\n", ": derive.nobody.k: expected a scenario key")
+
+
+def test_nominal_of_a_vector_takes_the_bases_element_settings_over_the_start_values(fmus, tmp_path):
+    """The plant's eta0[1..6] (FMI 2.0 structured names), eta0[3] set in the base."""
+    from fmpy import read_model_description
+    plant = fmus["UnderwaterVehicle"]
+    starts = {v.name: float(v.start) for v in read_model_description(str(plant)).modelVariables if v.start is not None}
+    (tmp_path / "base.yaml").write_text(yaml.safe_dump({"name": "b", "step": 0.01, "stop_time": 0.05, "components": {
+        "p": {"fmu": str(plant), "parameters": {"eta0[3]": 7.5}}}}))
+    (tmp_path / "c.yaml").write_text("base: base.yaml\ngrid:\n  s: [2.0]\nderive:\n  p.eta0: s * nominal('p.eta0')\n")
+    values = plan.read(tmp_path / "c.yaml").runs[0].values["p.eta0"]
+    expected = [starts[f"eta0[{i}]"] for i in range(1, 7)]
+    expected[2] = 7.5
+    assert values == [2.0 * x for x in expected]
+
+
+def test_a_campaign_is_a_mapping_checked_against_its_schema(c_fmus, tmp_path):
+    (tmp_path / "list.yaml").write_text("- a\n")
+    with pytest.raises(BadInput) as raised:
+        plan.read(tmp_path / "list.yaml")
+    assert str(raised.value) == f"{tmp_path / 'list.yaml'}: a campaign is a YAML mapping of keys, not list"
+    refused(tmp_path, c_fmus, "grdi: {d.k: [1.0]}\n", "unknown key 'grdi'")
+
+
+def test_what_the_file_says_is_kept_with_the_plan(c_fmus, c_fmu_builder, tmp_path):
+    """The file's own mapping (for the provenance), a pass bound, the ranking (default: the
+    first analysis's, docs/campaigns.md), the base's changes with from_time's after them,
+    and FMU swaps (--native) applied to the base."""
+    from orchestration import analysis
+    c = campaign(tmp_path, c_fmus, "grid:\n  d.k: [-1.0]\npass:\n  x_error_max: 0.05\n")
+    assert c.passes == {"x_error_max": 0.05} and c.rank_by == analysis.default_rank()
+    assert c.data == {"base": "base.yaml", "grid": {"d.k": [-1.0]}, "pass": {"x_error_max": 0.05}}
+    base(tmp_path, c_fmus)
+    data = yaml.safe_load((tmp_path / "base.yaml").read_text())
+    data["changes"] = [{"at": 0.2, "set": {"ft.int_in": 3}}]
+    (tmp_path / "base.yaml").write_text(yaml.safe_dump(data))
+    (tmp_path / "c.yaml").write_text("base: base.yaml\nfrom_time: 0.5\ngrid:\n  ft.real_in: [1.0]\n")
+    assert plan.read(tmp_path / "c.yaml").runs[0].scenario().data["changes"] == [
+        {"at": 0.2, "set": {"ft.int_in": 3}}, {"at": 0.5, "set": {"ft.real_in": 1.0}}]
+    (tmp_path / "swap").mkdir()
+    other = c_fmu_builder.build("Dahlquist", tmp_path / "swap")
+    swapped = plan.read(tmp_path / "c.yaml", swap={str(c_fmus["Dahlquist"]): str(other)})
+    assert swapped.base_data["components"]["d"]["fmu"] == str(other)
+
+
+def test_an_integer_draws_bounds_are_whole_numbers_not_expressions(c_fmus, tmp_path):
+    refused(tmp_path, c_fmus, "monte_carlo:\n  samples: 2\n  draws:\n    seed: {integers: [1, pi]}\n",
+            ": monte_carlo.draws.seed.integers.1: 'pi' is not of type 'integer'")
+
+
+def test_a_derive_expression_that_does_not_parse_is_named_with_why(c_fmus, tmp_path):
+    message = refused(tmp_path, c_fmus, "grid:\n  s: [1.0]\nderive:\n  d.k: s +\n", ": derive.d.k: ")
+    assert message.split(": derive.d.k: ", 1)[1].strip() not in ("", "None"), message

@@ -18,11 +18,15 @@ def resolved(tmp_path, text):
     return resolve(load(path))
 
 
-def refused(tmp_path, text, *words):
+def refused(tmp_path, text, *words, at=None):
+    """The one-line refusal of the scenario ``text``, with ``words`` in it; ``at``: a piece of
+    the text on whose line the message must say the problem is (docs/scenarios.md: the
+    file, the line, the key)."""
     with pytest.raises(ScenarioError) as raised:
         resolved(tmp_path, text)
     message = str(raised.value)
-    assert "\n" not in message and message.startswith(str(tmp_path / "s.yaml")), message
+    line = "" if at is None else f":{next(i for i, l in enumerate(text.splitlines(), 1) if at in l)}:"
+    assert "\n" not in message and message.startswith(f"{tmp_path / 's.yaml'}{line}"), message
     for w in words:
         assert w in message, message
     return message
@@ -45,15 +49,15 @@ def test_the_clock_is_start_step_and_a_whole_number_of_steps(c_fmus, tmp_path):
 @pytest.mark.parametrize("clock, words", [
     ("step: 0.1\nstop_time: 1.0000000002\n", "stop_time = 1.0000000002: expected start_time + a whole number (>= 1) "
                                              "of steps of 0.1 s"),
-    ("step: 0.1\nstart_time: 1.0\nstop_time: 1.0\n", "expected start_time + a whole number (>= 1)"),
-    ("step: 0.1\nstart_time: 1.0\nstop_time: 0.9\n", "expected start_time + a whole number (>= 1)"),
+    ("step: 0.1\nstart_time: 1.0\nstop_time: 1.0\n", "stop_time = 1.0: expected start_time + a whole number (>= 1)"),
+    ("step: 0.1\nstart_time: 1.0\nstop_time: 0.9\n", "stop_time = 0.9: expected start_time + a whole number (>= 1)"),
     ("step: 0.0\nstop_time: 1.0\n", "step = 0.0: the macro step must be positive"),
     ("step: -0.1\nstop_time: 1.0\n", "step = -0.1: the macro step must be positive"),
     ("step: 0.1\nstop_time: .inf\n", "stop_time = inf: expected a finite number of seconds"),
     ("step: 0.1\nstart_time: .nan\nstop_time: 1.0\n", "start_time = nan: expected a finite number of seconds"),
 ])
 def test_a_clock_that_is_not_a_whole_number_of_positive_steps_is_refused(c_fmus, tmp_path, clock, words):
-    refused(tmp_path, ft(c_fmus, clock=clock), words)
+    refused(tmp_path, ft(c_fmus, clock=clock), words, at=words.split(" =")[0].split(": ")[-1] + ":")
 
 
 @pytest.mark.parametrize("limits, ok", [("{max_steps: 7}", True), ("{max_steps: 6}", False),
@@ -64,10 +68,10 @@ def test_the_limits_hold_at_their_values_and_not_one_more(c_fmus, tmp_path, limi
     if ok:
         assert resolved(tmp_path, text).n_steps == 7
     elif "max_steps" in limits:
-        refused(tmp_path, text, "7 macro steps, more than limits.max_steps = 6")
+        refused(tmp_path, text, "7 macro steps, more than limits.max_steps = 6", at="step:")
     else:
         refused(tmp_path, text, "8 rows x 2 columns = 16 recorded values (0.0 GiB), more than "
-                                "limits.max_recorded_values = 15")
+                                "limits.max_recorded_values = 15", at="record:")
 
 
 # -- input tables and changes ---------------------------------------------------------
@@ -110,7 +114,8 @@ def test_an_input_table_that_starts_late_holds_its_first_row_before_it(c_fmus, t
 ])
 def test_what_an_input_table_may_not_hold_is_named_by_row_and_column(c_fmus, tmp_path, table, words):
     (tmp_path / "in.csv").write_text(table)
-    refused(tmp_path, ft(c_fmus, f"    input_file: {tmp_path / 'in.csv'}\n"), "components.ft.input_file", words)
+    refused(tmp_path, ft(c_fmus, f"    input_file: {tmp_path / 'in.csv'}\n"), "components.ft.input_file", words,
+            at="input_file:")
 
 
 def test_the_integer_range_holds_at_its_ends_in_a_table(c_fmus, tmp_path):
@@ -150,7 +155,8 @@ def test_a_later_change_of_the_same_input_wins_from_its_tick(c_fmus, tmp_path):
     ("{at: 0.1, set: {ft.int_in: [1, 2]}}", "changes[0].set.ft.int_in: 2 values for 1 elements"),
 ])
 def test_what_a_change_may_not_set_is_named(c_fmus, tmp_path, change, words):
-    refused(tmp_path, ft(c_fmus, rest=f"changes:\n  - {change}\n"), words)
+    refused(tmp_path, ft(c_fmus, rest=f"changes:\n  - {{at: 0.1, set: {{ft.int_in: 1}}}}\n  - {change}\n"),
+            words.replace("changes[0]", "changes[1]"), at=change)
 
 
 def test_a_change_of_an_input_from_the_table_or_a_connection_is_refused(c_fmus, tmp_path):
@@ -167,7 +173,7 @@ def test_a_change_of_an_input_from_the_table_or_a_connection_is_refused(c_fmus, 
 @pytest.mark.parametrize("name", ["1ft", "f-t", "ft.x", "f t"])
 def test_a_component_name_is_an_identifier(c_fmus, tmp_path, name):
     refused(tmp_path, f"step: 0.1\nstop_time: 0.7\ncomponents:\n  '{name}': {{fmu: {c_fmus['Feedthrough']}}}\n",
-            "a component name is ASCII letters, digits and '_', not starting with a digit")
+            "a component name is ASCII letters, digits and '_', not starting with a digit", at=name)
 
 
 @pytest.mark.parametrize("multiple, words", [
@@ -176,7 +182,7 @@ def test_a_component_name_is_an_identifier(c_fmus, tmp_path, name):
     ("2", "step_multiple = 2: the run's 7 steps are not a whole number of steps of this component"),
 ])
 def test_a_step_multiple_is_a_whole_divisor_of_the_run(c_fmus, tmp_path, multiple, words):
-    refused(tmp_path, ft(c_fmus, f"    step_multiple: {multiple}\n"), f"components.ft.{words}")
+    refused(tmp_path, ft(c_fmus, f"    step_multiple: {multiple}\n"), f"components.ft.{words}", at="step_multiple:")
 
 
 def test_a_step_multiple_that_divides_the_run_is_kept(c_fmus, tmp_path):
@@ -194,9 +200,10 @@ def test_a_sample_period_parameter_is_set_to_the_components_period(c_fmus, tmp_p
     assert s.components["ft"].values["real_param"] == 0.2000000001
     refused(tmp_path, ft(c_fmus, entry + "    parameters: {real_param: 0.2000000003}\n", clock=clock),
             "components.ft.parameters.real_param = 0.2 s, but the component steps every 0.2 s (step 0.1 s x "
-            "step_multiple 2)")
+            "step_multiple 2)", at="parameters:")
     refused(tmp_path, ft(c_fmus, "    sample_period_parameter: int_param\n"),
-            "components.ft.sample_period_parameter = 'int_param': expected a Real parameter of the FMU")
+            "components.ft.sample_period_parameter = 'int_param': expected a Real parameter of the FMU",
+            at="sample_period_parameter:")
     refused(tmp_path, ft(c_fmus, "    sample_period_parameter: real_in\n"), "expected a Real parameter of the FMU")
     s = resolved(tmp_path, ft(c_fmus, "    sample_period_parameter: false\n"))
     assert "real_param" not in s.components["ft"].values
@@ -233,7 +240,7 @@ def test_by_default_every_numeric_output_is_recorded_in_listing_order_and_the_me
     ("[ft]", "record 'ft': expected 'component.variable'"),
 ])
 def test_what_cannot_be_recorded_is_named(c_fmus, tmp_path, record, words):
-    refused(tmp_path, ft(c_fmus, rest=f"record: {record}\n"), words)
+    refused(tmp_path, ft(c_fmus, rest=f"record: {record}\n"), words, at="record:")
 
 
 def test_a_connected_input_may_be_recorded(c_fmus, tmp_path):
@@ -245,7 +252,9 @@ def test_a_connected_input_may_be_recorded(c_fmus, tmp_path):
 def test_a_metric_is_a_six_vector(c_fmus, tmp_path):
     ss = c_fmus["StateSpace3"]
     refused(tmp_path, f"step: 0.1\nstop_time: 0.5\ncomponents:\n  a: {{fmu: {ss}}}\nmetrics: {{actual: a.y}}\n",
-            "metrics.actual = a.y: expected a 6-vector")
+            "metrics.actual = a.y: expected a 6-vector", at="metrics:")
+    refused(tmp_path, f"step: 0.1\nstop_time: 0.5\ncomponents:\n  a: {{fmu: {ss}}}\nmetrics: {{actual: b.y}}\n",
+            "metrics.actual 'b.y': no component 'b'", at="metrics:")
 
 
 # -- loops, real time, order ----------------------------------------------------------
@@ -262,7 +271,7 @@ def test_a_metric_is_a_six_vector(c_fmus, tmp_path):
     ("{relaxation: -0.5}", "loops.relaxation = -0.5: expected a number between 0 and 2"),
 ])
 def test_loop_settings_out_of_range_are_named(c_fmus, tmp_path, loops, words):
-    refused(tmp_path, ft(c_fmus, rest=f"loops: {loops}\n"), words)
+    refused(tmp_path, ft(c_fmus, rest=f"loops: {loops}\n"), words, at="loops:")
 
 
 def test_loop_settings_at_their_bounds_are_kept_over_the_defaults(c_fmus, tmp_path):
@@ -279,7 +288,8 @@ def test_a_real_time_factor_is_positive(c_fmus, tmp_path, factor, expected):
 
 @pytest.mark.parametrize("factor", ["0", "-1.0", ".inf"])
 def test_a_real_time_factor_not_positive_and_finite_is_refused(c_fmus, tmp_path, factor):
-    refused(tmp_path, ft(c_fmus, rest=f"real_time: {factor}\n"), "real_time = ", ": expected a factor > 0")
+    refused(tmp_path, ft(c_fmus, rest=f"real_time: {factor}\n"), "real_time = ", ": expected a factor > 0 (1.0: the "
+            "simulation runs as fast as the wall clock)", at="real_time:")
 
 
 def test_the_order_under_gauss_seidel_follows_the_feedthrough(c_fmus, tmp_path):
@@ -291,5 +301,206 @@ def test_the_order_under_gauss_seidel_follows_the_feedthrough(c_fmus, tmp_path):
     assert s.order.index("a") < s.order.index("b") and sorted(s.order) == ["a", "b", "d"] and s.loops == []
     assert resolved(tmp_path, text + "algorithm: jacobi\n").order is None
     assert resolved(tmp_path, text + "order: [b, d, a]\n").order == ["b", "d", "a"]
-    refused(tmp_path, text + "order: [b, a]\n", "order must list every component once; missing ['d']")
-    refused(tmp_path, text + "order: [b, a, e]\n", "order: no component 'e'")
+    refused(tmp_path, text + "order: [b, a]\n", "order must list every component once; missing ['d']", at="order:")
+    refused(tmp_path, text + "order: [b, a, e]\n", "order: no component 'e'", at="order:")
+
+
+# -- what each component's entry becomes ------------------------------------------------
+
+def test_a_components_spec_holds_what_its_entry_and_its_fmu_say(c_fmus, c_fmu_builder, tmp_path):
+    """Feedthrough's outputs each depend on their input (its ModelStructure); a C FMU is not
+    sampled unless the entry says so (only this project's FMUs declare it, by annotation);
+    runs in the master unless told; a source-code FMU is compiled, a binary one is not;
+    an FMU with model exchange only runs as model exchange."""
+    scale = c_fmu_builder.source_fmu("Scale3", tmp_path)
+    s = resolved(tmp_path, ft(c_fmus, rest=f"  d: {{fmu: {c_fmus['Dahlquist']}, sampled: true, runs_in: sandbox}}\n"
+                                           f"  sc: {{fmu: {scale}}}\n  b: {{fmu: {c_fmus['BouncingBall']}}}\n"))
+    f, d, sc, b = (s.components[c] for c in ("ft", "d", "sc", "b"))
+    assert f.feedthrough["real_out"] == ["real_in"] and f.feedthrough["int_out"] == ["int_in"]
+    assert (f.sampled, d.sampled, f.runs_in, d.runs_in) == (False, True, "master", "sandbox")
+    assert f.compiled is None and sc.compiled is not None and sc.compiled.exists() and sc.compiled != scale
+    assert (f.interface, b.interface, d.interface) == ("co-simulation", "model-exchange", "co-simulation")
+
+
+def test_our_fmus_declare_themselves_sampled(fmus, tmp_path):
+    s = resolved(tmp_path, f"step: 0.01\nstop_time: 0.05\ncomponents:\n  c: {{fmu: {fmus['TDCController']}}}\n"
+                           f"  r: {{fmu: {fmus['HelixTrajectory']}, sampled: false}}\n")
+    assert (s.components["c"].sampled, s.components["r"].sampled) == (True, False)
+
+
+@pytest.mark.parametrize("content, words", [
+    (b"not a zip", "not a readable FMU (a zip file)"),
+    (None, "no FMU file"),
+])
+def test_an_fmu_file_that_is_not_one_is_named(c_fmus, tmp_path, content, words):
+    path = tmp_path / "bad.fmu"
+    if content is not None:
+        path.write_bytes(content)
+    refused(tmp_path, f"step: 0.1\nstop_time: 0.7\ncomponents:\n  ft:\n    fmu: {path}\n", "components.ft.fmu: ", words,
+            at="fmu:")
+
+
+def test_a_zip_without_a_model_description_is_not_a_readable_fmu(tmp_path):
+    import zipfile
+    with zipfile.ZipFile(tmp_path / "empty.fmu", "w") as z:
+        z.writestr("readme.txt", "nothing")
+    refused(tmp_path, f"step: 0.1\nstop_time: 0.7\ncomponents:\n  ft:\n    fmu: {tmp_path / 'empty.fmu'}\n",
+            f"components.ft.fmu: {tmp_path / 'empty.fmu'} is not a readable FMU: ", at="fmu:")
+
+
+@pytest.mark.parametrize("entry, words, at", [
+    ("    interface: model-exchange\n", "components.ft.fmu: FT has no model-exchange interface", "fmu:"),
+    ("    solver: {tolerance: 1.0e-6}\n", "components.ft.solver: only a model-exchange component has a solver",
+     "solver:"),
+])
+def test_an_interface_the_fmu_lacks_or_a_solver_without_one_is_named(c_fmus, tmp_path, entry, words, at):
+    refused(tmp_path, ft(c_fmus, entry), words.replace("FT", str(c_fmus["Feedthrough"])), at=at)
+
+
+@pytest.mark.parametrize("solver, expected", [("{}", {}), ("{tolerance: 1.0e-9, max_step: 1}", {"tolerance": 1e-9,
+                                                                                               "max_step": 1.0})])
+def test_a_model_exchange_solver_takes_positive_numbers(c_fmus, tmp_path, solver, expected):
+    s = resolved(tmp_path, f"step: 0.1\nstop_time: 0.7\ncomponents:\n  b:\n    fmu: {c_fmus['BouncingBall']}\n"
+                           f"    solver: {solver}\n")
+    assert s.components["b"].solver == expected and all(type(v) is float for v in s.components["b"].solver.values())
+    refused(tmp_path, f"step: 0.1\nstop_time: 0.7\ncomponents:\n  b:\n    fmu: {c_fmus['BouncingBall']}\n"
+                      f"    solver: {{max_step: 0}}\n", "components.b.solver.max_step = 0: expected a positive number",
+            at="solver:")
+
+
+def test_a_structural_parameter_sizes_the_arrays(c_fmus, tmp_path):
+    """StateSpace3's n (FMI 3.0 structuralParameter, 3 by default) sizes u, y and x0."""
+    ss = c_fmus["StateSpace3"]
+    s = resolved(tmp_path, f"step: 0.1\nstop_time: 0.5\ncomponents:\n  a:\n    fmu: {ss}\n    parameters: {{n: 2}}\n")
+    assert s.components["a"].names.expand("y") == ["y[1]", "y[2]"] and s.components["a"].names.shape_of["y"] == (2,)
+    assert resolved(tmp_path, f"step: 0.1\nstop_time: 0.5\ncomponents:\n  a: {{fmu: {ss}}}\n"
+                    ).components["a"].names.expand("y") == ["y[1]", "y[2]", "y[3]"]
+
+
+def test_a_nested_list_fills_a_matrix_row_by_row(c_fmus, tmp_path):
+    ss = c_fmus["StateSpace3"]
+    s = resolved(tmp_path, f"step: 0.1\nstop_time: 0.5\ncomponents:\n  a:\n    fmu: {ss}\n"
+                           f"    parameters: {{A: [[1, 2, 3], [4, 5, 6], [7, 8, 9]]}}\n")
+    values = s.components["a"].values
+    assert [values[f"A[{i},{j}]"] for i in (1, 2, 3) for j in (1, 2, 3)] == [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0,
+                                                                            9.0]
+
+
+@pytest.mark.parametrize("parameters, words", [
+    ("{A: [[1, 2], [3, 4]]}", "components.a.parameters.A: a nested list needs a 2-D array variable of that shape "
+                              "(A is (3, 3))"),
+    ("{A: [[1, 2, 3], [4, 5, 6], [7, 8]]}", "(A is (3, 3))"),
+    ("{x0: [[1], [2], [3]]}", "a nested list needs a 2-D array variable of that shape (x0 is (3,))"),
+    ("{x0: [1.0, 2.0]}", "components.a.parameters.x0: 2 values for x0[1..3]: vector shorthand needs one value per "
+                         "element"),
+    ("{x0: 1.0}", "components.a.parameters.x0: 'x0' is a vector x0[1..3]; give a list"),
+    ("{y: [1, 2, 3]}", "components.a.parameters.y: 'y[1]' is output (continuous); only parameters and inputs take "
+                       "values"),
+    ("{nothing: 1}", "components.a.parameters.nothing: 'a' has no variable 'nothing'"),
+])
+def test_what_a_parameter_may_not_be_given_is_named(c_fmus, tmp_path, parameters, words):
+    refused(tmp_path, f"step: 0.1\nstop_time: 0.5\ncomponents:\n  a:\n    fmu: {c_fmus['StateSpace3']}\n"
+                      f"    parameters: {parameters}\n", words, at="parameters:")
+
+
+def test_the_scenarios_seed_goes_to_a_seed_parameter_unless_given(fmus, tmp_path):
+    sensors = fmus["NavigationSensors"]
+    s = resolved(tmp_path, f"step: 0.01\nstop_time: 0.05\nseed: 11\ncomponents:\n  s: {{fmu: {sensors}}}\n"
+                           f"  t: {{fmu: {sensors}, parameters: {{seed: 5}}}}\n")
+    assert (s.components["s"].values["seed"], s.components["t"].values["seed"], s.seed) == (11, 5, 11)
+    s = resolved(tmp_path, f"step: 0.01\nstop_time: 0.05\ncomponents:\n  s: {{fmu: {sensors}}}\n")
+    assert "seed" not in s.components["s"].values and s.seed is None
+
+
+def test_structured_names_are_vectors_and_a_metric_of_six_is_recorded_after_the_rest(fmus, tmp_path):
+    """FMI 2.0 structured names eta[1] .. eta[6] (section 2.2.9) make the vector eta."""
+    plant = fmus["UnderwaterVehicle"]
+    s = resolved(tmp_path, f"step: 0.01\nstop_time: 0.05\ncomponents:\n  p: {{fmu: {plant}}}\n"
+                           f"metrics: {{actual: p.eta}}\nrecord: ['p.nu[1]']\n")
+    eta = [f"eta[{i}]" for i in range(1, 7)]
+    assert s.components["p"].names.expand("eta") == eta and s.metrics == {"actual": [("p", e) for e in eta]}
+    assert s.record == [("p", "nu[1]")] + [("p", e) for e in eta]
+
+
+def test_an_empty_input_file_and_a_late_decrease_are_named(c_fmus, tmp_path):
+    (tmp_path / "in.csv").write_text("")
+    refused(tmp_path, ft(c_fmus, f"    input_file: {tmp_path / 'in.csv'}\n"), "expected a header 'time' then input names",
+            at="input_file:")
+    (tmp_path / "in.csv").write_text("time,real_in\n0,1\n0.5,2\n0.2,3\n")  # rises, then falls at row 4
+    refused(tmp_path, ft(c_fmus, f"    input_file: {tmp_path / 'in.csv'}\n"), "the time decreases at row 4 (0.2 after 0.5)",
+            at="input_file:")
+
+
+def test_a_tables_boolean_is_a_boolean_and_an_input_before_its_first_change_keeps_its_start(c_fmus, tmp_path):
+    """bool_in from a table: its start value True (not the number 1); enum_in's start value is
+    1 in the model description: held until the change at 0.3 s."""
+    (tmp_path / "in.csv").write_text("time,bool_in\n0,1\n")
+    s = resolved(tmp_path, ft(c_fmus, f"    input_file: {tmp_path / 'in.csv'}\n",
+                              rest="changes:\n  - {at: 0.3, set: {ft.enum_in: 3}}\n"))
+    spec = s.components["ft"]
+    assert spec.values["bool_in"] is True
+    names, rows = spec.input_table
+    assert list(rows[:, names.index("enum_in")]) == [1, 1, 1, 3, 3, 3, 3, 3]
+
+
+def test_a_sample_period_is_set_in_every_component_that_has_the_parameter(c_fmus, tmp_path):
+    """d has no sample_period parameter (skipped); ft, listed after it, gets its period."""
+    s = resolved(tmp_path, f"step: 0.1\nstop_time: 0.8\ncomponents:\n  d: {{fmu: {c_fmus['Dahlquist']}}}\n"
+                           f"  ft: {{fmu: {c_fmus['Feedthrough']}, sample_period_parameter: real_param, "
+                           f"step_multiple: 4}}\n")
+    assert s.components["ft"].values["real_param"] == pytest.approx(0.4, abs=1e-15)
+    assert "sample_period" not in s.components["d"].values
+
+
+@pytest.mark.parametrize("connection, words", [
+    ("d.x->ft.real_in->ft.int_in", "connection 'd.x->ft.real_in->ft.int_in': expected one "
+                                   "'component.output -> component.input'"),  # the schema's pattern lets it by
+    ("e.x -> ft.real_in", "connection from 'e.x': no component 'e'"),
+    ("d.x -> ft.nothing", "connection to 'ft.nothing': component 'ft' has no variable 'nothing' (did you mean "
+                          "'string_in'?)"),
+    ("ft.real_in -> d.k", "connection ft.real_in -> d.k: ft.real_in is input, not an output (an input connected to "
+                          "an input)"),
+    ("ft.real_param -> ft.real_in", "ft.real_param is parameter, not an output"),
+    ("d.x -> ft.real_out", "connection d.x -> ft.real_out: ft.real_out is output, not an input"),
+])
+def test_what_a_connection_may_not_join_is_named(c_fmus, tmp_path, connection, words):
+    message = refused(tmp_path, ft(c_fmus, rest=f"  d: {{fmu: {c_fmus['Dahlquist']}}}\nconnections:\n  - {connection}\n"),
+                      words, at=f"- {connection}")
+    assert message.endswith(words), message  # nothing after: an input's hint only for an input
+
+
+def test_a_connection_as_a_mapping_takes_factor_1_and_offset_0_by_default(c_fmus, tmp_path):
+    s = resolved(tmp_path, ft(c_fmus, rest=f"  d: {{fmu: {c_fmus['Dahlquist']}}}\n"
+                                           "connections:\n  - {from: d.x, to: ft.real_in}\n"))
+    (c,) = s.connections
+    assert (c.src, c.src_var, c.dst, c.dst_var, c.factor, c.offset) == ("d", "x", "ft", "real_in", 1.0, 0.0)
+
+
+def test_an_algebraic_loop_is_found_and_what_the_master_cannot_solve_is_named(c_fmus, tmp_path):
+    """a.y = k a.u + .. feeds b.u and b.y feeds a.u: both outputs depend on their inputs (Affine's
+    ModelStructure), a loop the master solves (Newton by default); refused when asked, through
+    a sampled component, or across step multiples."""
+    affine = c_fmus["Affine"]
+    text = (f"step: 0.1\nstop_time: 0.4\ncomponents:\n  a: {{fmu: {affine}}}\n  b: {{fmu: {affine}}}\n"
+            f"connections: [a.y -> b.u, b.y -> a.u]\n")
+    s = resolved(tmp_path, text)
+    assert [sorted(m) for m in s.loops] == [["a", "b"]] and sorted(s.order) == ["a", "b"]
+    loop = "the connections a.y -> b.u, b.y -> a.u form a loop: each of"
+    refused(tmp_path, text + "loops: {solver: refuse}\n", loop, "and loops: {solver: refuse} refuses it",
+            at="connections:")
+    refused(tmp_path, text.replace(f"  b: {{fmu: {affine}}}", f"  b: {{fmu: {affine}, sampled: true}}"), loop,
+            "through the sampled component 'b'", at="connections:")
+    refused(tmp_path, text.replace(f"  b: {{fmu: {affine}}}", f"  b: {{fmu: {affine}, step_multiple: 2}}"), loop,
+            "whose components have different step multiples", at="connections:")
+
+
+def test_an_fmu_that_may_be_instantiated_once_per_process_is_refused_twice_unless_in_its_own(c_fmus, tmp_path):
+    from test_fmi_world import _rewritten
+    once = _rewritten(c_fmus["Dahlquist"], tmp_path / "Once.fmu", lambda xml: xml.replace(
+        b'<CoSimulation modelIdentifier="Dahlquist"', b'<CoSimulation modelIdentifier="Dahlquist" '
+        b'canBeInstantiatedOnlyOncePerProcess="true"'))
+    text = f"step: 0.1\nstop_time: 0.4\ncomponents:\n  a: {{fmu: {once}}}\n  b: {{fmu: {once}}}\n"
+    refused(tmp_path, text, "components.b: Once.fmu declares canBeInstantiatedOnlyOncePerProcess, and 'a' already "
+                            "uses it", at="  b:")
+    assert sorted(resolved(tmp_path, text.replace(f"  b: {{fmu: {once}}}", f"  b: {{fmu: {once}, runs_in: sandbox}}")
+                           ).components) == ["a", "b"]

@@ -122,11 +122,10 @@ def read(path: Path | str, overrides: Iterable[str] = (), swap: dict | None = No
     draws = {}
     for name, d in (mc.get("draws") or {}).items():
         (kind, args), = d.items()
-        if kind != "integers":  # a bound may be an expression: -pi
-            try:
-                args = [expressions.value(a, {}) if isinstance(a, str) else a for a in args]
-            except expressions.ExpressionError as err:
-                fail(("monte_carlo", "draws", name, kind), str(err))
+        try:  # a bound may be an expression: -pi (the schema has an integer's bounds whole numbers)
+            args = [expressions.value(a, {}) if isinstance(a, str) else a for a in args]
+        except expressions.ExpressionError as err:
+            fail(("monte_carlo", "draws", name, kind), str(err))
         if not all(_is_number(a) for a in args):
             fail(("monte_carlo", "draws", name, kind), f"expected finite numbers, not {args!r}")
         if (kind == "normal" and args[1] < 0) or (kind != "normal" and args[1] < args[0]):
