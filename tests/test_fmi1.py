@@ -229,7 +229,8 @@ def test_a_boolean_is_fmi_true_or_fmi_false_and_a_string_utf8(c_fmus, value):
 
 def test_the_fmus_log_reaches_the_callback_with_its_status_and_category(c_fmus):
     """fmiCallbackLogger(c, instanceName, status, category, message): each message reaches
-    on_log as (slave, status, category, message), and the errors are counted."""
+    on_log as (slave, status, category, message), and the errors are counted; co-simulation
+    and model exchange."""
     seen = []
     s = _initialized(c_fmus["Dahlquist1"], {"fail_at": 0.15}, on_log=lambda slave, *rest: seen.append(rest))
     try:
@@ -239,15 +240,39 @@ def test_the_fmus_log_reaches_the_callback_with_its_status_and_category(c_fmus):
         assert seen == [(3, "log", "fail_at = 0.15 s reached")] and s.errors_logged == 1
     finally:
         s.close()
+    seen.clear()
+    s = _initialized(c_fmus["BouncingBall1"], {"fail_call": 3}, on_log=lambda slave, *rest: seen.append(rest),
+                     tolerance=1e-6)
+    try:
+        with pytest.raises(fmi.FMIError):
+            s.do_step(0.0, 0.01)
+        assert seen == [(3, "log", "injected failure in fmiCompletedIntegratorStep")] and s.errors_logged == 1
+    finally:
+        s.close()
 
 
-def test_a_refused_set_names_the_call_and_the_time(c_fmus):
+def test_a_refused_time_at_initialization_names_fmi_set_time(c_fmus, tmp_path, capsys):
+    """The test FMUs refuse a time before 0 (fmi1_shell.c): a model-exchange run from -0.5 s
+    fails at its first call that takes the time, fmiSetTime, before initialization."""
+    fmu = c_fmus["BouncingBall1"]
+    run(tmp_path, f"step: 0.1\nstart_time: -0.5\nstop_time: 0.5\ncomponents:\n  b: {{fmu: {fmu}}}\n", code=1)
+    assert capsys.readouterr().err.strip() == (f"error: component 'b' ({fmu}): fmiSetTime returned error at t = -0.5 s; "
+                                               f"the FMU logged: fmiSetTime: a time before 0; nothing was written")
+
+
+@pytest.mark.parametrize("steps", [0, 2])
+def test_a_refused_set_names_the_call_and_the_time(c_fmus, steps):
+    """The time of the macro step the set came in (its start: 0.1 s after two steps from 0)."""
     s = _initialized(c_fmus["Dahlquist1"])
     try:
+        for k in range(steps):
+            s.do_step(0.1 * k, 0.1)
         with pytest.raises(fmi.FMIError) as e:
             s.set_values({"k": 2.0})
-        assert str(e.value) == (f"component 's' ({c_fmus['Dahlquist1']}): fmiSetReal returned error at t = 0 s; the FMU "
-                                "logged: value reference 2 (R) is not an input: it may be set only before initialization")
+        at = 0.1 * (steps - 1) if steps else 0.0
+        assert str(e.value) == (f"component 's' ({c_fmus['Dahlquist1']}): fmiSetReal returned error at t = {at:g} s; "
+                                "the FMU logged: value reference 2 (R) is not an input: it may be set only before "
+                                "initialization")
     finally:
         s.worst = 3
         s.close()

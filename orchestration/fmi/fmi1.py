@@ -94,9 +94,8 @@ class Fmi1Base(BaseSlave):
 
     def enter_initialization(self, start_time: float, stop_time: float | None = None) -> None:
         """FMI 1.0 has no initialization mode: what follows sets start values, and
-        exit_initialization initializes."""
+        exit_initialization initializes (the instance stays "instantiated" until then)."""
         self.time, self._stop = start_time, stop_time
-        self.state = "initialization"
 
     def set_values(self, values: dict) -> None:
         """Set variables of any type by name (parameters, start values), one call per type.

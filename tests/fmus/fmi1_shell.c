@@ -374,6 +374,8 @@ FMI1_EXPORT fmiStatus FMI1(fmiSetTime)(fmiComponent c, fmiReal t) {
     Instance *m = c;
     ALLOWED(m, IN_INSTANTIATED | IN_RUNNING, "fmiSetTime")
     INJECTED(m, 4, "fmiSetTime")
+    if (t < 0.0) /* a model of these tests starts at 0 or later: a time the test can make it refuse */
+        return fail(m, "fmiSetTime: a time before 0");
     m->time = t;
     return fmiOK;
 }
