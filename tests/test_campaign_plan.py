@@ -277,3 +277,10 @@ def test_an_integer_draws_bounds_are_whole_numbers_not_expressions(c_fmus, tmp_p
 def test_a_derive_expression_that_does_not_parse_is_named_with_why(c_fmus, tmp_path):
     message = refused(tmp_path, c_fmus, "grid:\n  s: [1.0]\nderive:\n  d.k: s +\n", ": derive.d.k: ")
     assert message.split(": derive.d.k: ", 1)[1].strip() not in ("", "None"), message
+
+
+def test_a_runs_scenario_names_the_base_file_and_the_hash_reads_the_runs_with_from_time(c_fmus, tmp_path):
+    c = campaign(tmp_path, c_fmus, "from_time: 0.5\ngrid:\n  ft.real_in: [1.0, 2.0]\n")
+    assert c.runs[0].scenario().file == tmp_path / "base.yaml"
+    other = campaign(tmp_path, c_fmus, "from_time: 0.5\ngrid:\n  ft.real_in: [1.0, 3.0]\n")
+    assert c.plan_hash() != other.plan_hash()  # the same time, other runs

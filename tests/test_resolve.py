@@ -87,7 +87,8 @@ def test_an_input_table_interpolates_continuous_reals_and_holds_the_rest(c_fmus,
     assert rows[:, 0] == pytest.approx([0.0, 0.4, 0.8, 3.2, 3.6, 4.0, 4.0, 4.0], abs=1e-12)
     assert list(rows[:, 1]) == [1, 1, 1, 5, 5, 7, 7, 7]
     values = s.components["ft"].values
-    assert values["real_in"] == 0.0 and values["int_in"] == 1 and type(values["int_in"]) is int
+    assert values["real_in"] == 0.0 and type(values["real_in"]) is float
+    assert values["int_in"] == 1 and type(values["int_in"]) is int
 
 
 def test_an_input_table_that_starts_late_holds_its_first_row_before_it(c_fmus, tmp_path):
@@ -434,7 +435,7 @@ def test_an_empty_input_file_and_a_late_decrease_are_named(c_fmus, tmp_path):
 def test_a_tables_boolean_is_a_boolean_and_an_input_before_its_first_change_keeps_its_start(c_fmus, tmp_path):
     """bool_in from a table: its start value True (not the number 1); enum_in's start value is
     1 in the model description: held until the change at 0.3 s."""
-    (tmp_path / "in.csv").write_text("time,bool_in\n0,1\n")
+    (tmp_path / "in.csv").write_text("time,bool_in\n0,1\n0.5,0\n")  # both of a Boolean's values
     s = resolved(tmp_path, ft(c_fmus, f"    input_file: {tmp_path / 'in.csv'}\n",
                               rest="changes:\n  - {at: 0.3, set: {ft.enum_in: 3}}\n"))
     spec = s.components["ft"]
@@ -504,3 +505,53 @@ def test_an_fmu_that_may_be_instantiated_once_per_process_is_refused_twice_unles
                             "uses it", at="  b:")
     assert sorted(resolved(tmp_path, text.replace(f"  b: {{fmu: {once}}}", f"  b: {{fmu: {once}, runs_in: sandbox}}")
                            ).components) == ["a", "b"]
+
+
+def test_a_dotted_variable_name_is_the_part_after_the_components(c_fmus, tmp_path):
+    """A Modelica FMU's variables are dotted (body.r_0[1]): 'ft.sub.real_out' is component ft,
+    variable sub.real_out."""
+    from test_fmi_world import _rewritten
+    dotted = _rewritten(c_fmus["Feedthrough"], tmp_path / "Dotted.fmu",
+                        lambda xml: xml.replace(b'name="real_out"', b'name="sub.real_out"'))
+    s = resolved(tmp_path, f"step: 0.1\nstop_time: 0.3\ncomponents:\n  ft: {{fmu: {dotted}}}\nrecord: [ft.sub.real_out]\n")
+    assert s.record == [("ft", "sub.real_out")]
+
+
+def test_an_array_element_belongs_to_its_array(c_fmus, tmp_path):
+    s = resolved(tmp_path, f"step: 0.1\nstop_time: 0.3\ncomponents:\n  a: {{fmu: {c_fmus['StateSpace3']}}}\n")
+    names = s.components["a"].names
+    assert (names.base("y[2]"), names.base("A[1,3]"), names.base("n")) == ("y", "A", "n")
+
+
+def test_an_input_before_its_first_change_keeps_the_start_value_its_description_gives(c_fmus, tmp_path):
+    """int_in's start 4 (FMI 2.0, read by fmpy as text), an FMI 3.0 array element's (u[2] of
+    StateSpace3: 0 0 0)."""
+    from test_fmi_world import _rewritten
+    four = _rewritten(c_fmus["Feedthrough"], tmp_path / "Four.fmu", lambda xml: xml.replace(
+        b'name="int_in" valueReference="0" causality="input" variability="discrete"><Integer start="0"/>',
+        b'name="int_in" valueReference="0" causality="input" variability="discrete"><Integer start="4"/>'))
+    s = resolved(tmp_path, f"step: 0.1\nstop_time: 0.5\ncomponents:\n  ft: {{fmu: {four}}}\n"
+                           f"  a: {{fmu: {c_fmus['StateSpace3']}}}\n"
+                           "changes:\n  - {at: 0.3, set: {ft.int_in: 2, 'a.u[2]': 1.5}}\n")
+    assert list(s.components["ft"].input_table[1][:, 0]) == [4, 4, 4, 2, 2, 2]
+    assert list(s.components["a"].input_table[1][:, 0]) == [0.0, 0.0, 0.0, 1.5, 1.5, 1.5]
+
+
+@pytest.mark.parametrize("model, out, inp, words", [
+    # torn where a, listed first, reads b, listed after it
+    ("Feedthrough", "int_out", "int_in", "torn at b.int_out -> a.int_in, an Integer input: the master iterates Real "
+                                          "(Float64) variables only"),
+    ("Feedthrough", "bool_out", "bool_in", "torn at b.bool_out -> a.bool_in, a Boolean input"),
+    ("Feedthrough3", "float64_out", "float64_in", None),  # a Float64 loop, solved
+])
+def test_a_loop_torn_at_a_connection_that_is_not_real_is_refused(c_fmus, tmp_path, model, out, inp, words):
+    fmu = c_fmus[model]
+    text = (f"step: 0.1\nstop_time: 0.3\ncomponents:\n  a: {{fmu: {fmu}}}\n  b: {{fmu: {fmu}}}\n"
+            f"connections: [a.{out} -> b.{inp}, b.{out} -> a.{inp}]\n")
+    if words is None:
+        assert [sorted(m) for m in resolved(tmp_path, text).loops] == [["a", "b"]]
+        return
+    message = refused(tmp_path, text, words, at="connections:")
+    assert message.endswith("or run it with algorithm: jacobi (every component steps with the outputs of the last "
+                            "communication point: a delay of one step on each connection), or an order: of your own "
+                            "(a delay of one step on the connections against it)"), message
