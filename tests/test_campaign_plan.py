@@ -284,3 +284,16 @@ def test_a_runs_scenario_names_the_base_file_and_the_hash_reads_the_runs_with_fr
     assert c.runs[0].scenario().file == tmp_path / "base.yaml"
     other = campaign(tmp_path, c_fmus, "from_time: 0.5\ngrid:\n  ft.real_in: [1.0, 3.0]\n")
     assert c.plan_hash() != other.plan_hash()  # the same time, other runs
+
+
+def test_a_campaign_keeps_its_base_and_its_ranking_and_names_what_it_cannot_read(c_fmus, tmp_path):
+    c = campaign(tmp_path, c_fmus, "grid:\n  d.k: [-1.0]\nrank_by: x_error_max\n")
+    assert (c.base_file, c.rank_by) == (tmp_path / "base.yaml", "x_error_max")
+    where = c.runs[0].scenario().where("components", "d", "parameters", "k")  # a run's lines are the base's
+    base_lines = (tmp_path / "base.yaml").read_text().splitlines()
+    assert where == f"{tmp_path / 'base.yaml'}:{next(i for i, l in enumerate(base_lines, 1) if 'k: -0.5' in l)}"
+    refused(tmp_path, c_fmus, "grid:\n  s: [1.0]\nmonte_carlo:\n  samples: 2\n  draws:\n    t: {uniform: [0, 1]}\n"
+                              "derive:\n  d.k: s * t * u\n", "(they are: s, t)")
+    message = refused(tmp_path, c_fmus, "monte_carlo:\n  samples: 2\n  draws:\n    d.k: {uniform: [0, nope]}\n",
+                      ": monte_carlo.draws.d.k.uniform: ")
+    assert "nope" in message.split(": monte_carlo.draws.d.k.uniform: ", 1)[1], message
