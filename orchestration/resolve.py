@@ -22,7 +22,7 @@ import numpy as np
 from . import archive, fmi
 from .errors import BadInput, ScenarioError
 from .fmi import arrays, binaries
-from .fmi.types import INTEGER_RANGE, INTERFACES, TEXT, connectable, direct_inputs, interface_element, is_real, typed
+from .fmi.types import INTEGER_RANGE, TEXT, connectable, direct_inputs, interface_element, is_real, typed
 from .loops import DEFAULTS as LOOP_DEFAULTS
 from .loops import order_with_loops, tears
 from .remote import wine
@@ -242,11 +242,9 @@ def _clock(data: dict, where: Where) -> tuple[float, float, int]:
 
 
 def _interface(cname: str, comp: dict, path: Path, md: Any, where: Where) -> str:
-    """The interface the entry asks for, else co-simulation where the FMU has it."""
-    w = where("components", cname, "interface")
+    """The interface the entry asks for (one of the schema's), else
+    co-simulation where the FMU has it."""
     interface = comp.get("interface") or ("co-simulation" if md.coSimulation is not None else "model-exchange")
-    if interface not in INTERFACES:
-        raise ScenarioError(f"{w}: components.{cname}.interface = {interface!r}: expected one of {list(INTERFACES)}")
     if interface_element(md, interface) is None:
         raise ScenarioError(f"{where('components', cname, 'fmu')}: components.{cname}.fmu: {path} has no "
                             f"{interface} interface")
@@ -382,7 +380,7 @@ def _input_table(spec: ComponentSpec, comp: dict, driven: dict, start: float, st
     key, w = f"components.{cname}.input_file", where("components", cname, "input_file")
     path = Path(comp["input_file"])
     try:
-        text = read_text(path, "input")  # a regular file of a bounded size: never a FIFO or a device
+        text = read_text(path, "table of inputs")  # a regular file of a bounded size: never a FIFO or a device
     except ScenarioError as e:
         raise ScenarioError(f"{w}: {key}: {e}")
     header = next(csv.reader(io.StringIO(text)), [])

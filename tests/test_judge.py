@@ -139,3 +139,75 @@ def test_a_reason_says_why_a_run_ended_as_the_kernel_counted_it():
 
 def test_a_case_process_has_a_backstop_far_past_its_budget():
     assert harness.backstop_s(10.0) == 160.0 and harness.backstop_s(0.0) == 120.0
+
+
+def test_the_result_names_the_case_and_the_controllers_use(tmp_path):
+    c = Case(name="c7", scenario=None, criteria={"position_error_max_m": 1.0}, description="seven", vehicle="rexrov",
+             thrusters_fmu="T.fmu")
+    res = judged(tmp_path, c, first=CaseRun(status(cpu=0.75)))
+    assert {k: res[k] for k in ("name", "vehicle", "thrusters", "description", "controller", "reason", "result")} == {
+        "name": "c7", "vehicle": "rexrov", "thrusters": True, "description": "seven", "controller": {"cpu_s": 0.75},
+        "reason": None, "result": PASS}
+    res = judged(tmp_path / "b", case(position_error_max_m=1.0), first=CaseRun({"rows": 51, "wall_time_s": 1.0}))
+    assert res["controller"] == {} and res["thrusters"] is False
+
+
+def test_what_the_status_does_not_say_is_not_measured(tmp_path):
+    """No wall time, no CPU time recorded: their criteria fail as unmeasured (NaN), never pass."""
+    res = judged(tmp_path, case(wall_time_max_s=10.0, cpu_time_max_s=10.0, position_error_max_m=1.0),
+                 first=CaseRun({"rows": 51}))
+    got = by_name(res)
+    assert math.isnan(got["wall_time_max_s"][0]) and math.isnan(got["cpu_time_max_s"][0])
+    assert not got["wall_time_max_s"][2] and not got["cpu_time_max_s"][2] and got["position_error_max_m"][2]
+    assert res["result"] == FAIL
+
+
+@pytest.mark.parametrize("rows, finished", [(None, False), (0, False), (1, True)])
+def test_a_run_finished_when_it_recorded_a_row(tmp_path, rows, finished):
+    s = status() if rows is None else status(rows=rows)
+    if rows is None:
+        del s["rows"]
+    res = judged(tmp_path, case(position_error_max_m=1.0), first=CaseRun(s))
+    assert by_name(res)["finished"] == (None, None, finished)
+
+
+def test_a_run_that_did_not_finish_is_judged_without_its_files(tmp_path):
+    """The case process died before writing run1: the verdict comes from its status alone."""
+    res = _judge(case(position_error_max_m=1.0), tmp_path, CaseRun(status(rows=0), reason="killed by signal 9"),
+                 CaseRun(status(rows=0), reason="killed by signal 9"), None)
+    assert res["result"] == FAIL and res["reason"].startswith("killed by signal 9")
+
+
+def test_a_second_run_that_failed_says_so(tmp_path):
+    run_folder(tmp_path / "run1")
+    run_folder(tmp_path / "run2")
+    res = _judge(case(position_error_max_m=1.0), tmp_path, CaseRun(status()),
+                 CaseRun(status(), reason="timed out"), None)
+    assert res["result"] == FAIL and res["reason"] == "second run: timed out"
+
+
+def test_a_step_case_measures_settling_and_overshoot(tmp_path):
+    """x steps by 1 m at t = 1 s and the plant follows as 1 - exp(-(t - 1) / tau), tau = 0.5 s:
+    no overshoot, settled within 2 % after tau ln 50 = 1.96 s, on the 0.1 s grid the first
+    sample past it (2.0 s)."""
+    t = np.round(np.arange(0.0, 6.0001, 0.1), 10)
+    step = (t >= 1.0).astype(float)
+    x = np.where(t >= 1.0, 1.0 - np.exp(-(t - 1.0) / 0.5), 0.0)
+    ref = np.zeros((len(t), 6))
+    ref[:, 0] = step
+    act = np.zeros((len(t), 6))
+    act[:, 0] = x
+    names = ["time"] + [f"plant.{e}" for e in ETA] + [f"ref.{e}" for e in ETA] + [f"ctl.tau[{i}]" for i in range(1, 7)]
+    rows = np.column_stack([t, act, ref, np.zeros((len(t), 6))])
+    text = ",".join(f'"{c}"' for c in names) + "\n" + "".join(",".join(repr(float(v)) for v in r) + "\n" for r in rows)
+    for run in ("run1", "run2"):
+        (tmp_path / run).mkdir(exist_ok=True)
+        (tmp_path / run / "results.csv").write_text(text)
+        (tmp_path / run / "metrics.json").write_text("{}")
+        (tmp_path / run / "scenario.resolved.yaml").write_text(yaml.safe_dump({"metrics": {
+            "actual": "plant.eta", "reference": "ref.eta", "command": "ctl.tau"}}))
+    res = _judge(case(settling_time_max_s=2.0, overshoot_max=0.01), tmp_path, CaseRun(status(rows=len(t))),
+                 CaseRun(status(rows=len(t))), None)
+    got = by_name(res)
+    assert got["settling_time_max_s"][0] == pytest.approx(2.0, abs=1e-9) and got["overshoot_max"][0] == 0.0
+    assert res["result"] == PASS

@@ -51,8 +51,8 @@ def test_the_clock_is_start_step_and_a_whole_number_of_steps(c_fmus, tmp_path):
                                              "of steps of 0.1 s"),
     ("step: 0.1\nstart_time: 1.0\nstop_time: 1.0\n", "stop_time = 1.0: expected start_time + a whole number (>= 1)"),
     ("step: 0.1\nstart_time: 1.0\nstop_time: 0.9\n", "stop_time = 0.9: expected start_time + a whole number (>= 1)"),
-    ("step: 0.0\nstop_time: 1.0\n", "step = 0.0: the macro step must be positive"),
-    ("step: -0.1\nstop_time: 1.0\n", "step = -0.1: the macro step must be positive"),
+    ("stop_time: 1.0\nstep: 0.0\n", "step = 0.0: the macro step must be positive"),  # step not on line 1
+    ("stop_time: 1.0\nstep: -0.1\n", "step = -0.1: the macro step must be positive"),
     ("step: 0.1\nstop_time: .inf\n", "stop_time = inf: expected a finite number of seconds"),
     ("step: 0.1\nstart_time: .nan\nstop_time: 1.0\n", "start_time = nan: expected a finite number of seconds"),
 ])
@@ -130,12 +130,13 @@ def test_changes_take_effect_at_the_first_tick_at_or_after_their_time(c_fmus, tm
     at 0.5 s: tick 5. A change at the start time is the input's start value."""
     s = resolved(tmp_path, ft(c_fmus, rest="changes:\n  - {at: 0.25, set: {ft.int_in: 4}}\n"
                                            "  - {at: 0.5, set: {ft.int_in: 6}}\n"
-                                           "  - {at: 0.0, set: {ft.real_in: 2.0}}\n"
-                                           "  - {at: 0.3, set: {ft.bool_in: true}}\n"))
+                                           "  - {at: 0.0, set: {ft.real_in: 2.5}}\n"
+                                           "  - {at: 0.3, set: {ft.bool_in: true}}\n"
+                                           "  - {at: 0.7, set: {ft.enum_in: 2}}\n"))  # at the stop time: its row
     names, rows = s.components["ft"].input_table
     table = dict(zip(names, rows.T))
-    assert list(table["int_in"]) == [0, 0, 0, 4, 4, 6, 6, 6]
-    assert list(table["real_in"]) == [2.0] * 8 and s.components["ft"].values["real_in"] == 2.0
+    assert list(table["int_in"]) == [0, 0, 0, 4, 4, 6, 6, 6] and list(table["enum_in"]) == [1] * 7 + [2]
+    assert list(table["real_in"]) == [2.5] * 8 and s.components["ft"].values["real_in"] == 2.5
     assert list(table["bool_in"]) == [0, 0, 0, 1, 1, 1, 1, 1] and "bool_in" not in s.components["ft"].values
 
 
@@ -173,7 +174,8 @@ def test_a_change_of_an_input_from_the_table_or_a_connection_is_refused(c_fmus, 
 
 @pytest.mark.parametrize("name", ["1ft", "f-t", "ft.x", "f t"])
 def test_a_component_name_is_an_identifier(c_fmus, tmp_path, name):
-    refused(tmp_path, f"step: 0.1\nstop_time: 0.7\ncomponents:\n  '{name}': {{fmu: {c_fmus['Feedthrough']}}}\n",
+    refused(tmp_path, f"step: 0.1\nstop_time: 0.7\ncomponents:\n  ok: {{fmu: {c_fmus['Dahlquist']}}}\n"
+                      f"  '{name}': {{fmu: {c_fmus['Feedthrough']}}}\n",
             "a component name is ASCII letters, digits and '_', not starting with a digit", at=name)
 
 
@@ -199,9 +201,13 @@ def test_a_sample_period_parameter_is_set_to_the_components_period(c_fmus, tmp_p
     assert s.components["ft"].values["real_param"] == pytest.approx(0.2, abs=1e-15)
     s = resolved(tmp_path, ft(c_fmus, entry + "    parameters: {real_param: 0.2000000001}\n", clock=clock))
     assert s.components["ft"].values["real_param"] == 0.2000000001
-    refused(tmp_path, ft(c_fmus, entry + "    parameters: {real_param: 0.2000000003}\n", clock=clock),
+    refused(tmp_path, ft(c_fmus, entry + "    parameters:\n      real_in: 1.0\n      real_param: 0.2000000003\n",
+                         clock=clock),
             "components.ft.parameters.real_param = 0.2 s, but the component steps every 0.2 s (step 0.1 s x "
-            "step_multiple 2)", at="parameters:")
+            "step_multiple 2)", at="real_param: 0.2000000003")
+    refused(tmp_path, ft(c_fmus, "    sample_period_parameter: real_parm\n"),
+            "sample_period_parameter = 'real_parm': expected a Real parameter of the FMU (did you mean 'real_param' ",
+            at="sample_period_parameter:")
     refused(tmp_path, ft(c_fmus, "    sample_period_parameter: int_param\n"),
             "components.ft.sample_period_parameter = 'int_param': expected a Real parameter of the FMU",
             at="sample_period_parameter:")
@@ -273,6 +279,9 @@ def test_a_metric_is_a_six_vector(c_fmus, tmp_path):
 ])
 def test_loop_settings_out_of_range_are_named(c_fmus, tmp_path, loops, words):
     refused(tmp_path, ft(c_fmus, rest=f"loops: {loops}\n"), words, at="loops:")
+    if "=" in words:  # a block mapping: the key's own line
+        key, value = loops.strip("{}").split(": ")
+        refused(tmp_path, ft(c_fmus, rest=f"loops:\n  solver: newton\n  {key}: {value}\n"), words, at=f"{key}: {value}")
 
 
 def test_loop_settings_at_their_bounds_are_kept_over_the_defaults(c_fmus, tmp_path):
@@ -555,3 +564,38 @@ def test_a_loop_torn_at_a_connection_that_is_not_real_is_refused(c_fmus, tmp_pat
     assert message.endswith("or run it with algorithm: jacobi (every component steps with the outputs of the last "
                             "communication point: a delay of one step on each connection), or an order: of your own "
                             "(a delay of one step on the connections against it)"), message
+
+
+def test_the_structure_has_the_scenarios_name_and_more_refusals_by_their_line(c_fmus, tmp_path):
+    s = resolved(tmp_path, "name: pair_run\n" + ft(c_fmus))
+    assert s.name == "pair_run" and s.file == str(tmp_path / "s.yaml")
+    refused(tmp_path, ft(c_fmus, rest="changes:\n  - {at: 0.1, set: {nobody.x: 1}}\n"),
+            "changes[0].set 'nobody.x': no component 'nobody'", at="nobody.x")
+    refused(tmp_path, ft(c_fmus, "    parameters: {real_param: [[1]]}\n"),
+            "a nested list needs a 2-D array variable of that shape (real_param is not an array)", at="parameters:")
+    refused(tmp_path, f"step: 0.1\nstop_time: 0.5\ncomponents:\n  a:\n    fmu: {c_fmus['StateSpace3']}\n"
+                      f"    parameters: {{n: three}}\n", "components.a: an array size from a structural parameter is "
+                                                         "not a whole number: invalid literal", at="parameters:")
+    (tmp_path / "folder.csv").mkdir()
+    refused(tmp_path, ft(c_fmus, f"    input_file: {tmp_path / 'folder.csv'}\n"),
+            "not a regular file; a table of inputs is a text file", at="input_file:")
+    (tmp_path / "in.csv").write_text("time,real_in\n0,1\n0.25,2\n0.25,3\n0.2,4\n")  # a time twice, then a fall
+    refused(tmp_path, ft(c_fmus, f"    input_file: {tmp_path / 'in.csv'}\n"),
+            "the time decreases at row 5 (0.2 after 0.25)", at="input_file:")
+
+
+def test_a_change_beyond_what_a_float64_table_holds_exactly_is_refused(c_fmus, tmp_path):
+    """Feedthrough3's Int64 input: 2^60 is an Int64, but not exactly a float64 table's value."""
+    refused(tmp_path, f"step: 0.1\nstop_time: 0.5\ncomponents:\n  f:\n    fmu: {c_fmus['Feedthrough3']}\n"
+                      f"changes:\n  - {{at: 0.1, set: {{f.int64_in: {2 ** 60}}}}}\n",
+            f"changes[0].set.f.int64_in: f.int64_in = {2 ** 60}: expected a whole number from -9007199254740992 to "
+            f"9007199254740992 (the input is Int64, and an input table holds float64 values, exact up to 2^53)",
+            at="int64_in")
+
+
+def test_the_size_of_a_record_is_said_in_gib(c_fmus, tmp_path):
+    """2 x 10^8 steps of one column: (2 x 10^8 + 1) x 2 values of 8 bytes, 2.98 GiB."""
+    refused(tmp_path, ft(c_fmus, clock="step: 1.0e-8\nstop_time: 2.0\n",
+                         rest="record: [ft.real_out]\nlimits: {max_steps: 1000000000, max_recorded_values: 1000}\n"),
+            "200000001 rows x 2 columns = 400000002 recorded values (3.0 GiB), more than limits.max_recorded_values = "
+            "1000", at="record:")
