@@ -142,7 +142,8 @@ class ModelExchange(BaseSlave):
             if terminate:
                 self.stop_time = time
                 return STOP
-            time_event = announced is not None and time >= announced - eps  # reached, or passed
+            # the announced time reached, or passed (a step to the end met it within eps)
+            time_event = announced is not None and time >= announced - eps
             if state_event or time_event or step_event:
                 events += 1
                 if events > MAX_EVENTS_PER_STEP:
