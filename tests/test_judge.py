@@ -98,7 +98,9 @@ def test_a_run_that_did_not_finish_fails_with_its_reason(tmp_path):
 
 def test_what_cannot_be_judged_is_not_called_a_failure(tmp_path):
     res = judged(tmp_path, case(position_error_max_m=1.0), first=CaseRun(status(), verdict_blocked="no sandbox"))
-    assert (res["result"], res["reason"], res["passed"]) == (NOT_JUDGED, "no sandbox", False)
+    assert res == {"name": "c1", "vehicle": "spheroid", "thrusters": False, "description": "a case", "criteria": [],
+                   "reason": "no sandbox", "plot": None, "controller": {"cpu_s": 0.25}, "result": NOT_JUDGED,
+                   "passed": False}
     res = judged(tmp_path / "b", case(position_error_max_m=1.0), r2=False, no_second="a case before it timed out")
     assert (res["result"], res["reason"]) == (NOT_RUN, "a case before it timed out")
     assert "deterministic" not in by_name(res)
@@ -186,7 +188,9 @@ def test_a_second_run_that_failed_says_so(tmp_path):
     assert res["result"] == FAIL and res["reason"] == "second run: timed out"
 
 
-def test_a_step_case_measures_settling_and_overshoot(tmp_path):
+@pytest.mark.parametrize("criteria", [{"settling_time_max_s": 2.0, "overshoot_max": 0.01}, {"settling_time_max_s": 2.0},
+                                      {"overshoot_max": 0.01}])
+def test_a_step_case_measures_settling_and_overshoot(tmp_path, criteria):
     """x steps by 1 m at t = 1 s and the plant follows as 1 - exp(-(t - 1) / tau), tau = 0.5 s:
     no overshoot, settled within 2 % after tau ln 50 = 1.96 s, on the 0.1 s grid the first
     sample past it (2.0 s)."""
@@ -206,8 +210,8 @@ def test_a_step_case_measures_settling_and_overshoot(tmp_path):
         (tmp_path / run / "metrics.json").write_text("{}")
         (tmp_path / run / "scenario.resolved.yaml").write_text(yaml.safe_dump({"metrics": {
             "actual": "plant.eta", "reference": "ref.eta", "command": "ctl.tau"}}))
-    res = _judge(case(settling_time_max_s=2.0, overshoot_max=0.01), tmp_path, CaseRun(status(rows=len(t))),
-                 CaseRun(status(rows=len(t))), None)
+    res = _judge(case(**criteria), tmp_path, CaseRun(status(rows=len(t))), CaseRun(status(rows=len(t))), None)
     got = by_name(res)
-    assert got["settling_time_max_s"][0] == pytest.approx(2.0, abs=1e-9) and got["overshoot_max"][0] == 0.0
+    assert "settling_time_max_s" not in criteria or got["settling_time_max_s"][0] == pytest.approx(2.0, abs=1e-9)
+    assert "overshoot_max" not in criteria or got["overshoot_max"][0] == 0.0  # each measured when asked alone
     assert res["result"] == PASS

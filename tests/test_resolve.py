@@ -256,12 +256,15 @@ def test_a_connected_input_may_be_recorded(c_fmus, tmp_path):
     assert s.record == [("ft", "real_in")]
 
 
-def test_a_metric_is_a_six_vector(c_fmus, tmp_path):
+def test_a_metric_is_a_six_vector(c_fmus, fmus, tmp_path):
     ss = c_fmus["StateSpace3"]
     refused(tmp_path, f"step: 0.1\nstop_time: 0.5\ncomponents:\n  a: {{fmu: {ss}}}\nmetrics: {{actual: a.y}}\n",
             "metrics.actual = a.y: expected a 6-vector", at="metrics:")
     refused(tmp_path, f"step: 0.1\nstop_time: 0.5\ncomponents:\n  a: {{fmu: {ss}}}\nmetrics: {{actual: b.y}}\n",
             "metrics.actual 'b.y': no component 'b'", at="metrics:")
+    refused(tmp_path, f"step: 0.1\nstop_time: 0.5\ncomponents:\n  a: {{fmu: {ss}}}\n  p: {{fmu: {fmus['UnderwaterVehicle']}}}\n"
+                      f"metrics:\n  reference: p.eta\n  actual: b.y\n", "metrics.actual 'b.y': no component 'b'",
+            at="actual: b.y")
 
 
 # -- loops, real time, order ----------------------------------------------------------
@@ -287,6 +290,7 @@ def test_loop_settings_out_of_range_are_named(c_fmus, tmp_path, loops, words):
 def test_loop_settings_at_their_bounds_are_kept_over_the_defaults(c_fmus, tmp_path):
     s = resolved(tmp_path, ft(c_fmus, rest="loops: {tolerance: 1.0e-300, max_iterations: 1, relaxation: 1.999}\n"))
     assert s.loop_settings == {**LOOP_DEFAULTS, "tolerance": 1e-300, "max_iterations": 1, "relaxation": 1.999}
+    assert resolved(tmp_path, ft(c_fmus, rest="loops: {relaxation: 0.001}\n")).loop_settings["relaxation"] == 0.001
     assert resolved(tmp_path, ft(c_fmus)).loop_settings == LOOP_DEFAULTS
 
 
@@ -360,11 +364,14 @@ def test_a_zip_without_a_model_description_is_not_a_readable_fmu(tmp_path):
 
 @pytest.mark.parametrize("entry, words, at", [
     ("    interface: model-exchange\n", "components.ft.fmu: FT has no model-exchange interface", "fmu:"),
+    ("INTERFACE_FIRST", "components.ft.fmu: FT has no model-exchange interface", "fmu:"),
     ("    solver: {tolerance: 1.0e-6}\n", "components.ft.solver: only a model-exchange component has a solver",
      "solver:"),
 ])
 def test_an_interface_the_fmu_lacks_or_a_solver_without_one_is_named(c_fmus, tmp_path, entry, words, at):
-    refused(tmp_path, ft(c_fmus, entry), words.replace("FT", str(c_fmus["Feedthrough"])), at=at)
+    text = ft(c_fmus, entry) if entry != "INTERFACE_FIRST" else (  # fmu: not the entry's first line
+        f"step: 0.1\nstop_time: 0.7\ncomponents:\n  ft:\n    interface: model-exchange\n    fmu: {c_fmus['Feedthrough']}\n")
+    refused(tmp_path, text, words.replace("FT", str(c_fmus["Feedthrough"])), at=at)
 
 
 @pytest.mark.parametrize("solver, expected", [("{}", {}), ("{tolerance: 1.0e-9, max_step: 1}", {"tolerance": 1e-9,
@@ -599,3 +606,40 @@ def test_the_size_of_a_record_is_said_in_gib(c_fmus, tmp_path):
                          rest="record: [ft.real_out]\nlimits: {max_steps: 1000000000, max_recorded_values: 1000}\n"),
             "200000001 rows x 2 columns = 400000002 recorded values (3.0 GiB), more than limits.max_recorded_values = "
             "1000", at="record:")
+
+
+def test_more_values_and_their_refusals(c_fmus, c_fmu_builder, fmus, tmp_path):
+    """An Enumeration input in a table (no integer range of its own: up to 2^53); a Boolean
+    input whose start is true (fmpy gives it as text); a scalar given a list; an array of one
+    element given a list of one; an array element's name in a refusal; the default sample
+    period parameter of this project's FMUs; an FMU with nothing that runs here."""
+    from test_fmi_world import _rewritten
+    (tmp_path / "in.csv").write_text("time,enum_in\n0,2\n0.3,-1\n")
+    rows = resolved(tmp_path, ft(c_fmus, f"    input_file: {tmp_path / 'in.csv'}\n")).components["ft"].input_table[1]
+    assert list(rows[:, 0]) == [2, 2, 2, -1, -1, -1, -1, -1]
+    true = _rewritten(c_fmus["Feedthrough"], tmp_path / "True.fmu", lambda xml: xml.replace(
+        b'name="bool_in" valueReference="0" causality="input" variability="discrete"><Boolean start="false"/>',
+        b'name="bool_in" valueReference="0" causality="input" variability="discrete"><Boolean start="true"/>'))
+    s = resolved(tmp_path, f"step: 0.1\nstop_time: 0.5\ncomponents:\n  ft: {{fmu: {true}}}\n"
+                           "changes:\n  - {at: 0.3, set: {ft.bool_in: false}}\n")
+    assert list(s.components["ft"].input_table[1][:, 0]) == [1, 1, 1, 0, 0, 0]
+    refused(tmp_path, ft(c_fmus, "    parameters:\n      real_param: [1, 2]\n"),
+            "components.ft.parameters.real_param: 'real_param' is a scalar; give one value, not a list",
+            at="real_param:")
+    ss = c_fmus["StateSpace3"]
+    s = resolved(tmp_path, f"step: 0.1\nstop_time: 0.5\ncomponents:\n  a:\n    fmu: {ss}\n"
+                           f"    parameters: {{n: 1, x0: [2.5]}}\n")
+    assert s.components["a"].values["x0[1]"] == 2.5
+    refused(tmp_path, f"step: 0.1\nstop_time: 0.5\ncomponents:\n  a:\n    fmu: {ss}\n"
+                      f"    parameters: {{x0: [1.0, x, 3.0]}}\n", "x0[2] is Real; 'x' is not a number",
+            at="parameters:")
+    s = resolved(tmp_path, f"step: 0.01\nstop_time: 0.04\ncomponents:\n  c: {{fmu: {fmus['TDCController']}, "
+                           f"step_multiple: 2}}\n")
+    assert s.components["c"].values["sample_period"] == pytest.approx(0.02, abs=1e-15)
+    import zipfile
+    bare = tmp_path / "Bare.fmu"
+    with zipfile.ZipFile(c_fmus["Dahlquist"]) as src, zipfile.ZipFile(bare, "w") as dst:
+        dst.writestr("modelDescription.xml", src.read("modelDescription.xml"))  # no binaries, no sources
+    message = refused(tmp_path, f"step: 0.1\nstop_time: 0.5\ncomponents:\n  d:\n    fmu: {bare}\n", "components.d.fmu: ",
+                      at="fmu:")
+    assert "linux64" in message or "binar" in message, message
