@@ -489,7 +489,7 @@ def _not_tabled(x: float | int, mv: Any) -> str | None:
     table, whose values are float64 (cast to the input's type at each tick); None if it can."""
     if mv.type == "Boolean":
         return None if x in (0, 1) else "expected 0 or 1 (a Boolean input)"
-    lo, hi = INTEGER_RANGE.get(mv.type, (-EXACT, EXACT))
+    lo, hi = INTEGER_RANGE[mv.type]  # every integer type has its range there
     lo, hi = max(lo, -EXACT), min(hi, EXACT)
     if x != int(x) or not lo <= x <= hi:
         return (f"expected a whole number from {lo} to {hi} (the input is {mv.type}, and an input table holds "
@@ -498,14 +498,14 @@ def _not_tabled(x: float | int, mv: Any) -> str | None:
 
 
 def _start(mv: Any) -> float:
-    """An input's start value as a number (fmpy gives it as text for FMI 2.0 Booleans; an
-    FMI 3.0 array element's is its place in the array's start values)."""
+    """An input's start value as a number (fmpy gives FMI 2.0's as text, "false" and "true"
+    for Booleans; an FMI 3.0 array element's is its place in the array's start values)."""
     if isinstance(mv, Element):
         return float(arrays.start_values(mv.variable, mv.size)[mv.index])
     s = mv.start
     if isinstance(s, str):
-        return 1.0 if s.strip().lower() in ("true", "1") else 0.0 if s.strip().lower() in ("false", "0", "") \
-            else float(s)
+        text = s.strip().lower()
+        return 1.0 if text == "true" else 0.0 if text in ("false", "") else float(text)
     return 0.0 if s is None else float(s)
 
 
