@@ -608,7 +608,7 @@ def test_the_size_of_a_record_is_said_in_gib(c_fmus, tmp_path):
             "1000", at="record:")
 
 
-def test_more_values_and_their_refusals(c_fmus, c_fmu_builder, fmus, tmp_path):
+def test_more_values_and_their_refusals(c_fmus, fmus, tmp_path):
     """An Enumeration input in a table (no integer range of its own: up to 2^53); a Boolean
     input whose start is true (fmpy gives it as text); a scalar given a list; an array of one
     element given a list of one; an array element's name in a refusal; the default sample
