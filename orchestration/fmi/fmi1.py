@@ -87,7 +87,7 @@ class Fmi1Base(BaseSlave):
         self.fmu = fmu
         self._callbacks = self._make_callbacks()
 
-    def _instantiated(self, call: str, fn: Callable, *args: Any) -> None:
+    def _new_instance(self, call: str, fn: Callable, *args: Any) -> None:
         self._call(call, fn, *args)
         if not self.fmu.component:  # fmpy 0.3.32 returns quietly when the FMU gives NULL
             self.check(call, 3)
@@ -138,9 +138,9 @@ class Fmi1Slave(Fmi1Base):
             self.fmu._functions[f].restype = ctypes.c_int
 
     def instantiate(self) -> None:
-        self.reset_or_instantiate(lambda: self._instantiated("fmiInstantiateSlave", self.fmu.instantiate,
-                                                             "application/x-fmu-sharedlibrary", 0, b"\x00", b"\x00",
-                                                             self._callbacks, False))
+        self.reset_or_instantiate(lambda: self._new_instance("fmiInstantiateSlave", self.fmu.instantiate,
+                                                            "application/x-fmu-sharedlibrary", 0, b"\x00", b"\x00",
+                                                            self._callbacks, False))
         self.state = "instantiated"
         # the step loop's hot path: the C function, its arguments built once (fmi.raw)
         self._do_step = raw(self.c_function("fmiDoStep"))
@@ -178,7 +178,7 @@ class Fmi1ModelExchangeSlave(ModelExchange, Fmi1Base):
         self.init_solver(tolerance, max_step)
 
     def instantiate(self) -> None:
-        self._instantiated("fmiInstantiateModel", self.fmu.instantiate, self._callbacks, False)
+        self._new_instance("fmiInstantiateModel", self.fmu.instantiate, self._callbacks, False)
         self.state = "instantiated"
 
     def enter_initialization(self, start_time: float, stop_time: float | None = None) -> None:

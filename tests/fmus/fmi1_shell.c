@@ -229,6 +229,14 @@ FMI1_EXPORT fmiStatus FMI1(fmiSetString)(fmiComponent c, const fmiValueReference
     return fmiOK;
 }
 
+/* fmiFreeSlaveInstance and fmiFreeModelInstance: a NULL instance ignored, as free(NULL) is */
+static void release(fmiComponent c) {
+    if (!c)
+        return;
+    trace(((Instance *)c)->name, "free");
+    free(c);
+}
+
 #ifdef FMI1_CS
 /* -- FMI for Co-Simulation 1.0 -------------------------------------------------------- */
 FMI1_EXPORT const char *FMI1(fmiGetTypesPlatform)(void) { return "standard32"; }
@@ -278,12 +286,7 @@ FMI1_EXPORT fmiStatus FMI1(fmiResetSlave)(fmiComponent c) {
     return fmiOK;
 }
 
-FMI1_EXPORT void FMI1(fmiFreeSlaveInstance)(fmiComponent c) {
-    if (!c) /* FMI 2.0.4 section 2.1.5: a NULL instance is ignored */
-        return;
-    trace(((Instance *)c)->name, "free");
-    free(c);
-}
+FMI1_EXPORT void FMI1(fmiFreeSlaveInstance)(fmiComponent c) { release(c); }
 
 FMI1_EXPORT fmiStatus FMI1(fmiSetRealInputDerivatives)(fmiComponent c, const fmiValueReference vr[], size_t n,
                                                        const fmiInteger order[], const fmiReal v[]) {
@@ -363,12 +366,7 @@ FMI1_EXPORT fmiComponent FMI1(fmiInstantiateModel)(fmiString name, fmiString gui
     return make(name, guid, &functions);
 }
 
-FMI1_EXPORT void FMI1(fmiFreeModelInstance)(fmiComponent c) {
-    if (!c) /* FMI 2.0.4 section 2.1.5: a NULL instance is ignored */
-        return;
-    trace(((Instance *)c)->name, "free");
-    free(c);
-}
+FMI1_EXPORT void FMI1(fmiFreeModelInstance)(fmiComponent c) { release(c); }
 
 FMI1_EXPORT fmiStatus FMI1(fmiSetTime)(fmiComponent c, fmiReal t) {
     Instance *m = c;

@@ -174,7 +174,7 @@ EXPORT void *fmi3InstantiateCoSimulation(const char *name, const char *token, co
 }
 
 EXPORT void fmi3FreeInstance(void *c) {
-    if (!c) /* FMI 2.0.4 section 2.1.5: a NULL instance is ignored */
+    if (!c) /* FMI 3.0 section 2.3.1: a NULL instance is ignored */
         return;
     trace(((Instance *)c)->name, "free");
     free(c);
