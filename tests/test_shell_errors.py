@@ -143,10 +143,14 @@ class Binary:
         getattr(self.dll, f"fmi{self.fmi}FreeInstance")(self.c)
 
 
+# each native component's C file once (Thrusters by one vehicle's variant)
+EVERY = ["ComputedTorqueController", "HelixTrajectory", "NavigationSensors", "PDController", "StepTrajectory",
+         "TDCController", "Thrusters_rexrov", "UnderwaterVehicle"]
+
+
 @pytest.fixture(scope="module")
 def binaries(tmp_path_factory):
-    names = ["TDCController", "UnderwaterVehicle", "HelixTrajectory", "Thrusters_rexrov"]
-    native.build(names)
+    native.build(EVERY)
 
     def make(name, fmi):
         return Binary(name, fmi, tmp_path_factory.mktemp(f"{name}{fmi}"))
@@ -427,6 +431,51 @@ def test_a_reset_instance_runs_as_a_fresh_one(binaries, fmi):
     first = run()
     assert getattr(d, f"fmi{fmi}Reset")(b.c) == 0
     assert run() == first and first[0] != first[-1]
+    b.free()
+
+
+def _serialized(b):
+    """The instance's FMU state, serialized (FMI 2.0.4 section 2.1.8, FMI 3.0 section 2.2.6.2)."""
+    d, s, size = b.dll, ctypes.c_void_p(), ctypes.c_size_t()
+    f = "fmi2" if b.fmi == 2 else "fmi3"
+    state = "FMUstate" if b.fmi == 2 else "FMUState"
+    assert getattr(d, f"{f}Get{state}")(b.c, ctypes.byref(s)) == 0
+    assert getattr(d, f"{f}Serialized{state}Size")(b.c, s, ctypes.byref(size)) == 0
+    buf = (ctypes.c_char * size.value)()
+    assert getattr(d, f"{f}Serialize{state}")(b.c, s, buf, size) == 0
+    assert getattr(d, f"{f}Free{state}")(b.c, ctypes.byref(s)) == 0
+    return bytes(buf)
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+@pytest.mark.parametrize("name", EVERY)
+def test_a_reset_instance_is_a_fresh_one_byte_for_byte(binaries, name, fmi):
+    """FMI 2.0.4 section 4.2.4 (fmi2Reset: "the FMU is in the same state as after calling
+    fmi2Instantiate"; FMI 3.0 section 2.3.1, fmi3Reset): every component, run for a few
+    steps with inputs that are not zero, then reset, serializes to the bytes of a fresh
+    instance (its State zeroed, its values their start values, its times 0), so that no
+    stale field of a run can reach the next, whatever its setup writes."""
+    b = binaries(name, fmi)
+    assert b.instantiate()
+    fresh = _serialized(b)
+    d = b.dll
+    period = next((float(v.start) for v in b.md.modelVariables if v.name == "sample_period"), 0.05)
+    ins = [v.valueReference for v in b.md.modelVariables if v.causality == "input"]
+    set_ = d.fmi2SetReal if fmi == 2 else d.fmi3SetFloat64
+    b.initialize()
+    for k in range(3):
+        values = doubles(*[0.1 * ((k * 7 + j * 3) % 11 - 5) for j in range(len(ins))])
+        n = [ctypes.c_size_t(len(ins))] * (1 if fmi == 2 else 2)
+        assert set_(b.c, uints(*ins), n[0], values, *n[1:]) == 0
+        if fmi == 2:
+            assert d.fmi2DoStep(b.c, ctypes.c_double(k * period), ctypes.c_double(period), 1) == 0, b.log
+        else:
+            flags = [ctypes.byref(ctypes.c_bool()) for _ in range(3)]
+            assert d.fmi3DoStep(b.c, ctypes.c_double(k * period), ctypes.c_double(period), ctypes.c_bool(True),
+                                *flags, ctypes.byref(ctypes.c_double())) == 0, b.log
+    assert _serialized(b) != fresh
+    assert getattr(d, f"fmi{fmi}Reset")(b.c) == 0
+    assert _serialized(b) == fresh
     b.free()
 
 

@@ -99,6 +99,7 @@ void reset_instance(Instance *in)
     memset(in->state, 0, MODEL_INFO.state_size);
     start_values(in);
     in->initialized = in->stepped = 0;
+    in->start_time = in->time = 0.0;  /* as instantiated: an FMU state taken now is a fresh instance's */
     in->mode = ST_INSTANTIATED;
 }
 
