@@ -88,16 +88,16 @@ def markdown(r: dict) -> str:
                      "`inertia_parameter`): not applicable.")
     lines += ["", "## Criteria per case", ""]
     for c in r["cases"]:
-        lines += [f"### {_md(c['name'])}: {c['result']}", "", _md(c["description"] or ""), ""]
+        lines += [f"### {_md(c['name'])}: {c['result']}", ""]
+        if c["description"]:
+            lines += [_md(c["description"]), ""]
         if c["criteria"]:
             lines += ["| criterion | value | threshold | result |", "|---|---|---|---|"]
-        for k in c["criteria"]:
-            lines.append(f"| {_crit_label(k['name'])} | {_v(k['value'])} | {_v(k['threshold'])} | "
-                         f"{'ok' if k['passed'] else '**FAIL**'} |")
+            lines += [f"| {_crit_label(k['name'])} | {_v(k['value'])} | {_v(k['threshold'])} | "
+                      f"{'ok' if k['passed'] else '**FAIL**'} |" for k in c["criteria"]] + [""]
         if c.get("plot"):
-            lines += ["", f"![{_md(c['name'])}]({c['plot']})"]
-        lines.append("")
-    return "\n".join(lines) + "\n"
+            lines += [f"![{_md(c['name'])}]({c['plot']})", ""]
+    return "\n".join(lines).rstrip("\n") + "\n"
 
 
 def to_html(r: dict) -> str:
@@ -142,7 +142,8 @@ def junit(r: dict) -> bytes:
                                   "tests": str(len(r["cases"]) + 1 + bool(smoke)),
                                   "failures": str(len(failed) + (not r["static_checks_passed"])
                                                   + bool(smoke and smoke["result"] == "fail")),
-                                  "errors": str(len(errors)), "skipped": str(len(skipped))})
+                                  "errors": str(len(errors) + bool(smoke and smoke["result"] == "not judged")),
+                                  "skipped": str(len(skipped))})
     tc = SubElement(suite, "testcase", {"classname": cls, "name": "static_checks"})
     bad = [f for f in r["static_checks"] if not f["ok"]]
     if bad:
