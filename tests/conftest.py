@@ -1,5 +1,7 @@
+import atexit
 import os
 import shutil
+import sys
 import tempfile
 from pathlib import Path
 
@@ -7,6 +9,7 @@ import pytest
 
 import study  # noqa: F401  (the tracking analysis, registered as orchestrate.py registers it)
 from fmus import build
+from orchestration.fmi import leave_now
 
 # The quick tier, `python -m pytest -m quick` (README): every test but these, each of which
 # took more than about 2.7 s on the 2-core machine (`--durations=0` of a full run and of the
@@ -118,6 +121,27 @@ def pytest_collection_modifyitems(config, items):
     for item in items:
         if not item.nodeid.rpartition("/")[2].startswith(SLOW):
             item.add_marker(pytest.mark.quick)
+
+
+_EXIT: dict = {}
+
+
+def pytest_sessionfinish(session, exitstatus):
+    _EXIT["code"] = int(exitstatus)
+
+
+def _leave() -> None:
+    """The test process ends as orchestrate.py does (orchestration.fmi.exit_process): its
+    status is the session's, and the C libraries' exit handlers do not run. pythonfmu's
+    binaries, loaded by many tests, finalize at exit reading memory already freed (seen
+    here: 'corrupted double-linked list', exit 134, after every test had passed; then a C
+    mutant's test run counts as a crash, and CI fails). Not under mutmut, which runs pytest
+    in its own process and ends that itself."""
+    if "code" in _EXIT and "mutmut" not in sys.modules:
+        leave_now(_EXIT["code"])
+
+
+atexit.register(_leave)  # at import: atexit runs it last, after pytest's own handlers
 
 
 def pytest_sessionstart(session):

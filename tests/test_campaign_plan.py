@@ -4,11 +4,13 @@ values and overrides against docs/campaigns.md (the last grid axis fastest; samp
 draws from numpy.random.default_rng(SeedSequence([seed, j])) in the file's order, the same
 at every grid point; run g x N + j), derived values and nominal(), the plan's hash, and
 every refusal in one line naming the file, the line and the key."""
+import re
+
 import numpy as np
 import pytest
 import yaml
 
-from orchestration.campaign import plan
+from orchestration.campaign import expressions, plan
 from orchestration.errors import BadInput, CampaignError
 
 
@@ -297,3 +299,38 @@ def test_a_campaign_keeps_its_base_and_its_ranking_and_names_what_it_cannot_read
     message = refused(tmp_path, c_fmus, "monte_carlo:\n  samples: 2\n  draws:\n    d.k: {uniform: [0, nope]}\n",
                       ": monte_carlo.draws.d.k.uniform: ")
     assert "nope" in message.split(": monte_carlo.draws.d.k.uniform: ", 1)[1], message
+
+
+def test_the_derive_arithmetic_keeps_integers_and_names_what_it_refuses():
+    """docs/campaigns.md: an integer expression stays an integer (a seed), + - * of two
+    integers only; the rest is float arithmetic. A name that is not a draw or an axis is
+    refused with the names there are; a call with keywords or any other node is "not allowed"."""
+    for text, want in [("2 + 3", 5), ("7 - 9", -2), ("n * 5", 15)]:
+        got = expressions.value(text, {"n": 3})
+        assert got == want and type(got) is int, (text, got)
+    for text, want in [("7 / 2", 3.5), ("2 ** 3", 8.0), ("7 % 4", 3.0), ("n * 0.5", 1.5), ("n + 1.0", 4.0)]:
+        got = expressions.value(text, {"n": 3})
+        assert got == want and type(got) is float, (text, got)
+    for variables, names in [({"b": 1.0, "a": 2.0}, "a, b"), ({}, "none")]:
+        with pytest.raises(expressions.ExpressionError) as raised:
+            expressions.value("q + 1", variables)
+        assert str(raised.value) == f"'q + 1': no variable 'q' (the draws and grid axes are {names})"
+    for text, node in [("sin(x=1)", "sin(x=1)"), ("a < b", "a < b"), ("2 * (a if a else b)", "a if a else b")]:
+        with pytest.raises(expressions.ExpressionError, match=f"^{re.escape(repr(text))}: {re.escape(repr(node))} "
+                                                                r"is not allowed \(numbers, names"):
+            expressions.value(text, {"a": 1.0, "b": 2.0})
+
+
+def test_many_scenarios_report_a_bad_one_by_its_file_and_the_summary_makes_its_folder(tmp_path):
+    """orchestration/campaign/lists.py in this process, nothing run: a scenario that is bad
+    input is reported as such, named by its file; the summary's folder is made with its
+    parents."""
+    from orchestration.campaign import lists
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("step: 0.1\n")
+    (result,) = lists.run_many([bad], tmp_path / "out", quiet=True)
+    assert (result.name, result.file, result.out_dir) == ("bad", str(bad), "")
+    assert result.error == f"bad input: {bad}:1: (top level): 'components' is a required property"
+    csv = lists.summary_table([result], tmp_path / "a" / "b")
+    assert csv == tmp_path / "a" / "b" / "campaign.csv"
+    assert csv.read_text().splitlines() == ["name,file,error", f"bad,{bad},{result.error}"]

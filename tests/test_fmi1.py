@@ -262,14 +262,15 @@ def test_a_refused_time_at_initialization_names_fmi_set_time(c_fmus, tmp_path, c
 
 @pytest.mark.parametrize("steps", [0, 2])
 def test_a_refused_set_names_the_call_and_the_time(c_fmus, steps):
-    """The time of the macro step the set came in (its start: 0.1 s after two steps from 0)."""
+    """The time the instance is at when the set comes: the end of the last step (0.2 s after
+    two steps of 0.1 s from 0), where the next step will start."""
     s = _initialized(c_fmus["Dahlquist1"])
     try:
         for k in range(steps):
             s.do_step(0.1 * k, 0.1)
         with pytest.raises(fmi.FMIError) as e:
             s.set_values({"k": 2.0})
-        at = 0.1 * (steps - 1) if steps else 0.0
+        at = 0.1 * steps
         assert str(e.value) == (f"component 's' ({c_fmus['Dahlquist1']}): fmiSetReal returned error at t = {at:g} s; "
                                 "the FMU logged: value reference 2 (R) is not an input: it may be set only before "
                                 "initialization")

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from test_fmi_world import _rewritten, run
 
+from orchestration import fmi
 from orchestration.fmi import me
 
 RECORD = "record: [e.x, e.steps, e.iterations, e.t_event, e.evaluations]\n"
@@ -144,3 +145,26 @@ def test_an_announced_time_within_the_tolerance_of_a_steps_end_is_met_at_the_end
         assert (rows["e.count"][-1], rows["e.t_last"][-1]) == (1.0, period)
     else:
         assert (rows["e.count"][-1], rows["e.t_last"][-1]) == ((1.0, H) if at_end else (0.0, -1.0))
+
+
+def test_an_fmi3_model_exchange_fmus_log_reaches_the_callback_and_a_refused_call_is_named(c_fmus):
+    """FMI 3.0 section 3.2: fmi3UpdateDiscreteStates in Event Mode only. Asked in
+    Continuous-Time Mode, the strict shell refuses it and logs why; the message reaches
+    on_log (FMI 3.0's fmi3LogMessageCallback: status, category, message), and the failure
+    names the call."""
+    seen = []
+    s = fmi.load(c_fmus["InputEvent3"], "e", on_log=lambda slave, *rest: seen.append(rest), interface="model-exchange")
+    try:
+        s.instantiate()
+        s.enter_initialization(0.0, 1.0)
+        s.exit_initialization()  # the initial event iteration, then Continuous-Time Mode
+        assert seen == []
+        with pytest.raises(fmi.FMIError) as raised:
+            s._new_discrete_states()
+        assert seen == [(3, "logStatusError", "fmi3UpdateDiscreteStates is not allowed in Continuous-Time Mode")]
+        assert str(raised.value) == (f"component 'e' ({c_fmus['InputEvent3']}): fmi3UpdateDiscreteStates returned "
+                                     f"error at t = 0 s; the FMU logged: fmi3UpdateDiscreteStates is not allowed in "
+                                     f"Continuous-Time Mode")
+        assert s.errors_logged == 1
+    finally:
+        s.close()

@@ -264,6 +264,9 @@ BAD = [
     ("UnderwaterVehicle", {"added_mass[4]": -0.5}, "added_mass[4] = -0.5 must not be negative"),
     ("UnderwaterVehicle", {"eta0[5]": float("nan")}, "eta0[5] = nan is not finite"),
     ("UnderwaterVehicle", {"I[1]": -1.0}, "I[1] = -1.0 must be positive"),
+    # |Ixy| > sqrt(Ix Iy): the inertia tensor, and so M, is not positive definite (Sylvester)
+    ("UnderwaterVehicle", {"I_prod[1]": 1e6}, "M = M_RB + M_A is not positive definite (check I, I_prod, r_g and the "
+                                              "added mass)"),
     ("TDCController", {"delay_samples": 0}, "delay_samples = 0 must be from 1 to 100000"),
     ("TDCController", {"sample_period": 0.0}, "sample_period = 0.0 s must be positive"),
     ("TDCController", {"applied_feedback": 2}, "applied_feedback = 2 must be 0 or 1"),

@@ -643,3 +643,56 @@ def test_more_values_and_their_refusals(c_fmus, fmus, tmp_path):
     message = refused(tmp_path, f"step: 0.1\nstop_time: 0.5\ncomponents:\n  d:\n    fmu: {bare}\n", "components.d.fmu: ",
                       at="fmu:")
     assert "linux64" in message or "binar" in message, message
+
+
+# -- types: what drives what, a value typed for its variable ---------------------------
+INTEGER_TYPES = ["Integer", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64"]
+EVERY_TYPE = ["Real", "Float64", "Float32", *INTEGER_TYPES, "Boolean", "String", "Binary", "Enumeration"]
+# docs/scenarios.md, "Connections": the same type (FMI 2.0's Real is FMI 3.0's Float64, its
+# Integer an Int32), an integer into a Real or Float64, a Float32 into a Float64
+ALLOWED = ({(t, t) for t in EVERY_TYPE if t != "Binary"}
+           | {("Real", "Float64"), ("Float64", "Real"), ("Integer", "Int32"), ("Int32", "Integer")}
+           | {(i, r) for i in INTEGER_TYPES for r in ("Real", "Float64")}
+           | {("Float32", "Float64"), ("Float32", "Real")})
+
+
+def test_what_may_drive_what_is_the_rule_of_docs_scenarios():
+    from types import SimpleNamespace
+
+    from orchestration.fmi.types import connectable
+    other = "only the same type is connected, or an integer into a Real/Float64 and a Float32 into a Float64 " \
+            "(docs/scenarios.md)"
+    for s in EVERY_TYPE:
+        for d in EVERY_TYPE:
+            got = connectable(SimpleNamespace(type=s), SimpleNamespace(type=d))
+            want = "Binary variables are not connected" if "Binary" in (s, d) else None if (s, d) in ALLOWED else other
+            assert got == want, (s, d, got)
+    real = ("Real", "Float64", "Float32")
+    for d in EVERY_TYPE:  # a factor or an offset: into a Real destination only
+        for factor, offset in ((2.0, 0.0), (1.0, 0.5)):
+            got = connectable(SimpleNamespace(type=d), SimpleNamespace(type=d), factor, offset)
+            want = "Binary variables are not connected" if d == "Binary" else \
+                None if d in real else "a factor or offset needs a Real destination"
+            assert got == want, (d, factor, offset, got)
+
+
+def test_a_value_is_typed_for_its_variable_or_refused_naming_the_key():
+    from types import SimpleNamespace
+
+    from orchestration.fmi.types import typed
+    v = lambda t: SimpleNamespace(name="v", type=t)
+    where, key = "s.yaml:3", "components.c.parameters.v"
+    assert typed(2, v("Float64"), where, key) == 2.0 and type(typed(2, v("Float64"), where, key)) is float
+    assert typed(-128, v("Int8"), where, key) == -128 and typed(2 ** 64 - 1, v("UInt64"), where, key) == 2 ** 64 - 1
+    assert typed(True, v("Boolean"), where, key) is True and typed(7, v("String"), where, key) == "7"
+    assert typed("0a ff", v("Binary"), where, key) == b"\x0a\xff" and typed(b"\x01", v("Binary"), where, key) == b"\x01"
+    for value, t, words in [
+            ([1.0], "Float64", "expected a single value for v, got [1.0]"), ({"a": 1}, "Int32", "expected a single value"),
+            (True, "Float64", "v is Real; True is not a number"), ("1", "Real", "v is Real; '1' is not a number"),
+            (1.5, "Int32", "v is Int32; 1.5 is not a whole number"), (False, "Int8", "v is Int8; False is not a whole"),
+            (128, "Int8", "v is Int8; 128 is outside [-128, 127]"), (-1, "UInt16", "v is UInt16; -1 is outside [0, 65535]"),
+            (1, "Boolean", "v is Boolean; expected true or false"),
+            ("0g", "Binary", "v is Binary; expected hex digits (e.g. '0a1b') or !!binary, not '0g'")]:
+        with pytest.raises(ScenarioError) as raised:
+            typed(value, v(t), where, key)
+        assert words in str(raised.value) and str(raised.value).startswith(f"{where}: {key}: "), str(raised.value)

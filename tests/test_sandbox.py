@@ -21,7 +21,7 @@ import confined
 import pytest
 
 from orchestration.errors import BadInput
-from orchestration.sandbox import Limits, PidsCgroup, Sandbox, layer, read_regular
+from orchestration.sandbox import Limits, Outcome, PidsCgroup, Sandbox, SandboxUnavailable, layer, read_regular, tail
 
 ROOT = Path(__file__).resolve().parent.parent
 LAYERS = ["bwrap", "unshare", "none"]
@@ -399,3 +399,57 @@ def test_a_master_run_from_a_script_in_tmp_still_gets_a_private_tmp(tmp_path):
     finally:
         os.unlink(f.name)
     assert done.stdout.split() == ["0", "ok"], done.stdout + done.stderr
+
+
+def test_a_log_is_read_whole_or_its_last_bytes_and_only_a_regular_one_counts_as_full(tmp_path):
+    """In this process, no sandbox run: read_regular gives a file shorter than its limit
+    whole, a longer one's last ``limit`` bytes; tail gives the last lines of those; a log
+    at the file-size limit is full, a link in a log's place is not (whatever its size)."""
+    (tmp_path / "small").write_bytes(b"0123456789")
+    assert read_regular(tmp_path / "small", 100) == b"0123456789"
+    assert read_regular(tmp_path / "small", 4) == b"6789" and read_regular(tmp_path / "small", 10) == b"0123456789"
+    (tmp_path / "lines").write_text("zero\none\ntwo\n  three  \n\n")  # the last three lines, stripped, blanks left out
+    assert tail(tmp_path / "lines") == "two | three" and tail(tmp_path / "lines", lines=4) == "one | two | three"
+    assert tail(tmp_path / "nothing") == ""
+    box = tmp_path / "box"
+    box.mkdir()
+    (box / "stdout.log").write_bytes(bytes(8))
+    os.symlink(tmp_path / "lines", box / "stderr.log")  # 20 bytes of target, and a link of more than 8
+    outcome = Outcome(0, False, 0.0, box, Limits(file_bytes=8))
+    assert outcome.full_logs() == ["stdout.log"]
+    (box / "stdout.log").write_bytes(bytes(7))
+    assert outcome.full_logs() == []
+
+
+def test_without_any_layer_auto_is_refused_in_one_line_naming_both(tmp_path, monkeypatch):
+    """In this process: a PATH with neither tool (nothing is started, the probe finds none)."""
+    monkeypatch.setenv("PATH", str(tmp_path))
+    with pytest.raises(SandboxUnavailable) as e:
+        layer("auto")
+    assert str(e.value) == ("no sandbox layer works on this machine: bwrap is not on the PATH (Debian package "
+                            "bubblewrap); unshare is not on the PATH (Debian package util-linux); install bubblewrap "
+                            "(apt-get install bubblewrap)")
+
+
+def test_a_limit_is_lowered_only_above_the_callers_hard_limit(monkeypatch):
+    """clamp, in this process, under hard limits the test sets: equal is kept and not said,
+    one more is lowered and said, an unlimited hard limit lowers nothing."""
+    from orchestration import sandbox
+    hard = {resource.RLIMIT_NPROC: 1000, resource.RLIMIT_FSIZE: resource.RLIM_INFINITY}
+    monkeypatch.setattr(sandbox.resource, "getrlimit", lambda res: (0, hard.get(res, resource.RLIM_INFINITY)))
+    limits, notes = sandbox.clamp(Limits(processes=1000, file_bytes=1 << 40))
+    assert (limits.processes, limits.file_bytes, notes) == (1000, 1 << 40, [])
+    limits, notes = sandbox.clamp(Limits(processes=1001))
+    assert limits.processes == 1000 and notes == ["processes 1001 lowered to the caller's hard limit 1000"]
+
+
+def test_the_pids_group_is_made_under_the_first_root_that_has_one(tmp_path, monkeypatch):
+    """A root without cgroup.procs (cgroup v2 has no /sys/fs/cgroup/pids) is passed over, not
+    the end of the search; the group gets its pids.max. Fake roots in tmp_path: nothing of the
+    machine's cgroups is touched."""
+    first, second = tmp_path / "v1", tmp_path / "v2"
+    first.mkdir(), second.mkdir()
+    (second / "cgroup.procs").write_text("")
+    monkeypatch.setattr(PidsCgroup, "ROOTS", (first, second))
+    group = PidsCgroup.make(7)
+    assert group is not None and group.path.parent == second and (group.path / "pids.max").read_text() == "7"

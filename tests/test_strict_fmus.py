@@ -6,15 +6,28 @@ state the instance is in returns an error and logs why (FMI 2.0.4 sections 2.1.3
 4.2.4; FMI 3.0 sections 2.2.3, 3.2, 4.2), and the instance is then in its error state
 (FMI 2.0) or Terminated (FMI 3.0), where terminating is no longer allowed."""
 import ctypes
+import re
 
 import pytest
+from fmpy import read_model_description
+from test_fmi_world import _rewritten
 
 from orchestration import fmi
+from orchestration.fmi import arrays
 
 
 def close(s):
     s.worst = 3  # after an error: only freeing
     s.close()
+
+
+def initialized(path, **load):
+    """A slave of the FMU at ``path``, through initialization from 0 s."""
+    s = fmi.load(path, "s", **load)
+    s.instantiate()
+    s.enter_initialization(0.0, 1.0)
+    s.exit_initialization()
+    return s
 
 
 @pytest.mark.parametrize("model, step_call", [("Dahlquist", "fmi2DoStep"), ("Feedthrough3", "fmi3DoStep"),
@@ -51,15 +64,17 @@ def test_a_step_from_another_time_than_the_fmus_is_refused(c_fmus, model, step_c
         close(s)
 
 
-@pytest.mark.parametrize("model, name, words", [
-    ("Dahlquist", "k", "value reference 2 (R) may not be set in stepComplete"),
-    ("Feedthrough", "real_param", "value reference 2 (R) may not be set in stepComplete"),
-    ("Feedthrough3", "stop_at", "may not be set in Step Mode"),
-    ("Dahlquist1", "k", "value reference 2 (R) is not an input"),
+@pytest.mark.parametrize("model, name, call, words", [
+    ("Dahlquist", "k", "fmi2SetReal", "value reference 2 (R) may not be set in stepComplete"),
+    ("Feedthrough", "real_param", "fmi2SetReal", "value reference 2 (R) may not be set in stepComplete"),
+    ("Feedthrough", "enum_out", "fmi2SetInteger", "may not be set in stepComplete"),  # an Enumeration: fmi2SetInteger
+    ("Feedthrough3", "stop_at", "fmi3SetFloat64", "may not be set in Step Mode"),
+    ("Dahlquist1", "k", "fmiSetReal", "value reference 2 (R) is not an input"),
 ])
-def test_a_parameter_set_after_initialization_is_refused(c_fmus, model, name, words):
+def test_a_parameter_set_after_initialization_is_refused(c_fmus, model, name, call, words):
     """FMI 2.0.4 section 4.2.4, FMI 3.0 section 4.2: in Step Mode only inputs and tunable
-    parameters may be set; FMI 1.0 likewise after fmiInitializeSlave."""
+    parameters may be set; FMI 1.0 likewise after fmiInitializeSlave. The failure names the
+    call (an Enumeration's is the Integer one, FMI 2.0.4 section 2.1.7)."""
     s = fmi.load(c_fmus[model], "s")
     try:
         s.instantiate()
@@ -67,7 +82,8 @@ def test_a_parameter_set_after_initialization_is_refused(c_fmus, model, name, wo
         s.exit_initialization()
         with pytest.raises(fmi.FMIError) as e:
             s.set_values({name: 2.0})
-        assert words in str(e.value), str(e.value)
+        assert f"{call} returned error at t = 0 s; the FMU logged: " in str(e.value) and words in str(e.value), \
+            str(e.value)
     finally:
         close(s)
 
@@ -200,3 +216,115 @@ def test_a_kept_instance_is_terminated_and_reset_between_runs_and_freed_once(c_f
         keep.close()
     assert trace.read_text().splitlines() == ["d instantiate", "d initialize from 0 to 1", "d terminate", "d reset",
                                               "d initialize from 0 to 1", "d terminate", "d free"]
+
+
+@pytest.mark.parametrize("model, interface, call, what", [
+    ("Dahlquist", "co-simulation", "fmi2Instantiate", "GUID"),
+    ("BouncingBall", "model-exchange", "fmi2Instantiate", "GUID"),
+    ("Feedthrough3", "co-simulation", "fmi3InstantiateCoSimulation", "instantiation token"),
+    ("InputEvent3", "model-exchange", "fmi3InstantiateModelExchange", "instantiation token")])
+def test_a_description_of_another_guid_is_refused_at_instantiation_and_named(c_fmus, tmp_path, model, interface, call,
+                                                                            what):
+    """FMI 2.0.4 section 2.1.5 (fmi2Instantiate: the GUID "is used to check that the
+    modelDescription.xml file is compatible with the C code of the FMU"), FMI 3.0 section
+    2.3.1 (the instantiation token alike): the strict shells return NULL and log why; the
+    failure names the call and carries the FMU's words, before any time was set."""
+    guid = read_model_description(str(c_fmus[model])).guid
+    fmu = _rewritten(c_fmus[model], tmp_path / f"{model}.fmu",
+                     lambda xml: re.sub(rb'(guid|instantiationToken)="\{([^"]*)\}"', rb'\1="{\2-edited}"', xml))
+    edited = guid[:-1] + "-edited}"
+    s = fmi.load(fmu, "s", interface=interface)
+    with pytest.raises(fmi.FMIError) as e:
+        s.instantiate()
+    assert str(e.value) == (f"component 's' ({fmu}): {call} returned error; the FMU logged: {call}: {what} {edited} "
+                            f"is not this binary's {guid}")
+    s.close()
+
+
+@pytest.mark.parametrize("model", ["Dahlquist", "Feedthrough3"])
+def test_the_fmus_log_reaches_on_log_with_its_status_and_category(c_fmus, model):
+    """fmi2CallbackLogger (FMI 2.0.4 section 2.1.5) and fmi3LogMessageCallback (FMI 3.0
+    section 2.3.1) give the status and the category of each message: on_log receives them
+    as the FMU gave them, and the errors are counted."""
+    seen = []
+    s = initialized(c_fmus[model], on_log=lambda slave, *rest: seen.append(rest))
+    try:
+        with pytest.raises(fmi.FMIError):
+            s.do_step(0.5, 0.1)
+        assert seen == [(3, "logStatusError", "currentCommunicationPoint = 0.5, but the FMU is at t = 0")]
+        assert s.errors_logged == 1
+    finally:
+        close(s)
+
+
+def test_fmi3_strings_are_set_and_read_back_and_a_structural_parameter_only_in_configuration_mode(c_fmus):
+    """FMI 3.0 section 2.2.6.1: fmi3SetString takes C strings (UTF-8); section 2.3.2: a
+    structural parameter is set in Configuration Mode only, which the master enters for it
+    (configure) and leaves before initialization: set_values does not set it again."""
+    s = fmi.load(c_fmus["Feedthrough3"], "s")
+    try:
+        s.instantiate()
+        s.enter_initialization(0.0, 1.0)
+        s.set_values({"string_in": "Hélène ∂"})
+        s.exit_initialization()
+        assert s.fmu.getString([11001]) == ["Hélène ∂"]
+    finally:
+        s.close()
+    md = read_model_description(str(c_fmus["StateSpace3"]))
+    s = fmi.load(c_fmus["StateSpace3"], "s", shapes=arrays.shapes(md, {"n": 2}))
+    try:
+        s.instantiate()
+        values = {"n": 2, "x0[1]": 1.5, "x0[2]": -0.5, "A[1,1]": 0.0, "A[2,2]": 0.0}
+        s.configure(values)
+        s.enter_initialization(0.0, 1.0)
+        s.set_values(values)
+        s.exit_initialization()
+        assert s.fmu.getUInt64([9000]) == [2] and s.fmu.getFloat64([144], 2) == [1.5, -0.5]  # x0
+    finally:
+        s.close()
+    s = fmi.load(c_fmus["StateSpace3"], "s")
+    try:
+        s.instantiate()
+        s.enter_initialization(0.25, 1.0)
+        with pytest.raises(fmi.FMIError) as e:
+            s._set({"n": 2})  # what set_values leaves to configure
+        assert str(e.value).endswith("fmi3SetUInt64 returned error at t = 0.25 s; the FMU logged: value reference 9000 "
+                                     "is a structural parameter, set in Configuration Mode only, not in Initialization "
+                                     "Mode"), str(e.value)
+    finally:
+        close(s)
+
+
+@pytest.mark.parametrize("model, name, call", [("Dahlquist", "k", "fmi2SetReal"),
+                                               ("Feedthrough3", "stop_at", "fmi3SetFloat64")])
+def test_a_refused_write_of_a_port_names_its_call_and_the_time(c_fmus, model, name, call):
+    """A port written in Step Mode (the master's inputs at a communication point) that the
+    FMU refuses: the failure says which call, and the time the instance is at (the end of
+    the step before, 0.25 s, not its start)."""
+    s = initialized(c_fmus[model])
+    try:
+        s.do_step(0.0, 0.25)
+        ports = s.ports([name])
+        port, i = ports.where[name]
+        port.values[i] = 2.0
+        with pytest.raises(fmi.FMIError) as e:
+            ports.write()
+        assert f"): {call} returned error at t = 0.25 s; the FMU logged: " in str(e.value), str(e.value)
+    finally:
+        close(s)
+
+
+def test_the_work_folders_of_processes_that_are_gone_are_removed(tmp_path, monkeypatch):
+    """orchestration.fmi.work_folder: this process's folder for unpacked FMUs is made, and
+    those of processes no longer alive (killed before they cleaned up) are removed; a
+    living process's, and ours, are kept. In a temporary folder of the test's."""
+    import os
+    import tempfile
+    monkeypatch.setattr(tempfile, "gettempdir", lambda: str(tmp_path))
+    never = int(open("/proc/sys/kernel/pid_max").read()) + 1  # a pid no process can have
+    gone, alive = tmp_path / f"tdc-cosim-{never}", tmp_path / f"tdc-cosim-{os.getppid()}"
+    for d in (gone, alive):
+        (d / "x").mkdir(parents=True)
+    mine = fmi.work_folder()
+    assert mine == tmp_path / f"tdc-cosim-{os.getpid()}" and mine.is_dir()
+    assert not gone.exists() and alive.is_dir()

@@ -158,6 +158,7 @@ class Fmi1Slave(Fmi1Base):
         status = self._do_step(*args)
         if status:
             self.check("fmiDoStep", status, t)
+        self.time = t + H  # where the instance is now: a failure of the next inputs' set is there
         return None
 
     def _asks_to_stop(self) -> bool:

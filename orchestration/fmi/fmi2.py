@@ -94,6 +94,7 @@ class Fmi2Slave(BaseSlave):
             if status == 2 and self.errors_logged == logged and self._asks_to_stop():
                 return STOP
             self.check("fmi2DoStep", status, t)
+        self.time = t + H  # where the instance is now: a failure of the next inputs' set is there
         return None
 
     def _asks_to_stop(self) -> bool:

@@ -74,6 +74,7 @@ class Fmi3Slave(BaseSlave):
         if early:  # instantiated with earlyReturnAllowed = false: a step that ended early is a failure
             self.note(f"fmi3DoStep returned early at t = {last:g} s, which the master did not allow")
             self.check("fmi3DoStep", 3, t)
+        self.time = t + H  # where the instance is now: a failure of the next inputs' set is there
         return None
 
 

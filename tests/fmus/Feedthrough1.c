@@ -4,6 +4,5 @@
  * those; an empty one: on none). */
 #define MODEL_IDENTIFIER Feedthrough1
 #define FMI1_CS
-#define MODEL_GUID "{tests-feedthrough1}"
 #define SHELL "fmi1_shell.c"
 #include "Feedthrough.c"

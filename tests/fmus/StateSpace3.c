@@ -17,6 +17,7 @@
 #define N_STR 0
 #define N_BIN 0
 #define IS_INPUT(vr) ((vr) == 128) /* u */
+#define IS_STRUCTURAL(vr) ((vr) == 9000) /* n */
 #include "fmi3_shell.c"
 
 enum { A = 0, B = 64, U = 128, Y = 136, X0 = 144, X = 152, STOP_AT = 160, NMAX = 8 };

@@ -3,6 +3,7 @@
 compiler, C99 and warning-free under -Wall -Wextra -Werror. A folder <Model>/ with its
 modelDescription.xml is a source-code FMU: packed with its files (and the shell) under
 sources/, no binary, for the importer to compile (source_fmu)."""
+import re
 import subprocess
 import zipfile
 from pathlib import Path
@@ -26,10 +27,14 @@ def build(name, out, extra_flags=(), platform="linux64"):
     out = Path(out)
     cc, ext, folder2, folder3 = PLATFORMS[platform]
     lib = out / f"{name}{ext}"
-    subprocess.run([*cc, *CFLAGS, *extra_flags, f"-I{HERE}", "-o", str(lib), str(HERE / f"{name}.c"), "-lm"],
+    xml = (HERE / f"{name}.xml").read_text()
+    guid = re.search(r'(?:guid|instantiationToken)="([^"]*)"', xml)
+    # the shells check the GUID (instantiation token) they are given against the description's
+    defines = [f'-DMODEL_GUID="{guid.group(1)}"'] if guid else []
+    subprocess.run([*cc, *CFLAGS, *defines, *extra_flags, f"-I{HERE}", "-o", str(lib), str(HERE / f"{name}.c"), "-lm"],
                    check=True, capture_output=True, text=True)
     fmu = out / f"{name}.fmu"
-    fmi3 = 'fmiVersion="3.0"' in (HERE / f"{name}.xml").read_text()
+    fmi3 = 'fmiVersion="3.0"' in xml
     with zipfile.ZipFile(fmu, "w") as z:
         z.write(HERE / f"{name}.xml", "modelDescription.xml")
         z.write(lib, f"binaries/{folder3 if fmi3 else folder2}/{name}{ext}")

@@ -74,6 +74,17 @@ static fmi2Status fail(Instance *m, const char *what) {
     return fmi2Error;
 }
 
+/* an fmi2Boolean argument is fmi2True (1) or fmi2False (0), nothing else (fmi2TypesPlatform.h);
+ * else an error, as the call's */
+static int is_boolean(Instance *m, fmi2Boolean b, const char *call) {
+    char text[160];
+    if (b == fmi2True || b == fmi2False)
+        return 1;
+    snprintf(text, sizeof text, "%s: an fmi2Boolean of %d, neither fmi2True nor fmi2False", call, (int)b);
+    fail(m, text);
+    return 0;
+}
+
 static const char *state_name(State s) {
     switch (s) {
     case ST_INSTANTIATED: return "instantiated";
@@ -125,12 +136,24 @@ FMI2_EXPORT const char *fmi2GetVersion(void) { return "2.0"; }
 FMI2_EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, fmi2String resources,
                                           const fmi2CallbackFunctions *functions, fmi2Boolean visible,
                                           fmi2Boolean loggingOn) {
-    (void)guid, (void)resources, (void)visible, (void)loggingOn;
-    Instance *m = calloc(1, sizeof(Instance));
+    (void)resources, (void)visible, (void)loggingOn;
+    Instance tmp;
+    memset(&tmp, 0, sizeof tmp);
+    if (functions)
+        tmp.cb = *functions;
+    snprintf(tmp.name, sizeof tmp.name, "%s", name ? name : "");
+#ifdef MODEL_GUID /* FMI 2.0.4 section 2.1.5: the GUID checks that the model description is this binary's */
+    if (!guid || strcmp(guid, MODEL_GUID) != 0) {
+        logmsg(&tmp, fmi2Error, "fmi2Instantiate: GUID %s is not this binary's %s", guid ? guid : "(null)", MODEL_GUID);
+        return NULL;
+    }
+#else
+    (void)guid;
+#endif
+    Instance *m = malloc(sizeof(Instance));
     if (!m)
         return NULL;
-    m->cb = *functions;
-    snprintf(m->name, sizeof m->name, "%s", name ? name : "");
+    *m = tmp;
     m->me = type == fmi2ModelExchange;
     m->state = ST_INSTANTIATED;
     model_start(m);
@@ -351,7 +374,8 @@ FMI2_EXPORT fmi2Status fmi2CompletedIntegratorStep(fmi2Component c, fmi2Boolean 
                                                    fmi2Boolean *enterEventMode, fmi2Boolean *terminateSimulation) {
     BEGIN(c, ST_CONTINUOUS, 'M')
     INJECTED(m, 4, "fmi2CompletedIntegratorStep")
-    (void)noSetFMUStatePriorToCurrentPoint;
+    if (!is_boolean(m, noSetFMUStatePriorToCurrentPoint, "fmi2CompletedIntegratorStep"))
+        return fmi2Error;
     *enterEventMode = 0;
     *terminateSimulation = 0;
 #ifdef MODEL_COMPLETED_STEP /* a model that asks for step events, or to terminate, here */
@@ -434,7 +458,8 @@ FMI2_EXPORT fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2V
 
 FMI2_EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSetPrior) {
     BEGIN(c, ST_STEP_COMPLETE, 'C')
-    (void)noSetPrior;
+    if (!is_boolean(m, noSetPrior, "fmi2DoStep"))
+        return fmi2Error;
     char text[160];
     if (!at_time(t, m->time, text, sizeof text))
         return fail(m, text);

@@ -123,10 +123,23 @@ static int refused(Instance *m, unsigned allowed, char interface, const char *ca
     if (refused(m, (mask), (interface), __func__)) \
         return fmi3Error;
 
-/* a set after initialization: inputs and tunable parameters only, discrete inputs not in
- * Continuous-Time Mode */
+#ifndef IS_STRUCTURAL
+#define IS_STRUCTURAL(vr) 0
+#endif
+
+/* a set the state does not allow: a structural parameter outside Configuration Mode (FMI 3.0
+ * section 2.3.2, fmi3EnterConfigurationMode: "If the importer needs to change structural
+ * parameters, it must move the FMU into Configuration Mode"); after initialization, anything
+ * but inputs and tunable parameters, and discrete inputs in Continuous-Time Mode */
 static int not_settable(Instance *m, const unsigned vr[], size_t nvr) {
     char text[160];
+    for (size_t k = 0; k < nvr; k++)
+        if (IS_STRUCTURAL(vr[k]) && m->state != ST_CONFIGURATION) {
+            snprintf(text, sizeof text, "value reference %u is a structural parameter, set in Configuration Mode "
+                     "only, not in %s", vr[k], state_name(m->state));
+            fail(m, text);
+            return 1;
+        }
     if (m->state & (ST_INSTANTIATED | ST_CONFIGURATION | ST_INITIALIZATION))
         return 0;
     for (size_t k = 0; k < nvr; k++) {
@@ -146,12 +159,35 @@ static fmi3Status model_initialize(Instance *m);
 static void model_update(Instance *m);
 static fmi3Status model_step(Instance *m, double t, double h);
 
-static Instance *new_instance(const char *name, void *env, fmi3LogMessageCallback log, bool me) {
-    Instance *m = calloc(1, sizeof(Instance));
+/* an instance, or NULL with the reason logged: another instantiation token (FMI 3.0
+ * section 2.3.1: it checks that the model description is this binary's) or, for
+ * co-simulation, eventModeUsed, which only an FMU with hasEventMode may be given (section
+ * 4.2.1); ours have none */
+static Instance *new_instance(const char *name, const char *token, void *env, fmi3LogMessageCallback log, bool me,
+                              bool event_mode) {
+    Instance tmp;
+    memset(&tmp, 0, sizeof tmp);
+    snprintf(tmp.name, sizeof tmp.name, "%s", name ? name : "");
+    tmp.env = env, tmp.log = log;
+#ifdef MODEL_GUID
+    if (!token || strcmp(token, MODEL_GUID) != 0) {
+        logmsg(&tmp, fmi3Error, "%s: instantiation token %s is not this binary's %s",
+               me ? "fmi3InstantiateModelExchange" : "fmi3InstantiateCoSimulation", token ? token : "(null)",
+               MODEL_GUID);
+        return NULL;
+    }
+#else
+    (void)token;
+#endif
+    if (event_mode) {
+        logmsg(&tmp, fmi3Error, "fmi3InstantiateCoSimulation: eventModeUsed, but this FMU has no event mode");
+        return NULL;
+    }
+    Instance *m = malloc(sizeof(Instance));
     if (!m)
         return NULL;
-    snprintf(m->name, sizeof m->name, "%s", name ? name : "");
-    m->env = env, m->log = log, m->state = ST_INSTANTIATED, m->me = me;
+    *m = tmp;
+    m->state = ST_INSTANTIATED, m->me = me;
     model_start(m);
     trace(m->name, "instantiate");
     return m;
@@ -168,9 +204,9 @@ EXPORT void *fmi3InstantiateCoSimulation(const char *name, const char *token, co
                                          bool loggingOn, bool eventModeUsed, bool earlyReturnAllowed,
                                          const unsigned requiredIntermediateVariables[], size_t n, void *env,
                                          fmi3LogMessageCallback log, void *intermediateUpdate) {
-    (void)token, (void)resources, (void)visible, (void)loggingOn, (void)eventModeUsed, (void)earlyReturnAllowed;
+    (void)resources, (void)visible, (void)loggingOn, (void)earlyReturnAllowed;
     (void)requiredIntermediateVariables, (void)n, (void)intermediateUpdate;
-    return new_instance(name, env, log, false);
+    return new_instance(name, token, env, log, false, eventModeUsed);
 }
 
 EXPORT void fmi3FreeInstance(void *c) {
