@@ -315,6 +315,10 @@ def test_the_derive_arithmetic_keeps_integers_and_names_what_it_refuses():
         with pytest.raises(expressions.ExpressionError) as raised:
             expressions.value("q + 1", variables)
         assert str(raised.value) == f"'q + 1': no variable 'q' (the draws and grid axes are {names})"
+    with pytest.raises(expressions.ExpressionError) as raised:
+        expressions.value("foo(1)", {})
+    assert str(raised.value) == ("'foo(1)': no function 'foo' (there are abs, cos, exp, log, max, min, round, sin, "
+                                 "sqrt, tan and nominal('component.parameter'))")
     for text, node in [("sin(x=1)", "sin(x=1)"), ("a < b", "a < b"), ("2 * (a if a else b)", "a if a else b")]:
         with pytest.raises(expressions.ExpressionError, match=f"^{re.escape(repr(text))}: {re.escape(repr(node))} "
                                                                 r"is not allowed \(numbers, names"):

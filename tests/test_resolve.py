@@ -696,3 +696,29 @@ def test_a_value_is_typed_for_its_variable_or_refused_naming_the_key():
         with pytest.raises(ScenarioError) as raised:
             typed(value, v(t), where, key)
         assert words in str(raised.value) and str(raised.value).startswith(f"{where}: {key}: "), str(raised.value)
+
+
+# -- extends: a scenario over its parents (orchestration/scenario.py) ---------------------
+def test_extends_merges_key_by_key_null_removes_and_another_fmu_replaces_the_component(tmp_path, c_fmus):
+    """docs/scenarios.md, "extends": mappings merge key by key, anything else replaces, null
+    removes an inherited key; a component given another FMU is replaced whole (the parent's
+    parameters were for the other FMU)."""
+    (tmp_path / "base.yaml").write_text(
+        f"step: 0.1\nstop_time: 0.5\ncomponents:\n  d: {{fmu: {c_fmus['Dahlquist']}, parameters: {{k: -0.5, x0: 2.0}}}}\n"
+        f"  f: {{fmu: {c_fmus['Dahlquist']}, parameters: {{k: -2.0}}}}\n")
+    (tmp_path / "s.yaml").write_text(f"extends: base.yaml\nstop_time: 0.3\ncomponents:\n  d: {{parameters: {{k: null}}}}\n"
+                                     f"  f: {{fmu: {c_fmus['Feedthrough']}}}\n")
+    data = load(tmp_path / "s.yaml").data
+    assert data["stop_time"] == 0.3 and data["step"] == 0.1
+    assert data["components"]["d"] == {"fmu": str(c_fmus["Dahlquist"]), "parameters": {"x0": 2.0}}
+    assert data["components"]["f"] == {"fmu": str(c_fmus["Feedthrough"])}  # not Dahlquist's k
+
+
+def test_an_fmu_path_that_cannot_be_followed_is_named_by_its_line(tmp_path):
+    (tmp_path / "loop").symlink_to(tmp_path / "loop")
+    text = "step: 0.1\nstop_time: 0.5\ncomponents:\n  d:\n    fmu: loop/x.fmu\n"
+    (tmp_path / "s.yaml").write_text(text)
+    with pytest.raises(ScenarioError) as e:
+        load(tmp_path / "s.yaml")
+    assert str(e.value).startswith(f"{tmp_path / 's.yaml'}:5: components.d.fmu: {tmp_path / 'loop' / 'x.fmu'}: cannot "
+                                   "be followed ("), str(e.value)

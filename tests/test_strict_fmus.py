@@ -328,3 +328,16 @@ def test_the_work_folders_of_processes_that_are_gone_are_removed(tmp_path, monke
     mine = fmi.work_folder()
     assert mine == tmp_path / f"tdc-cosim-{os.getpid()}" and mine.is_dir()
     assert not gone.exists() and alive.is_dir()
+
+
+def test_an_instances_folder_carries_no_text_of_the_user_as_is(c_fmus):
+    """The folder an FMU is unpacked into is named from the instance's name with everything but
+    ASCII letters, digits, '_' and '-' made '_', at most 40 characters: no '/', '..' or
+    spaces of a scenario's component name reach a path."""
+    from pathlib import Path
+    s = fmi.load(c_fmus["Dahlquist"], "a b/../ü-" + "x" * 50)
+    try:
+        name = Path(s._dir).name
+        assert name.startswith("fmu_a_b_____-" + "x" * 31 + "_") and Path(s._dir).parent == fmi.work_folder()
+    finally:
+        s.close()
