@@ -251,6 +251,10 @@ def test_the_thrusters_equal_their_twin_on_random_layouts_limits_and_lags(twins,
 _rng = random.Random(1)
 NEARLY_PARALLEL = {f"direction[{k},{j}]": 1.0 if j == 1 else 1e-10 * _rng.uniform(-1.0, 1.0)
                    for k in range(1, 9) for j in range(1, 4)}
+# thrusters that barely push in surge (x components of 1e-11): T T^T is nearly singular in its
+# first row and column only, so that only column 1 of A inv is off I (the check must read it)
+SURGE_WEAK = {f"direction[{k},{j}]": 1e-11 * _rng.uniform(-1.0, 1.0) if j == 1 else _rng.uniform(-1.0, 1.0)
+              for k in range(1, 9) for j in range(1, 4)}
 
 BAD = [
     ("UnderwaterVehicle", {"h": 0.0}, "h = 0.0 s: the RK4 step must be at least 1e-06 s"),
@@ -289,6 +293,7 @@ BAD = [
     # nearly parallel, 1e-10 off the x axis: T T^T inverts to finite values that are not its
     # inverse (A inv is 1e-6 or more from I), so only that check refuses it
     ("Thrusters_rexrov", NEARLY_PARALLEL, "the thrusters do not reach all six degrees of freedom (T T^T is singular)"),
+    ("Thrusters_rexrov", SURGE_WEAK, "the thrusters do not reach all six degrees of freedom (T T^T is singular)"),
 ]
 
 
