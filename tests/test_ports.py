@@ -90,7 +90,7 @@ def test_our_tdc_passes_every_static_check(tdc):
     assert not any(f.check.startswith(("port ", "unit ", "parameter ")) for f in findings)
 
 
-@pytest.mark.parametrize("period, h", [(0.05, 0.02), (0.005, 0.01), (0.0, 0.01), (0.03 + 1e-6, 0.01)])
+@pytest.mark.parametrize("period, h", [(0.05, 0.02), (0.005, 0.01), (0.0, 0.01), (0.03 + 1e-6, 0.01), (1e-12, 0.01)])
 def test_a_sample_period_that_is_not_a_whole_number_of_plant_steps_is_fatal(tdc, period, h):
     """docs/validation.md: the controller's sample period is a whole number (>= 1) of the
     reference plant's RK4 steps, within 1e-9 of the ratio."""
