@@ -105,11 +105,13 @@ def test_a_period_within_rounding_of_a_whole_number_of_steps_passes(tdc):
 
 
 def test_ports_and_parameters_the_fmu_does_not_have_are_fatal_and_named(tmp_path, tdc):
-    path = write(tmp_path, "ports:\n  eta[1]: et[1]\n  eta[2]: tau[1]\n  tau[1]: eta[3]\n  tau[2]: null\n"
+    path = write(tmp_path, "ports:\n  eta[1]: et[1]\n  eta[4]: qqqqqqqq\n  eta[2]: tau[1]\n  tau[1]: eta[3]\n  tau[2]: null\n"
                            "  eta_ref[1]: acceleration_source\nparameters: {'Kp[7]': 1, delay_samples: 1.5, Kd: [1, 2]}\n")
     findings = ports.static_checks(ports.controller_spec(tdc, path), 0.01, [0.01])
     assert found(findings, "port eta[1]") == [(False, f"{path}: eta[1] -> 'et[1]': the FMU has no such variable "
                                                       "(close: eta[1], tau[1], eta[6])", True)]  # difflib's three nearest
+    assert found(findings, "port eta[4]") == [(False, f"{path}: eta[4] -> 'qqqqqqqq': the FMU has no such variable",
+                                               True)]  # nothing close: no list
     assert found(findings, "port eta[2]") == [(False, f"{path}: eta[2] -> 'tau[1]' is output; expected an input",
                                                True)]
     assert found(findings, "port tau[1]") == [(False, f"{path}: tau[1] -> 'eta[3]' is input; expected an output",
@@ -140,7 +142,8 @@ def test_a_unit_other_than_the_ports_is_a_warning_unless_the_map_converts_it(tmp
 def test_an_fmu_file_that_is_not_there_or_not_an_fmu_is_fatal(tmp_path, tdc):
     spec = ports.controller_spec(tdc)
     spec.fmu = tmp_path / "none.fmu"
-    assert [(f.check, f.ok, f.fatal) for f in ports.static_checks(spec, 0.01, [0.01])] == [("file", False, True)]
+    assert [(f.check, f.ok, f.message, f.fatal) for f in ports.static_checks(spec, 0.01, [0.01])] == [
+        ("file", False, f"{spec.fmu}: no such FMU file", True)]
     (tmp_path / "junk.fmu").write_bytes(b"not a zip")
     spec.fmu = tmp_path / "junk.fmu"
     (finding,) = ports.static_checks(spec, 0.01, [0.01])

@@ -38,7 +38,7 @@ def report(**change):
              {"plant": "nominal", "eigenvalues": [0.5, -0.25], "in_unit_disc": True},
              {"vehicle": "rexrov", "plant": "heavy", "eigenvalues": [1.5], "in_unit_disc": False}]},
          "cases": [_case("helix", "pass", criteria=[CRIT_NONE, CRIT_OK], cpu=1.5, plot="helix/errors.png"),
-                   _case(f"step {HOSTILE}", "fail", reason=f"overshoot {HOSTILE}", criteria=[CRIT_OK, CRIT_BAD],
+                   _case(f"step {HOSTILE}", "fail", reason=f"overshoot {HOSTILE}", criteria=[CRIT_OK, CRIT_BAD, CRIT_BAD],
                          cpu=2.0),
                    _case("hang", "not judged", vehicle="rexrov", reason="timed out"),
                    _case("later", "not run", vehicle="rexrov", reason="not started", description=None)]}
@@ -125,7 +125,7 @@ def test_markdown_has_a_section_per_vehicle_with_its_count_and_every_case():
     _, rows = table(section(md, "### rexrov: 0 of 2 passed"))
     assert rows == [["hang", "**NOT JUDGED**", "", "timed out"], ["later", "**NOT RUN**", "", "not started"]]
     # a report of before vehicles: one section, the spheroid's
-    old = report(vehicles=None, cases=report()["cases"][:2])
+    old = report(vehicles=None, cases=[{k: v for k, v in c.items() if k != "vehicle"} for c in report()["cases"][:2]])
     assert "### spheroid: 1 of 2 passed" in reports.markdown(old).splitlines()
 
 
@@ -135,7 +135,9 @@ def test_markdown_static_checks_and_condition_26():
     assert header == ["check", "result", "detail"]
     assert rows == [["ports", "ok", "all there"], ["units", "**FAIL**", f"tau in {SHOWN}"]]
     lines = section(md, "## Stability condition (26)")
-    assert lines[1].startswith("Eigenvalues of I - M^-1 M_bar with the FMU's M_bar = [1.2346, 2.0] on the spheroid")
+    assert lines[1] == ("Eigenvalues of I - M^-1 M_bar with the FMU's M_bar = [1.2346, 2.0] on the spheroid, and each "
+                        "other vehicle's diag(M_RB), which the suite gives the controller; the time-delay estimate "
+                        "converges when they lie in the unit disc.")
     header, rows = table(lines)
     assert header == ["reference plant", "eigenvalues", "in the unit disc"]
     assert rows == [["spheroid, nominal", "0.5, -0.25", "yes"], ["rexrov, heavy", "1.5", "**no**"]]
@@ -272,7 +274,8 @@ def test_junit_names_messages_and_times():
     helix, step = cases["helix"], cases[f"step {SHOWN}"]
     assert helix.get("time") == "1.500" and list(helix) == []
     failure = step.find("failure")
-    assert failure.get("message") == f"overshoot {SHOWN}" and failure.text == "overshoot_max: 0.25 (threshold 0.1)"
+    assert failure.get("message") == f"overshoot {SHOWN}"
+    assert failure.text == "overshoot_max: 0.25 (threshold 0.1)\novershoot_max: 0.25 (threshold 0.1)"  # a line each
     assert cases["hang"].find("error").get("message") == "timed out" and cases["hang"].get("time") == "0"
     assert cases["later"].find("skipped").get("message") == "not started"
     unreasoned = junit(report(cases=[_case("x", "fail", criteria=[CRIT_BAD])]))
