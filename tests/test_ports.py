@@ -169,3 +169,16 @@ def test_the_inertia_estimate_is_the_maps_or_the_fmus_start_values(tmp_path, tdc
     spec.inertia_parameter = "tau_ma"
     assert ports.inertia_estimate(spec) is None
     assert ports.default_sample_period(tdc) == 0.01  # its DefaultExperiment's stepSize
+
+
+def test_an_integer_port_may_drive_a_real_one_but_not_be_driven_by_one(tmp_path, c_fmus):
+    """The master's rule (docs/scenarios.md) at the controller's ports: its Integer output may
+    drive the plant's Real tau (an integer into a Real); its Integer input cannot take the
+    plant's Real eta."""
+    fmu = c_fmus["Feedthrough"]
+    path = write(tmp_path, "ports:\n  eta[1]: int_in\n  tau[1]: int_out\n")
+    findings = ports.static_checks(ports.controller_spec(fmu, path), 0.01, [0.01])
+    assert found(findings, "port eta[1]") == [(False, f"{path}: eta[1] -> 'int_in' is Integer: only the same type is "
+                                                      "connected, or an integer into a Real/Float64 and a Float32 into "
+                                                      "a Float64 (docs/scenarios.md)", True)]
+    assert found(findings, "port tau[1]") == []

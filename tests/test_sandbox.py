@@ -453,3 +453,19 @@ def test_the_pids_group_is_made_under_the_first_root_that_has_one(tmp_path, monk
     monkeypatch.setattr(PidsCgroup, "ROOTS", (first, second))
     group = PidsCgroup.make(7)
     assert group is not None and group.path.parent == second and (group.path / "pids.max").read_text() == "7"
+
+
+def test_why_a_process_failed_is_said_in_a_few_words(tmp_path):
+    """Outcome.reason and signal_reason, in this process: a timeout, a clean exit, an exit
+    code, and a death by signal with the limit that sends it (RLIMIT_FSIZE: SIGXFSZ,
+    RLIMIT_CPU: SIGXCPU; SIGKILL: the kernel's out-of-memory killer, or someone)."""
+    from orchestration.sandbox import signal_reason
+    o = lambda code, timed_out=False: Outcome(code, timed_out, 1.0, tmp_path, Limits(), 2.5)
+    assert o(0).reason() is None and o(3).reason() == "exit code 3"
+    assert o(-9, True).reason() == "timed out after 2.5 s"
+    assert o(-int(signal.SIGXFSZ)).reason() == f"killed by signal SIGXFSZ ({int(signal.SIGXFSZ)}): it wrote more than " \
+                                               "the file-size limit"
+    assert signal_reason(int(signal.SIGXCPU)) == f"killed by signal SIGXCPU ({int(signal.SIGXCPU)}): it used up its " \
+                                                 "CPU time"
+    assert signal_reason(9) == "killed by signal SIGKILL (9) (out of memory, or killed from outside)"
+    assert signal_reason(15) == "killed by signal SIGTERM (15)" and signal_reason(200) == "killed by signal 200 (200)"

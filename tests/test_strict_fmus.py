@@ -341,3 +341,34 @@ def test_an_instances_folder_carries_no_text_of_the_user_as_is(c_fmus):
         assert name.startswith("fmu_a_b_____-" + "x" * 31 + "_") and Path(s._dir).parent == fmi.work_folder()
     finally:
         s.close()
+
+
+def test_initialization_entered_twice_is_refused_and_named(c_fmus):
+    """FMI 3.0 section 2.3.2: fmi3EnterInitializationMode from Instantiated only."""
+    s = fmi.load(c_fmus["Feedthrough3"], "s")
+    try:
+        s.instantiate()
+        s.enter_initialization(0.0, 1.0)
+        with pytest.raises(fmi.FMIError) as e:
+            s.enter_initialization(0.0, 1.0)
+        assert str(e.value).endswith("fmi3EnterInitializationMode returned error at t = 0 s; the FMU logged: "
+                                     "fmi3EnterInitializationMode is not allowed in Initialization Mode"), str(e.value)
+    finally:
+        close(s)
+
+
+def test_a_fatal_status_of_a_wrapped_call_is_said_fatal(tmp_path):
+    """A native FMU ends an instance whose setup fails with fmi2Fatal (as pythonfmu does): the
+    failure of fmi2ExitInitializationMode says fatal, and after it the slave calls nothing
+    (FMI 2.0.4 section 2.1.3: after fmi2Fatal no function may be called)."""
+    from fmus.native import build as native
+    path = native.build(["TDCController"])["TDCController"]
+    s = fmi.load(path, "s")
+    s.instantiate()
+    s.enter_initialization(0.0, 1.0)
+    s.set_values({"delay_samples": 0})
+    with pytest.raises(fmi.FMIError) as e:
+        s.exit_initialization()
+    assert e.value.status == 4 and " fmi2ExitInitializationMode returned fatal at t = 0 s; " in str(e.value), str(e.value)
+    assert s.worst == 4
+    s.close()
