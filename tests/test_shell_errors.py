@@ -574,3 +574,17 @@ def test_a_state_host_reads_nothing_the_shell_left_unwritten(binaries, tmp_path)
                              ",".join(map(str, ins)), ",".join(map(str, outs)), *delay])
     first, again = out.split("\n")[:2]
     assert first == again and len(first.split()) == len(outs)
+
+
+@pytest.mark.parametrize("name", ["UnderwaterVehicle", "HelixTrajectory"])
+def test_fmi3_model_exchange_counts_are_the_model_descriptions(binaries, name):
+    """FMI 3.0 section 3.2.1: fmi3GetNumberOfContinuousStates and
+    fmi3GetNumberOfEventIndicators give what the description declares (as no structural
+    parameter changed): its ContinuousStateDerivatives and its EventIndicators."""
+    b = binaries(name, 3)
+    assert b.instantiate(kind="me")
+    states, indicators = ctypes.c_size_t(99), ctypes.c_size_t(99)
+    assert b.dll.fmi3GetNumberOfContinuousStates(b.c, ctypes.byref(states)) == 0
+    assert b.dll.fmi3GetNumberOfEventIndicators(b.c, ctypes.byref(indicators)) == 0
+    assert states.value == len(b.md.derivatives) and indicators.value == len(b.md.eventIndicators)
+    b.free()
