@@ -1,0 +1,110 @@
+"""A campaign's summary.md and figures (orchestration/campaign/summary.py) in this process,
+from rows of runs.csv written by hand: the counts by status, the pass rate and its rule,
+each metric's percentiles over the finished runs (numpy's), the table by grid point, the
+worst runs by the ranking metric, the runs that did not finish (a '|' in a reason made
+'/'), and the figures it names, each a PNG in figures/."""
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+
+from orchestration.campaign import summary
+
+METRIC = "position_error_max_m"
+
+
+def campaign(tmp_path, grid=None, passes=None):
+    return SimpleNamespace(file=tmp_path / "sweep.yaml", base_file=tmp_path / "base.yaml", seed=7,
+                           runs=[None] * 6, passes=passes or {}, axes=["K", "seed"], grid=grid or {},
+                           rank_by=METRIC, data={"description": "A  sweep\nof K."})
+
+
+def rows():
+    out = []
+    for j, (k, err, status) in enumerate([(1.0, 0.3, "ok"), (1.0, 0.1, "ok"), (2.0, 0.2, "ok"), (2.0, 0.4, "ok"),
+                                          (2.0, "", "failed")]):
+        out.append({"run": f"{j:02d}", "status": status, "reason": "" if status == "ok" else "it | broke " + "x" * 400,
+                    "K": str(k), "seed": str(10 + j), METRIC: str(err), "attitude_error_max_rad": str(err / 10)
+                    if err != "" else "", "pass": "true" if err != "" and err <= 0.25 else "false"})
+    return out
+
+
+def table(md, heading):
+    lines = md.splitlines()
+    at = lines.index(heading)
+    rows_ = []
+    for line in lines[at + 2:]:
+        if not line.startswith("|"):
+            break
+        rows_.append([c.strip() for c in line.strip("|").split("|")])
+    return rows_[0], rows_[2:]
+
+
+def test_the_summary_says_what_the_rows_say(tmp_path):
+    c = campaign(tmp_path, grid={"K": [1.0, 2.0]}, passes={METRIC: 0.25})
+    summary.write_summary(c, tmp_path, rows()[::-1], [METRIC, "attitude_error_max_rad", "unused_metric"],
+                          "orchestrate.py campaign sweep.yaml")
+    md = (tmp_path / "summary.md").read_text()
+    lines = md.splitlines()
+    assert lines[:3] == ["# Campaign sweep", "", "A sweep of K."]
+    assert lines[4] == ("Made by `orchestrate.py campaign sweep.yaml` from `sweep.yaml` (base scenario `base.yaml`, "
+                        "master seed 7); every run's parameters and metrics are in `runs.csv`, the provenance in "
+                        "`campaign.resolved.yaml`.")
+    assert "**5 of 6 runs** recorded: 1 failed, 4 ok." in lines
+    assert "**Pass rate: 2 of 5** (40.0 %); a run passes when it finished and `position_error_max_m` <= 0.25." in lines
+    head, body = table(md, "## Metrics over the 4 runs that finished")
+    assert head == ["metric", "min", "p5", "p50", "p95", "max", "mean"]
+    v = np.array([0.3, 0.1, 0.2, 0.4])
+    assert body[0] == [METRIC] + [f"{x:.4g}" for x in np.percentile(v, (0, 5, 50, 95, 100))] + [f"{v.mean():.4g}"]
+    assert [r[0] for r in body] == [METRIC, "attitude_error_max_rad"]  # a metric no run has is left out
+    head, body = table(md, "## By grid point")
+    assert head == ["K", "runs", "finished", "pass", f"{METRIC} p50", "p95", "max"]
+    p = lambda *x: [f"{y:.4g}" for y in np.percentile(np.array(x), (50, 95, 100))]
+    assert body == [["1", "2", "2", "1", *p(0.3, 0.1)], ["2", "3", "2", "1", *p(0.2, 0.4)]]
+    head, body = table(md, f"## The worst runs by {METRIC}")
+    assert head == ["run", METRIC, "K", "seed"]
+    assert body == [["03", "0.4", "2", "13"], ["00", "0.3", "1", "10"], ["02", "0.2", "2", "12"],
+                    ["01", "0.1", "1", "11"]]
+    head, body = table(md, "## Runs that did not finish")
+    assert head == ["run", "status", "reason"]
+    assert body == [["04", "failed", ("it / broke " + "x" * 400)[:300]]]
+    figures = [line for line in lines if line.startswith("![")]
+    assert figures == ["![errors_histogram.png](figures/errors_histogram.png)",
+                       "![errors_vs_K.png](figures/errors_vs_K.png)", "![errors_vs_seed.png](figures/errors_vs_seed.png)"]
+    for f in figures:
+        png = tmp_path / f[f.index("(") + 1:-1]
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert sorted(p.name for p in (tmp_path / "figures").iterdir()) == ["errors_histogram.png", "errors_vs_K.png",
+                                                                       "errors_vs_seed.png"]
+    assert md.endswith("\n") and not md.endswith("\n\n")
+
+
+def test_a_summary_without_passes_grid_or_finished_runs_says_only_what_there_is(tmp_path):
+    c = campaign(tmp_path)
+    bad = [dict(r, status="diverged", reason="nan") for r in rows()[:2]]
+    summary.write_summary(c, tmp_path, bad, [METRIC], "cmd")
+    md = (tmp_path / "summary.md").read_text()
+    assert "**2 of 6 runs** recorded: 2 diverged." in md.splitlines()
+    assert "Pass rate" not in md and "## By grid point" not in md and "## The worst runs" not in md
+    assert "## Figures" not in md and list((tmp_path / "figures").iterdir()) == []
+    assert table(md, "## Metrics over the 0 runs that finished")[1] == []
+
+
+def test_more_than_fifty_failures_are_cut_with_a_count(tmp_path):
+    c = campaign(tmp_path)
+    many = [dict(rows()[4], run=f"{j:03d}") for j in range(53)]
+    summary.write_summary(c, tmp_path, many, [METRIC], "cmd")
+    _, body = table((tmp_path / "summary.md").read_text(), "## Runs that did not finish")
+    assert len(body) == 51 and body[-1] == ["...", "", "3 more in runs.csv"] and body[0][0] == "000"
+
+
+def test_a_pass_map_of_two_grid_axes_and_values_as_printed(tmp_path):
+    c = campaign(tmp_path, grid={"K": [1.0, 2.0], "seed": [10.0, 11.0, 12.0, 13.0, 14.0]}, passes={METRIC: 0.25})
+    summary.write_summary(c, tmp_path, rows(), [METRIC, "attitude_error_max_rad"], "cmd")
+    assert (tmp_path / "figures" / "pass_rate_map.png").read_bytes()[:4] == b"\x89PNG"
+    assert summary._short("-12") == "-12" and summary._short("0.123456789") == "0.1235"
+    assert summary._short("x" * 45) == "x" * 37 + "..." and summary._short("abc") == "abc"
+    assert summary._file_name("plant.D_lin[1]") == "plant.D_lin_1_"
+    assert summary.passes(c, "ok", {METRIC: "0.25"}) and not summary.passes(c, "ok", {METRIC: "0.2500001"})
+    assert not summary.passes(c, "failed", {METRIC: "0.1"}) and not summary.passes(c, "ok", {})
+    assert Path(tmp_path / "summary.md").exists()
