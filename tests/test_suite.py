@@ -36,6 +36,10 @@ def test_the_shipped_suite_is_its_file(fmus):
                 b = next(b for b in s.cases if b.name == name)
                 assert c.vehicle == vehicle and c.plant_fmu.endswith(f"UnderwaterVehicle_{vehicle}.fmu")
                 assert (c.thrusters_fmu is not None) == (group == "thrusters") and c.inertia is not None
+                from fmus import vehicles
+                title = vehicles.load(vehicle).title
+                assert c.description == f"{title}{', with its thrusters' if group == 'thrusters' else ''}: " \
+                                        f"{b.description}"
                 assert c.set == b.set + list(entry.get("set") or []) + list(((entry[group] or {}).get(name) or {})
                                                                            .get("set") or [])
     only = s.only(["spheroid"])
@@ -81,6 +85,7 @@ def test_a_suite_of_one_case_derives_its_budget_and_refuses_an_unknown_vehicle(t
     path = write(tmp_path, "defaults: {reference_cpu_time_s: 4.5}\n" + CASE)
     s = suite.load_suite(path)
     assert [c.timeout_s for c in s.cases] == [90.0]  # 20 x 4.5 s, above the 60 s floor
+    assert s.description == "" and s.cases[0].description == "" and s.cases[0].set == []
     with pytest.raises(BadInput) as e:
         s.only(["rexrov"])
     assert str(e.value) == f"{path}: no vehicle ['rexrov']; the suite's vehicles: ['spheroid']"
@@ -93,7 +98,9 @@ def test_the_controller_is_rewired_through_the_map_with_factors_and_offsets_comp
                             {"from": "reference.eta_ref[2]", "to": "controller.eta_ref[2]", "factor": 3.0,
                              "offset": 0.25},
                             {"from": "controller.tau", "to": "plant.tau", "factor": [1, 2, 3, 4, 5, 6], "offset": 1.0},
-                            "plant.eta -> sensors.eta"]}
+                            "plant.eta -> sensors.eta", "plant.nu -> log.bus.nu",
+                            {"from": "reference.eta_ref_dot", "to": "controller.eta_ref_dot", "factor": 2.0,
+                             "offset": [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]}]}
     out = suite.substitute_controller(data, tdc_spec)
     c = out["components"]["controller"]
     assert c == {"fmu": str(tdc_spec.fmu.resolve()), "parameters": {"Kp": 2.0}, "sampled": True,
@@ -109,7 +116,11 @@ def test_the_controller_is_rewired_through_the_map_with_factors_and_offsets_comp
     # tau from F in kN: dst = f_i (1000 F + 0) + 1
     assert out_of == [{"from": f"controller.F[{i}]", "to": f"plant.tau[{i}]", "factor": i * 1000.0, "offset": 1.0}
                       for i in range(1, 7)]
-    assert "plant.eta -> sensors.eta" in conns and len(conns) == 6 + 1 + 6 + 1
+    # eta_ref_dot under its standard names, an offset per element: fmu_in = 1 (2 src + o_i) + 0
+    assert into[7:] == [{"from": f"reference.eta_ref_dot[{i}]", "to": f"controller.eta_ref_dot[{i}]", "factor": 2.0,
+                         "offset": [0.1, 0.2, 0.3, 0.4, 0.5, 0.6][i - 1]} for i in range(1, 7)]
+    assert "plant.eta -> sensors.eta" in conns and "plant.nu -> log.bus.nu" in conns  # a dotted variable name kept
+    assert len(conns) == 6 + 1 + 6 + 2 + 6
     assert out["metrics"]["command"] == "plant.tau"
     assert out["record"] == ["plant.eta", "reference.eta_ref", "plant.tau"]
 
@@ -158,3 +169,14 @@ def test_a_case_scenario_without_a_plant_or_its_step_is_refused(tmp_path, c_fmus
         suite._plant_step(tmp_path / "s.yaml", "d")
     assert str(e.value) == f"{tmp_path / 's.yaml'}: components.d: the plant has no RK4 step parameter 'h'"
     assert math.isfinite(suite._plant_step(DEFAULT_SUITE.parent / "step.yaml"))
+
+
+def test_a_case_plant_step_is_the_scenarios_h_else_the_plant_fmus(tmp_path, fmus):
+    from fmpy import read_model_description
+    plant = fmus["UnderwaterVehicle"]
+    default = next(float(v.start) for v in read_model_description(str(plant)).modelVariables if v.name == "h")
+    (tmp_path / "a.yaml").write_text(f"step: 0.1\nstop_time: 1\ncomponents:\n  plant: {{fmu: {plant}, "
+                                     f"parameters: {{h: 0.02}}}}\n")
+    (tmp_path / "b.yaml").write_text(f"step: 0.1\nstop_time: 1\ncomponents:\n  plant: {{fmu: {plant}}}\n")
+    assert suite._plant_step(tmp_path / "a.yaml") == 0.02 != default
+    assert suite._plant_step(tmp_path / "b.yaml") == default
