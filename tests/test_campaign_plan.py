@@ -338,3 +338,13 @@ def test_many_scenarios_report_a_bad_one_by_its_file_and_the_summary_makes_its_f
     csv = lists.summary_table([result], tmp_path / "a" / "b")
     assert csv == tmp_path / "a" / "b" / "campaign.csv"
     assert csv.read_text().splitlines() == ["name,file,error", f"bad,{bad},{result.error}"]
+
+
+def test_a_folders_scenarios_are_its_yaml_files_but_partials_and_a_run_not_run_says_so(tmp_path):
+    from orchestration.campaign import lists
+    for name in ("b.yaml", "a.yaml", "_base.yaml", "c.yml", "d.yaml.bak"):
+        (tmp_path / name).write_text("")
+    assert lists.scenario_files(tmp_path) == [tmp_path / "a.yaml", tmp_path / "b.yaml"]
+    r = lists.not_run(tmp_path / "a.yaml")
+    assert (r.name, r.file, r.out_dir, r.error) == ("a", str(tmp_path / "a.yaml"), "",
+                                                    "not run: the campaign was interrupted")

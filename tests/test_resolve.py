@@ -722,3 +722,19 @@ def test_an_fmu_path_that_cannot_be_followed_is_named_by_its_line(tmp_path):
         load(tmp_path / "s.yaml")
     assert str(e.value).startswith(f"{tmp_path / 's.yaml'}:5: components.d.fmu: {tmp_path / 'loop' / 'x.fmu'}: cannot "
                                    "be followed ("), str(e.value)
+
+
+def test_a_scenario_given_as_data_is_as_its_file_would_be(tmp_path, c_fmus):
+    """scenario.load_data (SSP, the API): paths relative to the folder it is said to be in,
+    its name the one given unless it has one, and a value that is not a mapping refused."""
+    from orchestration.scenario import load_data
+    (tmp_path / "d.fmu").symlink_to(c_fmus["Dahlquist"])
+    s = load_data({"step": 0.1, "stop_time": 0.5, "components": {"d": {"fmu": "d.fmu"}}}, tmp_path, "given")
+    assert s.data["name"] == "given" and s.file == tmp_path / "given.yaml"
+    assert s.data["components"]["d"]["fmu"] == str(c_fmus["Dahlquist"].resolve())
+    named = load_data({"name": "own", "step": 0.1, "stop_time": 0.5, "components": {"d": {"fmu": "d.fmu"}}},
+                      tmp_path, "given", ["stop_time=0.3"])
+    assert named.data["name"] == "own" and named.data["stop_time"] == 0.3
+    with pytest.raises(ScenarioError) as e:
+        load_data([1, 2], tmp_path, "given")
+    assert str(e.value) == "given: a scenario is a mapping of keys, not list"

@@ -114,7 +114,8 @@ static const char *STATE_NAMES[] = {"instantiated", "initialized", "terminated",
 #define IN_RUNNING (1u << ST_RUNNING)
 #define IN_ANY_BUT_FAILED (IN_INSTANTIATED | IN_RUNNING | (1u << ST_TERMINATED))
 
-/* a new instance, or NULL (logged) for another FMU's GUID: tests/fmus/build.py defines MODEL_GUID from the model description */
+/* a new instance, or NULL (logged) for another FMU's GUID (tests/fmus/build.py defines MODEL_GUID from
+ * the model description) */
 static Instance *make(fmiString name, fmiString guid, const fmiCallbackFunctions *functions) {
     if (!guid || strcmp(guid, MODEL_GUID) != 0) {
         if (functions->logger)
