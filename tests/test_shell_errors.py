@@ -588,3 +588,21 @@ def test_fmi3_model_exchange_counts_are_the_model_descriptions(binaries, name):
     assert b.dll.fmi3GetNumberOfEventIndicators(b.c, ctypes.byref(indicators)) == 0
     assert states.value == len(b.md.derivatives) and indicators.value == len(b.md.eventIndicators)
     b.free()
+
+
+@pytest.mark.parametrize("fmi, call", [(2, "setReal"), (3, "setFloat64")])
+def test_an_input_set_before_the_first_step_that_the_plant_refuses_is_logged_with_the_call(binaries, fmi, call):
+    """The plant reads its inputs when they are set before its first step (its outputs follow
+    the initial command, as its twin's do): a tau that is not finite is logged as an error
+    naming the call, "before the first step", and the twin's words."""
+    b = binaries("UnderwaterVehicle", fmi)
+    assert b.instantiate()
+    b.initialize()
+    vr = uints(b.vr["tau[1]"])
+    if fmi == 2:
+        b.dll.fmi2SetReal(b.c, vr, ctypes.c_size_t(1), doubles(float("nan")))
+    else:
+        b.dll.fmi3SetFloat64(b.c, vr, ctypes.c_size_t(1), doubles(float("nan")), ctypes.c_size_t(1))
+    assert b.errors() == [f"UnderwaterVehicle '{NAME}', {call} before the first step: tau[1] = nan is not "
+                          "finite"], b.log
+    b.free()
