@@ -30,6 +30,8 @@ def rows():
 
 
 def table(md, heading):
+    """The Markdown table under ``heading``: its header and rows; its separator row has a
+    '---' per column."""
     lines = md.splitlines()
     at = lines.index(heading)
     rows_ = []
@@ -37,6 +39,7 @@ def table(md, heading):
         if not line.startswith("|"):
             break
         rows_.append([c.strip() for c in line.strip("|").split("|")])
+    assert lines[at + 3] == "|---" * len(rows_[0]) + "|", lines[at + 3]
     return rows_[0], rows_[2:]
 
 
@@ -96,6 +99,9 @@ def test_more_than_fifty_failures_are_cut_with_a_count(tmp_path):
     summary.write_summary(c, tmp_path, many, [METRIC], "cmd")
     _, body = table((tmp_path / "summary.md").read_text(), "## Runs that did not finish")
     assert len(body) == 51 and body[-1] == ["...", "", "3 more in runs.csv"] and body[0][0] == "000"
+    summary.write_summary(c, tmp_path, many[:50], [METRIC], "cmd")  # again into the same folder: fifty, all shown
+    _, body = table((tmp_path / "summary.md").read_text(), "## Runs that did not finish")
+    assert len(body) == 50 and body[-1][0] == "049"
 
 
 def test_a_pass_map_of_two_grid_axes_and_values_as_printed(tmp_path):
@@ -108,3 +114,11 @@ def test_a_pass_map_of_two_grid_axes_and_values_as_printed(tmp_path):
     assert summary.passes(c, "ok", {METRIC: "0.25"}) and not summary.passes(c, "ok", {METRIC: "0.2500001"})
     assert not summary.passes(c, "failed", {METRIC: "0.1"}) and not summary.passes(c, "ok", {})
     assert Path(tmp_path / "summary.md").exists()
+
+
+def test_errors_spread_over_decades_are_binned_on_a_log_scale(tmp_path):
+    """A metric whose largest value is more than 30 times its smallest positive one: the
+    histogram's bins are geometric (numpy.geomspace), and the figure is drawn."""
+    wide = [dict(r, **{METRIC: str(x)}) for r, x in zip(rows()[:4], (1e-4, 1e-3, 1e-2, 1.0))]
+    summary.write_summary(campaign(tmp_path), tmp_path, wide, [METRIC, "attitude_error_max_rad"], "cmd")
+    assert (tmp_path / "figures" / "errors_histogram.png").read_bytes()[:4] == b"\x89PNG"
