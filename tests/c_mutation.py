@@ -183,14 +183,16 @@ def score(results: list[dict]) -> str:
     """The table of docs/testing.md: per file, killed (timeouts and crashes included), survived,
     score."""
     same = equivalent()
-    rows = ["| C file | mutants run | killed | survived | equivalent | score |", "|---|---|---|---|---|---|"]
+    rows = ["| C file | mutants run | killed | of them, crashes | survived | equivalent | score |",
+            "|---|---|---|---|---|---|---|"]
     for file in sorted({r["file"] for r in results}):
         mine = [r for r in results if r["file"] == file and r["status"] != "no longer compiles"]
         eq = sum(same(key(r)) for r in mine)
         killed = sum(_caught(r["status"]) for r in mine if not same(key(r)))
         survived = sum(r["status"] == "survived" for r in mine if not same(key(r)))
+        crashes = sum(r["status"] == "crashed" or r["status"].startswith("error -") for r in mine if not same(key(r)))
         pct = f"{100.0 * killed / (killed + survived):.1f} %" if killed + survived else "-"
-        rows.append(f"| {file} | {len(mine)} | {killed} | {survived} | {eq} | {pct} |")
+        rows.append(f"| {file} | {len(mine)} | {killed} | {crashes} | {survived} | {eq} | {pct} |")
     return "\n".join(rows)
 
 

@@ -122,3 +122,21 @@ def test_errors_spread_over_decades_are_binned_on_a_log_scale(tmp_path):
     wide = [dict(r, **{METRIC: str(x)}) for r, x in zip(rows()[:4], (1e-4, 1e-3, 1e-2, 1.0))]
     summary.write_summary(campaign(tmp_path), tmp_path, wide, [METRIC, "attitude_error_max_rad"], "cmd")
     assert (tmp_path / "figures" / "errors_histogram.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_the_figures_say_what_they_show(tmp_path, monkeypatch):
+    """The figures' artists, kept before they are saved: the histograms' axes named by their
+    metric and 'runs', the bars translucent (groups overlaid), and the pass map's cells
+    their pass rate and the median of the ranking metric (numpy's), in small type."""
+    figs = {}
+    monkeypatch.setattr(summary, "_save", lambda fig, folder, name: figs.setdefault(name, fig) and name)
+    c = campaign(tmp_path, grid={"K": [1.0, 2.0], "seed": [10.0, 11.0, 12.0, 13.0, 14.0]}, passes={METRIC: 0.25})
+    summary.write_summary(c, tmp_path, rows(), [METRIC, "attitude_error_max_rad"], "cmd")
+    hist = figs["errors_histogram.png"].axes
+    assert [(ax.get_xlabel(), ax.get_ylabel()) for ax in hist[:2]] == [(METRIC, "runs"), ("attitude_error_max_rad", "runs")]
+    assert {round(p.get_alpha(), 3) for p in hist[0].patches} == {0.6}
+    (ax, _) = figs["pass_rate_map.png"].axes  # the map and its colour bar
+    cells = {(round(t.get_position()[0]), round(t.get_position()[1])): (t.get_text(), t.get_fontsize()) for t in ax.texts}
+    # K = 1 (x 0) with seeds 10, 11 (y 0, 1); K = 2 (x 1) with 12, 13 finished and 14 failed
+    assert cells == {(0, 0): ("0 %\n0.3", 7.0), (0, 1): ("100 %\n0.1", 7.0), (1, 2): ("100 %\n0.2", 7.0),
+                     (1, 3): ("0 %\n0.4", 7.0), (1, 4): ("0 %", 7.0)}
