@@ -372,3 +372,31 @@ def test_a_fatal_status_of_a_wrapped_call_is_said_fatal(tmp_path):
     assert e.value.status == 4 and " fmi2ExitInitializationMode returned fatal at t = 0 s; " in str(e.value), str(e.value)
     assert s.worst == 4
     s.close()
+
+
+def test_a_state_saved_and_restored_brings_the_instance_back(c_fmus):
+    """save_state and restore_state (FMI 2.0.4 section 2.1.8: get, serialize, free;
+    deserialize, set, free): two steps after a restore give what the two steps after the
+    save gave; a blob that is not a state of the FMU is refused with the call named."""
+    s = initialized(c_fmus["Counter"])
+    try:
+        s.do_step(0.0, 1.0)  # the counter counts whole seconds
+        saved = s.save_state()
+        ports = s.ports(["counter"])
+
+        def two_steps(t):
+            out = []
+            for k in range(2):
+                s.do_step(t + k, 1.0)
+                ports.read()
+                out.append(ports.where["counter"][0].values[ports.where["counter"][1]])
+            return out
+        first = two_steps(1.0)
+        assert first == [2, 3]
+        s.restore_state(saved)  # back at 1 s
+        assert two_steps(1.0) == first
+        with pytest.raises(fmi.FMIError) as e:
+            s.restore_state(b"not a state")
+        assert "DeSerializeFMUstate returned error" in str(e.value), str(e.value)
+    finally:
+        close(s)
