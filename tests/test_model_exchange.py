@@ -210,10 +210,11 @@ def test_the_references_describe_model_exchange_without_states_and_pass_fmpy_val
 
 def test_the_helix_for_model_exchange_is_the_papers_helix_at_every_time_the_importer_sets(references):
     """fmpy's model-exchange run, outputs at 0.013 s apart (not the co-simulation's grid),
-    against fmus/common/trajectory.py's helix (the Python twin's maths) at the same times."""
+    against fmus/common/trajectory.py's helix (the Python twin's maths) at the same times,
+    through the acceleration, the cruise, the deceleration and past the stop (32 s)."""
     from fmus.common.trajectory import helix
     names = [f"eta_ref[{k}]" for k in range(1, 7)] + [f"eta_ref_dot[{k}]" for k in range(1, 7)]
-    res = simulate_fmu(str(references["HelixTrajectory"]), fmi_type="ModelExchange", stop_time=30.0,
+    res = simulate_fmu(str(references["HelixTrajectory"]), fmi_type="ModelExchange", stop_time=40.0,
                        output_interval=0.013, output=names)
     assert len(res) > 2000
     expected = np.array([[*eta, *eta_dot] for eta, eta_dot, _ in (helix(t) for t in res["time"])])
