@@ -6,6 +6,7 @@ exercise the native FMUs run there against it (they rebuild the FMUs from the mu
     python tests/c_mutation.py [FILE ...] [--jobs 2] [--sample N] [--seed S] [--out DIR]
     python tests/c_mutation.py --smoke        # CI: the fixed sample of tests/c_mutants_smoke.txt
     python tests/c_mutation.py --again        # the survivors and crashes of DIR/results.jsonl, run again
+    python tests/c_mutation.py --again survivors   # the survivors only
     python tests/c_mutation.py --score        # the table of DIR/results.jsonl
 
 A mutant is killed when the tests fail, run past ten times their time on the original or
@@ -205,8 +206,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", default=str(ROOT / "build" / "c-mutation"))
     p.add_argument("--smoke", action="store_true", help="the fixed sample of tests/c_mutants_smoke.txt")
     p.add_argument("--score", action="store_true", help="only print the table of DIR/results.jsonl")
-    p.add_argument("--again", action="store_true",
-                   help="run the survivors and the crashes of DIR/results.jsonl again (new tests)")
+    p.add_argument("--again", nargs="?", const="all", choices=["all", "survivors"],
+                   help="run the survivors and the crashes of DIR/results.jsonl again (new tests); "
+                        "'survivors': those only")
     args = p.parse_args(argv)
     out = Path(args.out).resolve()  # universalmutator runs in the mutants' folder
     out.mkdir(parents=True, exist_ok=True)
@@ -224,7 +226,8 @@ def main(argv: list[str] | None = None) -> int:
         same = equivalent()
         # and the crashes: before tests/conftest.py ended the test process as orchestrate.py does,
         # pythonfmu's exit abort (exit 134) after passing tests counted as one
-        again = {key(r) for r in results if r["status"] in ("survived", "crashed") and not same(key(r))}
+        rerun = ("survived",) if args.again == "survivors" else ("survived", "crashed", "error -")
+        again = {key(r) for r in results if r["status"].startswith(rerun) and not same(key(r))}
         work = _by_name(out / "again-mutants", again, log)
         results[:] = [r for r in results if key(r) not in again]
     else:
