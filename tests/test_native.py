@@ -294,6 +294,9 @@ BAD = [
     # inverse (A inv is 1e-6 or more from I), so only that check refuses it
     ("Thrusters_rexrov", NEARLY_PARALLEL, "the thrusters do not reach all six degrees of freedom (T T^T is singular)"),
     ("Thrusters_rexrov", SURGE_WEAK, "the thrusters do not reach all six degrees of freedom (T T^T is singular)"),
+    # every thruster at the origin: no moment at all, T T^T's moment rows exactly zero (a zero pivot)
+    ("Thrusters_rexrov", {f"position[{k},{j}]": 0.0 for k in range(1, 9) for j in range(1, 4)},
+     "the thrusters do not reach all six degrees of freedom (T T^T is singular)"),
 ]
 
 
