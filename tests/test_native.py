@@ -267,6 +267,7 @@ BAD = [
     ("UnderwaterVehicle", {"D_lin[2]": -3.5}, "D_lin[2] = -3.5 must not be negative"),
     ("UnderwaterVehicle", {"added_mass[4]": -0.5}, "added_mass[4] = -0.5 must not be negative"),
     ("UnderwaterVehicle", {"eta0[5]": float("nan")}, "eta0[5] = nan is not finite"),
+    ("UnderwaterVehicle", {"B": float("nan")}, "is not finite"),  # a scalar parameter's check, the twin's words
     ("UnderwaterVehicle", {"I[1]": -1.0}, "I[1] = -1.0 must be positive"),
     # |Ixy| > sqrt(Ix Iy): the inertia tensor, and so M, is not positive definite (Sylvester)
     ("UnderwaterVehicle", {"I_prod[1]": 1e6}, "M = M_RB + M_A is not positive definite (check I, I_prod, r_g and the "
