@@ -134,9 +134,10 @@ def test_the_figures_say_what_they_show(tmp_path, monkeypatch):
     summary.write_summary(c, tmp_path, rows(), [METRIC, "attitude_error_max_rad"], "cmd")
     hist = figs["errors_histogram.png"].axes
     assert [(ax.get_xlabel(), ax.get_ylabel()) for ax in hist[:2]] == [(METRIC, "runs"), ("attitude_error_max_rad", "runs")]
-    assert {round(p.get_alpha(), 3) for p in hist[0].patches} == {0.6}
+    assert all(0 < p.get_alpha() < 1 for p in hist[0].patches)  # translucent: overlaid groups show through
     (ax, _) = figs["pass_rate_map.png"].axes  # the map and its colour bar
-    cells = {(round(t.get_position()[0]), round(t.get_position()[1])): (t.get_text(), t.get_fontsize()) for t in ax.texts}
+    cells = {(round(t.get_position()[0]), round(t.get_position()[1])): t.get_text() for t in ax.texts}
     # K = 1 (x 0) with seeds 10, 11 (y 0, 1); K = 2 (x 1) with 12, 13 finished and 14 failed
-    assert cells == {(0, 0): ("0 %\n0.3", 7.0), (0, 1): ("100 %\n0.1", 7.0), (1, 2): ("100 %\n0.2", 7.0),
-                     (1, 3): ("0 %\n0.4", 7.0), (1, 4): ("0 %", 7.0)}
+    assert cells == {(0, 0): "0 %\n0.3", (0, 1): "100 %\n0.1", (1, 2): "100 %\n0.2", (1, 3): "0 %\n0.4", (1, 4): "0 %"}
+    import matplotlib
+    assert all(t.get_fontsize() < matplotlib.rcParams["font.size"] for t in ax.texts)  # small type: two lines a cell

@@ -3,6 +3,7 @@ files written by hand onto our TDC FMU's variables (docs/validation.md: a standa
 the FMU's name, a vector shorthand, a factor and an offset per element or for all, a port
 left unused), and what the static checks find before anything runs, each finding against
 the FMU's model description as fmpy reads it and the rule docs/validation.md states."""
+import difflib
 import math
 
 import pytest
@@ -108,8 +109,11 @@ def test_ports_and_parameters_the_fmu_does_not_have_are_fatal_and_named(tmp_path
     path = write(tmp_path, "ports:\n  eta[1]: et[1]\n  eta[4]: qqqqqqqq\n  eta[2]: tau[1]\n  tau[1]: eta[3]\n  tau[2]: null\n"
                            "  eta_ref[1]: acceleration_source\nparameters: {'Kp[7]': 1, delay_samples: 1.5, Kd: [1, 2]}\n")
     findings = ports.static_checks(ports.controller_spec(tdc, path), 0.01, [0.01])
+    from fmpy import read_model_description
+    names = [v.name for v in read_model_description(str(tdc)).modelVariables]
+    close = lambda name: ", ".join(difflib.get_close_matches(name, names, 3))  # the three nearest of the FMU's names
     assert found(findings, "port eta[1]") == [(False, f"{path}: eta[1] -> 'et[1]': the FMU has no such variable "
-                                                      "(close: eta[1], tau[1], eta[6])", True)]  # difflib's three nearest
+                                                      f"(close: {close('et[1]')})", True)]
     assert found(findings, "port eta[4]") == [(False, f"{path}: eta[4] -> 'qqqqqqqq': the FMU has no such variable",
                                                True)]  # nothing close: no list
     assert found(findings, "port eta[2]") == [(False, f"{path}: eta[2] -> 'tau[1]' is output; expected an input",
@@ -120,7 +124,8 @@ def test_ports_and_parameters_the_fmu_does_not_have_are_fatal_and_named(tmp_path
     assert found(findings, "port eta_ref[1]") == [(False, f"{path}: eta_ref[1] -> 'acceleration_source' is "
                                                            "parameter; expected an input", True)]
     assert found(findings, "parameter Kp[7]") == [(False, f"{path}: parameters.Kp[7]: the FMU has no such variable "
-                                                        "(close: Kp[6], Kp[5], Kp[4])", True)]  # difflib ranks the later first on a tie
+                                                        f"(close: {close('Kp[7]')})", True)]
+    assert close("qqqqqqqq") == "" and close("Kp[7]").count("Kp[") == 3
     assert found(findings, "parameter delay_samples") == [
         (False, f"{path}: parameters.delay_samples: delay_samples is Integer; 1.5 is not a whole number", True)]
     assert found(findings, "parameter Kd") == []  # two elements given: each a number

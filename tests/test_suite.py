@@ -25,8 +25,7 @@ def test_the_shipped_suite_is_its_file(fmus):
         assert c.criteria == {**defaults["criteria"], **given.get("criteria", {})}
         assert c.timeout_s == max(60.0, 20 * defaults["reference_cpu_time_s"]) and c.vehicle == "spheroid"
         assert c.plant_fmu is None and c.thrusters_fmu is None and c.description == given["description"]
-        assert c.plant_step == yaml.safe_load(c.scenario.read_text()).get("components", {}).get("plant", {}).get(
-            "parameters", {}).get("h", c.plant_step)
+        assert c.plant_step == 0.01  # scenarios/paper/_base.yaml, which every case extends: "plant RK4 at 0.01 s"
     assert s.vehicles[0] == "spheroid" and s.vehicles == list(dict.fromkeys(c.vehicle for c in s.cases))
     assert s.plant_steps == sorted({c.plant_step for c in s.cases})
     for vehicle, entry in (data.get("vehicles") or {}).items():

@@ -66,9 +66,6 @@ def typed(value: Any, mv: Any, where: str, key: str) -> Any:
     return str(value)
 
 
-INTERFACES = ("co-simulation", "model-exchange")
-
-
 def interface_element(md: Any, interface: str) -> Any:
     """The model description's <CoSimulation> or <ModelExchange>."""
     return md.coSimulation if interface == "co-simulation" else md.modelExchange
