@@ -36,11 +36,10 @@ class GaussSeidel:
                  loop_settings: dict | None = None):
         self.given_order = order
         self.loop_members, self.loop_settings = list(loops), dict(loop_settings or {})
-        self.plain: Any = None
 
     def attach(self, execution: Any) -> None:
         self.execution = execution
-        self.plain = None
+        self.plain: Any = None  # the specialized step's plan, made at the first step (step)
         comps = execution.components
         self.order = [comps[n] for n in (self.given_order or list(comps))]
         self.loops = [Loop([comps[n] for n in members], self.loop_settings) for members in self.loop_members]

@@ -119,6 +119,43 @@ def test_a_loop_that_ends_the_run_later_keeps_what_was_recorded(c_fmus, tmp_path
     assert metrics["error"] == result.error
 
 
+def test_a_loop_that_fails_at_the_last_point_names_it_and_keeps_the_rows_before(c_fmus, tmp_path):
+    """The cubic loop above, with a's disturbance d set to 1e6 at the stop time: from the
+    last point's solution Newton needs about 25 updates to reach the new root (by hand:
+    0.15 x^3 + x = 1e6 + 1.2 from x = 1.3), more than the 20 allowed. The failure is at the
+    last point, where nothing steps (GaussSeidel.finish), and says so; the ten rows before
+    stay."""
+    a, b = {"k": 0.5, "c3": 0.0, "b": 1.0, "slope": 0.2}, {"k": 0.0, "c3": -0.3, "b": 0.0, "slope": 0.0}
+    path = _scenario(tmp_path, c_fmus, a=a, b=b, changes=[{"at": 1.0, "set": {"a.d": 1e6}}])
+    data = yaml.safe_load(path.read_text())
+    data["connections"][1] = "b.y -> a.u"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    result, metrics = _run(path, tmp_path)
+    assert result.error and "no convergence at t = 1 s (macro step 10)" in result.error
+    assert "after 20 newton iterations" in result.error and result.series.rows == 10
+    roots = [np.roots([0.15, 0.0, 1.0, -(1.0 + 0.2 * t)]) for t in result.series.time[:10]]
+    assert np.allclose(result.series.column("a.y"), [r[np.abs(r.imag) < 1e-12].real[0] for r in roots],
+                       rtol=0, atol=1e-10)
+    assert metrics["error"] == result.error
+
+
+def test_a_component_fed_by_itself_is_a_loop_of_one(c_fmus, tmp_path):
+    """a.u = 0.5 a.y + 0.1 with a: y = 0.5 u + 1 + 2 t: by hand y = (1.05 + 2 t) / 0.75."""
+    data = yaml.safe_load(_scenario(tmp_path, c_fmus).read_text())
+    del data["components"]["b"]
+    data["connections"] = [{"from": "a.y", "to": "a.u", "factor": 0.5, "offset": 0.1}]
+    data["record"] = ["a.y", "a.u"]
+    data["components"]["a"]["parameters"] = {"k": 0.5, "b": 1.0, "slope": 2.0}
+    path = tmp_path / "self.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    result, metrics = _run(path, tmp_path)
+    assert result.error is None, result.error
+    t = result.series.time[:result.series.rows]
+    np.testing.assert_allclose(result.series.column("a.y"), (1.05 + 2 * t) / 0.75, rtol=1e-10)
+    assert metrics["loops"][0]["components"] == ["a"] and metrics["loops"][0]["torn_at"] == ["a.y -> a.u"]
+    assert metrics["loops"][0]["solved"] == 11
+
+
 def test_refused_loops_say_the_three_ways_and_bad_settings_are_one_line(c_fmus, tmp_path):
     with pytest.raises(BadInput) as e:
         resolve(load(_scenario(tmp_path, c_fmus, loops={"solver": "refuse"})))

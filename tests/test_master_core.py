@@ -33,7 +33,7 @@ def scenario(tmp_path, components, connections, algorithm="gauss-seidel", steps=
     if record:
         data["record"] = record
     path = tmp_path / f"s{len(list(tmp_path.iterdir()))}.yaml"
-    path.write_text(yaml.safe_dump(data))
+    path.write_text(yaml.safe_dump(data, sort_keys=False))  # the listing order is the test's
     return resolve(load(path))
 
 
@@ -44,11 +44,35 @@ def python_loop(resolved, **kw):
     return step_through(resolved, core="python", **kw)
 
 
-def run(tmp_path, *args, **kw):
-    series, error, _ = python_loop(scenario(tmp_path, *args, **kw))
+def run(tmp_path, components, connections, *args, stepping="plain", fmus=None, **kw):
+    """The recorded rows by name. ``stepping="general"``: beside an algebraic loop (fmus: the
+    c_fmus fixture), so that Gauss-Seidel takes its general step, not the specialized one."""
+    if stepping == "general":
+        components, connections, kw = beside_a_loop(fmus, components, connections, kw)
+    series, error, _ = python_loop(scenario(tmp_path, components, connections, *args, **kw))
     assert error is None, error
     t, rows = series.recorded()
-    return t, {n: rows[:, i] for i, n in enumerate(series.names)}
+    r = {n: rows[:, i] for i, n in enumerate(series.names)}
+    if stepping == "general":  # y = 0.5 y' + 1 twice over: y = 2 at every point, by hand
+        assert np.allclose(r["la.y"], 2.0, rtol=1e-12) and np.allclose(r["lb.y"], 2.0, rtol=1e-12)
+    return t, r
+
+
+def beside_a_loop(fmus, components, connections, kw):
+    """Two affine blocks (tests/fmus/Affine.c) feeding each other, listed first and tied to
+    nothing else: the general step (GaussSeidel._plain_plan gives () only where there is a
+    loop, and none is solved where an order is given) steps every other component, which
+    computes what it computes alone."""
+    affine = {"fmu": str(fmus["Affine"]), "parameters": {"k": 0.5, "b": 1.0}}
+    kw = {**kw, "loops": {"solver": "newton"}}
+    if "record" in kw:
+        kw["record"] = ["la.y", "lb.y", *kw["record"]]
+    return {"la": affine, "lb": dict(affine), **components}, ["la.y -> lb.u", "lb.y -> la.u", *connections], kw
+
+
+STEPS = pytest.mark.parametrize("stepping", ["plain", "general"])
+ALGORITHMS_AND_STEPS = pytest.mark.parametrize("algorithm, stepping", [("gauss-seidel", "plain"),
+                                                                   ("gauss-seidel", "general"), ("jacobi", "plain")])
 
 
 def ramp(k):
@@ -61,12 +85,12 @@ def test_time_runs_on_integer_ticks(c_fmus, tmp_path):
     assert t.tolist() == [k * H for k in range(31)]  # t_k = t_0 + k H, not a running sum of H
 
 
-@pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
-def test_continuous_components_step_with_their_sources_values_of_t_k(c_fmus, tmp_path, algorithm):
+@ALGORITHMS_AND_STEPS
+def test_continuous_components_step_with_their_sources_values_of_t_k(c_fmus, tmp_path, algorithm, stepping):
     """a -> b -> c, none sampled: each steps from t_k with the outputs of t_k (known before
     the step), under either algorithm: b_{k+1} = b_k + h a_k, c_{k+1} = c_k + h b_k."""
     _, r = run(tmp_path, {"a": integrator(c_fmus, u=1.0), "b": integrator(c_fmus), "c": integrator(c_fmus, x0=2.0)},
-               ["a.y -> b.u", "b.y -> c.u"], algorithm)
+               ["a.y -> b.u", "b.y -> c.u"], algorithm, stepping=stepping, fmus=c_fmus)
     a, b, c = [0.0], [0.0], [2.0]
     for k in range(N):
         a.append(a[-1] + H * 1.0), b.append(b[-1] + H * a[k]), c.append(c[-1] + H * b[k])
@@ -74,11 +98,12 @@ def test_continuous_components_step_with_their_sources_values_of_t_k(c_fmus, tmp
         assert np.allclose(r[f"{name}.y[1]"], x, rtol=1e-14, atol=1e-15), name
 
 
-def test_gauss_seidel_passes_a_sampled_output_on_within_the_step(c_fmus, tmp_path):
+@STEPS
+def test_gauss_seidel_passes_a_sampled_output_on_within_the_step(c_fmus, tmp_path, stepping):
     """b sampled: its output after doStep(t_k) is its sample of t_k; c reads it at t_k.
     Rows: b's after its step, c's before its own."""
     _, r = run(tmp_path, {"a": integrator(c_fmus, u=1.0), "b": integrator(c_fmus, sampled=True), "c": integrator(c_fmus)},
-               ["a.y -> b.u", "b.y -> c.u"])
+               ["a.y -> b.u", "b.y -> c.u"], stepping=stepping, fmus=c_fmus)
     xb, xc, rows_b, rows_c = 0.0, 0.0, [], []
     for k in range(N + 1):
         if k < N:
@@ -103,10 +128,11 @@ def test_jacobi_gives_a_sampled_output_one_step_later(c_fmus, tmp_path):
     assert np.allclose(r["c.y[1]"], rows_c, rtol=1e-14, atol=1e-15)
 
 
-def test_the_listing_order_does_not_change_gauss_seidel(c_fmus, tmp_path):
+@STEPS
+def test_the_listing_order_does_not_change_gauss_seidel(c_fmus, tmp_path, stepping):
     """c listed before the sampled b it reads: the derived order still puts b first."""
     comps = {"c": integrator(c_fmus), "b": integrator(c_fmus, sampled=True), "a": integrator(c_fmus, u=1.0)}
-    _, r1 = run(tmp_path, comps, ["a.y -> b.u", "b.y -> c.u"])
+    _, r1 = run(tmp_path, comps, ["a.y -> b.u", "b.y -> c.u"], stepping=stepping, fmus=c_fmus)
     comps = {"a": comps["a"], "b": comps["b"], "c": comps["c"]}
     _, r2 = run(tmp_path, comps, ["a.y -> b.u", "b.y -> c.u"])
     for n in ("b.y[1]", "c.y[1]"):
@@ -128,12 +154,28 @@ def test_a_given_order_is_kept_even_when_it_delays(c_fmus, tmp_path):
     assert np.allclose(r["c.y[1]"], rows_c, rtol=1e-14, atol=1e-15)
 
 
-@pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
-def test_a_step_multiple_steps_every_n_ticks_with_n_h_and_holds_between(c_fmus, tmp_path, algorithm):
+def test_under_jacobi_a_given_order_is_the_order_of_the_first_inputs(c_fmus, tmp_path):
+    """a (y = 5) -> f1 -> f2, affine blocks with y = u, listed backward. Jacobi sets the
+    inputs of t_0 in its order (Execution.initialize): with order [a, f1, f2] the chain is
+    5 from t_0 on; in the listing order f2 takes f1's output before f1 has its input, 0 at
+    t_0, and 5 one step later."""
+    def affine(**p):
+        return {"fmu": str(c_fmus["Affine"]), "parameters": {"k": 1.0, **p}}
+    comps = {"f2": affine(), "f1": affine(), "a": affine(k=0.0, b=5.0)}
+    conns = ["a.y -> f1.u", "f1.y -> f2.u"]
+    _, given = run(tmp_path, comps, conns, "jacobi", order=["a", "f1", "f2"], record=["f2.y"])
+    _, listed = run(tmp_path, comps, conns, "jacobi", record=["f2.y"])
+    assert given["f2.y"].tolist() == [5.0] * (N + 1)
+    assert listed["f2.y"].tolist() == [0.0] + [5.0] * N
+
+
+@ALGORITHMS_AND_STEPS
+def test_a_step_multiple_steps_every_n_ticks_with_n_h_and_holds_between(c_fmus, tmp_path, algorithm, stepping):
     """b with step_multiple 3 steps at ticks 0, 3, 6 with 3 h, from a's value there; its
-    row holds in between."""
-    _, r = run(tmp_path, {"a": integrator(c_fmus, u=1.0), "b": integrator(c_fmus, step_multiple=3)},
-               ["a.y -> b.u"], algorithm, steps=9)
+    row holds in between. c, after b, steps at every tick all the same."""
+    _, r = run(tmp_path, {"a": integrator(c_fmus, u=1.0), "b": integrator(c_fmus, step_multiple=3),
+                          "c": integrator(c_fmus, u=-1.0)},
+               ["a.y -> b.u"], algorithm, steps=9, stepping=stepping, fmus=c_fmus)
     xb, rows = 0.0, []
     for k in range(10):
         rows.append(xb)
@@ -141,11 +183,13 @@ def test_a_step_multiple_steps_every_n_ticks_with_n_h_and_holds_between(c_fmus, 
             xb = xb + 3 * H * ramp(k)
     assert np.allclose(r["b.y[1]"], rows, rtol=1e-14, atol=1e-15)
     assert np.allclose(r["a.y[1]"], [ramp(k) for k in range(10)], rtol=1e-14, atol=1e-15)
+    assert np.allclose(r["c.y[1]"], [-ramp(k) for k in range(10)], rtol=1e-14, atol=1e-15)
 
 
-def test_a_sampled_step_multiple_is_recorded_after_its_step_and_held(c_fmus, tmp_path):
+@STEPS
+def test_a_sampled_step_multiple_is_recorded_after_its_step_and_held(c_fmus, tmp_path, stepping):
     _, r = run(tmp_path, {"a": integrator(c_fmus, u=1.0), "b": integrator(c_fmus, step_multiple=2, sampled=True)},
-               ["a.y -> b.u"], steps=6)
+               ["a.y -> b.u"], steps=6, stepping=stepping, fmus=c_fmus)
     xb, rows = 0.0, []
     for k in range(7):
         if k % 2 == 0 and k < 6:
@@ -185,14 +229,15 @@ def test_two_sources_into_one_component_keep_their_own_values(c_fmus, tmp_path):
     assert np.allclose(r["c.u[2]"][:N], [-2.0 * ramp(k) for k in range(N)], rtol=1e-14, atol=1e-15)
 
 
-def test_a_feedthrough_component_follows_its_inputs_at_every_point_the_last_included(c_fmus, tmp_path):
+@STEPS
+def test_a_feedthrough_component_follows_its_inputs_at_every_point_the_last_included(c_fmus, tmp_path, stepping):
     """Feedthrough (real_out = real_in, int_out = int_in, continuous, not sampled) after a
     and with int_in from a file: its outputs at t_k are its inputs at t_k, and at t_N too,
     where nothing steps (GaussSeidel.finish)."""
     (tmp_path / "i.csv").write_text('"time","int_in"\n0.0,3\n0.5,7\n')
     _, r = run(tmp_path, {"a": integrator(c_fmus, u=1.0),
                           "ft": {"fmu": str(c_fmus["Feedthrough"]), "input_file": str(tmp_path / "i.csv")}},
-               ["a.y[1] -> ft.real_in"], record=["a.y", "ft.real_out", "ft.int_out"])
+               ["a.y[1] -> ft.real_in"], record=["a.y", "ft.real_out", "ft.int_out"], stepping=stepping, fmus=c_fmus)
     assert np.array_equal(r["ft.real_out"], r["a.y[1]"])
     assert r["ft.int_out"].tolist() == [3.0 if k * H < 0.5 - 1e-9 else 7.0 for k in range(N + 1)]
 
@@ -247,14 +292,14 @@ def test_an_output_into_two_inputs_and_two_outputs_into_one_component(c_fmus, tm
         assert np.allclose(r[name], x, rtol=1e-13, atol=1e-15), name
 
 
-@pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
-def test_inputs_from_a_file_are_set_at_each_tick_beside_a_connection(c_fmus, tmp_path, algorithm):
+@ALGORITHMS_AND_STEPS
+def test_inputs_from_a_file_are_set_at_each_tick_beside_a_connection(c_fmus, tmp_path, algorithm, stepping):
     """b.u[1] from a CSV (linear between its rows: u = 1 + 5 t up to 0.4 s, then 3), b.u[2]
     connected to a: b_{k+1} = b_k + h u_k, u_k the file's value at t_k."""
     (tmp_path / "u.csv").write_text('"time","u[1]"\n0.0,1.0\n0.4,3.0\n')
     two = {"n": 2, "A": [[0.0, 0.0], [0.0, 0.0]], "B": [[1.0, 0.0], [0.0, 1.0]], "x0": [0.0, 0.0], "u": [0.0, 0.0]}
     b = {"fmu": str(c_fmus["StateSpace3"]), "parameters": two, "input_file": str(tmp_path / "u.csv")}
-    _, r = run(tmp_path, {"a": integrator(c_fmus, u=1.0), "b": b}, ["a.y -> b.u[2]"], algorithm)
+    _, r = run(tmp_path, {"a": integrator(c_fmus, u=1.0), "b": b}, ["a.y -> b.u[2]"], algorithm, stepping=stepping, fmus=c_fmus)
     b1, b2 = [0.0], [0.0]
     for k in range(N):
         b1.append(b1[-1] + H * (1.0 + 5.0 * k * H if k * H < 0.4 else 3.0)), b2.append(b2[-1] + H * ramp(k))
@@ -262,24 +307,28 @@ def test_inputs_from_a_file_are_set_at_each_tick_beside_a_connection(c_fmus, tmp
     assert np.allclose(r["b.y[2]"], b2, rtol=1e-13, atol=1e-15)
 
 
-def test_an_fmu_that_asks_to_stop_ends_the_run_at_the_end_of_that_macro_step(c_fmus, tmp_path):
+@STEPS
+def test_an_fmu_that_asks_to_stop_ends_the_run_at_the_end_of_that_macro_step(c_fmus, tmp_path, stepping):
     """Counter asks to stop when floor(t + h) reaches stop_at = 3; at h = 0.5 that is the
     step from 2.5 s: the last row is t = 3 s, every component stepped to it."""
     t, r = run(tmp_path, {"n": {"fmu": str(c_fmus["Counter"]), "parameters": {"stop_at": 3}},
-                          "a": integrator(c_fmus, u=1.0)}, [], step=0.5, stop_time=10.0)
+                          "a": integrator(c_fmus, u=1.0)}, [], step=0.5, stop_time=10.0, stepping=stepping,
+               fmus=c_fmus)
     assert t.tolist() == [0.5 * k for k in range(7)]
     assert r["n.counter"].tolist() == [0, 0, 1, 1, 2, 2, 3]
     assert np.allclose(r["a.y[1]"], t, rtol=1e-14, atol=1e-15)
 
 
-@pytest.mark.parametrize("other", [{}, {"b": {"step_multiple": 2}}], ids=["plain", "general"])
-def test_a_sampled_fmu_that_asks_to_stop_is_recorded_after_its_step_and_named(c_fmus, tmp_path, other):
+@STEPS
+@pytest.mark.parametrize("other", [{}, {"b": {"step_multiple": 2}}], ids=["b every tick", "b every 2"])
+def test_a_sampled_fmu_that_asks_to_stop_is_recorded_after_its_step_and_named(c_fmus, tmp_path, other, stepping):
     """Counter, sampled, asks to stop when floor(t + h) reaches 3: its rows are its samples
-    (after each step), the run ends at 3 s and says who asked; with a step multiple
-    elsewhere the general step does the same as the specialized one."""
+    (after each step), the run ends at 3 s and says who asked; b beside it with a step
+    multiple or without, in either Gauss-Seidel step."""
     comps = {"n": {"fmu": str(c_fmus["Counter"]), "parameters": {"stop_at": 3}, "sampled": True},
              "b": integrator(c_fmus, u=1.0, **other.get("b", {}))}
-    series, error, stopped = python_loop(scenario(tmp_path, comps, [], step=0.5, stop_time=10.0))
+    comps, conns, top = beside_a_loop(c_fmus, comps, [], {}) if stepping == "general" else (comps, [], {})
+    series, error, stopped = python_loop(scenario(tmp_path, comps, conns, step=0.5, stop_time=10.0, **top))
     t, rows = series.recorded()
     assert error is None and t.tolist() == [0.5 * k for k in range(7)]
     assert rows[:, series.names.index("n.counter")].tolist() == [0, 1, 1, 2, 2, 3, 3]  # floor(t_k + h)

@@ -9,13 +9,14 @@
     <ScalarVariable name="c3" valueReference="3" causality="parameter" variability="fixed" initial="exact"><Real start="0"/></ScalarVariable>
     <ScalarVariable name="b" valueReference="4" causality="parameter" variability="fixed" initial="exact"><Real start="0"/></ScalarVariable>
     <ScalarVariable name="slope" valueReference="5" causality="parameter" variability="fixed" initial="exact"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="d" valueReference="6" causality="input" variability="continuous"><Real start="0"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="2" dependencies="1" dependenciesKind="dependent"/>
+      <Unknown index="2" dependencies="1 7" dependenciesKind="dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="2" dependencies="1 3 4 5 6"/>
+      <Unknown index="2" dependencies="1 3 4 5 6 7"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
