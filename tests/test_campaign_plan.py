@@ -348,3 +348,35 @@ def test_a_folders_scenarios_are_its_yaml_files_but_partials_and_a_run_not_run_s
     r = lists.not_run(tmp_path / "a.yaml")
     assert (r.name, r.file, r.out_dir, r.error) == ("a", str(tmp_path / "a.yaml"), "",
                                                     "not run: the campaign was interrupted")
+
+
+def test_with_a_scheduler_the_files_the_runs_read_are_sent_once_by_their_sha256(tmp_path, c_fmus, monkeypatch):
+    """lists.run_many for a Dask scheduler (no shared disk): the pool is handed every FMU and
+    input table the runs read once, as {sha256: bytes} (hashlib here), and each run the
+    map {path: sha256} it finds its copies by. Seen at the pool's door, so nothing runs."""
+    import hashlib
+
+    from orchestration.campaign import lists
+    seen = {}
+
+    class Door:
+        def __init__(self, scheduler):
+            seen["scheduler"] = scheduler
+
+        def run(self, tasks, done, blobs=None):
+            seen["tasks"], seen["blobs"] = tasks, blobs
+
+    monkeypatch.setattr(lists, "DaskPool", Door)
+    (tmp_path / "u.csv").write_text('"time","u"\n0.0,1.0\n1.0,2.0\n')
+    paths = []
+    for name, extra in (("one", {}), ("two", {"input_file": str(tmp_path / "u.csv")})):
+        paths.append(tmp_path / f"{name}.yaml")
+        paths[-1].write_text(yaml.safe_dump({"name": name, "step": 0.1, "stop_time": 0.2, "components": {
+            "d": {"fmu": str(c_fmus["Dahlquist"])}, "a": {"fmu": str(c_fmus["Affine"]), **extra}}}))
+    results = lists.run_many(paths, tmp_path / "out", scheduler="tcp://127.0.0.1:1", quiet=True)
+    read = [str(c_fmus["Dahlquist"]), str(c_fmus["Affine"]), str(tmp_path / "u.csv")]
+    sha = {p: hashlib.sha256(open(p, "rb").read()).hexdigest() for p in read}
+    assert seen["scheduler"] == "tcp://127.0.0.1:1"
+    assert seen["blobs"] == {sha[p]: open(p, "rb").read() for p in read}
+    assert [t.files for t in seen["tasks"]] == [sha, sha]  # each run: every file, by path
+    assert [r.error for r in results] == [lists.NOT_RUN] * 2  # the door ran nothing: each is said not run

@@ -5,6 +5,7 @@ left unused), and what the static checks find before anything runs, each finding
 the FMU's model description as fmpy reads it and the rule docs/validation.md states."""
 import difflib
 import math
+import zipfile
 
 import pytest
 
@@ -154,6 +155,28 @@ def test_an_fmu_file_that_is_not_there_or_not_an_fmu_is_fatal(tmp_path, tdc):
     (finding,) = ports.static_checks(spec, 0.01, [0.01])
     assert (finding.check, finding.ok, finding.fatal) == ("modelDescription", False, True)
     assert finding.message.startswith(f"{spec.fmu}: not a readable FMU: ")
+
+
+def test_a_source_fmu_is_compiled_in_the_static_checks_and_one_that_does_not_compile_is_fatal(
+        tmp_path, tdc, c_fmu_builder, monkeypatch):
+    """A source-code FMU (FMI 3.0 section 2.4.9's sources/, tests/fmus/Scale3) is compiled
+    once, before any case; one whose header lost a semicolon ends the checks there, fatal,
+    with the compiler's message, and nothing is checked after it."""
+    monkeypatch.setenv("TDC_COSIM_CACHE", str(tmp_path / "cache"))
+    spec = ports.controller_spec(tdc)
+    spec.fmu = c_fmu_builder.source_fmu("Scale3", tmp_path)
+    (ok, message, fatal), = found(ports.static_checks(spec, 0.01, [0.01]), "runs here")
+    assert ok and not fatal and "sources" in message
+    broken = tmp_path / "broken"
+    broken.mkdir()
+    spec.fmu = c_fmu_builder.source_fmu("Scale3", broken, drop=("include/scale.h",))
+    with zipfile.ZipFile(spec.fmu, "a") as z:
+        z.writestr("sources/include/scale.h", "#define SCALE_OFFSET 0.5\nchar *scale_label(void)  /* ; lost */\n")
+    findings = ports.static_checks(spec, 0.01, [0.01])
+    last = findings[-1]
+    assert (last.check, last.ok, last.fatal) == ("runs here", False, True)
+    assert "compiling its sources failed: " in last.message and "error" in last.message
+    assert [f.check for f in findings] == ["fmpy validate", "FMI version", "runs here"]
 
 
 def test_the_inertia_estimate_is_the_maps_or_the_fmus_start_values(tmp_path, tdc):
