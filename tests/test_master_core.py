@@ -80,6 +80,37 @@ def ramp(k):
     return k * H
 
 
+def test_every_component_is_told_the_runs_start_and_stop_time(c_fmus, tmp_path, monkeypatch):
+    """FMI 2.0.4 section 4.2.1 (fmi2SetupExperiment's stopTime) and FMI 3.0 section 2.3.4
+    (fmi3EnterInitializationMode's stopTime): the run's end as the master's ticks make it,
+    t_N = t_0 + N h, told to each FMU (the shells' trace, tests/fmus/shells.h)."""
+    trace = tmp_path / "trace.txt"
+    monkeypatch.setenv("TEST_FMU_TRACE", str(trace))
+    run(tmp_path, {"a": integrator(c_fmus, u=1.0), "d": {"fmu": str(c_fmus["Dahlquist"])}}, [],
+        start_time=0.2, stop_time=0.2 + N * H)
+    told = [line for line in trace.read_text().splitlines() if " initialize " in line]
+    assert told == [f"{name} initialize from 0.20000000000000001 to {0.2 + N * H:.17g}" for name in ("a", "d")]
+
+
+def test_a_slave_that_fails_to_terminate_is_reported_and_the_others_are_still_shut_down(c_fmus, tmp_path,
+                                                                                        monkeypatch):
+    """Execution.close: a's fmi2Terminate fails (fail_call 7, tests/fmus/hooks.h); its error
+    is returned, a is still freed (FMI 2.0.4 section 2.1.3: fmi2FreeInstance is allowed in
+    every state), and b after it is terminated and freed."""
+    trace = tmp_path / "trace.txt"
+    monkeypatch.setenv("TEST_FMU_TRACE", str(trace))
+    dahlquist = {"fmu": str(c_fmus["Dahlquist"])}
+    ex = build_execution(scenario(tmp_path, {"a": {**dahlquist, "parameters": {"fail_call": 7}}, "b": dahlquist}, []))
+    try:
+        ex.initialize()
+        ex.run()
+    finally:
+        errors = ex.close()
+    assert len(errors) == 1 and "fmi2Terminate" in str(errors[0]), errors
+    assert [line for line in trace.read_text().splitlines() if " initialize " not in line] == [
+        "a instantiate", "b instantiate", "a free", "b terminate", "b free"]
+
+
 def test_time_runs_on_integer_ticks(c_fmus, tmp_path):
     t, _ = run(tmp_path, {"a": integrator(c_fmus, u=1.0)}, [], steps=30)
     assert t.tolist() == [k * H for k in range(31)]  # t_k = t_0 + k H, not a running sum of H

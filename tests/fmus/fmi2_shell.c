@@ -203,6 +203,7 @@ FMI2_EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
 
 FMI2_EXPORT fmi2Status fmi2Terminate(fmi2Component c) {
     BEGIN(c, ST_STEP_COMPLETE | ST_STEP_FAILED | ME_MODES, 0)
+    INJECTED(m, 7, "fmi2Terminate")
     trace(m->name, "terminate");
     m->state = ST_TERMINATED;
     return fmi2OK;
