@@ -244,6 +244,30 @@ def test_daemons_do_not_outlive_the_sandbox(tmp_path, ns):
 
 
 @pytest.mark.parametrize("ns", LAYERS)
+def test_the_command_pid_is_the_command_itself_below_the_layers_processes(tmp_path, ns):
+    """Running.command_pid, asked at once after the start (the layer may not have forked
+    yet): the host pid whose command line becomes the command's own once the layer's tools
+    have exec'd it, found by a token in it (bwrap's init and unshare's fork above it keep
+    other command lines)."""
+    token = f"tdc-command-{tmp_path.name}-{ns}"
+    running = Sandbox(tmp_path / "box", SMALL, namespaces=ns).start(
+        [sys.executable, "-c", "import time; time.sleep(30)", token], timeout=30)
+    try:
+        pid = running.command_pid()
+        deadline = time.monotonic() + 10
+        while True:  # the pid is the command's from the start; its command line is once exec'd
+            with open(f"/proc/{pid}/cmdline", "rb") as f:
+                argv = f.read().split(b"\0")
+            if token.encode() in argv or time.monotonic() > deadline:
+                break
+            time.sleep(0.01)
+        assert argv[-2:] == [token.encode(), b""], argv
+        assert (pid == running.pid) is (ns == "none")
+    finally:
+        running.kill()
+
+
+@pytest.mark.parametrize("ns", LAYERS)
 def test_a_timeout_kills_everything_in_the_sandbox(tmp_path, ns):
     token = f"tdc-hang-{tmp_path.name}-{ns}"
     code = ("import os, subprocess, sys, time; subprocess.Popen([sys.executable, '-c', 'import time; "
