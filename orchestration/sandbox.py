@@ -48,6 +48,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Callable, Iterable, Sequence
 
+from . import owners
 from .errors import BadInput
 
 PROJECT = Path(__file__).resolve().parents[1]  # the folder that holds this package: bound read-only
@@ -170,7 +171,7 @@ class PidsCgroup:
         for root in cls.ROOTS:
             if not (root / "cgroup.procs").exists():
                 continue
-            path = root / f"tdc-cosim-{os.getpid()}-{next(cls._made)}"
+            path = root / f"tdc-cosim-{owners.tag()}-{next(cls._made)}"  # shared by every PID namespace
             try:
                 path.mkdir()
             except OSError:
@@ -214,23 +215,12 @@ class PidsCgroup:
     def remove_stale(cls) -> None:
         """Groups of earlier processes of ours that are gone (killed before they cleaned up)."""
         for root in cls.ROOTS:
-            for old in root.glob("tdc-cosim-*-*") if root.is_dir() else ():
-                pid = old.name.split("-")[2]
-                if pid.isdigit() and not _alive(int(pid)):
+            for old in root.glob("tdc-cosim-*-*-*") if root.is_dir() else ():
+                if owners.gone(old.name.removeprefix("tdc-cosim-").rsplit("-", 1)[0]):
                     try:
                         old.rmdir()
                     except OSError:
                         pass
-
-
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
 
 
 RLIMITS = {"memory_bytes": resource.RLIMIT_AS, "file_bytes": resource.RLIMIT_FSIZE,

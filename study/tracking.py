@@ -67,7 +67,7 @@ class Tracking(analysis.Analysis):
         tr = m["tracking"]
         lines = [f"  {'axis':<6}{'max':>12}{'rms':>12}"]
         for axis, v in tr["per_axis"].items():
-            unit = "m" if axis in "xyz" else "rad"
+            unit = "m" if axis in ("x", "y", "z") else "rad"
             lines.append(f"  {axis:<6}{v['max']:>12.3e}{v['rms']:>12.3e}  {unit}")
         lines.append(f"  position error max {tr['position_error_max_m']:.3e} m, rms {tr['position_error_rms_m']:.3e} m;"
                      f" attitude error max {tr['attitude_error_max_rad']:.3e} rad, rms "

@@ -173,8 +173,6 @@ def exported_ssp(fmus, tmp_path_factory):
 @FUZZ
 @given(edit=ssd_edits())
 def test_mutated_ssp_archives(exported_ssp, tmp_path_factory, capsys, edit):
-    import glob
-    import tempfile
     import zipfile
     tmp = tmp_path_factory.mktemp("fuzz-ssp")
     with zipfile.ZipFile(exported_ssp) as z, zipfile.ZipFile(tmp / "b.ssp", "w") as out:
@@ -182,9 +180,10 @@ def test_mutated_ssp_archives(exported_ssp, tmp_path_factory, capsys, edit):
             data = z.read(m)
             out.writestr(m, _edit(data.decode(), edit).encode("utf-8", "surrogateescape")
                          if m.filename == "SystemStructure.ssd" else data)
-    unpacked = set(glob.glob(f"{tempfile.gettempdir()}/tdc-cosim-{os.getpid()}/ssp_*"))
+    from orchestration.fmi import work_folder
+    unpacked = set(work_folder().glob("ssp_*"))
     one_run(tmp, [str(tmp / "b.ssp"), "--out", str(tmp / "out")], capsys)
-    assert set(glob.glob(f"{tempfile.gettempdir()}/tdc-cosim-{os.getpid()}/ssp_*")) == unpacked
+    assert set(work_folder().glob("ssp_*")) == unpacked
 
 
 MAP = {"ports": {"eta": {"variable": "y", "factor": [1000, 1000, 1000, 1, 1, 1]}, "eta_dot": "yd", "eta_ddot": "ydd",

@@ -119,7 +119,7 @@ def test_an_ssp_that_unpacks_too_large_is_refused(fmus, tmp_path, capsys, monkey
 
 
 def test_unpacked_fmus_of_a_killed_process_are_removed_by_the_next(fmus, tmp_path):
-    """A run killed by SIGKILL cannot clean up: its folder <tmp>/tdc-cosim-<pid> stays
+    """A run killed by SIGKILL cannot clean up: its folder <tmp>/tdc-cosim-<namespace>-<pid> stays
     until a later process, finding that pid gone, removes it."""
     import os
     import signal
@@ -131,7 +131,7 @@ def test_unpacked_fmus_of_a_killed_process_are_removed_by_the_next(fmus, tmp_pat
     child = subprocess.Popen([sys.executable, "-c", code, str(fmus["HelixTrajectory"])], stdout=subprocess.PIPE,
                              text=True, cwd=ROOT)
     folder = Path(child.stdout.readline().strip())
-    assert folder.is_dir() and folder.parent.name == f"tdc-cosim-{child.pid}"
+    assert folder.is_dir() and folder.parent.name == f"tdc-cosim-{os.stat('/proc/self/ns/pid').st_ino}-{child.pid}"
     os.kill(child.pid, signal.SIGKILL)
     child.wait()
     assert folder.is_dir()  # left behind

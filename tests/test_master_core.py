@@ -111,6 +111,27 @@ def test_a_slave_that_fails_to_terminate_is_reported_and_the_others_are_still_sh
         "a instantiate", "b instantiate", "a free", "b terminate", "b free"]
 
 
+def test_a_run_in_two_parts_is_the_run_in_one(c_fmus, tmp_path):
+    """Execution.run(end=3), then run(start=3) (how a checkpoint splits a run,
+    orchestration/checkpoint.py): 3 ticks, then the rest; the rows are b_{k+1} = b_k + h a_k
+    throughout, as one run gives them."""
+    resolved = scenario(tmp_path, {"a": integrator(c_fmus, u=1.0), "b": integrator(c_fmus)}, ["a.y -> b.u"])
+    ex = build_execution(resolved)
+    series = TimeSeries([("a", "y[1]"), ("b", "y[1]")])
+    ex.add_observer(series)
+    try:
+        ex.initialize()
+        assert ex.run(end=3) == 3 and series.rows == 4  # t_0 .. t_3
+        assert ex.run(start=3) == N and series.rows == N + 1
+    finally:
+        ex.close()
+    b = [0.0]
+    for k in range(N):
+        b.append(b[-1] + H * ramp(k))
+    assert np.allclose(series.column("a.y[1]"), [ramp(k) for k in range(N + 1)], rtol=1e-14, atol=1e-15)
+    assert np.allclose(series.column("b.y[1]"), b, rtol=1e-14, atol=1e-15)
+
+
 def test_time_runs_on_integer_ticks(c_fmus, tmp_path):
     t, _ = run(tmp_path, {"a": integrator(c_fmus, u=1.0)}, [], steps=30)
     assert t.tolist() == [k * H for k in range(31)]  # t_k = t_0 + k H, not a running sum of H
@@ -350,16 +371,22 @@ def test_an_fmu_that_asks_to_stop_ends_the_run_at_the_end_of_that_macro_step(c_f
     assert np.allclose(r["a.y[1]"], t, rtol=1e-14, atol=1e-15)
 
 
-@STEPS
+@pytest.mark.parametrize("stepping, core", [("plain", "python"), ("general", "python"), ("plain", "c")])
 @pytest.mark.parametrize("other", [{}, {"b": {"step_multiple": 2}}], ids=["b every tick", "b every 2"])
-def test_a_sampled_fmu_that_asks_to_stop_is_recorded_after_its_step_and_named(c_fmus, tmp_path, other, stepping):
+def test_a_sampled_fmu_that_asks_to_stop_is_recorded_after_its_step_and_named(c_fmus, tmp_path, other, stepping,
+                                                                              core):
     """Counter, sampled, asks to stop when floor(t + h) reaches 3: its rows are its samples
     (after each step), the run ends at 3 s and says who asked; b beside it with a step
-    multiple or without, in either Gauss-Seidel step."""
+    multiple or without, in either Gauss-Seidel step, and in the compiled core, which hands
+    the step back to the Python loop after the stop (GaussSeidel.resume: Counter's Integer
+    row is a copy, not its buffer)."""
     comps = {"n": {"fmu": str(c_fmus["Counter"]), "parameters": {"stop_at": 3}, "sampled": True},
              "b": integrator(c_fmus, u=1.0, **other.get("b", {}))}
     comps, conns, top = beside_a_loop(c_fmus, comps, [], {}) if stepping == "general" else (comps, [], {})
-    series, error, stopped = python_loop(scenario(tmp_path, comps, conns, step=0.5, stop_time=10.0, **top))
+    report = {}
+    series, error, stopped = step_through(scenario(tmp_path, comps, conns, step=0.5, stop_time=10.0, **top),
+                                          core=core, report=report)
+    assert report["core"]["path"] == core
     t, rows = series.recorded()
     assert error is None and t.tolist() == [0.5 * k for k in range(7)]
     assert rows[:, series.names.index("n.counter")].tolist() == [0, 1, 1, 2, 2, 3, 3]  # floor(t_k + h)

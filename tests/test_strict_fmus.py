@@ -7,6 +7,7 @@ state the instance is in returns an error and logs why (FMI 2.0.4 sections 2.1.3
 (FMI 2.0) or Terminated (FMI 3.0), where terminating is no longer allowed."""
 import ctypes
 import re
+from pathlib import Path
 
 import pytest
 from fmpy import read_model_description
@@ -315,19 +316,45 @@ def test_a_refused_write_of_a_port_names_its_call_and_the_time(c_fmus, model, na
 
 
 def test_the_work_folders_of_processes_that_are_gone_are_removed(tmp_path, monkeypatch):
-    """orchestration.fmi.work_folder: this process's folder for unpacked FMUs is made, and
-    those of processes no longer alive (killed before they cleaned up) are removed; a
-    living process's, and ours, are kept. In a temporary folder of the test's."""
+    """orchestration.fmi.work_folder: this process's folder for unpacked FMUs is made,
+    named by its PID namespace (the inode of /proc/self/ns/pid) and pid, and those of
+    processes of this namespace no longer alive (killed before they cleaned up) are
+    removed; a living process's, and ours, are kept, and so are another namespace's and
+    the old names' (a pid alone), which this process cannot judge. In a temporary folder of
+    the test's."""
     import os
     import tempfile
     monkeypatch.setattr(tempfile, "gettempdir", lambda: str(tmp_path))
+    ns = os.stat("/proc/self/ns/pid").st_ino
     never = int(open("/proc/sys/kernel/pid_max").read()) + 1  # a pid no process can have
-    gone, alive = tmp_path / f"tdc-cosim-{never}", tmp_path / f"tdc-cosim-{os.getppid()}"
-    for d in (gone, alive):
+    gone, alive = tmp_path / f"tdc-cosim-{ns}-{never}", tmp_path / f"tdc-cosim-{ns}-{os.getppid()}"
+    elsewhere, old = tmp_path / f"tdc-cosim-{ns + 1}-{never}", tmp_path / f"tdc-cosim-{never}"
+    for d in (gone, alive, elsewhere, old):
         (d / "x").mkdir(parents=True)
     mine = fmi.work_folder()
-    assert mine == tmp_path / f"tdc-cosim-{os.getpid()}" and mine.is_dir()
-    assert not gone.exists() and alive.is_dir()
+    assert mine == tmp_path / f"tdc-cosim-{ns}-{os.getpid()}" and mine.is_dir()
+    assert not gone.exists() and alive.is_dir() and elsewhere.is_dir() and old.is_dir()
+    assert fmi.work_folder() == mine
+
+
+def test_a_process_in_another_pid_namespace_leaves_this_ones_work_folder_alone(tmp_path):
+    """The mutation run's PID namespace (docs/testing.md) shares /tmp with the host: there
+    this process's pid is nobody's, so a process there that judged owners by pid alone
+    removed this one's unpacked FMUs under it (seen: "Cannot find shared library" in a test
+    beside the run). Its own folder it makes and removes; ours stays."""
+    import os
+    import subprocess
+    import sys
+    mine = fmi.work_folder()
+    (mine / "kept").mkdir(exist_ok=True)
+    code = "from orchestration import fmi; print(fmi.work_folder())"
+    out = subprocess.run(["unshare", "--pid", "--fork", "--mount-proc", sys.executable, "-c", code],
+                         capture_output=True, text=True, cwd=Path(__file__).resolve().parent.parent,
+                         env={**os.environ, "TMPDIR": str(mine.parent)}, timeout=60)
+    assert out.returncode == 0, out.stderr
+    theirs = Path(out.stdout.strip())
+    assert theirs.parent == mine.parent and theirs != mine and not theirs.exists()  # removed at its exit
+    assert (mine / "kept").is_dir()
 
 
 def test_an_instances_folder_carries_no_text_of_the_user_as_is(c_fmus):

@@ -131,6 +131,8 @@ def test_the_figures_asked_for_are_the_roles_there(plots):
     assert [name for name, _ in without_pose] == ([] if plots == "summary" else ["control_figure"])
     without_command = Tracking().figures(t, {"actual": ACTUAL, "reference": REFERENCE}.get, "paper", plots, folder)
     assert [name for name, _ in without_command] == names[:2]
+    for half in ({"actual": ACTUAL}, {"reference": REFERENCE}):  # errors need both
+        assert Tracking().figures(t, half.get, "paper", plots, folder) == []
 
 
 def test_it_is_registered_ranks_by_the_largest_position_error_and_heads_with_the_norms():

@@ -22,6 +22,7 @@ import signal
 import sys
 import tempfile
 import threading
+from functools import lru_cache
 from pathlib import Path
 from typing import Any, Callable, NoReturn
 
@@ -29,7 +30,7 @@ import fmpy
 import numpy as np
 from fmpy import read_model_description
 
-from .. import archive
+from .. import archive, owners
 from ..errors import BadInput, RunFailure
 from . import arrays
 
@@ -402,29 +403,30 @@ def _needed_here(member: str) -> bool:
     return top not in ("sources", "documentation")
 
 
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:  # another user's
-        return True
-    return True
-
-
 def work_folder() -> Path:
-    """This process's folder for unpacked FMUs and archives, <tmp>/tdc-cosim-<pid>. The
-    folders of processes that are gone (killed before they could clean up) are removed
-    when a process makes its own; its own is removed when it exits."""
-    base = Path(tempfile.gettempdir())
-    mine = base / f"tdc-cosim-{os.getpid()}"
-    if not mine.is_dir():
-        for old in base.glob("tdc-cosim-*"):
-            pid = old.name.rsplit("-", 1)[-1]
-            if pid.isdigit() and int(pid) != os.getpid() and not _alive(int(pid)):
-                shutil.rmtree(old, ignore_errors=True)
-        mine.mkdir(exist_ok=True)
-        atexit.register(shutil.rmtree, mine, True)
+    """This process's folder for unpacked FMUs and archives, <tmp>/tdc-cosim-<tag>
+    (owners.tag: its PID namespace and pid). The folders of processes of this namespace
+    that are gone (killed before they could clean up) are removed when a process makes its
+    own; its own is removed when it exits."""
+    with _MAKING:
+        mine = _made(tempfile.gettempdir(), owners.tag())
+        mine.mkdir(exist_ok=True)  # again, if something removed it since
+    return mine
+
+
+_MAKING = threading.Lock()  # a Dask worker's threads ask at once: one makes it
+
+
+@lru_cache(maxsize=None)
+def _made(base: str, tag: str) -> Path:
+    """Once per process (a forked child has another tag) and temporary folder."""
+    for old in Path(base).glob("tdc-cosim-*"):
+        if owners.gone(old.name.removeprefix("tdc-cosim-")):
+            shutil.rmtree(old, ignore_errors=True)
+    mine = Path(base) / f"tdc-cosim-{tag}"
+    shutil.rmtree(mine, ignore_errors=True)  # an earlier process's of this pid, gone without cleaning up
+    mine.mkdir()
+    atexit.register(shutil.rmtree, mine, True)
     return mine
 
 
