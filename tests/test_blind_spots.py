@@ -236,12 +236,20 @@ def test_a_swing_is_a_strict_local_extremum_beyond_the_threshold():
                                                 ("helix_lambda0.01_current", "differs")])
 def test_the_claim_4_verdict_counts_the_early_swings(swinging, expected):
     """Oscillations in the first 5 s at lambda = 0.1 s and not at 0.01 s: a decaying 2 Hz
-    swing in x, y and psi against a plain decay, then the other way round."""
-    swing = lambda t: np.column_stack([np.exp(-t) * np.cos(4 * np.pi * t)] * 6)
+    swing in x, y and psi, twice the size, against a plain decay, then the other way round.
+    Either way the text gives the ratio of the position errors' maxima (numpy here): 2 at
+    t = 0, smaller or larger."""
+    swing = lambda t: np.column_stack([2 * np.exp(-t) * np.cos(4 * np.pi * t)] * 6)
     decay = lambda t: np.column_stack([np.exp(-t)] * 6)
     runs = {n: SyntheticRun(n, lam, swing if n == swinging else decay)
             for n, lam in (("helix_lambda0.1_current", 0.1), ("helix_lambda0.01_current", 0.01))}
     assert verdict(runs, 4) == expected
+    peak = {n: np.max(np.linalg.norm(r.e[:, :3], axis=1)) for n, r in runs.items()}
+    ratio = peak["helix_lambda0.1_current"] / peak["helix_lambda0.01_current"]
+    assert ratio == pytest.approx(2.0 if expected == "agrees" else 0.5, rel=1e-12)
+    says = (f"the lambda = 0.01 s run has {ratio:.3g} times smaller position errors" if expected == "agrees" else
+            f"the lambda = 0.1 s ones {ratio:.3g} times larger in position")
+    assert says in section(runs, 4).replace("\n", " ")
 
 
 @pytest.mark.parametrize("small, large, expected", [(0.001, 0.004, "agrees"), (0.004, 0.001, "differs")])
@@ -374,21 +382,23 @@ def test_the_numbers_of_claims_2_to_5_are_the_runs(tmp_path):
     t = np.arange(0.0, 32.0 + 1e-9, 0.01)
     on = lambda a, b: (t >= a - 1e-9) & (t <= b + 1e-9)
 
-    def profile(scale):
+    def profile(scale, early=False):
         x = np.full(len(t), 0.01)
         x[on(1.0, 2.0)] = 0.5
         x[on(10.0, 25.0)] = 0.02
         x[on(29.0, 30.0)] = 0.4
         x[np.isclose(t, 5.0)] = x[np.isclose(t, 27.0)] = 0.3  # the cruise's ends: outside its window
-        x[np.isclose(t, 5.5)], x[np.isclose(t, 26.5)] = 0.2, 0.25  # inside it, near each end
+        # inside it, near each end: the cruise's largest error just after its start (early) or
+        # just before its end, so that its window's two ends are each checked by a run
+        x[np.isclose(t, 5.5)], x[np.isclose(t, 26.5)] = (0.28, 0.25) if early else (0.2, 0.25)
         e = np.zeros((len(t), 6))
         e[:, 0], e[:, 1], e[:, 2] = scale * x, 1e-3, 1e-3
         e[:, 3], e[:, 4], e[:, 5] = scale * x / 2, 1e-3, 1e-3
         return e
 
     runs = {}
-    for name, lam, scale in (("helix_lambda0.01", 0.01, 1.0), ("helix_lambda0.1", 0.1, 3.0)):
-        runs[name] = SyntheticRun(name, lam, lambda tt, s=scale: profile(s))
+    for name, lam, scale, early in (("helix_lambda0.01", 0.01, 1.0, True), ("helix_lambda0.1", 0.1, 3.0, False)):
+        runs[name] = SyntheticRun(name, lam, lambda tt, s=scale, first=early: profile(s, first))
     initial = profile(3.0)
     initial[t < 10.0] += 0.7
     initial[t < 0.5] += 2.0  # the largest initial error in the first second: "over the whole run" means from 0
@@ -420,7 +430,7 @@ def test_the_numbers_of_claims_2_to_5_are_the_runs(tmp_path):
         e = runs[name].e
         cells = [peak(e, i, a, b) for i in (0, 3) for a, b in ((0.0, 5.0), (5.01, 26.99), (10.0, 25.0), (27.0, 32.0))]
         assert f"| `{name}` | " + " | ".join(g(c) for c in cells) + " |" in text
-        assert 0.25 * scale < cells[1] < 0.3 * scale  # the cruise: its 26.5 s value, not the 5 s and 27 s spikes
+        assert 0.25 * scale < cells[1] < 0.3 * scale  # the cruise: its 5.5 s or 26.5 s value, not the 5 s and 27 s spikes
     e = runs["helix_lambda0.01"].e
     share = (peak(e, 0, 10.0, 25.0) / max(peak(e, 0, 0.0, 5.0), peak(e, 0, 27.0, 32.0)),
              peak(e, 3, 10.0, 25.0) / max(peak(e, 3, 0.0, 5.0), peak(e, 3, 27.0, 32.0)))

@@ -122,6 +122,11 @@ def test_a_run_in_two_parts_is_the_run_in_one(c_fmus, tmp_path):
     try:
         ex.initialize()
         assert ex.run(end=3) == 3 and series.rows == 4  # t_0 .. t_3
+        # what a checkpoint keeps of b besides its FMU's state: its output y at t_3, its input u
+        # as the last step (from t_2) took it, its row of t_3; and of a (u unconnected) y and row
+        b3 = H * (ramp(0) + ramp(1) + ramp(2))
+        assert np.allclose(np.array(ex.buffers()["b"]), [[b3], [ramp(2)], [b3]], rtol=1e-14, atol=0)
+        assert np.allclose(np.array(ex.buffers()["a"]), [[ramp(3)], [ramp(3)]], rtol=1e-14, atol=0)
         assert ex.run(start=3) == N and series.rows == N + 1
     finally:
         ex.close()

@@ -287,12 +287,18 @@ def test_saturation_clips_or_scales_by_hand():
     assert thr.saturate([0.0, 20.0], [0.0, -50.0], [0.0, 50.0], thr.SCALE) == [0.0, 20.0]
 
 
-def test_the_lag_and_its_mean_are_the_first_order_closed_forms():
+def test_the_lag_its_rate_and_its_mean_are_the_first_order_closed_forms():
     u1 = thr.lag([0.0], [10.0], 0.1, 0.05)[0]
     assert u1 == pytest.approx(10.0 * (1 - math.exp(-2.0)), rel=1e-15)
     mean = thr.mean_over_step([0.0], [10.0], 0.1, 0.05)[0]  # (1/H) int_0^H 10 (1 - e^(-t/T)) dt
     assert mean == pytest.approx(10.0 * (1 - 0.05 / 0.1 * (1 - math.exp(-2.0))), rel=1e-14)
     assert thr.lag([3.0], [10.0], 0.1, 0.0) == [10.0] and thr.mean_over_step([3.0], [10.0], 0.1, 0.0) == [10.0]
+    # u' = (u_c - u) / T by hand, and the lag's slope at the start (a difference quotient)
+    assert thr.rate([0.0, 4.0], [10.0, -2.0], 0.05) == pytest.approx([200.0, -120.0], rel=1e-15)
+    h = 1e-7
+    slope = [(x - u) / h for x, u in zip(thr.lag([0.0, 4.0], [10.0, -2.0], h, 0.05), [0.0, 4.0])]
+    assert slope == pytest.approx(thr.rate([0.0, 4.0], [10.0, -2.0], 0.05), rel=1e-5)
+    assert thr.rate([3.0, 1.0], [10.0, 2.0], 0.0) == [0.0, 0.0]  # no lag: u is u_c at once, it does not move
 
 
 def test_the_thrusters_fmu_lags_saturates_and_applies(fmus):
