@@ -493,3 +493,20 @@ def test_why_a_process_failed_is_said_in_a_few_words(tmp_path):
                                                  "CPU time"
     assert signal_reason(9) == "killed by signal SIGKILL (9) (out of memory, or killed from outside)"
     assert signal_reason(15) == "killed by signal SIGTERM (15)" and signal_reason(200) == "killed by signal 200 (200)"
+
+
+def test_the_mutation_runs_pid_one_reaps_orphans_and_gives_the_commands_status():
+    """tests/pid_one.py as the init of a PID namespace of its own (docs/testing.md): the
+    command leaves an orphan that ends while the command still runs (reparented to
+    pid_one: no zombie of it is left in the namespace's /proc) and exits with 3; pid_one
+    exits with 3, and the namespace with it."""
+    code = ("import os, sys, time\n"
+            "if os.fork() == 0:\n"
+            "    if os.fork() == 0: time.sleep(0.3); os._exit(0)\n"  # the grandchild, orphaned at once
+            "    os._exit(0)\n"
+            "os.wait(); time.sleep(0.6)\n"
+            "states = [open(f'/proc/{p}/stat').read().rsplit(')', 1)[1].split()[0] for p in os.listdir('/proc') if p.isdigit()]\n"
+            "print(states.count('Z')); sys.exit(3)\n")
+    out = subprocess.run(["unshare", "--pid", "--fork", "--mount-proc", sys.executable, str(ROOT / "tests" / "pid_one.py"),
+                          sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 3 and out.stderr == "" and out.stdout.split() == ["0"], (out.stdout, out.stderr)
