@@ -380,3 +380,33 @@ def test_with_a_scheduler_the_files_the_runs_read_are_sent_once_by_their_sha256(
     assert seen["blobs"] == {sha[p]: open(p, "rb").read() for p in read}
     assert [t.files for t in seen["tasks"]] == [sha, sha]  # each run: every file, by path
     assert [r.error for r in results] == [lists.NOT_RUN] * 2  # the door ran nothing: each is said not run
+
+
+def test_scenarios_that_share_a_name_get_numbered_folders_by_the_name_the_overrides_give(tmp_path, c_fmus):
+    """lists.unique_folders (docs/scenarios.md: `name`, `name-2`, ...): three scenarios
+    named alike, one of another name, and one that is bad input (named by its file); with
+    `--set name=...` every one is named by the override, so all but the bad one share it."""
+    from orchestration.campaign import lists
+    paths = []
+    for file, name in (("a", "same"), ("b", "same"), ("c", "other"), ("d", "same")):
+        paths.append(tmp_path / f"{file}.yaml")
+        paths[-1].write_text(yaml.safe_dump({"name": name, "step": 0.1, "stop_time": 0.2,
+                                             "components": {"d": {"fmu": str(c_fmus["Dahlquist"])}}}))
+    paths.append(tmp_path / "broken.yaml")
+    paths[-1].write_text("step: 0.1\n")
+    assert lists.unique_folders(paths) == ["same", "same-2", "other", "same-3", "broken"]
+    assert lists.unique_folders(paths, ["name=run"]) == ["run", "run-2", "run-3", "run-4", "broken"]
+
+
+def test_the_derive_arithmetic_signs_functions_and_floating_point_errors():
+    """Unary plus keeps the sign and minus flips it; a function's argument is the
+    expression's value (sqrt(2 * 8) = 4); a float division by zero or an overflow is refused
+    in one line, not an inf (numpy's errstate raises)."""
+    assert expressions.value("+2.5", {}) == 2.5 and expressions.value("-2.5", {}) == -2.5
+    assert expressions.value("+n", {"n": 3}) == 3 and expressions.value("-(-n)", {"n": 3}) == 3
+    assert expressions.value("sqrt(2 * 8)", {}) == 4.0 and expressions.value("max(1, n) * 2", {"n": 3}) == 6.0
+    assert expressions.value("[1, n] * 0.5", {"n": 3}) == [0.5, 1.5]
+    for text in ("1.0 / 0.0", "exp(1000.0)", "n / 0", "log(0.0)"):
+        with pytest.raises(expressions.ExpressionError) as raised:
+            expressions.value(text, {"n": 3})
+        assert str(raised.value).startswith(f"{text!r}: ") and "\n" not in str(raised.value)

@@ -179,6 +179,16 @@ def test_a_source_fmu_is_compiled_in_the_static_checks_and_one_that_does_not_com
     assert [f.check for f in findings] == ["fmpy validate", "FMI version", "runs here"]
 
 
+def test_an_fmu_without_co_simulation_is_fatal(tdc, c_fmus):
+    """The harness steps the controller as a co-simulation slave (docs/validation.md): an
+    FMU of model exchange only (tests/fmus/BouncingBall) ends the checks, fatal."""
+    spec = ports.controller_spec(tdc)
+    spec.fmu = c_fmus["BouncingBall"]
+    last = ports.static_checks(spec, 0.01, [0.01])[-1]
+    assert (last.check, last.ok, last.fatal) == ("co-simulation", False, True)
+    assert last.message == "BouncingBall.fmu has no co-simulation interface"
+
+
 def test_the_inertia_estimate_is_the_maps_or_the_fmus_start_values(tmp_path, tdc):
     """Condition (26) reads M_bar[1..6] (or the map's inertia_parameter): given whole, given
     by element, or the FMU's start values; none where the FMU has no such six."""

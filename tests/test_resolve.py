@@ -738,3 +738,12 @@ def test_a_scenario_given_as_data_is_as_its_file_would_be(tmp_path, c_fmus):
     with pytest.raises(ScenarioError) as e:
         load_data([1, 2], tmp_path, "given")
     assert str(e.value) == "given: a scenario is a mapping of keys, not list"
+
+
+def test_a_set_value_may_hold_an_equals_sign(c_fmus, tmp_path):
+    """--set KEY=VALUE splits at the first '=' only (docs/scenarios.md): the rest is the value."""
+    path = tmp_path / "s.yaml"
+    path.write_text(f"step: 0.1\nstop_time: 0.2\ncomponents:\n  d: {{fmu: {c_fmus['Dahlquist']}}}\n")
+    assert load(path, ["description=x = 1 + y"]).data["description"] == "x = 1 + y"
+    with pytest.raises(ScenarioError, match="expected KEY=VALUE"):
+        load(path, ["description"])
