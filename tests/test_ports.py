@@ -108,7 +108,7 @@ def test_a_period_within_rounding_of_a_whole_number_of_steps_passes(tdc):
 
 def test_ports_and_parameters_the_fmu_does_not_have_are_fatal_and_named(tmp_path, tdc):
     path = write(tmp_path, "ports:\n  eta[1]: et[1]\n  eta[4]: qqqqqqqq\n  eta[2]: tau[1]\n  tau[1]: eta[3]\n  tau[2]: null\n"
-                           "  eta_ref[1]: acceleration_source\nparameters: {'Kp[7]': 1, delay_samples: 1.5, Kd: [1, 2]}\n")
+                           "  eta_ref[1]: acceleration_source\nparameters: {'Kp[7]': 1, delay_samples: 1.5, Kd: [1, 2], zzzzzzzz: 1}\n")
     findings = ports.static_checks(ports.controller_spec(tdc, path), 0.01, [0.01])
     from fmpy import read_model_description
     names = [v.name for v in read_model_description(str(tdc)).modelVariables]
@@ -126,7 +126,9 @@ def test_ports_and_parameters_the_fmu_does_not_have_are_fatal_and_named(tmp_path
                                                            "parameter; expected an input", True)]
     assert found(findings, "parameter Kp[7]") == [(False, f"{path}: parameters.Kp[7]: the FMU has no such variable "
                                                         f"(close: {close('Kp[7]')})", True)]
-    assert close("qqqqqqqq") == "" and close("Kp[7]").count("Kp[") == 3
+    assert found(findings, "parameter zzzzzzzz") == [(False, f"{path}: parameters.zzzzzzzz: the FMU has no such "
+                                                             "variable", True)]  # nothing close: no list
+    assert close("qqqqqqqq") == close("zzzzzzzz") == "" and close("Kp[7]").count("Kp[") == 3
     assert found(findings, "parameter delay_samples") == [
         (False, f"{path}: parameters.delay_samples: delay_samples is Integer; 1.5 is not a whole number", True)]
     assert found(findings, "parameter Kd") == []  # two elements given: each a number
@@ -177,6 +179,22 @@ def test_a_source_fmu_is_compiled_in_the_static_checks_and_one_that_does_not_com
     assert (last.check, last.ok, last.fatal) == ("runs here", False, True)
     assert "compiling its sources failed: " in last.message and "error" in last.message
     assert [f.check for f in findings] == ["fmpy validate", "FMI version", "runs here"]
+
+
+def test_an_fmu_with_nothing_that_runs_here_is_fatal(tmp_path, tdc, c_fmus):
+    """Dahlquist without its binaries/ (and no sources/): no way to run it here
+    (orchestration/fmi/binaries.py), the last finding, fatal, naming this platform."""
+    import fmpy
+    spec = ports.controller_spec(tdc)
+    spec.fmu = tmp_path / "Dahlquist.fmu"
+    with zipfile.ZipFile(c_fmus["Dahlquist"]) as src, zipfile.ZipFile(spec.fmu, "w") as dst:
+        for info in src.infolist():
+            if not info.filename.startswith("binaries/"):
+                dst.writestr(info, src.read(info))
+    findings = ports.static_checks(spec, 0.01, [0.01])
+    last = findings[-1]
+    assert (last.check, last.ok, last.fatal) == ("runs here", False, True) and len(findings) == 3
+    assert fmpy.platform in last.message or fmpy.platform_tuple in last.message, last.message
 
 
 def test_an_fmu_without_co_simulation_is_fatal(tdc, c_fmus):

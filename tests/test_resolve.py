@@ -747,3 +747,27 @@ def test_a_set_value_may_hold_an_equals_sign(c_fmus, tmp_path):
     assert load(path, ["description=x = 1 + y"]).data["description"] == "x = 1 + y"
     with pytest.raises(ScenarioError, match="expected KEY=VALUE"):
         load(path, ["description"])
+
+
+@pytest.mark.parametrize("name", [".", ".."])
+def test_a_name_that_is_a_folder_of_its_own_is_refused(c_fmus, tmp_path, name):
+    """A run's name names its folder under results/ (docs/scenarios.md): '.' and '..' would
+    be the results folder itself or its parent."""
+    path = tmp_path / "s.yaml"
+    path.write_text(f"name: '{name}'\nstep: 0.1\nstop_time: 0.2\ncomponents:\n  d: {{fmu: {c_fmus['Dahlquist']}}}\n")
+    with pytest.raises(ScenarioError) as raised:
+        load(path)
+    assert f"{name!r}" in str(raised.value) and "\n" not in str(raised.value), str(raised.value)
+
+
+def test_extends_that_loops_or_names_no_file_is_one_line_with_the_file_and_line(c_fmus, tmp_path):
+    body = f"step: 0.1\nstop_time: 0.2\ncomponents:\n  d: {{fmu: {c_fmus['Dahlquist']}}}\n"
+    (tmp_path / "a.yaml").write_text("extends: b.yaml\n" + body)
+    (tmp_path / "b.yaml").write_text("name: b\nextends: a.yaml\n" + body)
+    with pytest.raises(ScenarioError) as raised:
+        load(tmp_path / "a.yaml")
+    assert str(raised.value) == f"{tmp_path / 'a.yaml'}: 'extends' loops back to this file"
+    (tmp_path / "c.yaml").write_text("name: c\n# a comment\nextends: [none.yaml]\n" + body)
+    with pytest.raises(ScenarioError) as raised:
+        load(tmp_path / "c.yaml")
+    assert str(raised.value) == f"{tmp_path / 'c.yaml'}:3: extends: no file {tmp_path / 'none.yaml'}"

@@ -179,3 +179,13 @@ def test_a_case_plant_step_is_the_scenarios_h_else_the_plant_fmus(tmp_path, fmus
     (tmp_path / "b.yaml").write_text(f"step: 0.1\nstop_time: 1\ncomponents:\n  plant: {{fmu: {plant}}}\n")
     assert suite._plant_step(tmp_path / "a.yaml") == 0.02 != default
     assert suite._plant_step(tmp_path / "b.yaml") == default
+
+
+def test_a_case_connection_is_the_arrow_or_the_mapping_with_factor_1_and_offset_0_by_default():
+    """docs/validation.md's case connections: 'a.y -> b.u', or {from, to, factor, offset}
+    with the identity's factor 1 and offset 0 where they are not given (as a scenario's)."""
+    from study.validation.suite import _parse
+    assert _parse(" a.y ->  b.u ") == ("a.y", "b.u", 1.0, 0.0)
+    assert _parse({"from": "a.y", "to": "b.u"}) == ("a.y", "b.u", 1.0, 0.0)
+    assert _parse({"from": "a.y", "to": "b.u", "factor": 2.0}) == ("a.y", "b.u", 2.0, 0.0)
+    assert _parse({"from": "a.y", "to": "b.u", "offset": -1.0}) == ("a.y", "b.u", 1.0, -1.0)
