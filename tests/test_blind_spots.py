@@ -398,7 +398,7 @@ def test_the_numbers_of_claims_2_to_5_are_the_runs(tmp_path):
 
     runs = {}
     for name, lam, scale, early in (("helix_lambda0.01", 0.01, 1.0, True), ("helix_lambda0.1", 0.1, 3.0, False)):
-        runs[name] = SyntheticRun(name, lam, lambda tt, s=scale, first=early: profile(s, first))
+        runs[name] = SyntheticRun(name, lam, lambda tt, s=scale, at_start=early: profile(s, at_start))
     initial = profile(3.0)
     initial[t < 10.0] += 0.7
     initial[t < 0.5] += 2.0  # the largest initial error in the first second: "over the whole run" means from 0

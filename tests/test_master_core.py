@@ -89,7 +89,7 @@ def test_every_component_is_told_the_runs_start_and_stop_time(c_fmus, tmp_path, 
     run(tmp_path, {"a": integrator(c_fmus, u=1.0), "d": {"fmu": str(c_fmus["Dahlquist"])}}, [],
         start_time=0.2, stop_time=0.2 + N * H)
     told = [line for line in trace.read_text().splitlines() if " initialize " in line]
-    assert told == [f"{name} initialize from 0.20000000000000001 to {0.2 + N * H:.17g}" for name in ("a", "d")]
+    assert told == [f"{name} initialize from {0.2:.17g} to {0.2 + N * H:.17g}" for name in ("a", "d")]
 
 
 def test_a_slave_that_fails_to_terminate_is_reported_and_the_others_are_still_shut_down(c_fmus, tmp_path,

@@ -20,6 +20,7 @@ from pathlib import Path
 import confined
 import pytest
 
+from orchestration import owners
 from orchestration.errors import BadInput
 from orchestration.sandbox import Limits, Outcome, PidsCgroup, Sandbox, SandboxUnavailable, layer, read_regular, tail
 
@@ -401,7 +402,7 @@ def test_no_pids_group_is_left_behind(tmp_path):
     root = next(r for r in PidsCgroup.ROOTS if (r / "cgroup.procs").exists())
     dead = subprocess.Popen(["true"])
     dead.wait()
-    stale = root / f"tdc-cosim-{os.stat('/proc/self/ns/pid').st_ino}-{dead.pid}-0"
+    stale = root / f"tdc-cosim-{owners.tag(dead.pid)}-0"  # a group of ours whose process is gone
     stale.mkdir()
     _run(tmp_path, "bwrap", "import time; time.sleep(30)", timeout=0.5)
     _run(tmp_path, "none", "import os; os.fork() or __import__('time').sleep(30)", timeout=0.5)
