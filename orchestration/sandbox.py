@@ -183,9 +183,11 @@ class PidsCgroup:
                 path.rmdir()
         return None
 
-    def join(self) -> None:  # in the child, before exec: it and all it starts belong to the group
+    def join(self, pid: int = 0) -> None:
+        """Process ``pid`` (0: this one) into the group: it and all it starts from then on
+        belong to it. The sandbox's child joins before exec."""
         with open(self.path / "cgroup.procs", "w") as f:
-            f.write(str(os.getpid()))
+            f.write(str(pid or os.getpid()))
 
     def pids(self) -> list[int]:
         try:

@@ -410,3 +410,87 @@ def test_the_derive_arithmetic_signs_functions_and_floating_point_errors():
         with pytest.raises(expressions.ExpressionError) as raised:
             expressions.value(text, {"n": 3})
         assert str(raised.value).startswith(f"{text!r}: ") and "\n" not in str(raised.value)
+
+
+def test_nominal_is_a_call_of_one_quoted_key_and_only_where_there_is_a_base():
+    """nominal('key') is the one call that takes a quoted key, and only where a base scenario
+    gives it (derive:); a function of the list given a quoted key, nominal() of no key and
+    nominal(...) without a base are the expression's errors, named."""
+    base = lambda key: 2.0
+    assert expressions.value("3 * nominal('d.k')", {}, base) == 6.0
+    with pytest.raises(expressions.ExpressionError) as e:
+        expressions.value("sin('d.k')", {}, base)
+    assert str(e.value) == "\"sin('d.k')\": \"'d.k'\" is not allowed (numbers, names, + - * / ** %, lists and the " \
+                           f"functions {', '.join(sorted(expressions.FUNCTIONS))})"
+    for text in ("nominal()", "nominal('d.k')"):
+        with pytest.raises(expressions.ExpressionError) as e:
+            expressions.value(text, {}, base if text == "nominal()" else None)
+        assert str(e.value).startswith(f"{text!r}: no function 'nominal' (there are "), str(e.value)
+
+
+class _HerePool:
+    """A pool that runs each task in this process (worker.execute), in order: what
+    lists.run_many makes of each outcome is then seen by a mutation run too."""
+
+    def __init__(self, workers=None):
+        pass
+
+    def run(self, tasks, done, blobs=None):
+        from orchestration.campaign import worker
+        for t in tasks:
+            done(worker.execute(t, blobs))
+
+
+def _scenario_files(tmp_path, c_fmus):
+    d = str(c_fmus["Dahlquist"])
+    paths = []
+    for file, labels, parameters, extra in (
+            ("ok", {"case": "a"}, {}, {}),
+            ("stops", {}, {"stop_at": 0.15}, {}),
+            ("fails", {}, {"fail_at": 0.15}, {}),
+            ("unresolved", {}, {}, {"connections": ["d.x -> d.nothing"]})):
+        paths.append(tmp_path / f"{file}.yaml")
+        paths[-1].write_text(yaml.safe_dump({"name": file, "step": 0.1, "stop_time": 0.3, "labels": labels, **extra,
+                                             "components": {"d": {"fmu": d, "parameters": parameters}}}))
+    return paths
+
+
+def test_many_scenarios_run_give_each_its_folder_labels_metrics_and_error(tmp_path, c_fmus, monkeypatch):
+    """lists.run_many with the pool in this process: a run that finished has its folder (the
+    one the worker wrote), its labels and the metrics of its metrics.json; a run the FMU asked
+    to stop finished too; a failed run has the FMU's reason as its error; a scenario that
+    loads but does not resolve is bad input, named by its file, with no folder."""
+    import json
+
+    from orchestration.campaign import lists
+    monkeypatch.setattr(lists, "LocalPool", _HerePool)
+    paths = _scenario_files(tmp_path, c_fmus)
+    out = tmp_path / "out"
+    ok, stops, fails, unresolved = lists.run_many(paths, out, quiet=True)
+    assert (ok.name, ok.file, ok.out_dir, ok.labels, ok.error) == ("ok", str(paths[0]), str(out / "ok"), {"case": "a"},
+                                                                  None)
+    assert ok.metrics and ok.metrics == json.loads((out / "ok" / "metrics.json").read_text())
+    assert (stops.out_dir, stops.error) == (str(out / "stops"), None)
+    assert fails.out_dir == str(out / "fails") and "fail_at = 0.15 s reached" in fails.error, fails.error
+    assert (unresolved.name, unresolved.file, unresolved.out_dir) == ("unresolved", str(paths[3]), "")
+    assert unresolved.error.startswith("bad input: ") and "d.nothing" in unresolved.error, unresolved.error
+    again = lists.summary_table([ok, fails], out)  # into the folder the runs made
+    assert again.read_text().splitlines()[0] == "name,file,error"
+
+
+def test_many_scenarios_show_their_progress_on_a_terminal_unless_quiet(tmp_path, c_fmus, monkeypatch):
+    """A progress bar (tqdm) on stderr when it is a terminal, by default; none with quiet."""
+    import io
+    import sys
+
+    from orchestration.campaign import lists
+    monkeypatch.setattr(lists, "LocalPool", _HerePool)
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+    for quiet in (False, True):
+        monkeypatch.setattr(sys, "stderr", Terminal())
+        kw = {"quiet": True} if quiet else {}
+        lists.run_many(_scenario_files(tmp_path, c_fmus)[:1], tmp_path / "out", **kw)
+        assert ("0/1 [" in sys.stderr.getvalue()) == (not quiet), sys.stderr.getvalue()  # tqdm: n/total [time

@@ -141,3 +141,61 @@ def test_the_figures_say_what_they_show(tmp_path, monkeypatch):
     assert cells == {(0, 0): "0 %\n0.3", (0, 1): "100 %\n0.1", (1, 2): "100 %\n0.2", (1, 3): "0 %\n0.4", (1, 4): "0 %"}
     import matplotlib
     assert all(t.get_fontsize() < matplotlib.rcParams["font.size"] for t in ax.texts)  # small type: two lines a cell
+
+
+def test_the_errors_plotted_against_a_parameter_are_its_runs_as_points(tmp_path, monkeypatch):
+    """errors_vs_<parameter>.png: one point per finished run at (its parameter value, its
+    error), points and no line (the runs are independent, not a series), a group per grid
+    point; the histograms have the grid points' legend and a title with the count of runs."""
+    figs = {}
+    monkeypatch.setattr(summary, "_save", lambda fig, folder, name: figs.setdefault(name, fig) and name)
+    c = campaign(tmp_path, grid={"K": [1.0, 2.0]})
+    summary.write_summary(c, tmp_path, rows(), [METRIC, "attitude_error_max_rad"], "cmd")
+    seed_axes = figs["errors_vs_seed.png"].axes
+    points = {(line.get_label(), tuple(line.get_xdata()), tuple(line.get_ydata())) for line in seed_axes[0].lines}
+    assert points == {("K = 1", (10.0, 11.0), (0.3, 0.1)), ("K = 2", (12.0, 13.0), (0.2, 0.4))}
+    assert all((line.get_marker(), line.get_linestyle()) == (".", "None") for line in seed_axes[0].lines)
+    assert seed_axes[0].get_legend() is not None  # seed is no grid axis: the groups need naming
+    hist = figs["errors_histogram.png"]
+    assert hist.axes[0].get_legend() is not None and [t.get_text() for t in hist.axes[0].get_legend().texts] == \
+        ["K = 1", "K = 2"]
+    assert hist._suptitle.get_text() == "sweep: errors over 4 runs"
+
+
+def test_the_histogram_turns_logarithmic_only_beyond_a_factor_of_30(tmp_path, monkeypatch):
+    """"More than 30 times" (the rule above): a largest error exactly 30 times the smallest
+    keeps linear bins; a little more, logarithmic."""
+    figs = {}
+    monkeypatch.setattr(summary, "_save", lambda fig, folder, name: figs.__setitem__(name, fig) or name)
+    for top, scale in ((30.0, "linear"), (30.000001, "log")):  # 30.0 / 1.0 is 30 exactly
+        spread = [dict(r, **{METRIC: str(x)}) for r, x in zip(rows()[:4], (1.0, 2.0, 10.0, top))]
+        summary.write_summary(campaign(tmp_path), tmp_path, spread, [METRIC, "attitude_error_max_rad"], "cmd")
+        ax = figs["errors_histogram.png"].axes[0]
+        assert ax.get_xlabel() == METRIC and ax.get_xscale() == scale, top
+
+
+def test_the_figures_are_pngs_of_their_documented_size_without_the_tools_version(tmp_path):
+    """docs/campaigns.md: the histogram 990 x 715 px, each errors_vs_ 990 x 385 px (9 x 6.5
+    and 9 x 3.5 inches at 110 dpi), read from each PNG's IHDR chunk (the PNG specification:
+    width and height, 4 bytes each, big-endian, at bytes 16 to 24); no tEXt chunk naming
+    the software, so that the same rows give the same bytes under another matplotlib."""
+    import struct
+    summary.write_summary(campaign(tmp_path, grid={"K": [1.0, 2.0]}), tmp_path, rows(), [METRIC], "cmd")
+    sizes = {}
+    for png in (tmp_path / "figures").iterdir():
+        data = png.read_bytes()
+        assert data[12:16] == b"IHDR" and b"Software" not in data and b"atplotlib" not in data, png.name
+        sizes[png.name] = struct.unpack(">II", data[16:24])
+    assert sizes == {"errors_histogram.png": (990, 715), "errors_vs_K.png": (990, 385), "errors_vs_seed.png": (990, 385)}
+
+
+def test_one_run_passing_is_a_pass_rate_of_100_percent_and_figures_follow_their_heading(tmp_path):
+    c = campaign(tmp_path, passes={METRIC: 0.25})
+    summary.write_summary(c, tmp_path, rows()[1:2], [METRIC], "cmd")
+    lines = (tmp_path / "summary.md").read_text().splitlines()
+    assert "**Pass rate: 1 of 1** (100.0 %); a run passes when it finished and `position_error_max_m` <= 0.25." in lines
+    summary.write_summary(campaign(tmp_path, grid={"K": [1.0, 2.0]}), tmp_path, rows(), [METRIC], "cmd")
+    lines = (tmp_path / "summary.md").read_text().splitlines()
+    at = lines.index("## Figures")  # the last section: its heading, a blank line, the images
+    assert lines[at:] == ["## Figures", "", "![errors_histogram.png](figures/errors_histogram.png)",
+                          "![errors_vs_K.png](figures/errors_vs_K.png)", "![errors_vs_seed.png](figures/errors_vs_seed.png)"]

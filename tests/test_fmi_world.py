@@ -304,10 +304,13 @@ def bouncing_ball(t, h0=1.0, g=9.81, e=0.7):
 
 @pytest.mark.parametrize("ball", ["BouncingBall", "BouncingBall3"])
 def test_model_exchange_bouncing_ball_against_the_analytic_impacts(c_fmus, tmp_path, ball):
-    """FMI 2.0 and FMI 3.0 model exchange."""
+    """FMI 2.0 and FMI 3.0 model exchange; the FMI 3.0 ball's array output hv = [h, v]
+    (FMI 3.0 section 2.4.7.2: an array variable, its elements hv[1], hv[2]) is read whole."""
     rows = run(tmp_path, f"step: 0.01\nstop_time: 2.0\ncomponents:\n  ball:\n    fmu: {c_fmus[ball]}\n"
                          f"    solver: {{tolerance: 1.0e-10}}\n")
     assert rows["ball.h"] == pytest.approx(bouncing_ball(rows["time"]), abs=1e-7)
+    if ball == "BouncingBall3":
+        assert list(rows["ball.hv[1]"]) == list(rows["ball.h"]) and list(rows["ball.hv[2]"]) == list(rows["ball.v"])
     flips = rows["time"][1:][np.diff(np.sign(rows["ball.v"])) > 0]  # the first grid point after each impact
     t1 = np.sqrt(2 / 9.81)
     for impact, seen in zip([t1, t1 + 1.4 * np.sqrt(2 * 9.81) / 9.81], flips):

@@ -1,5 +1,5 @@
 """FMU state in every FMU we ship: the native ones (shell.h's FmuState; FMI 2.0.4 section
-2.1.8, FMI 3.0 section 2.2.6) and the pythonfmu ones (slavebase.py), through fmpy's own
+2.1.8, FMI 3.0 section 2.2.7.4) and the pythonfmu ones (slavebase.py), through fmpy's own
 state functions. For each FMU, its FMI version and kind: step N,
 save, step M, restore, step the same M again: the same bits; the state serialized and
 deserialized into a fresh instance steps on with the same bits; a state of another FMU,

@@ -238,3 +238,23 @@ def test_an_integer_port_may_drive_a_real_one_but_not_be_driven_by_one(tmp_path,
                                                       "connected, or an integer into a Real/Float64 and a Float32 into "
                                                       "a Float64 (docs/scenarios.md)", True)]
     assert found(findings, "port tau[1]") == []
+
+
+def test_an_empty_map_file_maps_nothing(tmp_path):
+    """A map file with nothing in it (or only comments) leaves every port to its standard
+    name, as no map does (docs/validation.md: "Without --map the standard names are
+    expected")."""
+    path = write(tmp_path, "# nothing mapped yet\n")
+    assert ports.load_map(path) == ({}, {}, None, None)
+
+
+def test_an_fmu_that_can_be_instantiated_once_per_process_is_said_to_run_alone(tmp_path, tdc):
+    """FMI 2.0.4 section 4.3.1, canBeInstantiatedOnlyOncePerProcess: "only one instance per
+    FMU is possible"; the harness runs every case in a process of its own, and the static
+    checks say so, as a passed capability finding."""
+    from test_fmi_world import _rewritten
+    spec = ports.controller_spec(tdc)
+    spec.fmu = _rewritten(tdc, tmp_path / "Once.fmu", lambda xml: xml.replace(
+        b'canBeInstantiatedOnlyOncePerProcess="false"', b'canBeInstantiatedOnlyOncePerProcess="true"'))
+    found = [(f.ok, f.message) for f in ports.static_checks(spec, 0.01, [0.01]) if f.check == "capabilities"]
+    assert (True, "canBeInstantiatedOnlyOncePerProcess: every case runs in its own process") in found, found

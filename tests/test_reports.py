@@ -133,6 +133,7 @@ def test_markdown_static_checks_and_condition_26():
     md = reports.markdown(report())
     header, rows = table(section(md, "## Static checks"))
     assert header == ["check", "result", "detail"]
+    assert section(md, "## Static checks")[:2] == ["", "| check | result | detail |"]  # the table right after its heading
     assert rows == [["ports", "ok", "all there"], ["units", "**FAIL**", f"tau in {SHOWN}"]]
     lines = section(md, "## Stability condition (26)")
     assert lines[1] == ("Eigenvalues of I - M^-1 M_bar with the FMU's M_bar = [1.2346, 2.0] on the spheroid, and each "

@@ -771,3 +771,41 @@ def test_extends_that_loops_or_names_no_file_is_one_line_with_the_file_and_line(
     with pytest.raises(ScenarioError) as raised:
         load(tmp_path / "c.yaml")
     assert str(raised.value) == f"{tmp_path / 'c.yaml'}:3: extends: no file {tmp_path / 'none.yaml'}"
+
+
+def test_a_missing_parent_in_a_block_list_is_named_at_its_own_line(tmp_path):
+    """Each item of a block list of ``extends`` has a line of its own: the message names
+    the item's (line 4 here), not the key's."""
+    (tmp_path / "a.yaml").write_text("step: 0.1\nstop_time: 0.2\n")
+    (tmp_path / "s.yaml").write_text("name: s\nextends:\n  - a.yaml\n  - none.yaml\n")
+    with pytest.raises(ScenarioError) as raised:
+        load(tmp_path / "s.yaml")
+    assert str(raised.value) == f"{tmp_path / 's.yaml'}:4: extends: no file {tmp_path / 'none.yaml'}"
+
+
+def test_a_scenario_given_as_data_has_no_lines_and_its_messages_say_so(tmp_path):
+    """scenario.load_data (api.simulate with a dict): its keys have no line in any file, and
+    a message puts '?' where the line would be."""
+    from orchestration.scenario import load_data
+    where = tmp_path / "d.yaml"
+    with pytest.raises(ScenarioError) as raised:
+        load_data({"extends": "none.yaml"}, tmp_path, "d")
+    assert str(raised.value) == f"{where}:?: extends: no file {tmp_path / 'none.yaml'}"
+    (tmp_path / "loop.fmu").symlink_to("loop.fmu")
+    with pytest.raises(ScenarioError) as raised:
+        load_data({"components": {"c": {"fmu": "loop.fmu"}}}, tmp_path, "d")
+    assert str(raised.value).startswith(f"{where}:?: components.c.fmu: {tmp_path / 'loop.fmu'}: cannot be followed"), \
+        str(raised.value)
+
+
+def test_a_scenario_file_that_is_not_a_mapping_and_an_unknown_set_key_are_named(tmp_path):
+    """A YAML list is no scenario; ``--set`` of a key that is neither a scenario key nor a
+    component is the option's error, named as the user typed it."""
+    (tmp_path / "l.yaml").write_text("- a\n- b\n")
+    with pytest.raises(ScenarioError) as raised:
+        load(tmp_path / "l.yaml")
+    assert str(raised.value) == f"{tmp_path / 'l.yaml'}: a scenario is a YAML mapping of keys, not list"
+    (tmp_path / "a.yaml").write_text("step: 0.1\nstop_time: 0.2\n")
+    with pytest.raises(ScenarioError) as raised:
+        load(tmp_path / "a.yaml", ["zzz=1"])
+    assert str(raised.value) == "--set zzz: neither a scenario key nor a component", str(raised.value)

@@ -511,3 +511,64 @@ def test_the_mutation_runs_pid_one_reaps_orphans_and_gives_the_commands_status()
     out = subprocess.run(["unshare", "--pid", "--fork", "--mount-proc", sys.executable, str(ROOT / "tests" / "pid_one.py"),
                           sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.returncode == 3 and out.stderr == "" and out.stdout.split() == ["0"], (out.stdout, out.stderr)
+
+
+NOBODY = 65534  # the uid and gid of Debian's nobody: no privileges, no files of its own
+
+
+def _unprivileged(code: str, folder: Path) -> subprocess.CompletedProcess:
+    """``code`` run by a user without privileges: nobody when this process is root (setpriv,
+    with an interpreter nobody may run: ours, else the system's of the same version, our
+    packages added after its own), else this process's user. The layers' path for every
+    user who is not root, which a root CI would otherwise never take."""
+    import sysconfig
+    prelude = (f"import site, sys; site.addsitedir({sysconfig.get_paths()['purelib']!r}); "
+               f"sys.path.insert(0, {str(ROOT)!r})\n")
+    if os.geteuid() != 0:
+        return subprocess.run([sys.executable, "-c", prelude + code], capture_output=True, text=True, timeout=120)
+    os.chown(folder, NOBODY, NOBODY)
+    drop = ["setpriv", f"--reuid={NOBODY}", f"--regid={NOBODY}", "--clear-groups", "env", f"HOME={folder}"]
+    version = f"python{sys.version_info.major}.{sys.version_info.minor}"
+    for python in (sys.executable, f"/usr/bin/{version}", f"/usr/local/bin/{version}"):
+        if subprocess.run([*drop, python, "-c", "pass"], capture_output=True).returncode == 0:
+            return subprocess.run([*drop, python, "-c", prelude + code], capture_output=True, text=True, timeout=120,
+                                  cwd=folder)
+    raise AssertionError(f"no {version} that uid {NOBODY} may run: {sys.executable}, /usr/bin, /usr/local/bin")
+
+
+@pytest.mark.parametrize("ns", ["bwrap", "unshare"])
+def test_a_user_without_privileges_gets_the_namespace_layer(ns):
+    """Both layers work for a user who is not root (bwrap and unshare make a user namespace
+    for it: unshare --map-root-user), and confine it as they confine root: its own PID
+    namespace (the command is pid 1 or 2 there, below the layer's init), no capabilities."""
+    import tempfile
+    with tempfile.TemporaryDirectory(prefix="tdc-cosim-unprivileged-") as d:
+        folder = Path(d)
+        code = (f"from pathlib import Path\nfrom orchestration.sandbox import Sandbox\n"
+                f"box = Sandbox(Path({d!r}) / 'box', namespaces={ns!r})\n"
+                f"out = box.run(['sh', '-c', 'echo $$; grep CapEff /proc/self/status'], timeout=30)\n"
+                f"print(out.returncode, (Path({d!r}) / 'box' / 'stdout.log').read_text())\n")
+        done = _unprivileged(code, folder)
+        assert done.returncode == 0, done.stderr
+        returncode, pid, _, cap = done.stdout.split()
+        assert returncode == "0" and int(pid) <= 2 and int(cap, 16) == 0, done.stdout
+
+
+def test_a_process_that_joins_a_pids_group_is_in_it_and_counted(tmp_path):
+    """PidsCgroup.join writes the pid into the group's cgroup.procs (the kernel's cgroup
+    interface, v1 and v2): the process is then listed in the group, and pids.current counts
+    it. The process is a child of the test's that ends when its stdin closes: no signal."""
+    cg = PidsCgroup.make(8)
+    if cg is None:
+        pytest.fail("this machine lets this process make no pids control group: nothing to measure")
+    child = subprocess.Popen([sys.executable, "-c", "import sys; sys.stdin.read()"], stdin=subprocess.PIPE)
+    try:
+        assert cg.pids() == []
+        cg.join(child.pid)
+        assert cg.pids() == [child.pid] and (cg.path / "pids.current").read_text().split() == ["1"]
+    finally:
+        child.stdin.close()
+        child.wait(timeout=30)
+    assert cg.pids() == []  # the child is gone: kill_all below signals nothing, it removes the group
+    cg.kill_all()
+    assert not cg.path.exists()

@@ -214,7 +214,7 @@ def test_a_value_reference_not_of_the_type_is_named_with_the_instance(binaries, 
 def test_after_a_fatal_initialization_only_freeing_is_allowed(binaries, fmi):
     """A setup that fails ends the instance with fmi2Fatal / fmi3Fatal (as pythonfmu ends its
     twin); then "the model computations are irreparably corrupted for all FMU instances"
-    (FMI 2.0.4 section 2.1.3, FMI 3.0 section 2.2.3): a reset is refused, naming the state."""
+    (FMI 2.0.4 section 2.1.3, FMI 3.0 section 2.2.4): a reset is refused, naming the state."""
     b = binaries("TDCController", fmi)
     assert b.instantiate()
     d = b.dll
@@ -435,7 +435,7 @@ def test_a_reset_instance_runs_as_a_fresh_one(binaries, fmi):
 
 
 def _serialized(b):
-    """The instance's FMU state, serialized (FMI 2.0.4 section 2.1.8, FMI 3.0 section 2.2.6.2)."""
+    """The instance's FMU state, serialized (FMI 2.0.4 section 2.1.8, FMI 3.0 section 2.2.7.4)."""
     d, s, size = b.dll, ctypes.c_void_p(), ctypes.c_size_t()
     f = "fmi2" if b.fmi == 2 else "fmi3"
     state = "FMUstate" if b.fmi == 2 else "FMUState"

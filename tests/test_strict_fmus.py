@@ -69,6 +69,8 @@ def test_a_step_from_another_time_than_the_fmus_is_refused(c_fmus, model, step_c
     ("Dahlquist", "k", "fmi2SetReal", "value reference 2 (R) may not be set in stepComplete"),
     ("Feedthrough", "real_param", "fmi2SetReal", "value reference 2 (R) may not be set in stepComplete"),
     ("Feedthrough", "enum_out", "fmi2SetInteger", "may not be set in stepComplete"),  # an Enumeration: fmi2SetInteger
+    ("Feedthrough", "int_param", "fmi2SetInteger", "value reference 4 (I) may not be set in stepComplete"),
+    ("Feedthrough", "string_param", "fmi2SetString", "value reference 2 (S) may not be set in stepComplete"),
     ("Feedthrough3", "stop_at", "fmi3SetFloat64", "may not be set in Step Mode"),
     ("Dahlquist1", "k", "fmiSetReal", "value reference 2 (R) is not an input"),
 ])
@@ -259,7 +261,7 @@ def test_the_fmus_log_reaches_on_log_with_its_status_and_category(c_fmus, model)
 
 
 def test_fmi3_strings_are_set_and_read_back_and_a_structural_parameter_only_in_configuration_mode(c_fmus):
-    """FMI 3.0 section 2.2.6.1: fmi3SetString takes C strings (UTF-8); section 2.3.2: a
+    """FMI 3.0 section 2.2.7.2: fmi3SetString takes C strings (UTF-8); section 2.3.2: a
     structural parameter is set in Configuration Mode only, which the master enters for it
     (configure) and leaves before initialization: set_values does not set it again."""
     s = fmi.load(c_fmus["Feedthrough3"], "s")
@@ -427,3 +429,211 @@ def test_a_state_saved_and_restored_brings_the_instance_back(c_fmus):
         assert "DeSerializeFMUstate returned error" in str(e.value), str(e.value)
     finally:
         close(s)
+
+
+@pytest.mark.parametrize("model, interface", [("Dahlquist", "co-simulation"), ("BouncingBall", "model-exchange")])
+def test_an_fmi2_instance_is_made_in_batch_mode_with_its_logging_on(c_fmus, tmp_path, monkeypatch, model, interface):
+    """FMI 2.0.4 section 2.1.5, fmi2Instantiate: visible = fmi2False runs the FMU "in batch
+    mode", without user interaction (a campaign has nobody to click); loggingOn = fmi2True
+    lets it log what it has to say. The shell's trace says otherwise when it is asked otherwise."""
+    trace = tmp_path / "trace.txt"
+    monkeypatch.setenv("TEST_FMU_TRACE", str(trace))
+    s = fmi.load(c_fmus[model], "s", interface=interface)
+    try:
+        s.instantiate()
+    finally:
+        s.close()
+    assert trace.read_text().splitlines() == ["s instantiate", "s free"]
+
+
+def test_the_log_of_a_slave_kept_by_reuse_reaches_its_on_log(c_fmus):
+    """Reuse.load hands on_log to the slave it loads, and to the one it gives back."""
+    keep = fmi.Reuse()
+    try:
+        for run in range(2):
+            seen = []
+            s = keep.load(c_fmus["Dahlquist"], "d", lambda slave, *rest: seen.append(rest))
+            assert s.kept_instance == (run == 1)  # the second is the first's instance, to be reset
+            s.instantiate()
+            s.set_values({"stop_at": 0.1})
+            s.enter_initialization(0.0, 1.0)
+            s.exit_initialization()
+            assert s.do_step(0.0, 0.1) == fmi.STOP
+            assert seen == [(0, "logStatusError", "the model asks to terminate at t = 0.1 s")], run
+            s.close()
+    finally:
+        keep.close()
+
+
+@pytest.mark.parametrize("model, call, words, act", [
+    ("Dahlquist", "fmi2SetupExperiment", "fmi2SetupExperiment is not allowed in Initialization Mode",
+     lambda s: s.enter_initialization(0.0, 1.0)),
+    ("StateSpace3", "fmi3EnterConfigurationMode", "fmi3EnterConfigurationMode is not allowed in Initialization Mode",
+     lambda s: s.configure({"n": 2})),
+])
+def test_a_call_refused_in_initialization_mode_is_named(c_fmus, model, call, words, act):
+    """FMI 2.0.4 section 4.2.4 (fmi2SetupExperiment before fmi2EnterInitializationMode only),
+    FMI 3.0 section 2.3.2 (fmi3EnterConfigurationMode from Instantiated): the failure names
+    the call the FMU refused."""
+    s = fmi.load(c_fmus[model], "s")
+    try:
+        s.instantiate()
+        s.enter_initialization(0.0, 1.0)
+        with pytest.raises(fmi.FMIError) as e:
+            act(s)
+        assert str(e.value).endswith(f"{call} returned error at t = 0 s; the FMU logged: {words}"), str(e.value)
+    finally:
+        close(s)
+
+
+def _injected(c_fmus, number, **parameters):
+    """An initialized Dahlquist whose call ``number`` fails on demand (tests/fmus/hooks.h)."""
+    s = fmi.load(c_fmus["Dahlquist"], "s")
+    s.instantiate()
+    s.set_values({"fail_call": float(number), **parameters})
+    s.enter_initialization(0.0, 1.0)
+    s.exit_initialization()
+    return s
+
+
+@pytest.mark.parametrize("number, status, word", [(10, 3, "error"), (-10, 2, "discard")])
+def test_a_failed_free_of_a_saved_or_restored_state_is_named_with_its_status(c_fmus, number, status, word):
+    """FMI 2.0.4 section 2.1.8: fmi2FreeFMUstate after fmi2GetFMUstate (save) and after
+    fmi2SetFMUstate (restore); a failed one is the save's or the restore's failure, named,
+    with the status the FMU returned (fmpy raises for both; a discard stays a discard,
+    FMI 2.0.4 section 2.1.3)."""
+    clean = initialized(c_fmus["Dahlquist"])
+    try:
+        blob = clean.save_state()
+    finally:
+        clean.close()
+    s = _injected(c_fmus, number)
+    try:
+        for act in (s.save_state, lambda: s.restore_state(blob)):
+            with pytest.raises(fmi.FMIError) as e:
+                act()
+            assert e.value.status == status, str(e.value)
+            assert str(e.value).endswith(f"FreeFMUstate returned {word} at t = 0 s; the FMU logged: "
+                                         f"injected {'failure' if status == 3 else 'discard'} in fmi2FreeFMUstate"), \
+                str(e.value)
+            s.log.clear()
+    finally:
+        close(s)
+
+
+def test_a_failed_reset_of_a_kept_instance_is_named(c_fmus):
+    """fmi2Reset (FMI 2.0.4 section 2.1.6) gives a slave kept by Reuse its next instance;
+    when it fails, the failure names it."""
+    keep = fmi.Reuse()
+    try:
+        s = keep.load(c_fmus["Dahlquist"], "d")
+        s.instantiate()
+        s.set_values({"fail_call": 9.0})
+        s.enter_initialization(0.0, 1.0)
+        s.exit_initialization()
+        s.do_step(0.0, 0.1)
+        s.close()  # kept: terminated, not freed
+        s = keep.load(c_fmus["Dahlquist"], "d")
+        with pytest.raises(fmi.FMIError) as e:
+            s.instantiate()
+        assert str(e.value).endswith("Reset returned error; the FMU logged: injected failure in fmi2Reset"), \
+            str(e.value)
+        s.worst = 3
+        s.keeper = None
+        s.state = "instantiated"
+        s.close()
+    finally:
+        keep.close()
+
+
+def test_a_failed_read_of_a_port_is_the_runs_failure_named(c_fmus):
+    """A port's fmi2GetReal that fails (after initialization, FMI 2.0.4 section 2.1.7): the
+    read raises, naming the call and the time; nothing is read as if it had worked."""
+    s = _injected(c_fmus, 11)
+    try:
+        with pytest.raises(fmi.FMIError) as e:
+            s.ports(["x"]).read()
+        assert e.value.status == 3 and str(e.value).endswith(
+            "fmi2GetReal returned error at t = 0 s; the FMU logged: injected failure in fmi2GetReal"), str(e.value)
+    finally:
+        close(s)
+
+
+@pytest.mark.parametrize("number, stop_time", [(0, 0.2), (12, None)])
+def test_a_requested_stop_whose_time_the_fmu_cannot_tell_has_none(c_fmus, number, stop_time):
+    """FMI 2.0.4 section 4.2.3: after a step that returned fmi2Discard with fmi2Terminated
+    true, fmi2GetRealStatus(fmi2LastSuccessfulTime) says when the FMU stopped; the step to
+    0.2 s reaches stop_at = 0.15 s and that is the time. When the status call fails, its
+    value is nothing to go by: the stop's time is unknown (None), not 0."""
+    s = _injected(c_fmus, number, stop_at=0.15)
+    try:
+        assert s.do_step(0.0, 0.1) is None
+        assert s.do_step(0.1, 0.1) == fmi.STOP
+        assert s.stop_time == stop_time
+    finally:
+        s.close()
+
+
+def test_model_descriptions_are_kept_for_at_most_256_versions_of_files(c_fmus, tmp_path):
+    """fmi.model_description reads a file once per version (path, size, modification time)
+    and keeps at most 256 (a campaign's worker lives long): the 257th version read empties
+    what was kept first."""
+    import os
+    import shutil
+    fmi._DESCRIPTIONS.clear()
+    path = tmp_path / "d.fmu"
+    shutil.copy(c_fmus["Dahlquist"], path)
+    for k in range(257):
+        os.utime(path, ns=(k, k))
+        md = fmi.model_description(path)
+        assert md is fmi.model_description(path) and len(fmi._DESCRIPTIONS) <= 256
+    assert len(fmi._DESCRIPTIONS) == 1
+    fmi._DESCRIPTIONS.clear()
+
+
+@pytest.mark.parametrize("code, exit_status", [(0, 0), (3, 3), ("a message", 1), (None, 0)])
+def test_leave_now_exits_with_the_code_as_sys_exit_would(monkeypatch, code, exit_status):
+    """fmi.leave_now ends the process as sys.exit(code) would, but without atexit (the
+    Python documentation of sys.exit: an integer is the exit status, None is zero, any other
+    object 1)."""
+    import os
+
+    class Left(Exception):
+        pass
+
+    def _exit(status):
+        raise Left(status)
+    monkeypatch.setattr(os, "_exit", _exit)
+    with pytest.raises(Left) as e:
+        fmi.leave_now(code)
+    assert e.value.args == (exit_status,)
+
+
+def test_an_fmu_that_cannot_be_unpacked_says_why_even_when_its_folder_is_gone(c_fmus, monkeypatch):
+    """The unpacking's own error reaches the user, whatever becomes of the folder it was
+    unpacking into (here: removed under it, as another process's clean-up once did)."""
+    import shutil
+
+    from orchestration import archive
+    from orchestration.errors import BadInput
+
+    def unpack(path, into, *rest):
+        shutil.rmtree(into)
+        raise BadInput(f"{path}: not a zip file")
+    monkeypatch.setattr(archive, "unpack", unpack)
+    with pytest.raises(BadInput, match="not a zip file"):
+        fmi.load(c_fmus["Dahlquist"], "s")
+
+
+def test_an_fmi3_float32_value_is_set_as_a_float(c_fmus):
+    """FMI 3.0 section 2.2.7.2, fmi3SetFloat32: a Float32 start value keeps its fraction
+    (0.5 is exact in binary32), not an integer's."""
+    s = fmi.load(c_fmus["Feedthrough3"], "s")
+    try:
+        s.instantiate()
+        s.enter_initialization(0.0, 1.0)
+        s.set_values({"float32_in": 0.5})
+        s.exit_initialization()
+        assert s.fmu.getFloat32([1001]) == [0.5]  # float32_out = float32_in
+    finally:
+        s.close()

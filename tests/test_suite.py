@@ -189,3 +189,14 @@ def test_a_case_connection_is_the_arrow_or_the_mapping_with_factor_1_and_offset_
     assert _parse({"from": "a.y", "to": "b.u"}) == ("a.y", "b.u", 1.0, 0.0)
     assert _parse({"from": "a.y", "to": "b.u", "factor": 2.0}) == ("a.y", "b.u", 2.0, 0.0)
     assert _parse({"from": "a.y", "to": "b.u", "offset": -1.0}) == ("a.y", "b.u", 1.0, -1.0)
+
+
+def test_a_vehicles_set_comes_between_the_base_cases_and_its_own_and_a_folder_is_no_suite(tmp_path, fmus):
+    """docs/validation.md: a vehicle's ``set:`` applies to each of its cases, after the base
+    case's and before the vehicle case's own. A folder given as the suite is named so."""
+    path = write(tmp_path, CASE + "    set: [a=1]\nvehicles:\n  rexrov:\n    set: [b=2]\n    cases: {s: {set: [c=3]}}\n")
+    (c,) = [c for c in suite.load_suite(path).cases if c.name == "rexrov/s"]
+    assert c.set == ["a=1", "b=2", "c=3"]
+    with pytest.raises(BadInput) as e:
+        suite.load_suite(tmp_path)
+    assert str(e.value) == f"{tmp_path}: not a regular file; a suite is a text file"

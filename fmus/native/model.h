@@ -53,7 +53,7 @@ typedef struct {
                                                           there; the next time event, or INFINITY */
 } Continuous;
 
-/* FMU state (FMI 2.0.4 section 2.1.8, FMI 3.0 section 2.2.6) of a component whose State
+/* FMU state (FMI 2.0.4 section 2.1.8, FMI 3.0 section 2.2.7.4) of a component whose State
  * points to memory of its own (MODEL_WITH(State, .heap = &hooks)): the shells copy the
  * State itself, and these the memory it points to. load() is given the State as saved,
  * its pointers stale, after model_release(): 0, or -1 with the reason in in->msg. */

@@ -33,7 +33,7 @@ INTERNAL const char *log_category(int status);
 
 /* 1 if `fn` may be called in the instance's state (the bits of `allowed`); else 0, logged,
  * and the instance in its error state: a call out of sequence is an error (FMI 2.0.4
- * section 2.1.3, FMI 3.0 section 2.2.3) */
+ * section 2.1.3, FMI 3.0 section 2.2.4) */
 INTERNAL int allowed_state(Instance *in, unsigned allowed, const char *fn);
 /* the status, after its effect on the state: an error leaves the instance in its error
  * state, a fatal in ST_FATAL */

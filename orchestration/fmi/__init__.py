@@ -310,7 +310,7 @@ class BaseSlave(Slave):
     STATE_CALLS: tuple[str, ...] = ()
 
     def save_state(self) -> bytes:
-        """The instance's whole state, serialized (FMI 2.0.4 section 2.1.8, FMI 3.0 section 2.2.6: get,
+        """The instance's whole state, serialized (FMI 2.0.4 section 2.1.8, FMI 3.0 section 2.2.7.4: get,
         serialize, free); for an FMU that declares canSerializeFMUstate."""
         get, _, free, serialize, _ = (getattr(self.fmu, n) for n in self.STATE_CALLS)
         state = self._call("GetFMUstate", get)
@@ -454,7 +454,7 @@ def leave_now(code: int = 0) -> NoReturn:
             stream.flush()
         except (OSError, ValueError):
             pass
-    os._exit(code if isinstance(code, int) else 1)
+    os._exit(0 if code is None else code if isinstance(code, int) else 1)  # as sys.exit counts them
 
 
 def slave_class(md: Any, interface: str = "co-simulation", path: Path | str = "") -> type[BaseSlave]:

@@ -9,7 +9,7 @@
     <ScalarVariable name="der(v)" valueReference="3" causality="local" variability="continuous" initial="calculated"><Real derivative="2"/></ScalarVariable>
     <ScalarVariable name="g" valueReference="4" causality="parameter" variability="fixed" initial="exact"><Real start="9.81"/></ScalarVariable>
     <ScalarVariable name="e" valueReference="5" causality="parameter" variability="tunable" initial="exact"><Real start="0.7"/></ScalarVariable>
-    <ScalarVariable name="fail_call" valueReference="6" causality="parameter" variability="fixed" initial="exact" description="the shell's number of a call made to fail (0: none)"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="fail_call" valueReference="6" causality="parameter" variability="fixed" initial="exact" description="the shell's number of a call made to fail, negated: to return discard (0: none)"><Real start="0"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs><Unknown index="1" dependencies=""/><Unknown index="2" dependencies=""/></Outputs>

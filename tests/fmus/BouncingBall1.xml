@@ -8,6 +8,6 @@
     <ScalarVariable name="der(v)" valueReference="3" causality="internal" variability="continuous"><Real/></ScalarVariable>
     <ScalarVariable name="g" valueReference="4" causality="internal" variability="parameter"><Real start="9.81"/></ScalarVariable>
     <ScalarVariable name="e" valueReference="5" causality="internal" variability="parameter"><Real start="0.7"/></ScalarVariable>
-    <ScalarVariable name="fail_call" valueReference="6" causality="internal" variability="parameter" description="the shell's number of a call made to fail (0: none)"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="fail_call" valueReference="6" causality="internal" variability="parameter" description="the shell's number of a call made to fail, negated: to return discard (0: none)"><Real start="0"/></ScalarVariable>
   </ModelVariables>
 </fmiModelDescription>

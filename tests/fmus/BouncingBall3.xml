@@ -10,10 +10,12 @@
     <Float64 name="der(v)" valueReference="3" causality="local" variability="continuous" derivative="1"/>
     <Float64 name="g" valueReference="4" causality="parameter" variability="fixed" start="9.81"/>
     <Float64 name="e" valueReference="5" causality="parameter" variability="tunable" start="0.7"/>
+    <Float64 name="hv" valueReference="6" causality="output" variability="continuous"><Dimension start="2"/></Float64>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="0"/>
     <Output valueReference="1"/>
+    <Output valueReference="6"/>
     <ContinuousStateDerivative valueReference="2"/>
     <ContinuousStateDerivative valueReference="3"/>
     <InitialUnknown valueReference="2"/>

@@ -9,7 +9,7 @@
     <ScalarVariable name="k" valueReference="2" causality="parameter" variability="fixed" initial="exact"><Real start="1"/></ScalarVariable>
     <ScalarVariable name="stop_at" valueReference="3" causality="parameter" variability="fixed" initial="exact"><Real start="-1"/></ScalarVariable>
     <ScalarVariable name="fail_at" valueReference="4" causality="parameter" variability="fixed" initial="exact"><Real start="-1"/></ScalarVariable>
-    <ScalarVariable name="fail_call" valueReference="5" causality="parameter" variability="fixed" initial="exact" description="the shell's number of a call made to fail (0: none)"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="fail_call" valueReference="5" causality="parameter" variability="fixed" initial="exact" description="the shell's number of a call made to fail, negated: to return discard (0: none)"><Real start="0"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs><Unknown index="1" dependencies=""/></Outputs>

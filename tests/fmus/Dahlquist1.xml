@@ -7,7 +7,7 @@
     <ScalarVariable name="k" valueReference="2" causality="internal" variability="parameter"><Real start="1"/></ScalarVariable>
     <ScalarVariable name="stop_at" valueReference="3" causality="internal" variability="parameter"><Real start="-1"/></ScalarVariable>
     <ScalarVariable name="fail_at" valueReference="4" causality="internal" variability="parameter"><Real start="-1"/></ScalarVariable>
-    <ScalarVariable name="fail_call" valueReference="5" causality="internal" variability="parameter" description="the shell's number of a call made to fail (0: none)"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="fail_call" valueReference="5" causality="internal" variability="parameter" description="the shell's number of a call made to fail, negated: to return discard (0: none)"><Real start="0"/></ScalarVariable>
   </ModelVariables>
   <Implementation>
     <CoSimulation_StandAlone>

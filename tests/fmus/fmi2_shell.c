@@ -136,7 +136,7 @@ FMI2_EXPORT const char *fmi2GetVersion(void) { return "2.0"; }
 FMI2_EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, fmi2String resources,
                                           const fmi2CallbackFunctions *functions, fmi2Boolean visible,
                                           fmi2Boolean loggingOn) {
-    (void)resources, (void)visible, (void)loggingOn;
+    (void)resources;
     Instance tmp;
     memset(&tmp, 0, sizeof tmp);
     if (functions)
@@ -157,7 +157,11 @@ FMI2_EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2St
     m->me = type == fmi2ModelExchange;
     m->state = ST_INSTANTIATED;
     model_start(m);
-    trace(m->name, "instantiate");
+    /* FMI 2.0.4 section 2.1.5: visible = fmi2False is batch mode, without user interaction;
+     * loggingOn enables the FMU's logging. The trace says when a master asks otherwise. */
+    char how[64];
+    snprintf(how, sizeof how, "instantiate%s%s", visible ? " visible" : "", loggingOn ? "" : " without logging");
+    trace(m->name, how);
     return m;
 }
 
@@ -211,6 +215,7 @@ FMI2_EXPORT fmi2Status fmi2Terminate(fmi2Component c) {
 
 FMI2_EXPORT fmi2Status fmi2Reset(fmi2Component c) {
     BEGIN(c, ANY, 0)
+    INJECTED(m, 9, "fmi2Reset")
     trace(m->name, "reset");
     model_start(m);
     m->state = ST_INSTANTIATED;
@@ -232,6 +237,9 @@ static int bad_vr(const Instance *m, fmi2ValueReference vr, size_t n, const char
 #define ACCESSORS(Name, ctype, field, count, convert, kind, set_mask)                                        \
     FMI2_EXPORT fmi2Status fmi2Get##Name(fmi2Component c, const fmi2ValueReference vr[], size_t n, ctype v[]) { \
         BEGIN(c, IN_GET, 0)                                                                                   \
+        if (kind == 'R') {                                                                                    \
+            INJECTED(m, 11, "fmi2GetReal")                                                                    \
+        }                                                                                                     \
         model_update(m);                                                                                      \
         for (size_t k = 0; k < n; k++) {                                                                      \
             CHECK_VR(m, vr[k], count, #Name)                                                                  \
@@ -279,7 +287,7 @@ FMI2_EXPORT fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference v
 }
 
 /* FMU state (FMI 2.0.4 section 2.1.8): a copy of the instance but for what belongs to the
- * instance that takes it back (its callbacks, its name). Serialized: the magic, then the
+ * instance that takes it back (its callbacks, its name, its failure on demand). Serialized: the magic, then the
  * copy's bytes; anything else is refused. Every test FMU has it; those that declare
  * canGetAndSetFMUstate false in their XML stand for the FMUs that have none. */
 static const char STATE_MAGIC[] = "tests shell state 1";
@@ -300,13 +308,18 @@ FMI2_EXPORT fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s) {
     memcpy(m, s, sizeof(Instance));
     m->cb = keep.cb;
     memcpy(m->name, keep.name, sizeof m->name);
+#ifdef FAIL_CALL /* the failure on demand is the instance's too, not its state's */
+    m->r[FAIL_CALL] = keep.r[FAIL_CALL];
+#endif
     return fmi2OK;
 }
 
 FMI2_EXPORT fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s) {
-    (void)c;
+    Instance *m = c;
     free(*s);
     *s = NULL;
+    INJECTED(m, 10, "fmi2FreeFMUstate")
+    (void)m;
     return fmi2OK;
 }
 
@@ -494,6 +507,7 @@ FMI2_EXPORT fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s
     BEGIN(c, IN_STATUS, 'C')
     if (s != fmi2LastSuccessfulTime)
         return fail(m, "no such status");
+    INJECTED(m, 12, "fmi2GetRealStatus")
     *v = m->last_successful_time;
     return fmi2OK;
 }

@@ -14,13 +14,15 @@ static fmi2Status model_set_time(Instance *m, double t);
 #endif
 
 /* A failure on demand: a model that defines FAIL_CALL (the value reference of a Real
- * parameter) makes the call numbered r[FAIL_CALL] fail with an error, logged, so that a
- * test sees how the master reports each call's failure. The numbers are the shell's. */
+ * parameter) makes the call numbered r[FAIL_CALL] fail with an error, or the call numbered
+ * -r[FAIL_CALL] return fmi2Discard, logged, so that a test sees how the master reports each
+ * call's failure. The numbers are the shell's, from 1. */
 #ifdef FAIL_CALL
-#define INJECTED(m, n, call)                                          \
-    if ((int)(m)->r[FAIL_CALL] == (n)) {                              \
-        logmsg(m, fmi2Error, "injected failure in %s", call);         \
-        return fmi2Error;                                             \
+#define INJECTED(m, n, call)                                                              \
+    if ((int)(m)->r[FAIL_CALL] == (n) || (int)(m)->r[FAIL_CALL] == -(n)) {                \
+        fmi2Status injected_ = (m)->r[FAIL_CALL] > 0 ? fmi2Error : fmi2Discard;           \
+        logmsg(m, injected_, "injected %s in %s", injected_ == fmi2Error ? "failure" : "discard", call); \
+        return injected_;                                                                 \
     }
 #else
 #define INJECTED(m, n, call)
