@@ -29,6 +29,14 @@ from .remote import wine
 from .runfolder import RunFolder
 from .structure import SystemStructure
 
+CORES = ("auto", "c", "python")  # the step loops a run may ask for (step_through's ``core``)
+
+
+def check_core(core: str) -> None:
+    """An API caller's ``core`` that is none of CORES: one line, before anything runs."""
+    if core not in CORES:
+        raise BadInput(f"core = {core!r}: expected one of {', '.join(CORES)}")
+
 
 @dataclass
 class RunResult:
@@ -128,6 +136,7 @@ def step_through(resolved: SystemStructure, progress: Callable | None = None, on
     ``until``: the tick to stop at (a campaign's shared prefix), else the stop time;
     ``core``: auto (the compiled step core where it can step the run, else Python), c (the
     core or BadInput saying why not) or python; ``report["core"]`` says which ran and why."""
+    check_core(core)
     if saver or start:
         checkpoint.check_savable(resolved, "--checkpoint-at" if saver else "--from-checkpoint")
     ex = build_execution(resolved, on_log, loader, hosts)

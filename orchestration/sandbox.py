@@ -183,11 +183,11 @@ class PidsCgroup:
                 path.rmdir()
         return None
 
-    def join(self, pid: int = 0) -> None:
-        """Process ``pid`` (0: this one) into the group: it and all it starts from then on
-        belong to it. The sandbox's child joins before exec."""
+    def join(self, pid: int) -> None:
+        """Process ``pid`` into the group: it and all it starts from then on belong to it.
+        The sandbox's child joins before exec."""
         with open(self.path / "cgroup.procs", "w") as f:
-            f.write(str(pid or os.getpid()))
+            f.write(str(pid))
 
     def pids(self) -> list[int]:
         try:
@@ -247,7 +247,7 @@ def clamp(limits: Limits) -> tuple[Limits, list[str]]:
 def _limit(limits: Limits, cpu: float | None, cgroup: PidsCgroup | None) -> Callable[[], None]:
     def apply() -> None:  # in the child, before exec: only values already within the hard limits
         if cgroup:
-            cgroup.join()
+            cgroup.join(os.getpid())
         resource.setrlimit(resource.RLIMIT_AS, (limits.memory_bytes, limits.memory_bytes))
         resource.setrlimit(resource.RLIMIT_FSIZE, (limits.file_bytes, limits.file_bytes))
         resource.setrlimit(resource.RLIMIT_NPROC, (limits.processes, limits.processes))  # not for root

@@ -476,6 +476,11 @@ def test_many_scenarios_run_give_each_its_folder_labels_metrics_and_error(tmp_pa
     assert unresolved.error.startswith("bad input: ") and "d.nothing" in unresolved.error, unresolved.error
     again = lists.summary_table([ok, fails], out)  # into the folder the runs made
     assert again.read_text().splitlines()[0] == "name,file,error"
+    (late,) = lists.run_many(paths[:1], tmp_path / "late", quiet=True, timeout=1e-9)  # ends at its first step
+    assert (late.out_dir, late.metrics) == ("", {}) and late.error.startswith("longer than timeout = 1e-09 s"), \
+        late.error
+    with pytest.raises(BadInput, match="core = 'fast': expected one of auto, c, python"):
+        lists.run_many(paths[:1], tmp_path / "fast", quiet=True, core="fast")
 
 
 def test_many_scenarios_show_their_progress_on_a_terminal_unless_quiet(tmp_path, c_fmus, monkeypatch):

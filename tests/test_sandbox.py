@@ -544,6 +544,7 @@ def test_a_user_without_privileges_gets_the_namespace_layer(ns):
     import tempfile
     with tempfile.TemporaryDirectory(prefix="tdc-cosim-unprivileged-") as d:
         folder = Path(d)
+        assert Sandbox(folder / "here", namespaces=ns).run(["true"], timeout=30).returncode == 0  # as we are, first
         code = (f"from pathlib import Path\nfrom orchestration.sandbox import Sandbox\n"
                 f"box = Sandbox(Path({d!r}) / 'box', namespaces={ns!r})\n"
                 f"out = box.run(['sh', '-c', 'echo $$; grep CapEff /proc/self/status'], timeout=30)\n"

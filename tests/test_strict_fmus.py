@@ -591,11 +591,11 @@ def test_model_descriptions_are_kept_for_at_most_256_versions_of_files(c_fmus, t
     fmi._DESCRIPTIONS.clear()
 
 
-@pytest.mark.parametrize("code, exit_status", [(0, 0), (3, 3), ("a message", 1), (None, 0)])
+@pytest.mark.parametrize("code, exit_status", [((), 0), (0, 0), (3, 3), ("a message", 1), (None, 0)])
 def test_leave_now_exits_with_the_code_as_sys_exit_would(monkeypatch, code, exit_status):
     """fmi.leave_now ends the process as sys.exit(code) would, but without atexit (the
-    Python documentation of sys.exit: an integer is the exit status, None is zero, any other
-    object 1)."""
+    Python documentation of sys.exit: no argument or None is zero, an integer is the exit
+    status, any other object 1)."""
     import os
 
     class Left(Exception):
@@ -605,7 +605,7 @@ def test_leave_now_exits_with_the_code_as_sys_exit_would(monkeypatch, code, exit
         raise Left(status)
     monkeypatch.setattr(os, "_exit", _exit)
     with pytest.raises(Left) as e:
-        fmi.leave_now(code)
+        fmi.leave_now(*code) if code == () else fmi.leave_now(code)
     assert e.value.args == (exit_status,)
 
 

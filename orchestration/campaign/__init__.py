@@ -26,7 +26,7 @@ from .. import analysis, checkpoint
 from ..errors import BadInput, CampaignError, RunFailure
 from ..observer import TimeSeries
 from ..resolve import resolve
-from ..run import step_through
+from ..run import check_core, step_through
 from .lists import NOT_RUN, CaseResult, not_run, run_many, scenario_files, summary_table  # noqa
 from .plan import is_campaign_file, read  # noqa: F401
 from .pool import DaskPool, LocalPool, Lost, PoolError  # noqa: F401
@@ -59,6 +59,7 @@ def run_campaign(campaign: Any, out: Path | str, pool: Any, resume: bool = False
     CLI's hook, called with each grid point's first scenario (it builds our FMUs);
     ``overwrite``: first remove what an earlier campaign wrote into ``out`` (OWN); ``core``:
     each run's step loop (run.step_through; the same results, so not in the plan)."""
+    check_core(core)
     out = Path(out).resolve()
     out.mkdir(parents=True, exist_ok=True)
     lock = _lock(out)

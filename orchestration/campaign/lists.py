@@ -24,6 +24,7 @@ from typing import Any, Iterable
 
 from .. import analysis
 from ..errors import BadInput
+from ..run import check_core
 from ..scenario import load
 from .pool import DaskPool, LocalPool
 from .store import write_folder
@@ -58,6 +59,7 @@ def run_many(paths_given: Iterable[Path | str], out_root: Path | str, jobs: int 
     """Every scenario of ``paths`` run, its folder in out_root; one CaseResult each, in order;
     ``swap``: FMU files swapped for others (scenario.load); ``core``: each run's step loop
     (run.step_through)."""
+    check_core(core)
     paths = [Path(p).resolve() for p in paths_given]
     out_root = Path(out_root).resolve()
     results: dict[int, CaseResult] = {}  # filled as runs finish: an interruption keeps every finished one
