@@ -488,8 +488,13 @@ def test_many_scenarios_show_their_progress_on_a_terminal_unless_quiet(tmp_path,
     import io
     import sys
 
+    import tqdm
+
     from orchestration.campaign import lists
     monkeypatch.setattr(lists, "LocalPool", _HerePool)
+    # no monitor thread: it would hold tqdm's lock across a fork (mutmut forks a child per
+    # mutant from the process that ran this test; seen: the children deadlocked in tqdm)
+    monkeypatch.setattr(tqdm.tqdm, "monitor_interval", 0)
 
     class Terminal(io.StringIO):
         def isatty(self):
@@ -499,3 +504,24 @@ def test_many_scenarios_show_their_progress_on_a_terminal_unless_quiet(tmp_path,
         kw = {"quiet": True} if quiet else {}
         lists.run_many(_scenario_files(tmp_path, c_fmus)[:1], tmp_path / "out", **kw)
         assert ("0/1 [" in sys.stderr.getvalue()) == (not quiet), sys.stderr.getvalue()  # tqdm: n/total [time
+
+
+def test_many_scenarios_take_the_overrides_the_swapped_fmus_and_the_core_asked_for(tmp_path, c_fmus, monkeypatch):
+    """run_many's ``overrides`` name the folders (--set name=run: run, run-2), ``swap`` puts
+    another FMU file in place of one the scenarios name (its provenance is the copy's), and
+    ``core`` is each run's step loop (metrics.json says which ran and why)."""
+    import shutil
+    from pathlib import Path
+
+    from orchestration.campaign import lists
+    monkeypatch.setattr(lists, "LocalPool", _HerePool)
+    other = tmp_path / "other.fmu"
+    shutil.copy(c_fmus["Dahlquist"], other)
+    out = tmp_path / "out"
+    results = lists.run_many(_scenario_files(tmp_path, c_fmus)[:2], out, quiet=True, overrides=["name=run"],
+                             swap={str(Path(c_fmus["Dahlquist"]).resolve()): str(other)}, core="python")
+    assert [r.out_dir for r in results] == [str(out / "run"), str(out / "run-2")]
+    for r in results:
+        provenance = yaml.safe_load((Path(r.out_dir) / "scenario.resolved.yaml").read_text())["provenance"]
+        assert provenance["fmus"]["d"]["path"] == str(other)
+        assert r.metrics["core"] == {"path": "python", "why": "asked for (--core python)"}

@@ -513,12 +513,12 @@ def test_the_mutation_runs_pid_one_reaps_orphans_and_gives_the_commands_status()
     assert out.returncode == 3 and out.stderr == "" and out.stdout.split() == ["0"], (out.stdout, out.stderr)
 
 
-NOBODY = 65534  # the uid and gid of Debian's nobody: no privileges, no files of its own
+UNPRIVILEGED = 1  # Debian's daemon, uid and gid 1: no privileges; the uid a check of 0 off by one would take for root
 
 
 def _unprivileged(code: str, folder: Path) -> subprocess.CompletedProcess:
-    """``code`` run by a user without privileges: nobody when this process is root (setpriv,
-    with an interpreter nobody may run: ours, else the system's of the same version, our
+    """``code`` run by a user without privileges: uid 1 when this process is root (setpriv,
+    with an interpreter that user may run: ours, else the system's of the same version, our
     packages added after its own), else this process's user. The layers' path for every
     user who is not root, which a root CI would otherwise never take."""
     import sysconfig
@@ -526,14 +526,14 @@ def _unprivileged(code: str, folder: Path) -> subprocess.CompletedProcess:
                f"sys.path.insert(0, {str(ROOT)!r})\n")
     if os.geteuid() != 0:
         return subprocess.run([sys.executable, "-c", prelude + code], capture_output=True, text=True, timeout=120)
-    os.chown(folder, NOBODY, NOBODY)
-    drop = ["setpriv", f"--reuid={NOBODY}", f"--regid={NOBODY}", "--clear-groups", "env", f"HOME={folder}"]
+    os.chown(folder, UNPRIVILEGED, UNPRIVILEGED)
+    drop = ["setpriv", f"--reuid={UNPRIVILEGED}", f"--regid={UNPRIVILEGED}", "--clear-groups", "env", f"HOME={folder}"]
     version = f"python{sys.version_info.major}.{sys.version_info.minor}"
     for python in (sys.executable, f"/usr/bin/{version}", f"/usr/local/bin/{version}"):
         if subprocess.run([*drop, python, "-c", "pass"], capture_output=True).returncode == 0:
             return subprocess.run([*drop, python, "-c", prelude + code], capture_output=True, text=True, timeout=120,
                                   cwd=folder)
-    raise AssertionError(f"no {version} that uid {NOBODY} may run: {sys.executable}, /usr/bin, /usr/local/bin")
+    raise AssertionError(f"no {version} that uid {UNPRIVILEGED} may run: {sys.executable}, /usr/bin, /usr/local/bin")
 
 
 @pytest.mark.parametrize("ns", ["bwrap", "unshare"])
