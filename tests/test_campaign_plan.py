@@ -487,13 +487,17 @@ def test_many_scenarios_show_their_progress_on_a_terminal_unless_quiet(tmp_path,
     """A progress bar (tqdm) on stderr when it is a terminal, by default; none with quiet."""
     import io
     import sys
+    import threading
 
     import tqdm
 
     from orchestration.campaign import lists
     monkeypatch.setattr(lists, "LocalPool", _HerePool)
-    # no monitor thread: it would hold tqdm's lock across a fork (mutmut forks a child per
-    # mutant from the process that ran this test; seen: the children deadlocked in tqdm)
+    # a lock of this process's own, no monitor thread: tqdm's default lock is a multiprocessing
+    # one, shared with every process forked after it was made (mutmut forks a child per mutant
+    # from the process that ran this test first), and one child killed holding it deadlocked
+    # the next ones (seen, py-spy: TqdmDefaultWriteLock.acquire)
+    monkeypatch.setattr(tqdm.tqdm, "_lock", threading.RLock(), raising=False)  # made on first use
     monkeypatch.setattr(tqdm.tqdm, "monitor_interval", 0)
 
     class Terminal(io.StringIO):
