@@ -430,10 +430,12 @@ def test_nominal_is_a_call_of_one_quoted_key_and_only_where_there_is_a_base():
 
 class _HerePool:
     """A pool that runs each task in this process (worker.execute), in order: what
-    lists.run_many makes of each outcome is then seen by a mutation run too."""
+    lists.run_many makes of each outcome is then seen by a mutation run too. ``made``: the
+    number of workers each pool was asked for."""
+    made: list = []
 
     def __init__(self, workers=None):
-        pass
+        self.made.append(workers)
 
     def run(self, tasks, done, blobs=None):
         from orchestration.campaign import worker
@@ -474,6 +476,11 @@ def test_many_scenarios_run_give_each_its_folder_labels_metrics_and_error(tmp_pa
     assert fails.out_dir == str(out / "fails") and "fail_at = 0.15 s reached" in fails.error, fails.error
     assert (unresolved.name, unresolved.file, unresolved.out_dir) == ("unresolved", str(paths[3]), "")
     assert unresolved.error.startswith("bad input: ") and "d.nothing" in unresolved.error, unresolved.error
+    import os
+    assert _HerePool.made[-1] == min(os.cpu_count(), 4)  # by default a worker per core, at most one per run
+    lists.run_many(paths[:2], tmp_path / "jobs", quiet=True, jobs=1)
+    lists.run_many(paths[:1], tmp_path / "one", quiet=True, jobs=2)
+    assert _HerePool.made[-2:] == [1, 1]  # as asked; no more workers than runs
     again = lists.summary_table([ok, fails], out)  # into the folder the runs made
     assert again.read_text().splitlines()[0] == "name,file,error"
     (late,) = lists.run_many(paths[:1], tmp_path / "late", quiet=True, timeout=1e-9)  # ends at its first step
@@ -508,6 +515,17 @@ def test_many_scenarios_show_their_progress_on_a_terminal_unless_quiet(tmp_path,
         kw = {"quiet": True} if quiet else {}
         lists.run_many(_scenario_files(tmp_path, c_fmus)[:1], tmp_path / "out", **kw)
         assert ("0/1 [" in sys.stderr.getvalue()) == (not quiet), sys.stderr.getvalue()  # tqdm: n/total [time
+    # a bad scenario counts as done from the start (1/2); a run of 0.3 s (tests/fmus/Slow.c),
+    # longer than tqdm's 0.1 s between refreshes, is shown done (2/2) before the bar is cleared
+    bad, slow = tmp_path / "bad.yaml", tmp_path / "slow.yaml"
+    bad.write_text("step: 0.1\n")
+    slow.write_text(yaml.safe_dump({"name": "slow", "step": 0.1, "stop_time": 0.1, "components": {
+        "s": {"fmu": str(c_fmus["Slow"]), "parameters": {"busy": 0.3}}}}))
+    monkeypatch.setattr(sys, "stderr", Terminal())
+    lists.run_many([bad, slow], tmp_path / "out2")
+    text = sys.stderr.getvalue()
+    assert "1/2 [" in text and "2/2 [" in text and "3/2" not in text and "run/s" in text, text
+    assert text.endswith("\r") and "\n" not in text, text  # leave=False: the line is cleared, not left
 
 
 def test_many_scenarios_take_the_overrides_the_swapped_fmus_and_the_core_asked_for(tmp_path, c_fmus, monkeypatch):

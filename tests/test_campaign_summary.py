@@ -199,3 +199,19 @@ def test_one_run_passing_is_a_pass_rate_of_100_percent_and_figures_follow_their_
     at = lines.index("## Figures")  # the last section: its heading, a blank line, the images
     assert lines[at:] == ["## Figures", "", "![errors_histogram.png](figures/errors_histogram.png)",
                           "![errors_vs_K.png](figures/errors_vs_K.png)", "![errors_vs_seed.png](figures/errors_vs_seed.png)"]
+
+
+def test_one_group_has_no_legend_and_the_pass_map_is_the_share_of_runs_on_a_0_to_1_scale(tmp_path, monkeypatch):
+    """Without a grid every run is one group, 'all runs': no legend names it. The pass map's
+    cell is the share of its runs that pass (one of two: 50 %), coloured on the scale 0 to 1
+    whatever the shares present; a text of 40 characters or more is cut to 37 and '...'."""
+    figs = {}
+    monkeypatch.setattr(summary, "_save", lambda fig, folder, name: figs.__setitem__(name, fig) or name)
+    summary.write_summary(campaign(tmp_path), tmp_path, rows(), [METRIC], "cmd")
+    assert figs["errors_vs_K.png"].axes[0].get_legend() is None
+    two = [dict(r, seed="10") for r in rows()[:2]]  # K = 1, seed 10 twice: 0.3 fails, 0.1 passes
+    c = campaign(tmp_path, grid={"K": [1.0], "seed": [10.0]}, passes={METRIC: 0.25})
+    summary.write_summary(c, tmp_path, two, [METRIC], "cmd")
+    (ax, _) = figs["pass_rate_map.png"].axes
+    assert [t.get_text() for t in ax.texts] == ["50 %\n0.2"] and ax.images[0].get_clim() == (0.0, 1.0)
+    assert summary._short("x" * 40) == "x" * 37 + "..." and summary._short("x" * 39) == "x" * 39

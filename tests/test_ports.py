@@ -258,3 +258,18 @@ def test_an_fmu_that_can_be_instantiated_once_per_process_is_said_to_run_alone(t
         b'canBeInstantiatedOnlyOncePerProcess="false"', b'canBeInstantiatedOnlyOncePerProcess="true"'))
     found = [(f.ok, f.message) for f in ports.static_checks(spec, 0.01, [0.01]) if f.check == "capabilities"]
     assert (True, "canBeInstantiatedOnlyOncePerProcess: every case runs in its own process") in found, found
+
+
+def test_a_fixed_step_fmu_passes_and_a_folder_is_no_map(tmp_path, tdc):
+    """FMI 2.0.4 section 4.3.1, canHandleVariableCommunicationStepSize = false: the harness
+    steps at one fixed period, so the capability finding passes and says so; a folder given
+    as the map file is named so."""
+    from test_fmi_world import _rewritten
+    spec = ports.controller_spec(tdc)
+    spec.fmu = _rewritten(tdc, tmp_path / "Fixed.fmu", lambda xml: xml.replace(
+        b'canHandleVariableCommunicationStepSize="true"', b'canHandleVariableCommunicationStepSize="false"'))
+    found = [(f.ok, f.message) for f in ports.static_checks(spec, 0.01, [0.01]) if f.check == "capabilities"]
+    assert (True, "fixed communication step: the harness never varies it") in found, found
+    with pytest.raises(BadInput) as e:
+        ports.load_map(tmp_path)
+    assert str(e.value) == f"{tmp_path}: not a regular file; a map is a text file"

@@ -293,3 +293,10 @@ def test_write_reports_writes_the_four_files_each_parsing_back(tmp_path):
     assert (tmp_path / "report.md").read_text() == reports.markdown(r)
     assert (tmp_path / "report.html").read_text() == reports.to_html(r)
     assert (tmp_path / "junit.xml").read_bytes() == reports.junit(r)
+
+
+def test_a_value_is_shown_with_four_significant_digits_an_integer_as_it_is():
+    """A criterion's value or threshold: a float to 4 significant digits (Python's 'g'), an
+    integer whole (a count of steps is not 1.234e+04), nothing for None."""
+    assert (reports._v(0.000123456), reports._v(12345.0), reports._v(12345), reports._v(None)) == \
+        ("0.0001235", "1.234e+04", "12345", "")

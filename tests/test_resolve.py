@@ -809,3 +809,54 @@ def test_a_scenario_file_that_is_not_a_mapping_and_an_unknown_set_key_are_named(
     with pytest.raises(ScenarioError) as raised:
         load(tmp_path / "a.yaml", ["zzz=1"])
     assert str(raised.value) == "--set zzz: neither a scenario key nor a component", str(raised.value)
+
+
+def test_a_child_that_restates_its_parents_fmu_keeps_the_parents_parameters(c_fmus, tmp_path):
+    """docs/scenarios.md: "a component whose fmu the child changes is replaced whole"; one
+    given the same FMU again is merged key by key, so the parent's parameters stay."""
+    d = c_fmus["Dahlquist"]
+    (tmp_path / "base.yaml").write_text(f"step: 0.1\nstop_time: 0.2\ncomponents:\n  d: {{fmu: {d}, parameters: {{k: 2.0}}}}\n")
+    (tmp_path / "s.yaml").write_text(f"extends: base.yaml\ncomponents:\n  d: {{fmu: {d}, parameters: {{stop_at: 1.0}}}}\n")
+    assert load(tmp_path / "s.yaml").data["components"]["d"]["parameters"] == {"k": 2.0, "stop_at": 1.0}
+
+
+def test_an_extends_that_is_neither_a_file_nor_a_list_is_named_at_its_line(tmp_path):
+    """``extends: 3``: the key's line in a file, '?' for a scenario given as data."""
+    from orchestration.scenario import load_data
+    (tmp_path / "s.yaml").write_text("name: s\nextends: 3\n")
+    with pytest.raises(ScenarioError) as raised:
+        load(tmp_path / "s.yaml")
+    assert str(raised.value) == f"{tmp_path / 's.yaml'}:2: extends: expected a file or a list of files"
+    with pytest.raises(ScenarioError) as raised:
+        load_data({"extends": 3}, tmp_path, "d")
+    assert str(raised.value) == f"{tmp_path / 'd.yaml'}:?: extends: expected a file or a list of files"
+
+
+def test_set_of_a_components_parameter_and_key_and_where_their_messages_point(c_fmus, tmp_path):
+    """``--set d.k=3`` gives a component with no ``parameters`` yet its first; a key given
+    only by ``--set`` has no line of its own, so a message about it names the line of the
+    nearest key the file gives (here the component's, line 4); a bad name names its line."""
+    path = tmp_path / "s.yaml"
+    path.write_text(f"step: 0.1\nstop_time: 0.2\ncomponents:\n  d: {{fmu: {c_fmus['Dahlquist']}}}\n")
+    assert load(path, ["d.k=3"]).data["components"]["d"]["parameters"] == {"k": 3}
+    with pytest.raises(ScenarioError) as raised:
+        load(path, ["d.sampled=3"])
+    assert str(raised.value) == f"{path}:4: components.d.sampled: 3 is not of type 'boolean'", str(raised.value)
+    (tmp_path / "n.yaml").write_text("name: a b\n" + path.read_text())
+    with pytest.raises(ScenarioError) as raised:
+        load(tmp_path / "n.yaml")
+    assert str(raised.value).startswith(f"{tmp_path / 'n.yaml'}:1: name = 'a b': a run's name is a file name"), \
+        str(raised.value)
+
+
+def test_a_scenario_given_as_data_is_not_changed_by_loading_it(c_fmus, tmp_path):
+    """scenario.load_data works on a copy: the caller's mapping (api.simulate's dict) keeps
+    its relative FMU path and has no name added."""
+    import shutil
+
+    from orchestration.scenario import load_data
+    shutil.copy(c_fmus["Dahlquist"], tmp_path / "d.fmu")
+    data = {"step": 0.1, "stop_time": 0.2, "components": {"d": {"fmu": "d.fmu"}}}
+    loaded = load_data(data, tmp_path, "s")
+    assert loaded.data["components"]["d"]["fmu"] == str(tmp_path / "d.fmu") and loaded.data["name"] == "s"
+    assert data == {"step": 0.1, "stop_time": 0.2, "components": {"d": {"fmu": "d.fmu"}}}

@@ -406,7 +406,9 @@ def test_no_pids_group_is_left_behind(tmp_path):
     stale.mkdir()
     _run(tmp_path, "bwrap", "import time; time.sleep(30)", timeout=0.5)
     _run(tmp_path, "none", "import os; os.fork() or __import__('time').sleep(30)", timeout=0.5)
-    assert sorted(root.glob("tdc-cosim-*")) == []
+    # this PID namespace's groups; another namespace's (a mutation run's beside this one)
+    # are not this process's to judge (orchestration/owners.py)
+    assert sorted(root.glob(f"tdc-cosim-{owners.pid_namespace()}-*")) == []
 
 
 def test_a_master_run_from_a_script_in_tmp_still_gets_a_private_tmp(tmp_path):
@@ -573,3 +575,45 @@ def test_a_process_that_joins_a_pids_group_is_in_it_and_counted(tmp_path):
     assert cg.pids() == []  # the child is gone: kill_all below signals nothing, it removes the group
     cg.kill_all()
     assert not cg.path.exists()
+
+
+def test_a_cpu_limit_is_its_soft_limit_and_one_second_more_hard_where_the_caller_has_none(tmp_path):
+    """Limits.cpu_s: the command's RLIMIT_CPU soft limit, its hard limit one second more
+    where the caller's is unlimited (SIGXCPU at the soft limit, SIGKILL at the hard one:
+    setrlimit(2)), else the caller's; a busy loop ends by SIGXCPU, said in words. (Under
+    mutmut the caller's hard limit is mutmut's own, so the first case is not reached there.)"""
+    caller = resource.getrlimit(resource.RLIMIT_CPU)[1]
+    code = ("import resource\nprint(*resource.getrlimit(resource.RLIMIT_CPU), flush=True)\nwhile True:\n    pass\n")
+    out = _run(tmp_path, "none", code, timeout=30, limits=Limits(cpu_s=1))
+    soft, hard = (int(x) for x in _stdout(tmp_path).split())
+    expected_hard = 2 if caller == resource.RLIM_INFINITY else caller
+    assert (soft, hard) == (1, expected_hard) and out.returncode == -signal.SIGXCPU, (soft, hard, out)
+    assert out.reason() == "killed by signal SIGXCPU (24): it used up its CPU time"
+
+
+def test_the_sandboxed_python_imports_this_project_from_anywhere(tmp_path):
+    """Sandbox.environment: PYTHONPATH is this project, so that a command run from another
+    folder (a case's run folder) imports the project's own modules, read-only."""
+    from orchestration.sandbox import PROJECT
+    box = Sandbox(tmp_path / "box", SMALL, namespaces="none")
+    out = box.run([sys.executable, "-c", "import orchestration; print(orchestration.__file__)"], timeout=30,
+                  cwd=tmp_path)
+    assert out.returncode == 0 and _stdout(tmp_path).strip() == str(PROJECT / "orchestration" / "__init__.py")
+
+
+def test_without_namespaces_the_command_leads_a_session_of_its_own(tmp_path):
+    """The 'none' layer still starts the command in a new session (start_new_session): its
+    session and process group are its own, so that killing the group reaches nothing of ours."""
+    out = _run(tmp_path, "none", "import os; print(os.getpid(), os.getsid(0), os.getpgid(0))")
+    pid, sid, pgid = (int(x) for x in _stdout(tmp_path).split())
+    assert out.returncode == 0 and pid == sid == pgid and sid != os.getsid(0)
+
+
+def test_bwraps_read_only_view_binds_only_the_outermost_folders():
+    """A folder inside one already bound read-only (here /usr/share inside /usr, a system
+    folder) is not bound again: bwrap's view has each host folder once."""
+    from orchestration.sandbox import _readable_binds
+    args = _readable_binds([Path("/usr/share")])
+    binds = [args[k + 1] for k, a in enumerate(args) if a == "--ro-bind"]
+    assert "/usr" in binds and "/usr/share" not in binds
+    assert not any(b != c and Path(c) in Path(b).parents for b in binds for c in binds), binds

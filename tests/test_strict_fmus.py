@@ -22,11 +22,14 @@ def close(s):
     s.close()
 
 
-def initialized(path, **load):
-    """A slave of the FMU at ``path``, through initialization from 0 s."""
+def initialized(path, values=None, **load):
+    """A slave of the FMU at ``path``, through initialization from 0 s (``values`` set in
+    Initialization Mode)."""
     s = fmi.load(path, "s", **load)
     s.instantiate()
     s.enter_initialization(0.0, 1.0)
+    if values:
+        s.set_values(values)
     s.exit_initialization()
     return s
 
@@ -71,6 +74,7 @@ def test_a_step_from_another_time_than_the_fmus_is_refused(c_fmus, model, step_c
     ("Feedthrough", "enum_out", "fmi2SetInteger", "may not be set in stepComplete"),  # an Enumeration: fmi2SetInteger
     ("Feedthrough", "int_param", "fmi2SetInteger", "value reference 4 (I) may not be set in stepComplete"),
     ("Feedthrough", "string_param", "fmi2SetString", "value reference 2 (S) may not be set in stepComplete"),
+    ("Feedthrough", "bool_param", "fmi2SetBoolean", "value reference 2 (B) may not be set in stepComplete"),
     ("Feedthrough3", "stop_at", "fmi3SetFloat64", "may not be set in Step Mode"),
     ("Dahlquist1", "k", "fmiSetReal", "value reference 2 (R) is not an input"),
 ])
@@ -470,11 +474,14 @@ def test_the_log_of_a_slave_kept_by_reuse_reaches_its_on_log(c_fmus):
      lambda s: s.enter_initialization(0.0, 1.0)),
     ("StateSpace3", "fmi3EnterConfigurationMode", "fmi3EnterConfigurationMode is not allowed in Initialization Mode",
      lambda s: s.configure({"n": 2})),
+    ("Feedthrough3", "fmi3ExitInitializationMode", "fmi3ExitInitializationMode is not allowed in Step Mode",
+     lambda s: (s.exit_initialization(), s.exit_initialization())),
 ])
-def test_a_call_refused_in_initialization_mode_is_named(c_fmus, model, call, words, act):
+def test_a_call_the_mode_does_not_allow_is_named(c_fmus, model, call, words, act):
     """FMI 2.0.4 section 4.2.4 (fmi2SetupExperiment before fmi2EnterInitializationMode only),
-    FMI 3.0 section 2.3.2 (fmi3EnterConfigurationMode from Instantiated): the failure names
-    the call the FMU refused."""
+    FMI 3.0 section 2.3.2 (fmi3EnterConfigurationMode from Instantiated), section 4.2
+    (fmi3ExitInitializationMode from Initialization Mode): the failure names the call the
+    FMU refused."""
     s = fmi.load(c_fmus[model], "s")
     try:
         s.instantiate()
@@ -628,12 +635,72 @@ def test_an_fmu_that_cannot_be_unpacked_says_why_even_when_its_folder_is_gone(c_
 def test_an_fmi3_float32_value_is_set_as_a_float(c_fmus):
     """FMI 3.0 section 2.2.7.2, fmi3SetFloat32: a Float32 start value keeps its fraction
     (0.5 is exact in binary32), not an integer's."""
-    s = fmi.load(c_fmus["Feedthrough3"], "s")
+    s = initialized(c_fmus["Feedthrough3"], {"float32_in": 0.5})
+    try:
+        assert s.fmu.getFloat32([1001]) == [0.5]  # float32_out = float32_in
+    finally:
+        s.close()
+
+
+def test_a_step_that_ends_early_though_not_allowed_is_a_failure_named_with_its_time(c_fmus):
+    """FMI 3.0 section 4.2.1 (fmi3DoStep): "earlyReturn = fmi3True is only allowed if
+    earlyReturnAllowed = fmi3True in fmi3InstantiateCoSimulation". The master makes its
+    instances without, so a step that ends early anyway (Feedthrough3's return_early_at, a
+    buggy FMU's) is the step's error, at its start time, with the time it ended at in the log."""
+    s = initialized(c_fmus["Feedthrough3"], {"return_early_at": 0.15})
+    try:
+        assert s.do_step(0.0, 0.1) is None
+        with pytest.raises(fmi.FMIError) as e:
+            s.do_step(0.1, 0.1)
+        assert e.value.status == 3 and str(e.value).endswith(
+            "fmi3DoStep returned error at t = 0.1 s; the FMU logged: fmi3DoStep returned early at t = 0.15 s, "
+            "which the master did not allow"), str(e.value)
+    finally:
+        close(s)
+
+
+def test_an_fmi2_model_exchange_slave_hands_the_fmus_log_to_on_log(c_fmus):
+    """The model-exchange slave's log reaches on_log as the co-simulation one's does: here the
+    error of an fmi2GetDerivatives made to fail (tests/fmus/hooks.h, call 6)."""
+    seen = []
+    s = fmi.load(c_fmus["BouncingBall"], "s", lambda slave, *rest: seen.append(rest), "model-exchange")
     try:
         s.instantiate()
+        s.set_values({"fail_call": 6.0})
         s.enter_initialization(0.0, 1.0)
-        s.set_values({"float32_in": 0.5})
         s.exit_initialization()
-        assert s.fmu.getFloat32([1001]) == [0.5]  # float32_out = float32_in
+        with pytest.raises(fmi.FMIError):
+            s.do_step(0.0, 0.1)
+        assert (3, "logStatusError", "injected failure in fmi2GetDerivatives") in seen, seen
+    finally:
+        close(s)
+
+
+def test_the_masters_notes_are_logged_as_the_fmus_and_the_log_keeps_the_last_200(c_fmus):
+    """BaseSlave.note: a line of the master's about an instance, logged with status error
+    under the category 'master' (on_log sees it, as a remote client does); a slave's log is
+    its last 200 messages, the older ones dropped."""
+    seen = []
+    s = fmi.load(c_fmus["Dahlquist"], "s", lambda slave, *rest: seen.append(rest))
+    try:
+        for k in range(250):
+            s.note(f"note {k}")
+        assert seen[0] == (3, "master", "note 0") and len(seen) == 250
+        assert len(s.log) == 200 and s.log[0] == (3, "note 50") and s.log[-1] == (3, "note 249")
+    finally:
+        s.close()
+
+
+def test_an_fmus_sources_are_not_unpacked_where_its_binary_runs():
+    """fmi._needed_here: of an FMU with both (our native TDC), the slave unpacks its model
+    description and this platform's binary, not its sources/ (what a Simulink FMU ships
+    there can be large, and nothing reads it when the binary runs)."""
+    from pathlib import Path
+
+    from fmus.native import build as native
+    s = fmi.load(native.build(["TDCController"])["TDCController"], "s")
+    try:
+        unpacked = {p.name for p in Path(s.unzipdir).iterdir()}
+        assert "modelDescription.xml" in unpacked and "binaries" in unpacked and "sources" not in unpacked, unpacked
     finally:
         s.close()

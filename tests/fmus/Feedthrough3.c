@@ -1,8 +1,10 @@
 /* Every FMI 3.0 type in and straight out (direct feedthrough); it asks to terminate the
  * simulation (terminateSimulation) once the time reaches its parameter stop_at.
  * Value references: <type base> + 0 the input, + 1 the output (fmi3_shell.c); Int64 also
- * holds the enumeration (8002 in, 8003 out); Float64 2 is stop_at. */
-#define N_F64 3
+ * holds the enumeration (8002 in, 8003 out); Float64 2 is stop_at, 3 return_early_at: a
+ * step that passes it ends there, earlyReturn set, whatever the master allowed (a buggy
+ * FMU's; FMI 3.0 section 4.2.1 allows it only with earlyReturnAllowed); negative: never. */
+#define N_F64 4
 #define N_F32 2
 #define N_I8 2
 #define N_U8 2
@@ -20,7 +22,7 @@
 
 static void model_start(Instance *m) {
     memset(m->f64, 0, sizeof m->f64);
-    m->f64[2] = 1e300;
+    m->f64[2] = 1e300, m->f64[3] = -1.0;
     m->i64[2] = 1;
     snprintf(m->s[0], STRLEN, "%s", "");
     m->bin_size[0] = 0;
@@ -40,5 +42,7 @@ static void model_update(Instance *m) {
 static fmi3Status model_step(Instance *m, double t, double h) {
     if (t + h >= m->f64[2] - 1e-9)
         m->terminate = true;
+    if (m->f64[3] >= 0.0 && t < m->f64[3] && t + h > m->f64[3] + 1e-9)
+        m->returned_early = true, m->early_time = m->f64[3];
     return fmi3OK;
 }

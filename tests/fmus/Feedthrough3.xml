@@ -34,6 +34,7 @@
     <Binary name="binary_in" valueReference="12000" causality="input" variability="discrete"><Start value=""/></Binary>
     <Binary name="binary_out" valueReference="12001" causality="output" variability="discrete"/>
     <Float64 name="stop_at" valueReference="2" causality="parameter" variability="fixed" start="1e300"/>
+    <Float64 name="return_early_at" valueReference="3" causality="parameter" variability="fixed" start="-1"/>
     <Enumeration name="enum_in" declaredType="Option" valueReference="8002" causality="input" variability="discrete" start="1"/>
     <Enumeration name="enum_out" declaredType="Option" valueReference="8003" causality="output" variability="discrete"/>
   </ModelVariables>

@@ -6,8 +6,8 @@ static void model_event(Instance *m);
 
 EXPORT void *fmi3InstantiateModelExchange(const char *name, const char *token, const char *resources, bool visible,
                                           bool loggingOn, void *env, fmi3LogMessageCallback log) {
-    (void)resources, (void)visible, (void)loggingOn;
-    return new_instance(name, token, env, log, true, false);
+    (void)resources;
+    return new_instance(name, token, env, log, true, false, visible, loggingOn);
 }
 
 EXPORT fmi3Status fmi3EnterEventMode(void *c) {

@@ -70,6 +70,8 @@ typedef struct {
     double time;
     State state;
     bool terminate;
+    bool returned_early;  /* the model's last step ended early, at early_time */
+    double early_time;
     bool me;  /* a model exchange instance */
     void *env;
     fmi3LogMessageCallback log;
@@ -164,7 +166,7 @@ static fmi3Status model_step(Instance *m, double t, double h);
  * co-simulation, eventModeUsed, which only an FMU with hasEventMode may be given (section
  * 4.2.1); ours have none */
 static Instance *new_instance(const char *name, const char *token, void *env, fmi3LogMessageCallback log, bool me,
-                              bool event_mode) {
+                              bool event_mode, bool visible, bool logging_on) {
     Instance tmp;
     memset(&tmp, 0, sizeof tmp);
     snprintf(tmp.name, sizeof tmp.name, "%s", name ? name : "");
@@ -189,7 +191,11 @@ static Instance *new_instance(const char *name, const char *token, void *env, fm
     *m = tmp;
     m->state = ST_INSTANTIATED, m->me = me;
     model_start(m);
-    trace(m->name, "instantiate");
+    /* visible = false is batch mode, loggingOn enables the FMU's logging (FMI 3.0 section
+     * 2.3.1): the trace says when a master asks otherwise */
+    char how[64];
+    snprintf(how, sizeof how, "instantiate%s%s", visible ? " visible" : "", logging_on ? "" : " without logging");
+    trace(m->name, how);
     return m;
 }
 
@@ -204,9 +210,9 @@ EXPORT void *fmi3InstantiateCoSimulation(const char *name, const char *token, co
                                          bool loggingOn, bool eventModeUsed, bool earlyReturnAllowed,
                                          const unsigned requiredIntermediateVariables[], size_t n, void *env,
                                          fmi3LogMessageCallback log, void *intermediateUpdate) {
-    (void)resources, (void)visible, (void)loggingOn, (void)earlyReturnAllowed;
+    (void)resources, (void)earlyReturnAllowed;
     (void)requiredIntermediateVariables, (void)n, (void)intermediateUpdate;
-    return new_instance(name, token, env, log, false, eventModeUsed);
+    return new_instance(name, token, env, log, false, eventModeUsed, visible, loggingOn);
 }
 
 EXPORT void fmi3FreeInstance(void *c) {
@@ -373,10 +379,11 @@ EXPORT fmi3Status fmi3DoStep(void *c, double t, double h, bool noSetFMUStatePrio
         m->state = ST_TERMINATED;
         return s;
     }
-    m->time = t + h;
-    *eventHandlingNeeded = false, *earlyReturn = false;
+    m->time = m->returned_early ? m->early_time : t + h;
+    *eventHandlingNeeded = false, *earlyReturn = m->returned_early;
     *terminateSimulation = m->terminate;
     *lastSuccessfulTime = m->time;
+    m->returned_early = false;
     return s;
 }
 
