@@ -842,10 +842,10 @@ def test_set_of_a_components_parameter_and_key_and_where_their_messages_point(c_
     with pytest.raises(ScenarioError) as raised:
         load(path, ["d.sampled=3"])
     assert str(raised.value) == f"{path}:4: components.d.sampled: 3 is not of type 'boolean'", str(raised.value)
-    (tmp_path / "n.yaml").write_text("name: a b\n" + path.read_text())
+    (tmp_path / "n.yaml").write_text(path.read_text() + "name: a b\n")  # line 5, not the top level's 1
     with pytest.raises(ScenarioError) as raised:
         load(tmp_path / "n.yaml")
-    assert str(raised.value).startswith(f"{tmp_path / 'n.yaml'}:1: name = 'a b': a run's name is a file name"), \
+    assert str(raised.value).startswith(f"{tmp_path / 'n.yaml'}:5: name = 'a b': a run's name is a file name"), \
         str(raised.value)
 
 

@@ -580,8 +580,7 @@ def test_a_process_that_joins_a_pids_group_is_in_it_and_counted(tmp_path):
 def test_a_cpu_limit_is_its_soft_limit_and_one_second_more_hard_where_the_caller_has_none(tmp_path):
     """Limits.cpu_s: the command's RLIMIT_CPU soft limit, its hard limit one second more
     where the caller's is unlimited (SIGXCPU at the soft limit, SIGKILL at the hard one:
-    setrlimit(2)), else the caller's; a busy loop ends by SIGXCPU, said in words. (Under
-    mutmut the caller's hard limit is mutmut's own, so the first case is not reached there.)"""
+    setrlimit(2)), else the caller's; a busy loop ends by SIGXCPU, said in words."""
     caller = resource.getrlimit(resource.RLIMIT_CPU)[1]
     code = ("import resource\nprint(*resource.getrlimit(resource.RLIMIT_CPU), flush=True)\nwhile True:\n    pass\n")
     out = _run(tmp_path, "none", code, timeout=30, limits=Limits(cpu_s=1))
