@@ -445,7 +445,7 @@ def exit_process(code: int = 0) -> NoReturn:
     leave_now(code)
 
 
-def leave_now(code: int = 0) -> NoReturn:
+def leave_now(code: int | str | None = 0) -> NoReturn:
     """The end of exit_process, without the atexit handlers: a campaign worker registers it
     when it starts, so that the handlers registered later (its work folder's removal) run
     first and the C libraries' do not run at all."""
