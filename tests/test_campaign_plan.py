@@ -463,6 +463,7 @@ def test_many_scenarios_run_give_each_its_folder_labels_metrics_and_error(tmp_pa
     to stop finished too; a failed run has the FMU's reason as its error; a scenario that
     loads but does not resolve is bad input, named by its file, with no folder."""
     import json
+    import os
 
     from orchestration.campaign import lists
     monkeypatch.setattr(lists, "LocalPool", _HerePool)
@@ -476,7 +477,6 @@ def test_many_scenarios_run_give_each_its_folder_labels_metrics_and_error(tmp_pa
     assert fails.out_dir == str(out / "fails") and "fail_at = 0.15 s reached" in fails.error, fails.error
     assert (unresolved.name, unresolved.file, unresolved.out_dir) == ("unresolved", str(paths[3]), "")
     assert unresolved.error.startswith("bad input: ") and "d.nothing" in unresolved.error, unresolved.error
-    import os
     assert _HerePool.made[-1] == min(os.cpu_count(), 4)  # by default a worker per core, at most one per run
     lists.run_many(paths[:2], tmp_path / "jobs", quiet=True, jobs=1)
     lists.run_many(paths[:1], tmp_path / "one", quiet=True, jobs=2)

@@ -7,6 +7,7 @@ from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
+import pytest
 
 from orchestration.campaign import summary
 
@@ -27,6 +28,14 @@ def rows():
                     "K": str(k), "seed": str(10 + j), METRIC: str(err), "attitude_error_max_rad": str(err / 10)
                     if err != "" else "", "pass": "true" if err != "" and err <= 0.25 else "false"})
     return out
+
+
+@pytest.fixture
+def figs(monkeypatch):
+    """The figures' artists by file name, kept before they are saved (the last of a name)."""
+    kept = {}
+    monkeypatch.setattr(summary, "_save", lambda fig, folder, name: kept.__setitem__(name, fig) or name)
+    return kept
 
 
 def table(md, heading):
@@ -124,12 +133,10 @@ def test_errors_spread_over_decades_are_binned_on_a_log_scale(tmp_path):
     assert (tmp_path / "figures" / "errors_histogram.png").read_bytes()[:4] == b"\x89PNG"
 
 
-def test_the_figures_say_what_they_show(tmp_path, monkeypatch):
+def test_the_figures_say_what_they_show(tmp_path, figs):
     """The figures' artists, kept before they are saved: the histograms' axes named by their
     metric and 'runs', the bars translucent (groups overlaid), and the pass map's cells
     their pass rate and the median of the ranking metric (numpy's), in small type."""
-    figs = {}
-    monkeypatch.setattr(summary, "_save", lambda fig, folder, name: figs.setdefault(name, fig) and name)
     c = campaign(tmp_path, grid={"K": [1.0, 2.0], "seed": [10.0, 11.0, 12.0, 13.0, 14.0]}, passes={METRIC: 0.25})
     summary.write_summary(c, tmp_path, rows(), [METRIC, "attitude_error_max_rad"], "cmd")
     hist = figs["errors_histogram.png"].axes
@@ -143,12 +150,10 @@ def test_the_figures_say_what_they_show(tmp_path, monkeypatch):
     assert all(t.get_fontsize() < matplotlib.rcParams["font.size"] for t in ax.texts)  # small type: two lines a cell
 
 
-def test_the_errors_plotted_against_a_parameter_are_its_runs_as_points(tmp_path, monkeypatch):
+def test_the_errors_plotted_against_a_parameter_are_its_runs_as_points(tmp_path, figs):
     """errors_vs_<parameter>.png: one point per finished run at (its parameter value, its
     error), points and no line (the runs are independent, not a series), a group per grid
     point; the histograms have the grid points' legend and a title with the count of runs."""
-    figs = {}
-    monkeypatch.setattr(summary, "_save", lambda fig, folder, name: figs.setdefault(name, fig) and name)
     c = campaign(tmp_path, grid={"K": [1.0, 2.0]})
     summary.write_summary(c, tmp_path, rows(), [METRIC, "attitude_error_max_rad"], "cmd")
     seed_axes = figs["errors_vs_seed.png"].axes
@@ -162,11 +167,9 @@ def test_the_errors_plotted_against_a_parameter_are_its_runs_as_points(tmp_path,
     assert hist._suptitle.get_text() == "sweep: errors over 4 runs"
 
 
-def test_the_histogram_turns_logarithmic_only_beyond_a_factor_of_30(tmp_path, monkeypatch):
+def test_the_histogram_turns_logarithmic_only_beyond_a_factor_of_30(tmp_path, figs):
     """"More than 30 times" (the rule above): a largest error exactly 30 times the smallest
     keeps linear bins; a little more, logarithmic."""
-    figs = {}
-    monkeypatch.setattr(summary, "_save", lambda fig, folder, name: figs.__setitem__(name, fig) or name)
     for top, scale in ((30.0, "linear"), (30.000001, "log")):  # 30.0 / 1.0 is 30 exactly
         spread = [dict(r, **{METRIC: str(x)}) for r, x in zip(rows()[:4], (1.0, 2.0, 10.0, top))]
         summary.write_summary(campaign(tmp_path), tmp_path, spread, [METRIC, "attitude_error_max_rad"], "cmd")
@@ -201,12 +204,10 @@ def test_one_run_passing_is_a_pass_rate_of_100_percent_and_figures_follow_their_
                           "![errors_vs_K.png](figures/errors_vs_K.png)", "![errors_vs_seed.png](figures/errors_vs_seed.png)"]
 
 
-def test_one_group_has_no_legend_and_the_pass_map_is_the_share_of_runs_on_a_0_to_1_scale(tmp_path, monkeypatch):
+def test_one_group_has_no_legend_and_the_pass_map_is_the_share_of_runs_on_a_0_to_1_scale(tmp_path, figs):
     """Without a grid every run is one group, 'all runs': no legend names it. The pass map's
     cell is the share of its runs that pass (one of two: 50 %), coloured on the scale 0 to 1
     whatever the shares present; a text of 40 characters or more is cut to 37 and '...'."""
-    figs = {}
-    monkeypatch.setattr(summary, "_save", lambda fig, folder, name: figs.__setitem__(name, fig) or name)
     summary.write_summary(campaign(tmp_path), tmp_path, rows(), [METRIC], "cmd")
     assert figs["errors_vs_K.png"].axes[0].get_legend() is None
     two = [dict(r, seed="10") for r in rows()[:2]]  # K = 1, seed 10 twice: 0.3 fails, 0.1 passes

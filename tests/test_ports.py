@@ -240,36 +240,31 @@ def test_an_integer_port_may_drive_a_real_one_but_not_be_driven_by_one(tmp_path,
     assert found(findings, "port tau[1]") == []
 
 
-def test_an_empty_map_file_maps_nothing(tmp_path):
+def test_an_empty_map_file_maps_nothing_and_a_folder_is_no_map(tmp_path):
     """A map file with nothing in it (or only comments) leaves every port to its standard
     name, as no map does (docs/validation.md: "Without --map the standard names are
-    expected")."""
+    expected"); a folder given as the map file is named so."""
     path = write(tmp_path, "# nothing mapped yet\n")
     assert ports.load_map(path) == ({}, {}, None, None)
-
-
-def test_an_fmu_that_can_be_instantiated_once_per_process_is_said_to_run_alone(tmp_path, tdc):
-    """FMI 2.0.4 section 4.3.1, canBeInstantiatedOnlyOncePerProcess: "only one instance per
-    FMU is possible"; the harness runs every case in a process of its own, and the static
-    checks say so, as a passed capability finding."""
-    from test_fmi_world import _rewritten
-    spec = ports.controller_spec(tdc)
-    spec.fmu = _rewritten(tdc, tmp_path / "Once.fmu", lambda xml: xml.replace(
-        b'canBeInstantiatedOnlyOncePerProcess="false"', b'canBeInstantiatedOnlyOncePerProcess="true"'))
-    found = [(f.ok, f.message) for f in ports.static_checks(spec, 0.01, [0.01]) if f.check == "capabilities"]
-    assert (True, "canBeInstantiatedOnlyOncePerProcess: every case runs in its own process") in found, found
-
-
-def test_a_fixed_step_fmu_passes_and_a_folder_is_no_map(tmp_path, tdc):
-    """FMI 2.0.4 section 4.3.1, canHandleVariableCommunicationStepSize = false: the harness
-    steps at one fixed period, so the capability finding passes and says so; a folder given
-    as the map file is named so."""
-    from test_fmi_world import _rewritten
-    spec = ports.controller_spec(tdc)
-    spec.fmu = _rewritten(tdc, tmp_path / "Fixed.fmu", lambda xml: xml.replace(
-        b'canHandleVariableCommunicationStepSize="true"', b'canHandleVariableCommunicationStepSize="false"'))
-    found = [(f.ok, f.message) for f in ports.static_checks(spec, 0.01, [0.01]) if f.check == "capabilities"]
-    assert (True, "fixed communication step: the harness never varies it") in found, found
     with pytest.raises(BadInput) as e:
         ports.load_map(tmp_path)
     assert str(e.value) == f"{tmp_path}: not a regular file; a map is a text file"
+
+
+@pytest.mark.parametrize("attribute, given, words", [
+    # "only one instance per FMU is possible": the harness runs every case in a process of its own
+    ("canBeInstantiatedOnlyOncePerProcess", "true", "canBeInstantiatedOnlyOncePerProcess: every case runs in its "
+                                                    "own process"),
+    # the harness steps at one fixed period
+    ("canHandleVariableCommunicationStepSize", "false", "fixed communication step: the harness never varies it"),
+])
+def test_a_capability_the_harness_meets_is_a_passed_finding_that_says_how(tmp_path, tdc, attribute, given, words):
+    """FMI 2.0.4 section 4.3.1's capability flags, set in a copy of our TDC's description."""
+    import re
+
+    from test_fmi_world import _rewritten
+    spec = ports.controller_spec(tdc)
+    spec.fmu = _rewritten(tdc, tmp_path / "Flagged.fmu", lambda xml: re.sub(
+        f'{attribute}="[a-z]+"'.encode(), f'{attribute}="{given}"'.encode(), xml))
+    found = [(f.ok, f.message) for f in ports.static_checks(spec, 0.01, [0.01]) if f.check == "capabilities"]
+    assert (True, words) in found, found

@@ -592,10 +592,11 @@ def test_a_cpu_limit_is_its_soft_limit_and_one_second_more_hard_where_the_caller
 
 def test_the_sandboxed_python_imports_this_project_from_anywhere(tmp_path):
     """Sandbox.environment: PYTHONPATH is this project, so that a command run from another
-    folder (a case's run folder) imports the project's own modules, read-only."""
+    folder (a case's run folder) imports the project's own modules, read-only. With -S (no
+    site-packages, where an editable install would find the project too) only PYTHONPATH can."""
     from orchestration.sandbox import PROJECT
     box = Sandbox(tmp_path / "box", SMALL, namespaces="none")
-    out = box.run([sys.executable, "-c", "import orchestration; print(orchestration.__file__)"], timeout=30,
+    out = box.run([sys.executable, "-S", "-c", "import orchestration; print(orchestration.__file__)"], timeout=30,
                   cwd=tmp_path)
     assert out.returncode == 0 and _stdout(tmp_path).strip() == str(PROJECT / "orchestration" / "__init__.py")
 

@@ -495,12 +495,7 @@ def test_a_call_the_mode_does_not_allow_is_named(c_fmus, model, call, words, act
 
 def _injected(c_fmus, number, **parameters):
     """An initialized Dahlquist whose call ``number`` fails on demand (tests/fmus/hooks.h)."""
-    s = fmi.load(c_fmus["Dahlquist"], "s")
-    s.instantiate()
-    s.set_values({"fail_call": float(number), **parameters})
-    s.enter_initialization(0.0, 1.0)
-    s.exit_initialization()
-    return s
+    return initialized(c_fmus["Dahlquist"], {"fail_call": float(number), **parameters})
 
 
 @pytest.mark.parametrize("number, status, word", [(10, 3, "error"), (-10, 2, "discard")])
@@ -545,6 +540,7 @@ def test_a_failed_reset_of_a_kept_instance_is_named(c_fmus):
             s.instantiate()
         assert str(e.value).endswith("Reset returned error; the FMU logged: injected failure in fmi2Reset"), \
             str(e.value)
+        # the instance the reset failed on is still there: freed, not kept
         s.worst = 3
         s.keeper = None
         s.state = "instantiated"
@@ -598,8 +594,8 @@ def test_model_descriptions_are_kept_for_at_most_256_versions_of_files(c_fmus, t
     fmi._DESCRIPTIONS.clear()
 
 
-@pytest.mark.parametrize("code, exit_status", [((), 0), (0, 0), (3, 3), ("a message", 1), (None, 0)])
-def test_leave_now_exits_with_the_code_as_sys_exit_would(monkeypatch, code, exit_status):
+@pytest.mark.parametrize("args, exit_status", [((), 0), ((0,), 0), ((3,), 3), (("a message",), 1), ((None,), 0)])
+def test_leave_now_exits_with_the_code_as_sys_exit_would(monkeypatch, args, exit_status):
     """fmi.leave_now ends the process as sys.exit(code) would, but without atexit (the
     Python documentation of sys.exit: no argument or None is zero, an integer is the exit
     status, any other object 1)."""
@@ -612,7 +608,7 @@ def test_leave_now_exits_with_the_code_as_sys_exit_would(monkeypatch, code, exit
         raise Left(status)
     monkeypatch.setattr(os, "_exit", _exit)
     with pytest.raises(Left) as e:
-        fmi.leave_now(*code) if code == () else fmi.leave_now(code)
+        fmi.leave_now(*args)
     assert e.value.args == (exit_status,)
 
 
