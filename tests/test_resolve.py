@@ -523,6 +523,37 @@ def test_an_fmu_that_may_be_instantiated_once_per_process_is_refused_twice_unles
                            ).components) == ["a", "b"]
 
 
+def test_a_windows_only_fmu_has_its_wine_server_made_at_resolution_and_its_failure_named(c_fmus, tmp_path,
+                                                                                           monkeypatch):
+    """How each FMU runs is decided before any run; for one that runs under wine, that is
+    when its server and prefix are made (wine.prepare), so a failure there is the
+    component's one-line refusal, not an error midway through a campaign. The binary is
+    not run: only its folder (binaries/win64) and file name decide the way."""
+    import zipfile
+
+    from orchestration.errors import BadInput
+    from orchestration.fmi import binaries
+    from orchestration.remote import wine
+    win = tmp_path / "Counter.fmu"
+    with zipfile.ZipFile(c_fmus["Counter"]) as src, zipfile.ZipFile(win, "w") as dst:
+        for name in src.namelist():
+            if not name.startswith("sources/"):
+                dst.writestr(name.replace("binaries/linux64/Counter.so", "binaries/win64/Counter.dll"), src.read(name))
+    monkeypatch.setattr(binaries, "wine_missing", lambda: None)  # as on a machine with wine
+    made = []
+    monkeypatch.setattr(wine, "prepare", lambda platform="win64": made.append(platform))
+    def text(fmu):
+        return f"step: 0.1\nstop_time: 0.2\ncomponents:\n  c: {{fmu: {fmu}}}\n"
+    assert resolved(tmp_path, text(c_fmus["Counter"])).components["c"].way == "binary" and made == []
+    c = resolved(tmp_path, text(win)).components["c"]
+    assert (c.way, c.compiled, made) == ("wine", None, ["win64"])
+
+    def broken(platform="win64"):
+        raise BadInput("wine could not make its prefix")
+    monkeypatch.setattr(wine, "prepare", broken)
+    refused(tmp_path, text(win), "components.c.fmu: wine could not make its prefix", at="  c:")
+
+
 def test_a_dotted_variable_name_is_the_part_after_the_components(c_fmus, tmp_path):
     """A Modelica FMU's variables are dotted (body.r_0[1]): 'ft.sub.real_out' is component ft,
     variable sub.real_out."""

@@ -63,13 +63,18 @@ def execute(spec_file: Path) -> dict:
             "timed_out": bool(used.get("timed_out")), "log_cut": log.cut, "controller": used}
 
 
-if __name__ == "__main__":
-    from orchestration.fmi import exit_process
-    path = Path(sys.argv[1])
+def main(spec_file: Path) -> int:
+    """The case process's exit code: 0 with case.json written beside ``spec_file``; 3, with
+    one line on stderr and no case.json, when the case could not be run at all."""
     try:
-        status = execute(path)
+        status = execute(spec_file)
     except Exception as e:  # a bad scenario or a harness bug: the harness says so, as its own failure
         print(f"{type(e).__name__}: {e}", file=sys.stderr)
-        exit_process(3)
-    (path.parent / "case.json").write_text(json.dumps(status))
-    exit_process(0)
+        return 3
+    (spec_file.parent / "case.json").write_text(json.dumps(status))
+    return 0
+
+
+if __name__ == "__main__":
+    from orchestration.fmi import exit_process
+    exit_process(main(Path(sys.argv[1])))
