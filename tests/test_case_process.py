@@ -6,11 +6,13 @@ smoke case that timed out stopping the rest), and the folders the harness owns. 
 the scenario text by hand (rows, stop time, parameters), the same loop with the controller
 in this process (bit for bit), and the messages of docs/validation.md. The plants are the
 native twins (validate --native), so that nothing here loads a pythonfmu FMU."""
+import hashlib
 import json
 from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
+import yaml
 
 from orchestration.errors import BadInput
 from orchestration.resolve import resolve
@@ -50,6 +52,11 @@ def spec_file(cases, folder, c, stop_time):
     return folder / "spec.json"
 
 
+def ran_scenario(folder):
+    """The scenario as the case ran it (scenario.resolved.yaml: its data and provenance)."""
+    return yaml.safe_load((folder / "scenario.resolved.yaml").read_text())
+
+
 # -- the bounded log ----------------------------------------------------------------------
 def test_the_log_holds_whole_lines_up_to_its_bound_and_says_once_where_it_was_cut(tmp_path):
     log = case_process.BoundedLog(tmp_path / "fmu.log", limit=16)
@@ -59,24 +66,36 @@ def test_the_log_holds_whole_lines_up_to_its_bound_and_says_once_where_it_was_cu
     log.file.close()
     assert (tmp_path / "fmu.log").read_text() == "[c] one\n[c] two\n... (the rest cut: more than the log may hold)\n"
     assert log.cut and log.left == 0
+    once = case_process.BoundedLog(tmp_path / "once.log", limit=8)
+    once(me, 0, "info", "one")
+    once(me, 0, "info", "two")  # the first line cut says so at once
+    once.file.close()
+    assert (tmp_path / "once.log").read_text() == "[c] one\n... (the rest cut: more than the log may hold)\n"
+    odd = case_process.BoundedLog(tmp_path / "odd.log")
+    odd(me, 0, "info", "bytes \udcff that were not UTF-8")  # as surrogateescape decodes them
+    odd.file.close()
+    assert (tmp_path / "odd.log").read_text() == "[c] bytes ? that were not UTF-8\n"
     assert case_process.LOG_LIMIT == 8 << 20 and not case_process.BoundedLog(tmp_path / "b.log").cut
 
 
 # -- what the harness hands its case process ----------------------------------------------
 def test_the_spec_gives_the_case_its_period_stop_time_swap_budget_and_the_vehicles_inertia(c_fmus, tmp_path):
-    cases = runner(c_fmus, tmp_path, {"a.fmu": "b.fmu"}, mode=3, inertia_name="mode")
+    cases = runner(c_fmus, tmp_path, {"a.fmu": "b.fmu", "t.fmu": "u.fmu"}, mode=3, inertia_name="mode",
+                   **{"mode[2]": 7, "target": "x"})
     c = helix(set=["plant.current=[0.1, 0, 0]"], timeout_s=7.5, plant_fmu="a.fmu", thrusters_fmu="t.fmu",
               inertia=[1.0, 2.0])
     s = cases.spec_json(c, 2.5)
     assert s["set"] == ["plant.current=[0.1, 0, 0]", "step=0.01", "stop_time=2.5"]
-    assert s["parameters"] == {"mode": [1.0, 2.0]}  # the suite's M_RB in place of the map's value
-    assert (s["plant_fmu"], s["thrusters_fmu"], s["swap"]) == ("b.fmu", "t.fmu", {"a.fmu": "b.fmu"})
+    assert s["parameters"] == {"mode": [1.0, 2.0], "target": "x"}  # the suite's M_RB in place of the map's mode
+    assert (s["plant_fmu"], s["thrusters_fmu"]) == ("b.fmu", "u.fmu")
+    assert s["swap"] == {"a.fmu": "b.fmu", "t.fmu": "u.fmu"}
     assert (s["scenario"], s["fmu"], s["layer"]) == (str(HELIX), str(c_fmus["Hostile"].resolve()), "none")
     assert s["budget"] == {"cpu_s": 7.5, "blocked_s": 7.5}
     assert s["ports"]["tau[3]"] == {"standard": "tau[3]", "variable": "tau[3]", "factor": 1.0, "offset": 0.0}
     assert s["sample_period_parameter"] is None
     plain = runner(c_fmus, tmp_path, None, mode=3).spec_json(helix(inertia=[1.0]))
     assert plain["parameters"] == {"mode": 3} and plain["set"] == ["step=0.01"]  # no inertia name: the map's
+    assert cases.spec_json(helix())["parameters"] == {"mode": 3, "mode[2]": 7, "target": "x"}  # no inertia given
     assert (plain["plant_fmu"], plain["thrusters_fmu"], plain["swap"]) == (None, None, {})
     assert runner(c_fmus, tmp_path, None, inertia_name="mode").spec_json(helix())["parameters"] == {"mode": 0}
 
@@ -97,6 +116,33 @@ def test_a_case_records_the_loop_as_this_process_runs_it_and_says_how_it_ended(c
     substitute_controller(scenario.data, cases.spec)
     run(resolve(scenario), tmp_path / "here", plots="none")
     assert (tmp_path / "case" / "results.csv").read_bytes() == (tmp_path / "here" / "results.csv").read_bytes()
+    ran = ran_scenario(tmp_path / "case")
+    ctl = ran["components"]["controller"]
+    assert (ctl["fmu"], ctl["runs_in"], ctl["parameters"]) == (str(c_fmus["Hostile"].resolve()), "process", {"mode": 0})
+    fmus = {name: f["path"] for name, f in ran["provenance"]["fmus"].items()}
+    assert fmus.pop("controller") == ctl["fmu"] and set(fmus) == {"reference", "sensors", "plant"}
+    assert set(fmus.values()) <= set(native.values())  # the spec's swap: the native twins
+    assert not (tmp_path / "case" / "plots").exists()  # the harness draws its own figure of a case
+
+
+def test_a_vehicle_case_has_its_plant_and_thrusters_and_the_controller_in_its_sandbox(c_fmus, native, tmp_path):
+    """A case of the suite's BlueROV2 Heavy through its thrusters, the controller under
+    bwrap, the map's sample_period_parameter false (the master sets no period)."""
+    from study.validation.suite import load_suite
+    c = next(c for c in load_suite(harness.DEFAULT_SUITE).only(["bluerov2_heavy"]).cases if c.thrusters_fmu)
+    (tmp_path / "map.yaml").write_text(json.dumps({"parameters": {"mode": 0}, "sample_period_parameter": False}))
+    cases = harness.Cases(controller_spec(c_fmus["Hostile"], tmp_path / "map.yaml"), c_fmus["Hostile"], SP, None,
+                          "bwrap", native)
+    spec = cases.spec_json(c, 0.2)
+    status = case_process.execute(spec_file(cases, tmp_path / "case", c, 0.2))
+    assert (status["error"], status["rows"], status["controller"]["layer"]) == (None, 21, "bwrap"), status
+    ran = ran_scenario(tmp_path / "case")
+    ctl = ran["components"]["controller"]
+    assert (ctl["runs_in"], ctl["sample_period_parameter"]) == ("sandbox", False)
+    fmus = {name: f["path"] for name, f in ran["provenance"]["fmus"].items()}
+    assert (fmus["plant"], fmus["thrusters"]) == (spec["plant_fmu"], spec["thrusters_fmu"])
+    assert {spec["plant_fmu"], spec["thrusters_fmu"]} <= set(native.values())
+    assert "thrusters.tau -> plant.tau" in ran["connections"]
 
 
 def test_a_controller_that_fails_is_the_cases_error_and_its_log_is_kept(c_fmus, native, tmp_path):
@@ -104,8 +150,16 @@ def test_a_controller_that_fails_is_the_cases_error_and_its_log_is_kept(c_fmus, 
     path = spec_file(runner(c_fmus, tmp_path, native, mode=7), tmp_path / "case", helix(), 2.0)
     status = case_process.execute(path)
     assert status["error"].startswith("FMU error: ") and "controller" in status["error"], status["error"]
-    assert 2 <= status["rows"] < 201 and status["stop_time"] == 2.0
+    assert (status["rows"], status["stop_time"]) == (100, 2.0)  # t = 0 .. 0.99, not the failed step's start
     assert (tmp_path / "case" / "fmu.log").read_text().startswith("[controller] ")
+
+
+def test_a_controller_that_hangs_is_stopped_at_the_cases_budget(c_fmus, native, tmp_path):
+    """Hostile mode 5 sleeps in its first doStep: 1 s of budget asleep, then it is stopped."""
+    path = spec_file(runner(c_fmus, tmp_path, native, mode=5), tmp_path / "case", helix(timeout_s=1.0), 0.5)
+    status = case_process.execute(path)
+    assert status["timed_out"] and status["rows"] == 0, status  # a failed step's start is not recorded
+    assert status["error"].startswith("FMU error: ") and "more than the 1 s allowed" in status["error"]
 
 
 def test_the_case_process_writes_its_status_or_one_line_and_exit_code_3(c_fmus, native, tmp_path, capsys):
@@ -130,7 +184,51 @@ def test_a_case_run_is_a_process_of_its_own_in_a_fresh_folder(c_fmus, native, tm
     assert (r.reason, r.verdict_blocked, r.timed_out) == (None, None, False)
     assert (r.status["rows"], r.status["stop_time"], r.status["error"]) == (31, 0.3, None)
     assert json.loads((folder / "spec.json").read_text()) == json.loads(json.dumps(cases.spec_json(helix(), 0.3)))
-    assert not (folder / "old.txt").exists() and (folder / "results.csv").exists()
+    assert not (folder / "old.txt").exists() and (folder / "results.csv").exists() and not cases.running
+
+
+def test_a_case_process_is_a_session_of_its_own_started_in_the_project(c_fmus, native, tmp_path, monkeypatch):
+    """Its own session, so that a Ctrl-C or the backstop kills it and what it started, and
+    nothing else; started from the project's folder, with no terminal input."""
+    import subprocess
+    seen = []
+
+    class Recorded(subprocess.Popen):
+        def __init__(self, argv, **kw):
+            seen.append((argv, kw))
+            super().__init__(argv, **kw)
+    monkeypatch.setattr(harness.subprocess, "Popen", Recorded)
+    assert runner(c_fmus, tmp_path, native).run(helix(), tmp_path / "run1", stop_time=0.1).reason is None
+    (argv, kw), = seen
+    assert argv[1:] == ["-m", "study.validation.case", str(tmp_path / "run1" / "spec.json")]
+    assert (kw["start_new_session"], kw["cwd"], kw["stdin"]) == (True, harness.ROOT, subprocess.DEVNULL)
+
+
+def test_a_case_process_past_the_backstop_is_killed_and_blocks_the_verdict(c_fmus, native, tmp_path, monkeypatch):
+    """The backstop (far beyond the budget) lowered to 1 s; the controller hangs within its
+    30 s budget: the case is the harness's problem, not the controller's failure."""
+    monkeypatch.setattr(harness, "backstop_s", lambda timeout_s: 1.0)
+    cases = runner(c_fmus, tmp_path, native, mode=5)
+    r = cases.run(helix(timeout_s=30.0), tmp_path / "run1", stop_time=0.5)
+    assert (r.status, r.reason) == ({}, None) and not cases.running
+    assert r.verdict_blocked == ("its case process ran past the harness's backstop of 1 s of wall time while the "
+                                 "controller was within its budget: the machine is too busy, or the harness hangs")
+
+
+def test_a_stop_while_a_case_runs_ends_it_as_interrupted(c_fmus, native, tmp_path):
+    import threading
+    import time
+    cases = runner(c_fmus, tmp_path, native, mode=5)
+    ended = []
+    t = threading.Thread(target=lambda: ended.append(cases.run(helix(timeout_s=30.0), tmp_path / "run1", 0.5)))
+    t.start()
+    while not cases.running and t.is_alive():
+        time.sleep(0.05)
+    cases.stop()
+    t.join(60)
+    assert not t.is_alive() and not cases.running
+    (r,) = ended
+    assert (r.status, r.reason, r.verdict_blocked) == ({}, None, "interrupted")
 
 
 def test_a_case_process_that_fails_blocks_the_verdict_and_says_why(c_fmus, native, tmp_path):
@@ -156,7 +254,7 @@ def test_a_controller_that_ends_its_process_is_the_cases_reason(c_fmus, native, 
     (tmp_path / "target").mkdir()
     cases = runner(c_fmus, tmp_path, native, mode=1, target=str(tmp_path / "target"))
     r = cases.run(helix(), tmp_path / "run1", stop_time=1.0)
-    assert r.verdict_blocked is None and r.status["error"].startswith("FMU error: ")
+    assert r.verdict_blocked is None and r.status["error"].startswith("FMU error: ") and r.status["rows"] == 50
     assert r.reason is not None and "its process ended" in r.reason, r.reason
 
 
@@ -256,32 +354,47 @@ def test_condition_26_is_given_for_each_reference_plant_the_suite_runs(c_fmus):
 SUITE = f"""description: two short cases
 defaults: {{timeout_s: TIMEOUT}}
 cases:
-  helix_short: {{scenario: {HELIX}, set: ["stop_time=1.5"]}}
+  helix_short: {{scenario: {HELIX}, set: ["start_time=START", "stop_time=2.0"]}}
   helix_again: {{scenario: {HELIX}, set: ["stop_time=1.2"], criteria: {{final_position_error_m: 10.0}}}}
 """
 
 
-def validated(c_fmus, native, tmp_path, mode, timeout=8, **kw):
-    (tmp_path / "suite.yaml").write_text(SUITE.replace("TIMEOUT", str(timeout)))
+def validated(c_fmus, native, tmp_path, mode, timeout=8, start=0.5, suite=SUITE, fmu=None, jobs=2, log=None,
+              **kw):
+    """validate on the Hostile FMU in ``mode`` (or ``fmu``), the native plants, no sandbox
+    unless asked: (report, exit code, the lines it logged)."""
+    (tmp_path / "suite.yaml").write_text(suite.replace("TIMEOUT", str(timeout)).replace("START", str(start)))
     (tmp_path / "map.yaml").write_text(json.dumps({"parameters": {"mode": mode}}))
     lines = []
-    report, code = harness.validate(c_fmus["Hostile"], tmp_path / "map.yaml", tmp_path / "suite.yaml",
-                                    out=tmp_path / "out", jobs=2, log=lines.append, sandbox="none", swap=native, **kw)
+    report, code = harness.validate(fmu or c_fmus["Hostile"], None if fmu else tmp_path / "map.yaml",
+                                    tmp_path / "suite.yaml", out=tmp_path / "out", jobs=jobs,
+                                    log=log or lines.append, swap=native, **{"sandbox": "none", **kw})
     return report, code, lines
 
 
 def test_every_case_runs_twice_after_the_smoke_case_and_the_report_says_where(c_fmus, native, tmp_path):
-    """The smoke case: the first case's first second; then each case twice (determinism)."""
-    report, code, lines = validated(c_fmus, native, tmp_path, 0)
-    assert code == 0 and report["verdict"] == "pass", report
-    assert (report["sandbox"], report["protected"]) == ("none", False)
+    """The smoke case: the first case's first second from its start (0.5 s here); then each
+    case twice (determinism), on the native plants the swap gives."""
+    report, code, lines = validated(c_fmus, native, tmp_path, 0, sample_period=SP)
+    assert code == 0 and report["verdict"] == "pass" and report["passed"], report
+    assert (report["sandbox"], report["protected"], report["interrupted"]) == ("none", False, False)
+    fmu = c_fmus["Hostile"]
+    assert (report["fmu"], report["sha256"]) == (str(fmu), hashlib.sha256(fmu.read_bytes()).hexdigest())
+    assert (report["map"], report["suite"]) == (str(tmp_path / "map.yaml"), str(tmp_path / "suite.yaml"))
+    assert (report["sample_period_s"], report["vehicles"], report["condition_26"]) == (SP, ["spheroid"], None)
+    assert report["static_checks_passed"] and report["static_checks"] and all(f["ok"] for f in report["static_checks"])
+    assert json.loads((tmp_path / "out" / "report.json").read_text()) == json.loads(json.dumps(report))
+    assert {"report.md", "report.html", "junit.xml"} <= {p.name for p in (tmp_path / "out").iterdir()}
     assert report["smoke"] == {"case": "helix_short", "stop_time_s": 1.0, "result": "pass", "reason": None}
     assert lines == ["PASS       smoke (helix_short, its first 1 s)", "PASS       helix_short", "PASS       helix_again"]
     out = tmp_path / "out"
-    assert len((out / "smoke" / "results.csv").read_text().splitlines()) == 1 + 101
+    smoke = (out / "smoke" / "results.csv").read_text().splitlines()
+    assert len(smoke) == 1 + 101 and smoke[1].startswith("0.5,") and smoke[-1].startswith("1.5,")
     for name, rows in (("helix_short", 151), ("helix_again", 121)):
         one, two = (out / "cases" / name / f"run{k}" / "results.csv" for k in (1, 2))
         assert len(one.read_text().splitlines()) == 1 + rows and one.read_bytes() == two.read_bytes()
+        plant = ran_scenario(one.parent)["provenance"]["fmus"]["plant"]["path"]
+        assert plant in native.values(), plant
     assert [c["name"] for c in report["cases"]] == ["helix_short", "helix_again"]
     for c in report["cases"]:
         assert c["plot"].startswith(f"cases/{c['name']}/") and (out / c["plot"]).is_file()
@@ -298,9 +411,72 @@ def test_a_smoke_case_that_times_out_leaves_every_case_not_run_unless_told_to_ke
                                 "controller": {}} for name in ("helix_short", "helix_again")]
     assert lines[1:] == [f"NOT RUN    helix_short: {why}", f"NOT RUN    helix_again: {why}"]
     assert not (tmp_path / "out" / "cases").exists()
+    report, code, lines = validated(c_fmus, native, tmp_path, 5, timeout=1, keep_going=True)
+    assert code == 1 and [c["result"] for c in report["cases"]] == ["fail", "fail"]
+    assert all("timed out" in c["reason"] for c in report["cases"]) and len(lines) == 3
+    assert not any((tmp_path / "out" / "cases" / name / "run2").exists() for name in ("helix_short", "helix_again"))
 
 
-def test_a_bad_fmu_path_is_bad_input_before_anything_runs(tmp_path):
+def test_a_case_that_times_out_leaves_the_cases_not_started_not_run_in_the_sandbox(c_fmus, native, tmp_path):
+    """Hostile mode 10 hangs from t = 1.1 s: the smoke case (to 1 s) passes, the first case
+    times out (no second run), the next, not started yet (one job), is not run. Under bwrap."""
+    report, code, lines = validated(c_fmus, native, tmp_path, 10, timeout=2, start=0.0, jobs=1, sandbox="bwrap")
+    assert (report["sandbox"], report["protected"], report["smoke"]["result"]) == ("bwrap", True, "pass")
+    first, second = report["cases"]
+    assert first["result"] == "fail" and "timed out" in first["reason"] and first["controller"]["layer"] == "bwrap"
+    why = "not run: case helix_short timed out before it started (--keep-going runs every case)"
+    assert (second["result"], second["reason"], code) == ("not run", why, 1)
+    assert lines[1:] == [f"FAIL       helix_short: {first['reason']}", f"NOT RUN    helix_again: {why}"]
+    assert not (tmp_path / "out" / "cases" / "helix_short" / "run2").exists()
+
+
+def test_a_ctrl_c_leaves_every_case_not_run_and_the_report_written(c_fmus, native, tmp_path):
+    """KeyboardInterrupt where Ctrl-C would raise it: here from the log, after the smoke case."""
+    def log(line):
+        raise KeyboardInterrupt
+    report, code, _ = validated(c_fmus, native, tmp_path, 0, log=log)
+    assert (code, report["interrupted"], report["verdict"], report["passed"]) == (130, True, "not run", False)
+    assert [(c["name"], c["result"], c["reason"]) for c in report["cases"]] == [
+        ("helix_short", "not run", "interrupted (Ctrl-C)"), ("helix_again", "not run", "interrupted (Ctrl-C)")]
+    assert json.loads((tmp_path / "out" / "report.json").read_text())["interrupted"] is True
+
+
+def test_a_smoke_case_the_harness_cannot_run_is_not_judged(c_fmus, native, tmp_path):
+    """A set that loads but does not resolve (no such plant parameter): the case process
+    fails, which is the harness's input at fault, never the controller's."""
+    suite = SUITE.replace('"start_time=START"', '"plant.no_such_parameter=1"')
+    report, code, lines = validated(c_fmus, native, tmp_path, 0, suite=suite)
+    smoke = report["smoke"]
+    assert (smoke["result"], code, report["verdict"]) == ("not judged", 3, "not judged"), report
+    assert smoke["reason"].startswith("the harness's case process failed (exit code 3): ScenarioError: ")
+    assert lines[0] == f"NOT JUDGED smoke (helix_short, its first 1 s): {smoke['reason']}"
+
+
+def test_a_controller_told_the_vehicles_inertia(native, tmp_path):
+    """A vehicle's case tells a controller with M_bar[1..6] (the native TDC) the vehicle's
+    diag(M_RB) (docs/validation.md); condition (26) is given for that vehicle."""
+    from fmus import vehicles
+    from fmus.native import build as native_build
+    blue = vehicles.load("bluerov2_heavy").rigid_body_diagonal
+    suite = (f"description: one case on the BlueROV2 Heavy\ndefaults: {{timeout_s: 8}}\ncases:\n"
+             f"  helix_short: {{scenario: {HELIX}, set: [\"stop_time=0.3\"]}}\n"
+             f"vehicles:\n  bluerov2_heavy: {{cases: {{helix_short: {{set: [\"reference.speed_scale=0.25\"]}}}}}}\n")
+    report, code, _ = validated(None, native, tmp_path, 0, suite=suite, fmu=native_build.fmu_path("TDCController"),
+                                vehicles=["bluerov2_heavy"])
+    assert code == 0 and [c["name"] for c in report["cases"]] == ["bluerov2_heavy/helix_short"], report
+    spec = json.loads((tmp_path / "out" / "cases" / "bluerov2_heavy" / "helix_short" / "run1" / "spec.json").read_text())
+    assert spec["parameters"]["M_bar"] == blue
+    assert [(p["vehicle"], p["M_bar"]) for p in report["condition_26"]["plants"]] == [("bluerov2_heavy", blue)]
+
+
+def test_bad_input_is_refused_before_anything_runs(c_fmus, native, tmp_path):
     with pytest.raises(BadInput) as e:
         harness.validate(tmp_path / "none.fmu", sandbox="none", out=tmp_path / "out", log=lambda *a: None)
     assert str(e.value) == f"{tmp_path / 'none.fmu'}: no such FMU file" and not (tmp_path / "out").exists()
+    (tmp_path / "not.fmu").write_text("not a zip")
+    with pytest.raises(BadInput) as e:
+        harness.validate(tmp_path / "not.fmu", sandbox="none", out=tmp_path / "out", log=lambda *a: None)
+    assert str(e.value).startswith(f"{tmp_path / 'not.fmu'}: not a readable FMU (a zip file): ")
+    with pytest.raises(BadInput) as e:  # a fatal static check: the period is not whole plant steps
+        validated(c_fmus, native, tmp_path, 0, sample_period=0.015)
+    assert "0.015" in str(e.value) and not (tmp_path / "out").exists()

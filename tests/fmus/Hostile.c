@@ -13,6 +13,7 @@
  *  7  logs ANSI colours, control characters, '|' and markup at every step; fails at t = 1 s
  *  8  burns the CPU in its first doStep, for ever
  *  9  writes 2 GiB into /dev/shm at its first step, and goes on
+ * 10  the law of mode 0 until t = 1.1 s, then hangs as mode 5 does (after a smoke case's first second)
  * Each attempt is logged with its result (the errno text where it failed). */
 #define _DEFAULT_SOURCE
 #define NR 42
@@ -127,7 +128,7 @@ static fmi2Status model_step(Instance *m, double t, double h) {
     }
     if (mode == 4 && first)
         connect_socket(m);
-    if (mode == 5)
+    if (mode == 5 || (mode == 10 && t >= 1.1))
         for (;;)
             sleep(1);
     if (mode == 6 && first)
