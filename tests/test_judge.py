@@ -143,6 +143,18 @@ def test_a_case_process_has_a_backstop_far_past_its_budget():
     assert harness.backstop_s(10.0) == 160.0 and harness.backstop_s(0.0) == 120.0
 
 
+def test_the_cases_figure_is_of_its_tracking_errors(tmp_path, monkeypatch):
+    """What the figure is drawn from: reference minus actual, a constant -offset in x and
+    nothing else (run_folder's closed form), over the recorded times."""
+    drawn = []
+    monkeypatch.setattr(harness.plots, "errors_figure", lambda *args: drawn.append(args))
+    judged(tmp_path, case(), offset=0.01)
+    (t, e, groups, title, path), = drawn
+    assert np.array_equal(t, np.linspace(0.0, 5.0, 51)) and (groups, title, path) == (
+        ["position", "attitude"], "c1", tmp_path / "errors.png")
+    assert e[:, 0] == pytest.approx(np.full(51, -0.01), abs=1e-15) and not e[:, 1:].any()
+
+
 def test_the_result_names_the_case_and_the_controllers_use(tmp_path):
     c = Case(name="c7", scenario=None, criteria={"position_error_max_m": 1.0}, description="seven", vehicle="rexrov",
              thrusters_fmu="T.fmu")
