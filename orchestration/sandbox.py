@@ -17,7 +17,9 @@ Layers:
   caller's (no SSH_AUTH_SOCK, DBUS_SESSION_BUS_ADDRESS, tokens); stdout and stderr into
   files in the folder, created by this process before the sandbox starts and never
   followed through a symbolic link; on timeout, and when it ends, its whole process group
-  is killed.
+  is killed; when the thread that started it dies (its master killed, a Ctrl-C's kill of
+  the harness's case process), it is killed too (the parent-death signal: without it, a
+  controller hanging in a call outlived its master for ever under 'none' and 'unshare').
 - a pids control group, where this process may make one (root, or a delegated cgroup): the
   process limit holds for root too, and every process it started is killed at the end.
 - ``bwrap`` (Debian package bubblewrap): new user, PID, network, IPC and UTS namespaces with
@@ -34,6 +36,7 @@ docs/security.md says what each layer stops, measured.
 """
 from __future__ import annotations
 
+import ctypes
 import itertools
 import os
 import resource
@@ -244,8 +247,16 @@ def clamp(limits: Limits) -> tuple[Limits, list[str]]:
     return Limits(**values), notes
 
 
+PR_SET_PDEATHSIG = 1  # prctl(2); kept across exec but for set-user-ID programs (bwrap has --die-with-parent)
+_LIBC = ctypes.CDLL(None, use_errno=True)  # loaded here: in the child between fork and exec, only calls
+
+
 def _limit(limits: Limits, cpu: float | None, cgroup: PidsCgroup | None) -> Callable[[], None]:
+    parent = os.getpid()
+
     def apply() -> None:  # in the child, before exec: only values already within the hard limits
+        if _LIBC.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0) != 0 or os.getppid() != parent:
+            os._exit(127)  # no signal to count on, or the parent is already gone: not started
         if cgroup:
             cgroup.join(os.getpid())
         resource.setrlimit(resource.RLIMIT_AS, (limits.memory_bytes, limits.memory_bytes))

@@ -393,6 +393,31 @@ def test_an_isolated_run_writes_only_its_run_folder(fmus, third_party, tmp_path)
     assert (tmp_path / "out-True" / "results.csv").read_bytes() == (tmp_path / "out-False" / "results.csv").read_bytes()
 
 
+MASTER_DIES = """
+import os, sys
+from orchestration.sandbox import Sandbox
+box = Sandbox(sys.argv[1], namespaces=sys.argv[2])
+box.start([sys.executable, "-c", "import time; time.sleep(60)  # " + sys.argv[3]])
+print("started", flush=True)
+os._exit(0)  # gone without a word: as a master killed by SIGKILL (the harness's backstop, a Ctrl-C)
+"""
+
+
+@pytest.mark.parametrize("ns", ["bwrap", "unshare", "none"])
+def test_a_sandboxed_process_dies_with_the_master_that_started_it(tmp_path, ns):
+    """Seen: a controller sleeping in its doStep outlived its killed case process for ever
+    under 'none' (and its pids group with it). bwrap has --die-with-parent; the other layers
+    the parent-death signal. The master here ends by itself: nothing is signalled."""
+    token = f"tdc-cosim-orphan-{ns}-{os.getpid()}"
+    done = subprocess.run([sys.executable, "-c", MASTER_DIES, str(tmp_path / "box"), ns, token], cwd=ROOT,
+                          capture_output=True, text=True, timeout=60)
+    assert done.stdout == "started\n", done.stderr
+    deadline = time.monotonic() + 30  # a bound on a hang, not a speed
+    while _alive_with(token) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not _alive_with(token)
+
+
 def test_no_pids_group_is_left_behind(tmp_path):
     """Issue 26, 6.10: pids control groups were left behind after Ctrl-C and after some
     normal runs. Now a group is removed once its processes are reaped, and the groups of
