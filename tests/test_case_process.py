@@ -27,6 +27,9 @@ from study.validation.suite import Case, substitute_controller
 ROOT = Path(__file__).resolve().parent.parent
 HELIX = ROOT / "scenarios" / "validation" / "helix_nominal.yaml"
 SP = 0.01  # the sample period the harness is given: the helix's plant step, so one row per step
+# the budget of the cases that hang: it caps the controller's CPU seconds from its process's
+# start too (RLIMIT_CPU), and a mutation run's tracing made 1 s too few for the start-up
+BUDGET = 5.0
 
 
 @pytest.fixture(scope="module")
@@ -155,11 +158,11 @@ def test_a_controller_that_fails_is_the_cases_error_and_its_log_is_kept(c_fmus, 
 
 
 def test_a_controller_that_hangs_is_stopped_at_the_cases_budget(c_fmus, native, tmp_path):
-    """Hostile mode 5 sleeps in its first doStep: 1 s of budget asleep, then it is stopped."""
-    path = spec_file(runner(c_fmus, tmp_path, native, mode=5), tmp_path / "case", helix(timeout_s=1.0), 0.5)
+    """Hostile mode 5 sleeps in its first doStep: its budget asleep, then it is stopped."""
+    path = spec_file(runner(c_fmus, tmp_path, native, mode=5), tmp_path / "case", helix(timeout_s=BUDGET), 0.5)
     status = case_process.execute(path)
     assert status["timed_out"] and status["rows"] == 0, status  # a failed step's start is not recorded
-    assert status["error"].startswith("FMU error: ") and "more than the 1 s allowed" in status["error"]
+    assert status["error"].startswith("FMU error: ") and f"more than the {BUDGET:g} s allowed" in status["error"]
 
 
 def test_the_case_process_writes_its_status_or_one_line_and_exit_code_3(c_fmus, native, tmp_path, capsys):
@@ -403,7 +406,7 @@ def test_every_case_runs_twice_after_the_smoke_case_and_the_report_says_where(c_
 
 def test_a_smoke_case_that_times_out_leaves_every_case_not_run_unless_told_to_keep_going(c_fmus, native, tmp_path):
     """Hostile mode 5 hangs in its first doStep: the smoke case times out at its budget."""
-    report, code, lines = validated(c_fmus, native, tmp_path, 5, timeout=1)
+    report, code, lines = validated(c_fmus, native, tmp_path, 5, timeout=BUDGET)
     why = "not run: the smoke case timed out (--keep-going runs every case)"
     assert code == 1 and report["smoke"]["result"] == "fail" and "timed out" in report["smoke"]["reason"]
     assert report["cases"] == [{"name": name, "vehicle": "spheroid", "thrusters": False, "description": "",
@@ -411,7 +414,7 @@ def test_a_smoke_case_that_times_out_leaves_every_case_not_run_unless_told_to_ke
                                 "controller": {}} for name in ("helix_short", "helix_again")]
     assert lines[1:] == [f"NOT RUN    helix_short: {why}", f"NOT RUN    helix_again: {why}"]
     assert not (tmp_path / "out" / "cases").exists()
-    report, code, lines = validated(c_fmus, native, tmp_path, 5, timeout=1, keep_going=True)
+    report, code, lines = validated(c_fmus, native, tmp_path, 5, timeout=BUDGET, keep_going=True)
     assert code == 1 and [c["result"] for c in report["cases"]] == ["fail", "fail"]
     assert all("timed out" in c["reason"] for c in report["cases"]) and len(lines) == 3
     assert not any((tmp_path / "out" / "cases" / name / "run2").exists() for name in ("helix_short", "helix_again"))
@@ -420,7 +423,7 @@ def test_a_smoke_case_that_times_out_leaves_every_case_not_run_unless_told_to_ke
 def test_a_case_that_times_out_leaves_the_cases_not_started_not_run_in_the_sandbox(c_fmus, native, tmp_path):
     """Hostile mode 10 hangs from t = 1.1 s: the smoke case (to 1 s) passes, the first case
     times out (no second run), the next, not started yet (one job), is not run. Under bwrap."""
-    report, code, lines = validated(c_fmus, native, tmp_path, 10, timeout=2, start=0.0, jobs=1, sandbox="bwrap")
+    report, code, lines = validated(c_fmus, native, tmp_path, 10, timeout=BUDGET, start=0.0, jobs=1, sandbox="bwrap")
     assert (report["sandbox"], report["protected"], report["smoke"]["result"]) == ("bwrap", True, "pass")
     first, second = report["cases"]
     assert first["result"] == "fail" and "timed out" in first["reason"] and first["controller"]["layer"] == "bwrap"
