@@ -255,7 +255,7 @@ def _limit(limits: Limits, cpu: float | None, cgroup: PidsCgroup | None) -> Call
     parent = os.getpid()
 
     def apply() -> None:  # in the child, before exec: only values already within the hard limits
-        if _LIBC.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0) != 0 or os.getppid() != parent:
+        if _LIBC.prctl(PR_SET_PDEATHSIG, signal.SIGKILL) != 0 or os.getppid() != parent:  # prctl(2) reads 2 here
             os._exit(127)  # no signal to count on, or the parent is already gone: not started
         if cgroup:
             cgroup.join(os.getpid())

@@ -394,11 +394,15 @@ def test_an_isolated_run_writes_only_its_run_folder(fmus, third_party, tmp_path)
 
 
 MASTER_DIES = """
-import os, sys
+import os, sys, time
+from pathlib import Path
 from orchestration.sandbox import Sandbox
 box = Sandbox(sys.argv[1], namespaces=sys.argv[2])
-box.start([sys.executable, "-c", "import time; time.sleep(60)  # " + sys.argv[3]])
-print("started", flush=True)
+box.start([sys.executable, "-c", "import time; print('up', flush=True); time.sleep(60)  # " + sys.argv[3]])
+log, deadline = Path(sys.argv[1]) / "stdout.log", time.monotonic() + 30
+while log.read_text() != "up\\n" and time.monotonic() < deadline:  # running, as a hanging controller is
+    time.sleep(0.01)
+print("started" if log.read_text() == "up\\n" else "never up", flush=True)
 os._exit(0)  # gone without a word: as a master killed by SIGKILL (the harness's backstop, a Ctrl-C)
 """
 
