@@ -1,11 +1,15 @@
 """The validation harness's case processes, in this process so that a mutation run sees
-them: a case process's work (study/validation/case.py: execute, main, the bounded log),
-the case runner (harness.Cases: the spec it writes, a case process that fails, one not
-started after a stop), the run of all cases (the smoke case first, every case twice, a
-smoke case that timed out stopping the rest), and the folders the harness owns. Against
-the scenario text by hand (rows, stop time, parameters), the same loop with the controller
-in this process (bit for bit), and the messages of docs/validation.md. The plants are the
-native twins (validate --native), so that nothing here loads a pythonfmu FMU."""
+them: a case process's work (study/validation/case.py: execute, main, the bounded log; a
+vehicle case with its thrusters, a controller that fails, hangs or ends its process), the
+case runner (harness.Cases: the spec it writes, its own session, a case process that
+fails, the backstop, a stop before and while a case runs), the run of all cases (the smoke
+case first, every case twice, a smoke case or a case that times out, Ctrl-C, a vehicle's
+inertia), condition (26) and the folders the harness owns. Against the scenario text by
+hand (rows, stop time, parameters), the same loop with the controller in this process (bit
+for bit), closed-form and scipy eigenvalues, and the messages of docs/validation.md. The
+plants are the native twins (validate --native), so that nothing here loads a pythonfmu
+FMU. The harness kills only the session it made for a case process (the backstop, a stop):
+no test here signals anything."""
 import hashlib
 import json
 from pathlib import Path
