@@ -248,14 +248,14 @@ def clamp(limits: Limits) -> tuple[Limits, list[str]]:
 
 
 PR_SET_PDEATHSIG = 1  # prctl(2); kept across exec but for set-user-ID programs (bwrap has --die-with-parent)
-_LIBC = ctypes.CDLL(None, use_errno=True)  # loaded here: in the child between fork and exec, only calls
+_LIBC = ctypes.CDLL(None)  # loaded here: in the child between fork and exec, only calls
 
 
 def _limit(limits: Limits, cpu: float | None, cgroup: PidsCgroup | None) -> Callable[[], None]:
     parent = os.getpid()
 
     def apply() -> None:  # in the child, before exec: only values already within the hard limits
-        if _LIBC.prctl(PR_SET_PDEATHSIG, signal.SIGKILL) != 0 or os.getppid() != parent:  # prctl(2) reads 2 here
+        if _LIBC.prctl(PR_SET_PDEATHSIG, signal.SIGKILL) != 0 or os.getppid() != parent:  # its one argument: the signal
             os._exit(127)  # no signal to count on, or the parent is already gone: not started
         if cgroup:
             cgroup.join(os.getpid())

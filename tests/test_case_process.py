@@ -16,11 +16,11 @@ from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
-import yaml
 
 from orchestration.errors import BadInput
 from orchestration.resolve import resolve
 from orchestration.run import run
+from orchestration.runfolder import RunFolder
 from orchestration.sandbox import SandboxUnavailable
 from orchestration.scenario import load
 from study.validation import case as case_process
@@ -60,8 +60,9 @@ def spec_file(cases, folder, c, stop_time):
 
 
 def ran_scenario(folder):
-    """The scenario as the case ran it (scenario.resolved.yaml: its data and provenance)."""
-    return yaml.safe_load((folder / "scenario.resolved.yaml").read_text())
+    """The scenario as the case ran it (scenario.resolved.yaml), and its FMU files by component."""
+    ran = RunFolder(folder).read().scenario
+    return ran, {name: f["path"] for name, f in ran["provenance"]["fmus"].items()}
 
 
 # -- the bounded log ----------------------------------------------------------------------
@@ -123,10 +124,9 @@ def test_a_case_records_the_loop_as_this_process_runs_it_and_says_how_it_ended(c
     substitute_controller(scenario.data, cases.spec)
     run(resolve(scenario), tmp_path / "here", plots="none")
     assert (tmp_path / "case" / "results.csv").read_bytes() == (tmp_path / "here" / "results.csv").read_bytes()
-    ran = ran_scenario(tmp_path / "case")
+    ran, fmus = ran_scenario(tmp_path / "case")
     ctl = ran["components"]["controller"]
     assert (ctl["fmu"], ctl["runs_in"], ctl["parameters"]) == (str(c_fmus["Hostile"].resolve()), "process", {"mode": 0})
-    fmus = {name: f["path"] for name, f in ran["provenance"]["fmus"].items()}
     assert fmus.pop("controller") == ctl["fmu"] and set(fmus) == {"reference", "sensors", "plant"}
     assert set(fmus.values()) <= set(native.values())  # the spec's swap: the native twins
     assert not (tmp_path / "case" / "plots").exists()  # the harness draws its own figure of a case
@@ -140,13 +140,13 @@ def test_a_vehicle_case_has_its_plant_and_thrusters_and_the_controller_in_its_sa
     (tmp_path / "map.yaml").write_text(json.dumps({"parameters": {"mode": 0}, "sample_period_parameter": False}))
     cases = harness.Cases(controller_spec(c_fmus["Hostile"], tmp_path / "map.yaml"), c_fmus["Hostile"], SP, None,
                           "bwrap", native)
-    spec = cases.spec_json(c, 0.2)
-    status = case_process.execute(spec_file(cases, tmp_path / "case", c, 0.2))
+    path = spec_file(cases, tmp_path / "case", c, 0.2)
+    spec = json.loads(path.read_text())
+    status = case_process.execute(path)
     assert (status["error"], status["rows"], status["controller"]["layer"]) == (None, 21, "bwrap"), status
-    ran = ran_scenario(tmp_path / "case")
+    ran, fmus = ran_scenario(tmp_path / "case")
     ctl = ran["components"]["controller"]
     assert (ctl["runs_in"], ctl["sample_period_parameter"]) == ("sandbox", False)
-    fmus = {name: f["path"] for name, f in ran["provenance"]["fmus"].items()}
     assert (fmus["plant"], fmus["thrusters"]) == (spec["plant_fmu"], spec["thrusters_fmu"])
     assert {spec["plant_fmu"], spec["thrusters_fmu"]} <= set(native.values())
     assert "thrusters.tau -> plant.tau" in ran["connections"]
@@ -400,7 +400,7 @@ def test_every_case_runs_twice_after_the_smoke_case_and_the_report_says_where(c_
     for name, rows in (("helix_short", 151), ("helix_again", 121)):
         one, two = (out / "cases" / name / f"run{k}" / "results.csv" for k in (1, 2))
         assert len(one.read_text().splitlines()) == 1 + rows and one.read_bytes() == two.read_bytes()
-        plant = ran_scenario(one.parent)["provenance"]["fmus"]["plant"]["path"]
+        plant = ran_scenario(one.parent)[1]["plant"]
         assert plant in native.values(), plant
     assert [c["name"] for c in report["cases"]] == ["helix_short", "helix_again"]
     for c in report["cases"]:
